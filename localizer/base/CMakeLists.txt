@@ -1,0 +1,4 @@
+vl_library(vl_base
+  SOURCES image.cc thread_pool.cc file_util.cc stats.cc progress.cc tool_main.cc
+  PUBLIC_LIBS Threads::Threads
+  PRIVATE_LIBS spdlog::spdlog)

@@ -1,0 +1,78 @@
+#include "localizer/base/file_util.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <sstream>
+
+#include "localizer/base/error.h"
+
+namespace vl {
+namespace fs = std::filesystem;
+
+std::string ReadFile(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw FileError(path.string(), "no such file");
+  if (fs::is_directory(path, ec)) throw FileError(path.string(), "is a directory");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw FileError(path.string(), std::string("cannot open: ") + std::strerror(errno));
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) throw FileError(path.string(), "read error");
+  return buffer.str();
+}
+
+namespace {
+fs::path TempPathFor(const fs::path& path) {
+  static std::atomic<int> counter{0};
+  fs::path temp = path;
+  temp += ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+  return temp;
+}
+}  // namespace
+
+void WriteFileAtomic(const fs::path& path, const std::string& contents) {
+  AtomicFile file(path);
+  file.stream().write(contents.data(), static_cast<std::streamsize>(contents.size()));
+  file.Commit();
+}
+
+AtomicFile::AtomicFile(fs::path path)
+    : path_(std::move(path)), temp_path_(TempPathFor(path_)) {
+  stream_.open(temp_path_, std::ios::binary | std::ios::trunc);
+  if (!stream_) {
+    throw FileError(path_.string(), std::string("cannot write: ") + std::strerror(errno));
+  }
+}
+
+AtomicFile::~AtomicFile() {
+  if (!committed_) {
+    stream_.close();
+    std::error_code ec;
+    fs::remove(temp_path_, ec);
+  }
+}
+
+void AtomicFile::Commit() {
+  stream_.flush();
+  stream_.close();
+  if (!stream_) {
+    throw FileError(path_.string(), "write failed (disk full?)");
+  }
+  std::error_code ec;
+  fs::rename(temp_path_, path_, ec);
+  if (ec) throw FileError(path_.string(), "cannot rename into place: " + ec.message());
+  committed_ = true;
+}
+
+void EnsureWritableDirectory(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw FileError(dir.string(), "cannot create directory: " + ec.message());
+  if (!fs::is_directory(dir)) throw FileError(dir.string(), "not a directory");
+  if (::access(dir.c_str(), W_OK) != 0) throw FileError(dir.string(), "not writable");
+}
+
+}  // namespace vl

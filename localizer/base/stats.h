@@ -1,0 +1,25 @@
+#pragma once
+
+#include <vector>
+
+namespace vl {
+
+// Order statistics of a sample, as reported everywhere (timing, errors).
+struct SummaryStats {
+  int count = 0;
+  double mean = 0.0;
+  double median = 0.0;
+  double p68 = 0.0;
+  double p90 = 0.0;
+  double p95 = 0.0;
+  double max = 0.0;
+  double rmse = 0.0;  // sqrt(mean(x^2)).
+};
+
+// Percentile q in [0, 1] by linear interpolation between order statistics
+// (numpy's default). Empty input gives 0.
+double Percentile(std::vector<double> values, double q);
+
+SummaryStats Summarize(const std::vector<double>& values);
+
+}  // namespace vl

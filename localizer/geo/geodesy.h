@@ -1,0 +1,52 @@
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "localizer/dataset/manifest.h"
+
+namespace vl {
+
+// WGS84 <-> local East-North-Up (metres) about an origin, on GeographicLib's
+// LocalCartesian (exact, not a flat-earth approximation).
+class EnuFrame {
+ public:
+  explicit EnuFrame(const GeoPoint& origin);
+  ~EnuFrame();
+  EnuFrame(const EnuFrame&);
+  EnuFrame& operator=(const EnuFrame&);
+
+  const GeoPoint& origin() const { return origin_; }
+  Eigen::Vector3d ToEnu(const GeoPoint& p) const;
+  GeoPoint ToGeo(const Eigen::Vector3d& enu) const;
+
+ private:
+  struct Impl;
+  GeoPoint origin_;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Throws ConfigError for latitude outside [-90, 90], longitude outside
+// [-180, 180] or non-finite values; `what` names the value in the message.
+void CheckGeoPoint(const GeoPoint& p, const std::string& what);
+
+struct GpxPoint {
+  GeoPoint position;
+  double t = 0.0;  // Seconds since the Unix epoch (UTC), fractional.
+};
+
+struct GpxTrack {
+  std::string name;
+  std::vector<GpxPoint> points;
+};
+
+// GPX 1.1 track (trk/trkseg/trkpt with lat, lon, ele, time). Read accepts
+// every trkseg of the first trk; errors name the file and the element.
+GpxTrack ReadGpx(const std::filesystem::path& path);
+void WriteGpx(const std::filesystem::path& path, const GpxTrack& track);
+
+}  // namespace vl

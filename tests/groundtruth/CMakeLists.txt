@@ -1,0 +1,1 @@
+vl_add_layers(synth annotate tools)

@@ -1,0 +1,100 @@
+#!/usr/bin/env bash
+# vl's one entry point on a fresh Debian 12 machine. Each command installs the
+# Debian packages it needs (if missing), configures and builds incrementally
+# (ccache), then runs.
+#
+#   ./vl.sh demo     the main job on the built-in synthetic scenario
+#   ./vl.sh test     the test suite (ctest)
+#   ./vl.sh sanitize the unit tests under AddressSanitizer + UBSan
+#   ./vl.sh format   check formatting (clang-format, Google style)
+#   ./vl.sh build    just build (Release) into build/release
+set -euo pipefail
+cd "$(dirname "$0")"
+ROOT=$(pwd)
+
+PACKAGES=(
+  build-essential cmake ninja-build ccache pkg-config git clang-format
+  libeigen3-dev libopencv-dev libflann-dev libgeographiclib-dev libceres-dev
+  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libsqlite3-dev
+  libavformat-dev libavcodec-dev libavutil-dev libswresample-dev libswscale-dev
+  libexif-dev libpugixml-dev libgtest-dev libgmock-dev libbenchmark-dev
+  ffmpeg colmap gnuplot-nox
+)
+
+log() { printf '[vl.sh] %s\n' "$*" >&2; }
+
+ensure_packages() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" ||
+      missing+=("$p")
+  done
+  if [ ${#missing[@]} -gt 0 ]; then
+    log "installing Debian packages: ${missing[*]}"
+    local sudo=""
+    [ "$(id -u)" -ne 0 ] && sudo=sudo
+    $sudo apt-get update -q
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends \
+      "${missing[@]}"
+  fi
+}
+
+JOBS=${VL_JOBS:-$(nproc)}
+export CCACHE_DIR=${CCACHE_DIR:-$HOME/.cache/vl-ccache}
+export CCACHE_MAXSIZE=${CCACHE_MAXSIZE:-5G}
+
+# configure_build DIR [cmake args...]; then build the given targets (or all).
+configure() {
+  local dir=$1
+  shift
+  if [ ! -f "$dir/build.ninja" ]; then
+    cmake -S "$ROOT" -B "$dir" -G Ninja -DCMAKE_CXX_COMPILER_LAUNCHER=ccache "$@"
+  fi
+}
+
+build_release() {
+  configure build/release -DCMAKE_BUILD_TYPE=Release
+  cmake --build build/release -j "$JOBS" "$@"
+}
+
+cmd=${1:-help}
+shift || true
+case "$cmd" in
+  build)
+    ensure_packages
+    build_release "$@"
+    ;;
+  demo)
+    ensure_packages
+    build_release
+    out=${VL_DEMO_OUT:-$ROOT/out/demo}
+    log "generating the synthetic street scenario in $out"
+    build/release/bin/vl-synth --world street --out "$out/street" --force "$@"
+    log "done: $out/street/dataset.yaml"
+    ;;
+  test)
+    ensure_packages
+    build_release
+    ctest --test-dir build/release --output-on-failure -j "$JOBS" "$@"
+    ;;
+  sanitize)
+    ensure_packages
+    configure build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVL_SANITIZE=address,undefined \
+      -DVL_BUILD_BENCHMARKS=OFF
+    cmake --build build/asan -j "$JOBS"
+    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+      ctest --test-dir build/asan --output-on-failure -j "$JOBS" -LE slow "$@"
+    ;;
+  format)
+    files=$(git ls-files '*.h' '*.cc')
+    if [ -n "$files" ]; then
+      # shellcheck disable=SC2086
+      clang-format --dry-run -Werror $files
+    fi
+    log "formatting ok"
+    ;;
+  *)
+    sed -n '2,12p' "$0"
+    exit 2
+    ;;
+esac
