@@ -1,0 +1,54 @@
+#pragma once
+
+#include <cstdint>
+
+#include <Eigen/Core>
+
+#include "groundtruth/synth/world.h"
+#include "localizer/base/image.h"
+#include "localizer/base/thread_pool.h"
+#include "localizer/geometry/camera.h"
+#include "localizer/geometry/rigid3.h"
+
+namespace vl::synth {
+
+// What differs between recording days. The survey and `same-day` use the
+// defaults; `different-day` changes illumination and some content.
+struct Appearance {
+  double gain = 1.0;                      // Multiplies linear radiance.
+  double gamma = 1.0;                     // Extra display gamma (1 = none).
+  double color_temperature_k = 6500.0;    // White balance of the light, kelvin.
+  Eigen::Vector3d sun_direction{0.3, -0.4, 0.87};  // Unit, towards the sun (street).
+  bool alternate_content = false;         // Swapped posters, an added occluder.
+};
+
+struct RenderOptions {
+  int supersample = 1;          // Samples per pixel per axis on top of texture filtering.
+  double noise_sigma = 2.0;     // Read noise, 8-bit digital numbers (std dev).
+  double shot_noise = 0.02;     // Shot noise: sigma^2 = shot_noise * value (DN).
+  double motion_blur = 1.0;     // Fraction of the frame interval the shutter is open.
+  void Check() const;
+};
+
+// Renders frames of a world: perspective, z-buffered, anti-aliased texture
+// sampling, with exposure, sensor noise and motion blur. Stateless per frame
+// and reentrant; frames are parallelised over image rows on the pool.
+class Renderer {
+ public:
+  Renderer(const World& world, const RenderOptions& options);
+
+  // One BGR frame. The pose is the exact pose the frame depicts (at mid
+  // exposure); `world_from_cam_shutter_open`/close bound the motion blur (pass
+  // the same pose for none). `noise_seed` makes the sensor noise
+  // deterministic per frame.
+  Image Render(const Camera& camera, const Rigid3d& world_from_cam,
+               const Rigid3d& world_from_cam_shutter_open,
+               const Rigid3d& world_from_cam_shutter_close, const Appearance& appearance,
+               uint64_t noise_seed, ThreadPool* pool) const;
+
+ private:
+  const World& world_;
+  RenderOptions options_;
+};
+
+}  // namespace vl::synth

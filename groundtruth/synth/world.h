@@ -1,0 +1,56 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "localizer/dataset/manifest.h"
+
+namespace vl::synth {
+
+// World frame: local ENU metres (x east, y north, z up) about `geo_origin`;
+// z = 0 is the ground (street) or floor (cafe).
+
+enum class WorldType { kStreet, kCafe };
+
+struct WorldOptions {
+  WorldType type = WorldType::kStreet;
+  uint64_t seed = 1;          // Everything procedural derives from it.
+  double length_m = 60.0;     // Street length, or cafe room length (metres).
+  double texel_m = 0.01;      // Texture resolution at mip level 0 (metres/texel).
+  void Check() const;         // Throws ConfigError.
+};
+
+// A named point used by the annotation tools.
+struct WorldPoint {
+  std::string id;
+  Eigen::Vector3d position;  // World metres.
+};
+
+// The scene's surfaces, textures and lights; only the renderer looks inside.
+struct Scene;
+
+struct World {
+  WorldType type = WorldType::kStreet;
+  std::string name;     // "street" or "cafe".
+  GeoPoint geo_origin;  // WGS84 of the world origin.
+  // The walking route on the ground (z = 0), polyline from start to end; the
+  // survey and the queries follow it (with offsets).
+  std::vector<Eigen::Vector3d> route;
+  // Light poles (street; about every 20 m) or other roadside landmarks, in
+  // route order: positions of their bases on the ground.
+  std::vector<WorldPoint> landmarks;
+  // At least 4 identifiable points (door corners and the like).
+  std::vector<WorldPoint> control_points;
+  std::shared_ptr<const Scene> scene;
+};
+
+World MakeWorld(const WorldOptions& options);
+
+// Parses "street" / "cafe"; throws UsageError listing the worlds otherwise.
+WorldType ParseWorldType(const std::string& name);
+
+}  // namespace vl::synth

@@ -1,0 +1,2 @@
+# Tests of each tool, one sub-folder per tool.
+vl_add_layers(synth annotate)
