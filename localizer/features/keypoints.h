@@ -14,9 +14,9 @@ using DescriptorMatrix =
     Eigen::Matrix<uint8_t, Eigen::Dynamic, kDescriptorDim, Eigen::RowMajor>;
 
 struct Keypoint {
-  Eigen::Vector2f xy;   // Pixels, pixel-centre convention (SPEC.md).
-  float scale = 0.0f;   // Keypoint size (diameter), pixels.
-  float angle = 0.0f;   // Orientation, degrees.
+  Eigen::Vector2f xy;  // Pixels, pixel-centre convention (SPEC.md).
+  float scale = 0.0f;  // Keypoint size (diameter), pixels.
+  float angle = 0.0f;  // Orientation, degrees.
   float response = 0.0f;
 };
 

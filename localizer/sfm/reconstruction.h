@@ -25,8 +25,8 @@ struct TrackElement {
 };
 
 struct ReconstructedPoint {
-  Eigen::Vector3d xyz;     // Model frame.
-  double error_px = 0.0;   // Mean reprojection error.
+  Eigen::Vector3d xyz;    // Model frame.
+  double error_px = 0.0;  // Mean reprojection error.
   std::vector<TrackElement> track;
 };
 
@@ -35,5 +35,25 @@ struct Reconstruction {
   std::map<int, ReconstructedImage> images;  // By frame index.
   std::vector<ReconstructedPoint> points;
 };
+
+}  // namespace vl
+
+namespace vl {
+
+// Summary figures of a reconstruction, as vl-build reports them.
+struct ReconstructionStats {
+  int registered_frames = 0;
+  int points = 0;
+  int observations = 0;
+  double mean_track_length = 0.0;           // Observations per point.
+  double mean_reprojection_error_px = 0.0;  // Mean of the points' error_px.
+};
+
+ReconstructionStats ComputeStats(const Reconstruction& reconstruction);
+
+// Image names used in COLMAP databases and models: "frame_000123.png" for
+// frame 123. FrameIndexFromImageName returns -1 for a name not in that form.
+std::string ImageNameForFrame(int frame_index);
+int FrameIndexFromImageName(const std::string& name);
 
 }  // namespace vl

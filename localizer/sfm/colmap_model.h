@@ -1,0 +1,63 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "localizer/base/thread_pool.h"
+#include "localizer/sfm/reconstruction.h"
+
+namespace vl {
+
+// Reads a COLMAP binary model (cameras.bin, images.bin, points3D.bin) from
+// `dir`. Frame indices come from image names (ImageNameForFrame); track
+// elements keep COLMAP's point2D index, which is the keypoint index of the
+// database written by WriteColmapDatabase. Principal points are shifted back
+// by -0.5 px to vl's pixel-centre convention. Supports one camera of model
+// SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL or OPENCV. Throws FileError.
+Reconstruction ReadColmapBinaryModel(const std::filesystem::path& dir);
+
+// Writes the same three files (for tests and tools that hand a model to
+// COLMAP). Throws FileError.
+void WriteColmapBinaryModel(const std::filesystem::path& dir,
+                            const Reconstruction& reconstruction);
+
+struct MapperOptions {
+  std::string colmap = "colmap";  // Executable (PATH lookup).
+  int num_threads = 0;            // --Mapper.num_threads; <= 0: the pool's.
+  int min_num_matches = 15;       // Verified inliers for a pair to count.
+  int min_model_size = 10;        // Registered images for a sub-model (count).
+  double init_min_tri_angle = 8;  // Degrees; lower for short baselines.
+  int ba_global_max_num_iterations = 50;  // Global BA iterations (count).
+  unsigned seed = 0;                      // Mapper randomness (--random_seed).
+
+  void Check() const;
+};
+
+struct SubModelSummary {
+  std::filesystem::path dir;  // output/N.
+  int registered_frames = 0;
+  int points = 0;
+};
+
+struct MapperResult {
+  bool success = false;
+  std::string failure_reason;           // With the last lines of the log.
+  Reconstruction reconstruction;        // The largest sub-model.
+  ReconstructionStats stats;            // Of `reconstruction`.
+  std::vector<SubModelSummary> models;  // All sub-models, largest first.
+  std::filesystem::path log_path;       // COLMAP's stdout + stderr.
+  double seconds = 0.0;                 // Wall clock of the mapper.
+};
+
+// Runs `colmap mapper` on the database with the intrinsics fixed (no focal,
+// principal point or distortion refinement) in `work_dir` (created; holds
+// sparse/N and mapper.log), and reads back the largest sub-model. A failed
+// run or an empty result is a status with the reason, not an exception;
+// FileError only when work_dir cannot be written.
+MapperResult RunColmapMapper(const std::filesystem::path& database,
+                             const std::filesystem::path& work_dir,
+                             const MapperOptions& options,
+                             const ThreadPool* pool);
+
+}  // namespace vl
