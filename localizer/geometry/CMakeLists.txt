@@ -1,3 +1,4 @@
 vl_library(vl_geometry
-  SOURCES rigid3.cc
-  PUBLIC_LIBS Eigen3::Eigen vl_base)
+  SOURCES rigid3.cc camera.cc tum.cc similarity.cc
+  PUBLIC_LIBS Eigen3::Eigen vl_base
+  PRIVATE_LIBS yaml-cpp::yaml-cpp Ceres::ceres spdlog::spdlog)

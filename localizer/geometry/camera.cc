@@ -1,0 +1,236 @@
+#include "localizer/geometry/camera.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include <Eigen/Dense>
+
+#include "localizer/base/error.h"
+#include "localizer/base/file_util.h"
+
+namespace vl {
+namespace {
+
+constexpr double kMinDepth = 1e-9;
+
+// Distortion of normalised coordinates (OpenCV's model) and its Jacobian.
+Eigen::Vector2d Distort(const Camera& c, const Eigen::Vector2d& xy,
+                        Eigen::Matrix2d* jacobian) {
+  const double x = xy.x(), y = xy.y();
+  const double r2 = x * x + y * y;
+  const double radial = 1.0 + r2 * (c.k1 + r2 * (c.k2 + r2 * c.k3));
+  const Eigen::Vector2d out(
+      x * radial + 2.0 * c.p1 * x * y + c.p2 * (r2 + 2.0 * x * x),
+      y * radial + c.p1 * (r2 + 2.0 * y * y) + 2.0 * c.p2 * x * y);
+  if (jacobian != nullptr) {
+    // d(radial)/d(r2).
+    const double dradial = c.k1 + r2 * (2.0 * c.k2 + 3.0 * r2 * c.k3);
+    (*jacobian)(0, 0) =
+        radial + 2.0 * x * x * dradial + 2.0 * c.p1 * y + 6.0 * c.p2 * x;
+    (*jacobian)(0, 1) = 2.0 * x * y * dradial + 2.0 * c.p1 * x + 2.0 * c.p2 * y;
+    (*jacobian)(1, 0) = 2.0 * x * y * dradial + 2.0 * c.p1 * x + 2.0 * c.p2 * y;
+    (*jacobian)(1, 1) =
+        radial + 2.0 * y * y * dradial + 6.0 * c.p1 * y + 2.0 * c.p2 * x;
+  }
+  return out;
+}
+
+bool HasDistortion(const Camera& c) {
+  return c.model == Camera::Model::kOpenCV &&
+         (c.k1 != 0.0 || c.k2 != 0.0 || c.k3 != 0.0 || c.p1 != 0.0 ||
+          c.p2 != 0.0);
+}
+
+std::string Where(const YAML::Node& node) {
+  const YAML::Mark mark = node.Mark();
+  if (mark.line < 0) return "";
+  return " (line " + std::to_string(mark.line + 1) + ")";
+}
+
+template <typename T>
+T Get(const YAML::Node& root, const std::string& key, const std::string& file) {
+  const YAML::Node node = root[key];
+  if (!node) throw FileError(file, "missing key '" + key + "'");
+  try {
+    return node.as<T>();
+  } catch (const YAML::Exception&) {
+    throw FileError(file,
+                    "key '" + key + "'" + Where(node) + " has the wrong type");
+  }
+}
+
+}  // namespace
+
+Camera Camera::Pinhole(int width, int height, double fx, double fy, double cx,
+                       double cy) {
+  Camera c;
+  c.model = Model::kPinhole;
+  c.width = width;
+  c.height = height;
+  c.fx = fx;
+  c.fy = fy;
+  c.cx = cx;
+  c.cy = cy;
+  return c;
+}
+
+bool Camera::IsValid(std::string* why) const {
+  auto fail = [why](const std::string& reason) {
+    if (why != nullptr) *why = reason;
+    return false;
+  };
+  if (width <= 0 || height <= 0) {
+    return fail("image size " + std::to_string(width) + "x" +
+                std::to_string(height) + " is not positive");
+  }
+  for (double v : {fx, fy, cx, cy, k1, k2, p1, p2, k3}) {
+    if (!std::isfinite(v)) return fail("a parameter is not finite");
+  }
+  if (fx <= 0.0 || fy <= 0.0) return fail("focal lengths must be positive");
+  if (cx < -0.5 || cx > width - 0.5 || cy < -0.5 || cy > height - 0.5) {
+    return fail("principal point lies outside the image");
+  }
+  return true;
+}
+
+Eigen::Matrix3d Camera::K() const {
+  Eigen::Matrix3d k;
+  k << fx, 0.0, cx, 0.0, fy, cy, 0.0, 0.0, 1.0;
+  return k;
+}
+
+std::optional<Eigen::Vector2d> Camera::Project(
+    const Eigen::Vector3d& p_cam) const {
+  if (!(p_cam.z() > kMinDepth)) return std::nullopt;
+  return ImageFromNormalized(p_cam.head<2>() / p_cam.z());
+}
+
+Eigen::Vector2d Camera::ImageFromNormalized(const Eigen::Vector2d& xy) const {
+  const Eigen::Vector2d d =
+      HasDistortion(*this) ? Distort(*this, xy, nullptr) : xy;
+  return Eigen::Vector2d(fx * d.x() + cx, fy * d.y() + cy);
+}
+
+Eigen::Vector2d Camera::NormalizedFromImage(const Eigen::Vector2d& uv) const {
+  const Eigen::Vector2d target((uv.x() - cx) / fx, (uv.y() - cy) / fy);
+  if (!HasDistortion(*this)) return target;
+  // Newton's method on Distort(xy) = target, from the distorted point.
+  Eigen::Vector2d xy = target;
+  for (int iteration = 0; iteration < 100; ++iteration) {
+    Eigen::Matrix2d jacobian;
+    const Eigen::Vector2d residual = Distort(*this, xy, &jacobian) - target;
+    if (residual.norm() < 1e-12) break;
+    const Eigen::Vector2d step = jacobian.partialPivLu().solve(residual);
+    if (!step.allFinite()) break;
+    xy -= step;
+    if (step.norm() < 1e-14) break;
+  }
+  return xy;
+}
+
+Eigen::Vector3d Camera::Unproject(const Eigen::Vector2d& uv) const {
+  const Eigen::Vector2d xy = NormalizedFromImage(uv);
+  return Eigen::Vector3d(xy.x(), xy.y(), 1.0).normalized();
+}
+
+Eigen::Vector2d Camera::UndistortPoint(const Eigen::Vector2d& uv) const {
+  const Eigen::Vector2d xy = NormalizedFromImage(uv);
+  return Eigen::Vector2d(fx * xy.x() + cx, fy * xy.y() + cy);
+}
+
+bool Camera::InImage(const Eigen::Vector2d& uv, double margin) const {
+  return uv.x() >= -0.5 + margin && uv.y() >= -0.5 + margin &&
+         uv.x() <= width - 0.5 - margin && uv.y() <= height - 0.5 - margin;
+}
+
+Camera Camera::Scaled(double factor) const {
+  Camera c = *this;
+  c.width = static_cast<int>(std::lround(width * factor));
+  c.height = static_cast<int>(std::lround(height * factor));
+  c.fx = fx * factor;
+  c.fy = fy * factor;
+  c.cx = (cx + 0.5) * factor - 0.5;
+  c.cy = (cy + 0.5) * factor - 0.5;
+  return c;
+}
+
+std::string Camera::ModelName() const {
+  return model == Model::kOpenCV ? "OPENCV" : "PINHOLE";
+}
+
+Camera ReadCameraYaml(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  YAML::Node root;
+  try {
+    root = YAML::Load(ReadFile(path));
+  } catch (const YAML::Exception& e) {
+    throw FileError(file, "not valid YAML: " + e.msg + " (line " +
+                              std::to_string(e.mark.line + 1) + ")");
+  }
+  if (!root.IsMap())
+    throw FileError(file, "expected a map of camera parameters");
+  Camera c;
+  const std::string model = Get<std::string>(root, "model", file);
+  if (model == "PINHOLE") {
+    c.model = Camera::Model::kPinhole;
+  } else if (model == "OPENCV") {
+    c.model = Camera::Model::kOpenCV;
+  } else {
+    throw FileError(file, "key 'model'" + Where(root["model"]) +
+                              ": unknown model '" + model +
+                              "' (PINHOLE or OPENCV)");
+  }
+  std::set<std::string> known = {"model", "width", "height", "fx",
+                                 "fy",    "cx",    "cy"};
+  c.width = Get<int>(root, "width", file);
+  c.height = Get<int>(root, "height", file);
+  c.fx = Get<double>(root, "fx", file);
+  c.fy = Get<double>(root, "fy", file);
+  c.cx = Get<double>(root, "cx", file);
+  c.cy = Get<double>(root, "cy", file);
+  if (c.model == Camera::Model::kOpenCV) {
+    known.insert({"k1", "k2", "p1", "p2", "k3"});
+    c.k1 = Get<double>(root, "k1", file);
+    c.k2 = Get<double>(root, "k2", file);
+    c.p1 = Get<double>(root, "p1", file);
+    c.p2 = Get<double>(root, "p2", file);
+    if (root["k3"]) c.k3 = Get<double>(root, "k3", file);
+  }
+  for (const auto& entry : root) {
+    const std::string key = entry.first.as<std::string>();
+    if (known.count(key) == 0) {
+      throw FileError(file, "unknown key '" + key + "'" + Where(entry.first) +
+                                " for model " + model);
+    }
+  }
+  std::string why;
+  if (!c.IsValid(&why)) throw FileError(file, "invalid camera: " + why);
+  return c;
+}
+
+void WriteCameraYaml(const std::filesystem::path& path, const Camera& camera) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  out << YAML::BeginMap;
+  out << YAML::Key << "model" << YAML::Value << camera.ModelName();
+  out << YAML::Key << "width" << YAML::Value << camera.width;
+  out << YAML::Key << "height" << YAML::Value << camera.height;
+  out << YAML::Key << "fx" << YAML::Value << camera.fx;
+  out << YAML::Key << "fy" << YAML::Value << camera.fy;
+  out << YAML::Key << "cx" << YAML::Value << camera.cx;
+  out << YAML::Key << "cy" << YAML::Value << camera.cy;
+  if (camera.model == Camera::Model::kOpenCV) {
+    out << YAML::Key << "k1" << YAML::Value << camera.k1;
+    out << YAML::Key << "k2" << YAML::Value << camera.k2;
+    out << YAML::Key << "p1" << YAML::Value << camera.p1;
+    out << YAML::Key << "p2" << YAML::Value << camera.p2;
+    out << YAML::Key << "k3" << YAML::Value << camera.k3;
+  }
+  out << YAML::EndMap;
+  WriteFileAtomic(path, std::string(out.c_str()) + "\n");
+}
+
+}  // namespace vl

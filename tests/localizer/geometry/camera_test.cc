@@ -1,0 +1,171 @@
+#include "localizer/geometry/camera.h"
+
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "localizer/base/error.h"
+#include "tests/localizer/geometry/test_util.h"
+
+namespace vl {
+namespace {
+namespace fs = std::filesystem;
+
+Camera OpenCvCamera() {
+  Camera c = Camera::Pinhole(640, 480, 500.0, 505.0, 320.5, 239.5);
+  c.model = Camera::Model::kOpenCV;
+  c.k1 = -0.28;
+  c.k2 = 0.07;
+  c.p1 = 0.001;
+  c.p2 = -0.0005;
+  c.k3 = 0.01;
+  return c;
+}
+
+void ExpectThrowsWith(const std::function<void()>& f,
+                      const std::string& needle) {
+  try {
+    f();
+    ADD_FAILURE() << "no exception; expected one mentioning '" << needle << "'";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Camera, PinholeProjectsByK) {
+  const Camera c = Camera::Pinhole(640, 480, 500, 400, 320, 240);
+  const auto uv = c.Project({1.0, -0.5, 2.0});
+  ASSERT_TRUE(uv.has_value());
+  EXPECT_NEAR(uv->x(), 320 + 500 * 0.5, 1e-12);
+  EXPECT_NEAR(uv->y(), 240 - 400 * 0.25, 1e-12);
+  EXPECT_FALSE(c.Project({0, 0, 0}).has_value());
+  EXPECT_FALSE(c.Project({1, 1, -1}).has_value());
+  EXPECT_LT((c.K() * Eigen::Vector3d(0.5, -0.25, 1) -
+             Eigen::Vector3d(uv->x(), uv->y(), 1))
+                .norm(),
+            1e-12);
+}
+
+TEST(Camera, RoundTripBothModels) {
+  for (const Camera& c :
+       {Camera::Pinhole(640, 480, 500, 505, 320.5, 239.5), OpenCvCamera()}) {
+    for (double u = 0; u < 640; u += 80) {
+      for (double v = 0; v < 480; v += 60) {
+        const Eigen::Vector2d uv(u, v);
+        const Eigen::Vector3d ray = c.Unproject(uv);
+        EXPECT_NEAR(ray.norm(), 1.0, 1e-12);
+        const auto back = c.Project(3.7 * ray);
+        ASSERT_TRUE(back.has_value());
+        EXPECT_LT((*back - uv).norm(), 1e-8)
+            << c.ModelName() << " at " << u << "," << v;
+        const Eigen::Vector2d xy = c.NormalizedFromImage(uv);
+        EXPECT_LT((c.ImageFromNormalized(xy) - uv).norm(), 1e-8);
+      }
+    }
+  }
+}
+
+TEST(Camera, DistortionMovesPointsAndUndistortInverts) {
+  const Camera c = OpenCvCamera();
+  Camera pinhole = c;
+  pinhole.model = Camera::Model::kPinhole;
+  const Eigen::Vector3d p(0.4, 0.3, 1.0);
+  const Eigen::Vector2d distorted = *c.Project(p);
+  const Eigen::Vector2d ideal = *pinhole.Project(p);
+  EXPECT_GT((distorted - ideal).norm(), 5.0);  // Barrel distortion is visible.
+  EXPECT_LT((c.UndistortPoint(distorted) - ideal).norm(), 1e-8);
+}
+
+TEST(Camera, ScaledFollowsPixelCentres) {
+  const Camera c =
+      Camera::Pinhole(3072, 2048, 2759.48, 2764.16, 1520.69, 1006.81);
+  const Camera half = c.Scaled(0.25);
+  EXPECT_EQ(half.width, 768);
+  EXPECT_EQ(half.height, 512);
+  EXPECT_NEAR(half.fx, 2759.48 / 4, 1e-12);
+  EXPECT_NEAR(half.cx, (1520.69 + 0.5) / 4 - 0.5, 1e-12);
+  // The same ray lands on the corresponding pixel.
+  const Eigen::Vector3d p(0.3, -0.2, 1.0);
+  const Eigen::Vector2d full = *c.Project(p);
+  EXPECT_LT(((full.array() + 0.5) / 4 - 0.5 - half.Project(p)->array())
+                .matrix()
+                .norm(),
+            1e-9);
+}
+
+TEST(Camera, IsValid) {
+  std::string why;
+  EXPECT_TRUE(OpenCvCamera().IsValid(&why)) << why;
+  Camera c = OpenCvCamera();
+  c.fx = 0;
+  EXPECT_FALSE(c.IsValid(&why));
+  EXPECT_NE(why.find("focal"), std::string::npos);
+  c = OpenCvCamera();
+  c.cx = 1000;
+  EXPECT_FALSE(c.IsValid(&why));
+  EXPECT_NE(why.find("principal"), std::string::npos);
+  c = OpenCvCamera();
+  c.width = 0;
+  EXPECT_FALSE(c.IsValid());
+  c = OpenCvCamera();
+  c.k1 = std::nan("");
+  EXPECT_FALSE(c.IsValid());
+}
+
+TEST(Camera, YamlRoundTrip) {
+  const fs::path dir = testing_util::TempDir("vl_camera");
+  for (const Camera& c :
+       {Camera::Pinhole(1226, 370, 707.0912, 707.0912, 601.8873, 183.1104),
+        OpenCvCamera()}) {
+    WriteCameraYaml(dir / "camera.yaml", c);
+    const Camera back = ReadCameraYaml(dir / "camera.yaml");
+    EXPECT_EQ(back.model, c.model);
+    EXPECT_EQ(back.width, c.width);
+    EXPECT_EQ(back.height, c.height);
+    EXPECT_DOUBLE_EQ(back.fx, c.fx);
+    EXPECT_DOUBLE_EQ(back.fy, c.fy);
+    EXPECT_DOUBLE_EQ(back.cx, c.cx);
+    EXPECT_DOUBLE_EQ(back.cy, c.cy);
+    EXPECT_DOUBLE_EQ(back.k1, c.k1);
+    EXPECT_DOUBLE_EQ(back.k2, c.k2);
+    EXPECT_DOUBLE_EQ(back.p1, c.p1);
+    EXPECT_DOUBLE_EQ(back.p2, c.p2);
+    EXPECT_DOUBLE_EQ(back.k3, c.k3);
+  }
+}
+
+TEST(Camera, YamlErrorsNameFileAndKey) {
+  const fs::path dir = testing_util::TempDir("vl_camera");
+  const fs::path file = dir / "camera.yaml";
+  auto write = [&](const std::string& text) { std::ofstream(file) << text; };
+  const std::string base =
+      "width: 640\nheight: 480\nfx: 500\nfy: 500\ncx: 320\ncy: 240\n";
+
+  write("model: PINHOLE\n" + base);
+  EXPECT_EQ(ReadCameraYaml(file).fx, 500.0);
+  write(base);
+  ExpectThrowsWith([&] { ReadCameraYaml(file); }, "'model'");
+  ExpectThrowsWith([&] { ReadCameraYaml(file); }, file.string());
+  write("model: FISHEYE\n" + base);
+  ExpectThrowsWith([&] { ReadCameraYaml(file); }, "FISHEYE");
+  write(
+      "model: PINHOLE\nwidth: wide\nheight: 480\nfx: 500\nfy: 500\ncx: "
+      "320\ncy: 240\n");
+  ExpectThrowsWith([&] { ReadCameraYaml(file); }, "'width' (line 2)");
+  write("model: OPENCV\n" + base + "k1: 0\nk2: 0\np1: 0\n");
+  ExpectThrowsWith([&] { ReadCameraYaml(file); }, "'p2'");
+  write("model: PINHOLE\n" + base + "k1: 0.1\n");
+  ExpectThrowsWith([&] { ReadCameraYaml(file); }, "unknown key 'k1'");
+  write("model: PINHOLE\n" + base + "fx: [\n");
+  ExpectThrowsWith([&] { ReadCameraYaml(file); }, "YAML");
+  write(
+      "model: PINHOLE\nwidth: 640\nheight: 480\nfx: -5\nfy: 500\ncx: 320\ncy: "
+      "240\n");
+  ExpectThrowsWith([&] { ReadCameraYaml(file); }, "focal");
+  ExpectThrowsWith([&] { ReadCameraYaml(dir / "missing.yaml"); },
+                   "missing.yaml");
+}
+
+}  // namespace
+}  // namespace vl
