@@ -1,0 +1,273 @@
+#include "groundtruth/annotate/clicks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include <spdlog/spdlog.h>
+
+#include "groundtruth/annotate/csv.h"
+#include "localizer/base/error.h"
+#include "localizer/base/file_util.h"
+
+namespace vl::annotate {
+namespace {
+
+// RBJ cookbook biquad high-pass, Butterworth Q.
+void HighPassInPlace(std::vector<float>& x, double rate, double corner_hz) {
+  const double w0 = 2.0 * std::numbers::pi * corner_hz / rate;
+  const double alpha = std::sin(w0) / std::numbers::sqrt2;  // Q = 1/sqrt(2).
+  const double cw = std::cos(w0);
+  const double a0 = 1.0 + alpha;
+  const double b0 = (1.0 + cw) / 2.0 / a0, b1 = -(1.0 + cw) / a0, b2 = b0;
+  const double a1 = -2.0 * cw / a0, a2 = (1.0 - alpha) / a0;
+  double x1 = 0, x2 = 0, y1 = 0, y2 = 0;
+  for (float& v : x) {
+    const double x0 = v;
+    const double y0 = b0 * x0 + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2;
+    x2 = x1;
+    x1 = x0;
+    y2 = y1;
+    y1 = y0;
+    v = static_cast<float>(y0);
+  }
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const auto mid = v.begin() + static_cast<long>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+}  // namespace
+
+void ClickDetectorOptions::Check() const {
+  CheckOption(highpass_hz > 0, "clicks: highpass_hz must be > 0");
+  CheckOption(envelope_ms > 0 && hop_ms > 0, "clicks: envelope_ms and hop_ms must be > 0");
+  CheckOption(background_s > 10 * envelope_ms / 1000.0,
+              "clicks: background_s must be much longer than envelope_ms");
+  CheckOption(threshold_mads > 0 && min_ratio >= 1, "clicks: threshold_mads > 0, min_ratio >= 1");
+  CheckOption(min_separation_s > 0 && merge_s >= 0 && max_event_s > 0,
+              "clicks: min_separation_s and max_event_s > 0, merge_s >= 0");
+  CheckOption(silence_rms >= 0, "clicks: silence_rms must be >= 0");
+}
+
+std::vector<Click> MergeDoublePresses(const std::vector<Click>& clicks, double merge_s,
+                                      int* merged) {
+  std::vector<Click> out;
+  int count = 0;
+  for (const Click& c : clicks) {
+    if (!out.empty() && c.t - out.back().t < merge_s) {
+      out.back().confidence = std::max(out.back().confidence, c.confidence);
+      out.back().presses += c.presses;
+      ++count;
+      continue;
+    }
+    out.push_back(c);
+  }
+  if (merged != nullptr) *merged = count;
+  return out;
+}
+
+ClickDetection DetectClicks(const AudioTrack& audio, const ClickDetectorOptions& options) {
+  options.Check();
+  ClickDetection result;
+  const double rate = audio.sample_rate;
+  if (audio.samples.empty() || rate <= 0) {
+    result.status = ClickStatus::kSilent;
+    return result;
+  }
+  double energy = 0.0;
+  for (float v : audio.samples) energy += static_cast<double>(v) * v;
+  if (std::sqrt(energy / audio.samples.size()) < options.silence_rms) {
+    result.status = ClickStatus::kSilent;
+    return result;
+  }
+  std::vector<float> hp = audio.samples;
+  const double corner = std::min(options.highpass_hz, 0.45 * rate);
+  HighPassInPlace(hp, rate, corner);
+  HighPassInPlace(hp, rate, corner);
+
+  // RMS envelope, one value per hop, over a centred window.
+  const long n = static_cast<long>(hp.size());
+  const long hop = std::max(1L, std::lround(options.hop_ms * 1e-3 * rate));
+  const long half = std::max(1L, std::lround(options.envelope_ms * 1e-3 * rate / 2));
+  std::vector<double> prefix(static_cast<std::size_t>(n) + 1, 0.0);
+  for (long i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + static_cast<double>(hp[i]) * hp[i];
+  const long frames = (n + hop - 1) / hop;
+  std::vector<double> env(static_cast<std::size_t>(frames));
+  for (long k = 0; k < frames; ++k) {
+    const long c = k * hop;
+    const long a = std::max(0L, c - half), b = std::min(n, c + half + 1);
+    env[k] = std::sqrt((prefix[b] - prefix[a]) / std::max(1L, b - a));
+  }
+
+  // Running median and MAD on a coarse grid, interpolated: clicks are rare, so
+  // they barely move either statistic.
+  const long window = std::max(10L, std::lround(options.background_s * 1000.0 / options.hop_ms));
+  const long stride = std::max(1L, window / 10);
+  std::vector<double> grid_med, grid_mad;
+  for (long g = 0; g * stride < frames + stride; ++g) {
+    const long c = std::min(g * stride, frames - 1);
+    const long a = std::max(0L, c - window / 2), b = std::min(frames, c + window / 2 + 1);
+    std::vector<double> w(env.begin() + a, env.begin() + b);
+    const double med = Median(w);
+    for (double& v : w) v = std::abs(v - med);
+    grid_med.push_back(med);
+    grid_mad.push_back(1.4826 * Median(std::move(w)));
+    if (c == frames - 1) break;
+  }
+  auto background = [&](long k, double* med, double* mad) {
+    const double g = static_cast<double>(k) / stride;
+    const long g0 = std::min(static_cast<long>(g), static_cast<long>(grid_med.size()) - 1);
+    const long g1 = std::min(g0 + 1, static_cast<long>(grid_med.size()) - 1);
+    const double f = std::clamp(g - g0, 0.0, 1.0);
+    *med = grid_med[g0] * (1 - f) + grid_med[g1] * f;
+    *mad = grid_mad[g0] * (1 - f) + grid_mad[g1] * f;
+  };
+  result.noise_rms = Median(env);
+
+  // Events: runs of frames above threshold, joined across gaps shorter than
+  // min_separation_s.
+  const double floor = 1e-9;
+  std::vector<double> threshold(static_cast<std::size_t>(frames));
+  for (long k = 0; k < frames; ++k) {
+    double med = 0, mad = 0;
+    background(k, &med, &mad);
+    threshold[k] = std::max({med + options.threshold_mads * mad, options.min_ratio * med, floor});
+  }
+  const long join = std::max(1L, std::lround(options.min_separation_s * 1000.0 / options.hop_ms));
+  std::vector<Click> presses;
+  long k = 0;
+  while (k < frames) {
+    if (env[k] <= threshold[k]) {
+      ++k;
+      continue;
+    }
+    const long start = k;
+    long last = k, peak = k;
+    for (long j = k; j < frames && j - last <= join; ++j) {
+      if (env[j] > threshold[j]) {
+        last = j;
+        if (env[j] > env[peak]) peak = j;
+      }
+    }
+    k = last + 1;
+    const double duration_s = (last - start + 1) * options.hop_ms * 1e-3;
+    if (duration_s > options.max_event_s) {
+      spdlog::debug("clicks: ignoring a {:.0f} ms event at {:.3f} s (too long)",
+                    duration_s * 1e3, audio.start_s + start * hop / rate);
+      continue;
+    }
+    // Onset to the sample: the first sample, from a little before the event,
+    // whose filtered amplitude rises clearly above the background.
+    const long peak_sample = peak * hop;
+    const long search_from = std::max(0L, start * hop - 2 * half);
+    double peak_abs = 0.0;
+    for (long i = search_from; i <= std::min(n - 1, peak_sample + half); ++i) {
+      peak_abs = std::max(peak_abs, static_cast<double>(std::abs(hp[i])));
+    }
+    double med = 0, mad = 0;
+    background(start, &med, &mad);
+    const double level = std::max(0.25 * peak_abs, 4.0 * med);
+    long onset = peak_sample;
+    for (long i = search_from; i <= std::min(n - 1, peak_sample + half); ++i) {
+      if (std::abs(hp[i]) >= level) {
+        onset = i;
+        break;
+      }
+    }
+    Click click;
+    click.t = audio.start_s + onset / rate;
+    click.confidence = std::clamp(1.0 - threshold[peak] / env[peak], 0.0, 1.0);
+    presses.push_back(click);
+  }
+  result.clicks = MergeDoublePresses(presses, options.merge_s, &result.merged_presses);
+  if (result.clicks.empty()) result.status = ClickStatus::kNoClicks;
+  spdlog::info("clicks: {} clicks ({} double presses merged), noise envelope {:.2e}",
+               result.clicks.size(), result.merged_presses, result.noise_rms);
+  return result;
+}
+
+void WriteClicksCsv(const std::filesystem::path& path, const std::vector<Click>& clicks) {
+  AtomicFile file(path);
+  std::ostream& out = file.stream();
+  out << "index,t,confidence\n";
+  char line[96];
+  for (std::size_t i = 0; i < clicks.size(); ++i) {
+    std::snprintf(line, sizeof(line), "%zu,%.6f,%.3f\n", i, clicks[i].t, clicks[i].confidence);
+    out << line;
+  }
+  file.Commit();
+}
+
+namespace {
+void CheckIncreasing(const std::filesystem::path& path, const std::vector<Click>& clicks,
+                     const std::vector<int>& lines) {
+  for (std::size_t i = 0; i < clicks.size(); ++i) {
+    if (clicks[i].t < 0) {
+      throw FileError(path.string(), "line " + std::to_string(lines[i]) + ": negative time");
+    }
+    if (i > 0 && clicks[i].t <= clicks[i - 1].t) {
+      throw FileError(path.string(),
+                      "line " + std::to_string(lines[i]) + ": times must increase");
+    }
+  }
+}
+}  // namespace
+
+std::vector<Click> ReadClicksCsv(const std::filesystem::path& path) {
+  const CsvTable table = ReadCsv(path);
+  table.RequireColumns({"t"});
+  const int t_col = table.Column("t");
+  const int c_col = table.Column("confidence");
+  std::vector<Click> clicks;
+  std::vector<int> lines;
+  for (const auto& row : table.rows) {
+    Click c;
+    c.t = table.Number(row, t_col);
+    if (c_col >= 0) c.confidence = table.Number(row, c_col);
+    clicks.push_back(c);
+    lines.push_back(row.line);
+  }
+  CheckIncreasing(path, clicks, lines);
+  return clicks;
+}
+
+std::vector<Click> ReadClickTimes(const std::filesystem::path& path) {
+  const std::string contents = ReadFile(path);
+  std::istringstream in(contents);
+  std::string line;
+  std::vector<Click> clicks;
+  std::vector<int> lines;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const bool numeric = std::isdigit(static_cast<unsigned char>(line[first])) ||
+                         line[first] == '.' || line[first] == '-' || line[first] == '+';
+    if (!numeric && clicks.empty()) {
+      return ReadClicksCsv(path);  // A header line: it is a CSV table.
+    }
+    std::istringstream fields(line);
+    double t = 0.0;
+    std::string rest;
+    if (!(fields >> t) || (fields >> rest) || !std::isfinite(t)) {
+      throw FileError(path.string(),
+                      "line " + std::to_string(number) + ": expected one time in seconds");
+    }
+    Click c;
+    c.t = t;
+    clicks.push_back(c);
+    lines.push_back(number);
+  }
+  if (clicks.empty()) throw FileError(path.string(), "no click times");
+  CheckIncreasing(path, clicks, lines);
+  return clicks;
+}
+
+}  // namespace vl::annotate

@@ -1,0 +1,171 @@
+#include "groundtruth/annotate/pace.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <spdlog/spdlog.h>
+
+#include "groundtruth/annotate/csv.h"
+#include "localizer/base/error.h"
+
+namespace vl::annotate {
+namespace {
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const auto mid = v.begin() + static_cast<long>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+}  // namespace
+
+Landmarks ReadLandmarks(const std::filesystem::path& file, const std::optional<Polyline>& path) {
+  const CsvTable table = ReadCsv(file);
+  table.RequireColumns({"id"});
+  const int id = table.Column("id");
+  Landmarks out;
+  std::vector<Eigen::Vector3d> points;
+  if (table.Column("distance_m") >= 0) {
+    if (!path) {
+      throw FileError(file.string(), "landmarks given as distances need a path (--path)");
+    }
+    const int d = table.Column("distance_m");
+    for (const auto& row : table.rows) {
+      out.ids.push_back(table.Text(row, id));
+      out.distance_m.push_back(table.Number(row, d));
+    }
+    out.route = *path;
+  } else {
+    table.RequireColumns({"x", "y", "z"});
+    const int x = table.Column("x"), y = table.Column("y"), z = table.Column("z");
+    for (const auto& row : table.rows) {
+      out.ids.push_back(table.Text(row, id));
+      points.emplace_back(table.Number(row, x), table.Number(row, y), table.Number(row, z));
+    }
+    if (path) {
+      for (const auto& p : points) out.distance_m.push_back(path->Project(p));
+      out.route = *path;
+    } else {
+      double s = 0.0;
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        if (i > 0) s += (points[i] - points[i - 1]).norm();
+        out.distance_m.push_back(s);
+      }
+      out.route = Polyline(points);
+    }
+  }
+  if (out.ids.size() < 2) throw FileError(file.string(), "need at least two landmarks");
+  for (std::size_t i = 1; i < out.distance_m.size(); ++i) {
+    if (!(out.distance_m[i] > out.distance_m[i - 1])) {
+      throw FileError(file.string(), "line " + std::to_string(table.rows[i].line) +
+                                         ": landmark '" + out.ids[i] +
+                                         "' is not beyond the previous one along the route");
+    }
+  }
+  return out;
+}
+
+void PaceOptions::Check() const {
+  CheckOption(ambiguity > 0 && ambiguity < 0.5, "pace: ambiguity must be in (0, 0.5)");
+  CheckOption(first_landmark >= 0, "pace: first_landmark must be >= 0");
+}
+
+PaceGroundTruth InterpolateConstantPace(const std::vector<double>& click_times,
+                                        const Landmarks& landmarks,
+                                        const std::vector<double>& frame_times,
+                                        const PaceOptions& options) {
+  options.Check();
+  PaceGroundTruth result;
+  const int n = static_cast<int>(landmarks.distance_m.size());
+  const int m = static_cast<int>(click_times.size());
+  const auto& s = landmarks.distance_m;
+  const int available = n - options.first_landmark;
+  if (m < 2 || m > available) {
+    std::ostringstream why;
+    why << m << " clicks for " << available << " landmarks";
+    if (options.first_landmark > 0) why << " (from landmark " << options.first_landmark << ")";
+    why << (m < 2 ? ": need at least two clicks"
+                  : ": more clicks than landmarks; remove extra clicks (e.g. with --times)");
+    result.error = why.str();
+    return result;
+  }
+  // Median pace from medians of spacing and interval: both robust to a few
+  // missed clicks.
+  std::vector<double> spacing, intervals;
+  for (int i = 1; i < n; ++i) spacing.push_back(s[i] - s[i - 1]);
+  for (int k = 1; k < m; ++k) intervals.push_back(click_times[k] - click_times[k - 1]);
+  const double pace = Median(spacing) / Median(intervals);  // m/s.
+
+  int landmark = options.first_landmark;
+  result.landmark_of_click.push_back(landmark);
+  for (int k = 1; k < m; ++k) {
+    const double dt = click_times[k] - click_times[k - 1];
+    const int clicks_left = m - k - 1;
+    // Steps that leave room for the remaining clicks.
+    const int max_step = n - 1 - landmark - clicks_left;
+    if (max_step < 1) {
+      std::ostringstream why;
+      why << m << " clicks for " << available << " landmarks: click " << k << " at t="
+          << click_times[k] << " s has no landmark left";
+      result.error = why.str();
+      return result;
+    }
+    int best = 1;
+    double best_err = 1e300, second_err = 1e300;
+    for (int j = 1; j <= max_step; ++j) {
+      const double err = std::abs((s[landmark + j] - s[landmark]) - pace * dt);
+      if (err < best_err) {
+        second_err = best_err;
+        best_err = err;
+        best = j;
+      } else {
+        second_err = std::min(second_err, err);
+      }
+    }
+    const double step_m = (s[landmark + best] - s[landmark]) / best;
+    if (second_err - best_err < 2 * options.ambiguity * step_m) {
+      spdlog::warn("pace: interval {} ({:.2f} s) is ambiguous between landmark steps", k, dt);
+    }
+    for (int j = 1; j < best; ++j) {
+      const int skipped = landmark + j;
+      MissedClick missed;
+      missed.landmark = skipped;
+      missed.id = landmarks.ids[skipped];
+      missed.t = click_times[k - 1] + dt * (s[skipped] - s[landmark]) /
+                                          (s[landmark + best] - s[landmark]);
+      spdlog::warn("pace: missed click at landmark '{}' (about t={:.2f} s): interpolating "
+                   "across it",
+                   missed.id, missed.t);
+      result.missed.push_back(missed);
+    }
+    landmark += best;
+    result.landmark_of_click.push_back(landmark);
+  }
+  if (landmark != n - 1) {
+    std::ostringstream why;
+    why << m << " clicks (+" << result.missed.size() << " missed) for " << available
+        << " landmarks: the last click matches landmark '" << landmarks.ids[landmark]
+        << "', not the last one '" << landmarks.ids[n - 1] << "'";
+    result.error = why.str();
+    result.landmark_of_click.clear();
+    return result;
+  }
+
+  std::size_t k = 0;
+  for (double t : frame_times) {
+    if (t < click_times.front() || t > click_times.back()) continue;
+    while (k + 2 < click_times.size() && t > click_times[k + 1]) ++k;
+    const double t0 = click_times[k], t1 = click_times[k + 1];
+    const double s0 = s[result.landmark_of_click[k]], s1 = s[result.landmark_of_click[k + 1]];
+    const double f = (t - t0) / (t1 - t0);
+    StampedPose pose;
+    pose.t = t;
+    pose.has_rotation = false;
+    pose.world_from_cam.translation = landmarks.route.PointAt(s0 + f * (s1 - s0));
+    result.positions.push_back(pose);
+  }
+  result.ok = true;
+  return result;
+}
+
+}  // namespace vl::annotate
