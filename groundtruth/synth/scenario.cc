@@ -1,0 +1,517 @@
+#include "groundtruth/synth/scenario.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <optional>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+#include "groundtruth/synth/audio.h"
+#include "groundtruth/synth/gps.h"
+#include "groundtruth/synth/jpeg_exif.h"
+#include "groundtruth/synth/trajectory.h"
+#include "groundtruth/synth/video_writer.h"
+#include "localizer/base/bounded_queue.h"
+#include "localizer/base/error.h"
+#include "localizer/base/file_util.h"
+#include "localizer/dataset/manifest.h"
+#include "localizer/geo/geodesy.h"
+#include "localizer/geometry/camera.h"
+#include "localizer/geometry/tum.h"
+
+namespace vl::synth {
+namespace {
+
+namespace fs = std::filesystem;
+
+// 2024-06-15 14:00:00 UTC: the survey starts here; the marks survey later.
+constexpr double kEpochUnixS = 1718460000.0;
+constexpr double kMarksStartS = 900.0;
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+uint64_t Mix(uint64_t x) {
+  // SplitMix64 finaliser: decorrelates seeds derived from small integers.
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+uint64_t SubSeed(uint64_t seed, uint64_t stream, uint64_t index = 0) {
+  return Mix(Mix(Mix(seed) ^ stream) ^ index);
+}
+
+std::string Fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
+  return buf;
+}
+
+std::string PoseColumns(const Rigid3d& p) {
+  const Eigen::Quaterniond& q = p.rotation;
+  return Fixed(p.translation.x(), 9) + "," + Fixed(p.translation.y(), 9) + "," +
+         Fixed(p.translation.z(), 9) + "," + Fixed(q.x(), 12) + "," +
+         Fixed(q.y(), 12) + "," + Fixed(q.z(), 12) + "," + Fixed(q.w(), 12);
+}
+
+// One continuous video to render: its motion, look and soundtrack.
+struct VideoPlan {
+  std::string name;  // "survey", "same-day", "different-day".
+  std::string stem;  // File name stem.
+  Motion motion;
+  Appearance appearance;
+  bool audio_clicks = false;
+  uint64_t stream = 0;  // Seed stream of this sequence.
+};
+
+struct Photo {
+  std::string file;  // Name inside marks/.
+  int mark = 0;
+  double t = 0.0;  // Seconds from the start of the marks survey.
+  Rigid3d world_from_cam;
+  bool duplicate = false;
+};
+
+void WritePointsCsv(const fs::path& path, const std::vector<WorldPoint>& pts) {
+  std::ostringstream s;
+  s << "id,x,y,z\n";
+  for (const WorldPoint& p : pts) {
+    s << p.id << "," << Fixed(p.position.x(), 6) << ","
+      << Fixed(p.position.y(), 6) << "," << Fixed(p.position.z(), 6) << "\n";
+  }
+  WriteFileAtomic(path, s.str());
+}
+
+void WriteControlPointsCsv(const fs::path& path, const World& world) {
+  const EnuFrame enu(world.geo_origin);
+  std::ostringstream s;
+  s << "id,x,y,z,lat,lon,alt\n";
+  for (const WorldPoint& p : world.control_points) {
+    const GeoPoint g = enu.ToGeo(p.position);
+    s << p.id << "," << Fixed(p.position.x(), 6) << ","
+      << Fixed(p.position.y(), 6) << "," << Fixed(p.position.z(), 6) << ","
+      << Fixed(g.lat, 10) << "," << Fixed(g.lon, 10) << "," << Fixed(g.alt, 4)
+      << "\n";
+  }
+  WriteFileAtomic(path, s.str());
+}
+
+void WritePathCsv(const fs::path& path, const std::vector<Eigen::Vector3d>& r) {
+  std::ostringstream s;
+  s << "x,y,z\n";
+  for (const Eigen::Vector3d& p : r) {
+    s << Fixed(p.x(), 6) << "," << Fixed(p.y(), 6) << "," << Fixed(p.z(), 6)
+      << "\n";
+  }
+  WriteFileAtomic(path, s.str());
+}
+
+void WriteGps(const fs::path& path, const World& world, const Trajectory& truth,
+              uint64_t seed) {
+  GpsOptions gps;
+  gps.seed = seed;
+  const std::vector<GpsFix> fixes = SimulateGps(truth, gps);
+  const EnuFrame enu(world.geo_origin);
+  GpxTrack track;
+  track.name = "survey";
+  for (const GpsFix& f : fixes) {
+    track.points.push_back({enu.ToGeo(f.position), kEpochUnixS + f.t});
+  }
+  WriteGpx(path, track);
+}
+
+// Clicks truth: one row per click sound; a double press gives two rows with
+// the same landmark index.
+void WriteClicksCsv(const fs::path& path, const std::vector<Click>& clicks) {
+  std::ostringstream s;
+  s << "index,t\n";
+  for (const Click& c : clicks) s << c.index << "," << Fixed(c.t, 6) << "\n";
+  WriteFileAtomic(path, s.str());
+}
+
+std::vector<double> LandmarkPassTimes(const World& world, const Motion& m) {
+  std::vector<double> times;
+  for (const WorldPoint& lm : world.landmarks) {
+    const double s = ProjectOntoRoute(m.route, m.arc_length, lm.position);
+    // Landmarks outside the walked stretch are never passed.
+    times.push_back(s < m.start_s || s > m.end_s ? -1e9
+                                                 : TimeAtArcLength(m, s));
+  }
+  return times;
+}
+
+class Generator {
+ public:
+  Generator(const ScenarioOptions& options, const fs::path& out,
+            ThreadPool* pool, const ProgressCallback& progress,
+            const FrameHook& hook)
+      : o_(options), out_(out), pool_(pool), progress_(progress), hook_(hook) {}
+
+  ScenarioResult Run();
+
+ private:
+  void PrepareFolder();
+  std::vector<VideoPlan> PlanVideos() const;
+  Trajectory RenderVideo(const VideoPlan& plan);
+  Trajectory RenderMarks(const std::vector<Photo>& photos);
+  std::vector<Photo> PlanMarks(std::vector<int>* skipped) const;
+  void WriteMarksTruth(const std::vector<Photo>& photos,
+                       const std::vector<int>& skipped) const;
+
+  const ScenarioOptions& o_;
+  fs::path out_;
+  ThreadPool* pool_;
+  const ProgressCallback& progress_;
+  const FrameHook& hook_;
+  std::optional<World> world_;
+  std::optional<Renderer> renderer_;
+  Camera camera_;
+  ScenarioResult result_;
+};
+
+void Generator::PrepareFolder() {
+  if (fs::exists(out_) && !fs::is_directory(out_)) {
+    throw FileError(out_.string(), "exists and is not a folder");
+  }
+  if (fs::exists(out_ / "dataset.yaml") && !o_.force) {
+    throw FileError(out_.string(),
+                    "already holds a dataset (pass --force to overwrite)");
+  }
+  EnsureWritableDirectory(out_);
+  // Photos of an earlier run would otherwise mix with this run's.
+  fs::remove_all(out_ / "marks");
+  fs::create_directories(out_ / "marks");
+}
+
+std::vector<VideoPlan> Generator::PlanVideos() const {
+  const World& w = *world_;
+  auto base = [&](uint64_t stream) {
+    return o_.vehicle ? VehicleMotion(SubSeed(o_.seed, stream))
+                      : WalkMotion(SubSeed(o_.seed, stream));
+  };
+  std::mt19937_64 rng(SubSeed(o_.seed, 100));
+  std::uniform_real_distribution<double> offset(0.3, 1.0);
+  const double side = std::uniform_int_distribution<int>(0, 1)(rng) ? 1 : -1;
+
+  std::vector<VideoPlan> plans;
+  VideoPlan survey;
+  survey.name = "survey";
+  survey.stem = "survey";
+  survey.stream = 1;
+  survey.motion = MakeMotion(w.route, base(1));
+  plans.push_back(survey);
+
+  VideoPlan same;
+  same.name = "same-day";
+  same.stem = "query_same_day";
+  same.stream = 2;
+  MotionOptions m2 = base(2);
+  m2.lateral_offset_m = side * offset(rng);
+  m2.height_m -= 0.12;
+  m2.speed_mps *= 0.9;
+  same.motion = MakeMotion(w.route, m2);
+  same.audio_clicks = true;
+  plans.push_back(same);
+
+  VideoPlan diff;
+  diff.name = "different-day";
+  diff.stem = "query_different_day";
+  diff.stream = 3;
+  MotionOptions m3 = base(3);
+  m3.lateral_offset_m = -side * offset(rng);
+  m3.height_m += 0.1;
+  m3.speed_mps *= 1.1;
+  diff.motion = MakeMotion(w.route, m3);
+  diff.audio_clicks = true;
+  diff.appearance.gain = 0.75;
+  diff.appearance.gamma = 1.15;
+  diff.appearance.color_temperature_k = 4800.0;
+  diff.appearance.sun_direction =
+      Eigen::Vector3d(-0.55, 0.25, 0.8).normalized();
+  diff.appearance.alternate_content = true;
+  plans.push_back(diff);
+  return plans;
+}
+
+Trajectory Generator::RenderVideo(const VideoPlan& plan) {
+  const Trajectory poses = SampleMotion(plan.motion, o_.fps);
+  VideoWriterOptions vo;
+  vo.width = o_.width;
+  vo.height = o_.height;
+  vo.fps = o_.fps;
+  vo.crf = o_.crf;
+  vo.gop_frames = std::max(1, static_cast<int>(std::lround(o_.fps)));
+  std::optional<Soundtrack> sound;
+  if (plan.audio_clicks) {
+    AudioOptions ao;
+    ao.seed = SubSeed(o_.seed, plan.stream, 7);
+    ao.step_hz = plan.motion.options.step_hz;
+    if (o_.vehicle) ao.footstep_level = 0.0;
+    sound = SynthesizeSoundtrack(poses.size() / o_.fps,
+                                 LandmarkPassTimes(*world_, plan.motion), ao);
+    vo.audio_sample_rate = sound->sample_rate;
+  }
+  VideoWriter writer(out_ / (plan.stem + ".mp4"), vo);
+  if (sound) writer.SetAudio(std::move(sound->samples));
+
+  // The encoder runs beside the renderer, a few frames behind.
+  BoundedQueue<Image> queue(4);
+  std::exception_ptr encode_error;
+  std::thread encoder([&] {
+    try {
+      while (std::optional<Image> frame = queue.Pop()) {
+        writer.WriteFrame(*frame);
+      }
+    } catch (...) {
+      encode_error = std::current_exception();
+      queue.Close();
+    }
+  });
+  ProgressMeter meter("render " + plan.name, static_cast<long>(poses.size()),
+                      progress_);
+  const double half_shutter = 0.5 * o_.render.motion_blur / o_.fps;
+  try {
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      const double t = poses[i].t;
+      const Image frame = renderer_->Render(
+          camera_, poses[i].world_from_cam,
+          PoseAt(plan.motion, t - half_shutter),
+          PoseAt(plan.motion, t + half_shutter), plan.appearance,
+          SubSeed(o_.seed, plan.stream, 1000 + i), pool_);
+      if (hook_)
+        hook_(plan.name, static_cast<long>(i), poses[i].world_from_cam, frame);
+      if (!queue.Push(frame)) break;
+      meter.Update(static_cast<long>(i + 1));
+    }
+  } catch (...) {
+    queue.Close();
+    encoder.join();
+    throw;
+  }
+  queue.Close();
+  encoder.join();
+  if (encode_error) std::rethrow_exception(encode_error);
+  writer.Finish();
+  WriteTum(out_ / (plan.stem + "_gt.txt"), poses,
+           "vl-synth " + plan.name +
+               ": world_from_cam of every frame, t = "
+               "index / fps");
+  if (sound) WriteClicksCsv(out_ / (plan.stem + "_clicks.csv"), sound->clicks);
+  result_.frames += static_cast<long>(poses.size());
+  return poses;
+}
+
+std::vector<Photo> Generator::PlanMarks(std::vector<int>* skipped) const {
+  const std::vector<Eigen::Vector3d>& route = world_->route;
+  const std::vector<double> s = RouteArcLengths(route);
+  const int marks =
+      static_cast<int>(std::floor(s.back() / o_.mark_spacing_m)) + 1;
+  std::mt19937_64 rng(SubSeed(o_.seed, 200));
+  std::normal_distribution<double> normal(0.0, 1.0);
+  // One skipped mark and one photographed twice, away from the ends.
+  const int skip =
+      std::uniform_int_distribution<int>(1, std::max(1, marks - 2))(rng);
+  int dup = std::uniform_int_distribution<int>(1, std::max(1, marks - 2))(rng);
+  if (dup == skip) dup = skip + 1 < marks ? skip + 1 : skip - 1;
+  skipped->assign(1, skip);
+
+  std::vector<Photo> photos;
+  double t = 0.0;
+  for (int k = 0; k < marks; ++k) {
+    if (k > 0) t += o_.mark_spacing_m / 0.5 + 0.5 * std::abs(normal(rng));
+    if (k == skip) continue;
+    const double sk = k * o_.mark_spacing_m;
+    const Eigen::Vector3d mark = RoutePoint(route, s, sk);
+    const Eigen::Vector3d heading = RouteHeading(route, s, sk);
+    const int shots = k == dup ? 2 : 1;
+    for (int j = 0; j < shots; ++j) {
+      Photo p;
+      p.mark = k;
+      p.t = t + j * (1.0 + 0.5 * std::abs(normal(rng)));
+      p.duplicate = j > 0;
+      // Hand-held over the mark: a few cm and degrees of jitter.
+      const Eigen::Vector3d c =
+          mark + Eigen::Vector3d(0.03 * normal(rng), 0.03 * normal(rng),
+                                 1.5 + 0.02 * normal(rng));
+      const Eigen::Quaterniond q =
+          LookAlong(heading, 2.0 * kDegToRad * normal(rng),
+                    (-5.0 + 1.5 * normal(rng)) * kDegToRad,
+                    1.5 * kDegToRad * normal(rng));
+      p.world_from_cam = Rigid3d(q, c);
+      char name[32];
+      std::snprintf(name, sizeof(name), "IMG_%04d.jpg",
+                    static_cast<int>(photos.size()) + 1);
+      p.file = name;
+      photos.push_back(p);
+    }
+    t = photos.back().t;
+  }
+  return photos;
+}
+
+Trajectory Generator::RenderMarks(const std::vector<Photo>& photos) {
+  ProgressMeter meter("render marks", static_cast<long>(photos.size()),
+                      progress_);
+  Trajectory gt;
+  std::ostringstream times;
+  const Appearance appearance;
+  for (std::size_t i = 0; i < photos.size(); ++i) {
+    const Photo& p = photos[i];
+    const Image image = renderer_->Render(
+        camera_, p.world_from_cam, p.world_from_cam, p.world_from_cam,
+        appearance, SubSeed(o_.seed, 4, 1000 + i), pool_);
+    if (hook_) hook_("marks", static_cast<long>(i), p.world_from_cam, image);
+    PhotoExif exif;
+    const double unix_t = kEpochUnixS + kMarksStartS + p.t;
+    exif.date_time_original = ExifDateTime(unix_t);
+    exif.subsec_time_original = ExifSubsec(unix_t);
+    WriteFileAtomic(out_ / "marks" / p.file,
+                    EncodeJpegWithExif(image, o_.jpeg_quality, exif));
+    StampedPose sp;
+    sp.t = p.t;
+    sp.world_from_cam = p.world_from_cam;
+    gt.push_back(sp);
+    times << Fixed(p.t, 6) << "\n";
+    meter.Update(static_cast<long>(i + 1));
+  }
+  WriteFileAtomic(out_ / "marks_times.txt", times.str());
+  WriteTum(out_ / "marks_gt.txt", gt,
+           "vl-synth marks: world_from_cam of every photo, t from "
+           "marks_times.txt");
+  result_.photos = static_cast<long>(photos.size());
+  return gt;
+}
+
+void Generator::WriteMarksTruth(const std::vector<Photo>& photos,
+                                const std::vector<int>& skipped) const {
+  const std::vector<double> s = RouteArcLengths(world_->route);
+  std::ostringstream out;
+  out << "photo,mark,distance_m,x,y,z,tx,ty,tz,qx,qy,qz,qw,note\n";
+  auto mark_columns = [&](int k) {
+    const double d = k * o_.mark_spacing_m;
+    const Eigen::Vector3d m = RoutePoint(world_->route, s, d);
+    return std::to_string(k) + "," + Fixed(d, 6) + "," + Fixed(m.x(), 6) + "," +
+           Fixed(m.y(), 6) + "," + Fixed(m.z(), 6);
+  };
+  std::size_t next = 0;
+  for (const Photo& p : photos) {
+    for (; next < skipped.size() && skipped[next] < p.mark; ++next) {
+      out << "," << mark_columns(skipped[next]) << ",,,,,,,,skipped\n";
+    }
+    out << p.file << "," << mark_columns(p.mark) << ","
+        << PoseColumns(p.world_from_cam) << ","
+        << (p.duplicate ? "duplicate" : "ok") << "\n";
+  }
+  for (; next < skipped.size(); ++next) {
+    out << "," << mark_columns(skipped[next]) << ",,,,,,,,skipped\n";
+  }
+  WriteFileAtomic(out_ / "marks_truth.csv", out.str());
+}
+
+ScenarioResult Generator::Run() {
+  const auto start = std::chrono::steady_clock::now();
+  o_.Check();
+  PrepareFolder();
+  WorldOptions wo;
+  wo.type = o_.world;
+  wo.seed = o_.seed;
+  wo.length_m = o_.length_m;
+  world_ = MakeWorld(wo);
+  renderer_.emplace(*world_, o_.render);
+  const double fx = 0.5 * o_.width / std::tan(0.5 * o_.hfov_deg * kDegToRad);
+  camera_ = Camera::Pinhole(o_.width, o_.height, fx, fx, 0.5 * (o_.width - 1),
+                            0.5 * (o_.height - 1));
+  spdlog::info("vl-synth: {} world, {:.0f} m, {}x{} at {} fps, seed {}",
+               world_->name, o_.length_m, o_.width, o_.height, o_.fps, o_.seed);
+
+  WriteCameraYaml(out_ / "camera.yaml", camera_);
+  WritePointsCsv(out_ / "landmarks.csv", world_->landmarks);
+  WriteControlPointsCsv(out_ / "control_points.csv", *world_);
+  WritePathCsv(out_ / "path.csv", world_->route);
+
+  DatasetManifest manifest;
+  manifest.name = world_->name + "-" + Fixed(o_.length_m, 0) + "m";
+  manifest.camera = out_ / "camera.yaml";
+  manifest.geo_origin = world_->geo_origin;
+  manifest.control_points = out_ / "control_points.csv";
+  manifest.landmarks = out_ / "landmarks.csv";
+  manifest.marks =
+      MarksSurvey{out_ / "marks", o_.mark_spacing_m, out_ / "path.csv"};
+
+  for (const VideoPlan& plan : PlanVideos()) {
+    const Trajectory poses = RenderVideo(plan);
+    Sequence seq;
+    seq.name = plan.name;
+    seq.video = out_ / (plan.stem + ".mp4");
+    seq.fps = o_.fps;
+    seq.ground_truth = out_ / (plan.stem + "_gt.txt");
+    if (plan.name == "survey") {
+      seq.gps = out_ / "survey.gpx";
+      WriteGps(seq.gps, *world_, poses, SubSeed(o_.seed, 300));
+      manifest.survey = seq;
+    } else {
+      manifest.queries.push_back(seq);
+    }
+  }
+
+  std::vector<int> skipped;
+  const std::vector<Photo> photos = PlanMarks(&skipped);
+  RenderMarks(photos);
+  WriteMarksTruth(photos, skipped);
+  Sequence marks;
+  marks.name = "marks";
+  marks.video = out_ / "marks";
+  marks.times = out_ / "marks_times.txt";
+  marks.ground_truth = out_ / "marks_gt.txt";
+  marks.kind = "intermittent";
+  manifest.queries.push_back(marks);
+
+  result_.manifest = out_ / "dataset.yaml";
+  // Last, so that a dataset.yaml always describes a complete dataset.
+  WriteDatasetManifest(result_.manifest, manifest);
+  result_.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
+  return result_;
+}
+
+}  // namespace
+
+void ScenarioOptions::Check() const {
+  CheckOption(length_m >= 5.0 && length_m <= 2000.0,
+              "scenario: length_m must be in [5, 2000]");
+  CheckOption(width >= 16 && height >= 16 && width % 2 == 0 &&
+                  height % 2 == 0 && width <= 7680 && height <= 4320,
+              "scenario: the size must be even, from 16x16 to 7680x4320");
+  CheckOption(fps > 0.0 && fps <= 120.0, "scenario: fps must be in (0, 120]");
+  CheckOption(hfov_deg > 10.0 && hfov_deg < 150.0,
+              "scenario: hfov_deg must be in (10, 150)");
+  CheckOption(crf >= 0 && crf <= 51, "scenario: crf must be in [0, 51]");
+  CheckOption(jpeg_quality >= 1 && jpeg_quality <= 100,
+              "scenario: jpeg_quality must be in [1, 100]");
+  CheckOption(mark_spacing_m > 0.1, "scenario: mark_spacing_m must be > 0.1");
+  render.Check();
+}
+
+void ApplyQuickPreset(ScenarioOptions* options) {
+  options->length_m = 15.0;
+  options->width = 640;
+  options->height = 360;
+  options->fps = 10.0;
+}
+
+ScenarioResult GenerateScenario(const ScenarioOptions& options,
+                                const fs::path& out_dir, ThreadPool* pool,
+                                const ProgressCallback& progress,
+                                const FrameHook& hook) {
+  Generator generator(options, fs::absolute(out_dir), pool, progress, hook);
+  return generator.Run();
+}
+
+}  // namespace vl::synth

@@ -1,0 +1,50 @@
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "localizer/base/image.h"
+
+namespace vl::synth {
+
+// H.264 (libx264, yuv420p) in MP4 with an optional AAC mono track, at
+// phone-like quality. Deterministic: the encoder runs on one thread.
+struct VideoWriterOptions {
+  int width = 1280;                 // Pixels (even).
+  int height = 720;                 // Pixels (even).
+  double fps = 30.0;                // Frames per second.
+  int crf = 23;                     // x264 constant rate factor (lower=better).
+  int max_bitrate_kbps = 12000;     // VBV cap, kbit/s, like a phone's encoder.
+  std::string preset = "veryfast";  // x264 speed preset.
+  int gop_frames = 30;              // Key frame interval, frames.
+  int audio_sample_rate = 0;        // Hz; 0 = no audio track.
+  int audio_bitrate_kbps = 96;      // AAC bit rate, kbit/s.
+  void Check() const;               // Throws ConfigError.
+};
+
+// Writes one video file atomically: frames go to a temporary file, renamed
+// over `path` by Finish(); destroyed without Finish() leaves `path` alone.
+class VideoWriter {
+ public:
+  VideoWriter(const std::filesystem::path& path,
+              const VideoWriterOptions& options);
+  ~VideoWriter();
+  VideoWriter(const VideoWriter&) = delete;
+  VideoWriter& operator=(const VideoWriter&) = delete;
+
+  // The whole soundtrack (mono, [-1, 1]), before the first frame; it is
+  // interleaved with the frames as they come. Needs audio_sample_rate > 0.
+  void SetAudio(std::vector<float> samples);
+  // A BGR frame of the configured size. Throws FileError on encoder errors.
+  void WriteFrame(const Image& bgr);
+  // Flushes the encoders, writes the trailer and renames into place.
+  void Finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vl::synth

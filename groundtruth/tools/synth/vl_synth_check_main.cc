@@ -1,0 +1,205 @@
+// vl-synth-check: issue 2's "done when" check. Runs COLMAP's own pipeline on
+// every Nth survey frame of a synthetic dataset, Sim3-aligns the registered
+// camera centres to the survey ground truth and prints the error.
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "localizer/base/error.h"
+#include "localizer/base/stats.h"
+#include "localizer/base/thread_pool.h"
+#include "localizer/base/tool_main.h"
+#include "localizer/dataset/manifest.h"
+#include "localizer/geometry/camera.h"
+#include "localizer/geometry/similarity.h"
+#include "localizer/geometry/tum.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// Runs one COLMAP command, its output appended to `log`.
+void RunColmap(const std::string& args, const fs::path& log) {
+  const std::string cmd = "QT_QPA_PLATFORM=offscreen colmap " + args + " >>" +
+                          Quote(log.string()) + " 2>&1";
+  std::fprintf(stderr, "vl-synth-check: colmap %s\n",
+               args.substr(0, args.find(' ')).c_str());
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) {
+    throw vl::FileError(
+        log.string(), "colmap " + args.substr(0, args.find(' ')) +
+                          " failed (exit " + std::to_string(rc) + "), see log");
+  }
+}
+
+// Camera centres by image name from a COLMAP images.txt (cam_from_world).
+std::map<std::string, Eigen::Vector3d> ReadCentres(const fs::path& images_txt) {
+  std::ifstream in(images_txt);
+  if (!in) throw vl::FileError(images_txt.string(), "cannot read");
+  std::map<std::string, Eigen::Vector3d> centres;
+  std::string line;
+  bool pose_line = true;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (pose_line) {
+      std::istringstream s(line);
+      int id = 0, camera = 0;
+      double qw, qx, qy, qz, tx, ty, tz;
+      std::string name;
+      if (!(s >> id >> qw >> qx >> qy >> qz >> tx >> ty >> tz >> camera >>
+            name)) {
+        throw vl::FileError(images_txt.string(), "malformed line: " + line);
+      }
+      const Eigen::Quaterniond q(qw, qx, qy, qz);
+      centres[name] =
+          -(q.normalized().conjugate() * Eigen::Vector3d(tx, ty, tz));
+    }
+    pose_line = !pose_line;  // Every pose line is followed by a points line.
+  }
+  return centres;
+}
+
+int Main(int argc, char** argv) {
+  CLI::App app{
+      "Runs COLMAP on every Nth survey frame and reports the "
+      "Sim3-aligned camera-centre error against the ground truth."};
+  std::string dataset;
+  std::string work;
+  int step = 10;
+  int threads = 0;
+  double target_m = 0.05;
+  app.add_option("--dataset", dataset, "dataset.yaml")->required();
+  app.add_option("--step", step, "Use every Nth survey frame")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--work", work,
+                 "Working folder (default: <dataset>/synth_check)");
+  app.add_option("--threads", threads, "COLMAP threads (0 = all cores)");
+  app.add_option("--target-m", target_m,
+                 "Median error to pass, metres; exit 3 above it");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    throw vl::UsageError(e.what());
+  }
+
+  const vl::DatasetManifest manifest = vl::ReadDatasetManifest(dataset);
+  const vl::Camera camera = vl::ReadCameraYaml(manifest.camera);
+  const vl::Trajectory gt = vl::ReadTum(manifest.survey.ground_truth);
+  const fs::path dir = work.empty()
+                           ? manifest.file.parent_path() / "synth_check"
+                           : fs::path(work);
+  fs::remove_all(dir);
+  fs::create_directories(dir / "images");
+  fs::create_directories(dir / "sparse");
+  fs::create_directories(dir / "txt");
+  const fs::path log = dir / "colmap.log";
+
+  cv::VideoCapture video(manifest.survey.video.string(), cv::CAP_FFMPEG);
+  if (!video.isOpened()) {
+    throw vl::FileError(manifest.survey.video.string(), "cannot open video");
+  }
+  std::map<std::string, int> frame_of_name;
+  cv::Mat frame;
+  for (int i = 0; video.read(frame); ++i) {
+    if (i % step != 0) continue;
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame_%06d.png", i);
+    if (!cv::imwrite((dir / "images" / name).string(), frame)) {
+      throw vl::FileError((dir / "images" / name).string(), "cannot write");
+    }
+    frame_of_name[name] = i;
+  }
+  std::printf("extracted %zu frames (every %d)\n", frame_of_name.size(), step);
+
+  const std::string nthreads = std::to_string(vl::ResolveThreadCount(threads));
+  char params[256];
+  std::snprintf(params, sizeof(params), "%.10g,%.10g,%.10g,%.10g", camera.fx,
+                camera.fy, camera.cx, camera.cy);
+  const std::string db = Quote((dir / "database.db").string());
+  RunColmap("feature_extractor --database_path " + db + " --image_path " +
+                Quote((dir / "images").string()) +
+                " --SiftExtraction.use_gpu 0 --SiftExtraction.num_threads " +
+                nthreads +
+                " --ImageReader.single_camera 1"
+                " --ImageReader.camera_model PINHOLE"
+                " --ImageReader.camera_params " +
+                params,
+            log);
+  RunColmap("sequential_matcher --database_path " + db +
+                " --SiftMatching.use_gpu 0 --SiftMatching.num_threads " +
+                nthreads,
+            log);
+  RunColmap("mapper --database_path " + db + " --image_path " +
+                Quote((dir / "images").string()) + " --output_path " +
+                Quote((dir / "sparse").string()) +
+                " --Mapper.ba_refine_focal_length 0"
+                " --Mapper.ba_refine_principal_point 0"
+                " --Mapper.ba_refine_extra_params 0 --Mapper.num_threads " +
+                nthreads,
+            log);
+
+  // The mapper may split the sequence; keep the largest sub-model.
+  std::map<std::string, Eigen::Vector3d> best;
+  for (const auto& entry : fs::directory_iterator(dir / "sparse")) {
+    if (!entry.is_directory()) continue;
+    const fs::path txt = dir / "txt" / entry.path().filename();
+    fs::create_directories(txt);
+    RunColmap("model_converter --input_path " + Quote(entry.path().string()) +
+                  " --output_path " + Quote(txt.string()) +
+                  " --output_type TXT",
+              log);
+    auto centres = ReadCentres(txt / "images.txt");
+    if (centres.size() > best.size()) best = std::move(centres);
+  }
+  if (best.size() < 3) {
+    std::printf("registered %zu/%zu frames: too few to align\n", best.size(),
+                frame_of_name.size());
+    return 3;
+  }
+
+  std::vector<Eigen::Vector3d> src, dst;
+  for (const auto& [name, centre] : best) {
+    const int index = frame_of_name.at(name);
+    if (index >= static_cast<int>(gt.size())) continue;
+    src.push_back(centre);
+    dst.push_back(gt[index].world_from_cam.translation);
+  }
+  vl::Sim3Options sim3;
+  sim3.robust = false;  // Report the plain least-squares fit.
+  const vl::Sim3Result fit = vl::EstimateSim3(src, dst, sim3);
+  if (!fit.ok()) throw vl::Error("Sim3 alignment failed: " + fit.message);
+  const vl::SummaryStats err = vl::Summarize(fit.residuals_m);
+  std::printf(
+      "registered %zu/%zu frames; camera-centre error after Sim3 (scale %.4f): "
+      "median %.4f m, p90 %.4f m, max %.4f m, rms %.4f m\n",
+      best.size(), frame_of_name.size(), fit.dst_from_src.scale, err.median,
+      err.p90, err.max, fit.rms_m);
+  const bool pass = err.median < target_m;
+  std::printf("%s: median %.4f m %s target %.3f m\n", pass ? "PASS" : "FAIL",
+              err.median, pass ? "<" : ">=", target_m);
+  return pass ? 0 : 3;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return vl::RunTool("vl-synth-check", [&] { return Main(argc, argv); });
+}
