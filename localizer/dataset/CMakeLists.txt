@@ -1,0 +1,5 @@
+vl_library(vl_dataset
+  SOURCES manifest.cc frame_source.cc
+  PUBLIC_LIBS vl_base
+  PRIVATE_LIBS yaml-cpp::yaml-cpp spdlog::spdlog opencv_core opencv_imgproc opencv_imgcodecs
+               opencv_videoio)
