@@ -1,0 +1,15 @@
+vl_test(model_test
+  SOURCES model_test.cc compression_test.cc model_index_test.cc catalogue_test.cc
+  LIBS vl_model)
+
+vl_benchmark(model_index_benchmark
+  SOURCES model_index_benchmark.cc
+  LIBS vl_model)
+
+# libFuzzer target for the .vlm loader (clang only).
+if(VL_BUILD_FUZZERS)
+  add_executable(model_loader_fuzzer model_loader_fuzzer.cc)
+  target_compile_options(model_loader_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(model_loader_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(model_loader_fuzzer PRIVATE vl_model)
+endif()
