@@ -1,0 +1,3 @@
+vl_test(geo_test
+  SOURCES geodesy_test.cc
+  LIBS vl_geo)
