@@ -102,7 +102,6 @@ struct VerifyOptions {
   int max_iterations = 2000;         // RANSAC iterations (count).
   int min_inliers = 15;              // Fewer and the pair is rejected (count).
   int min_matches = 15;              // Fewer and the pair is not tried (count).
-  unsigned seed = 0;                 // RANSAC randomness.
 
   void Check() const;
 };
@@ -115,7 +114,8 @@ struct TwoViewGeometry {
 };
 
 // Essential-matrix RANSAC (cv::findEssentialMat) with the known intrinsics;
-// distortion is removed first. Pure; reentrant.
+// distortion is removed first. Pure, reentrant and deterministic (OpenCV's
+// RANSAC seeds its generator with a constant).
 TwoViewGeometry VerifyTwoView(const FrameFeatures& features1,
                               const FrameFeatures& features2,
                               const std::vector<FeatureMatch>& matches,

@@ -17,11 +17,6 @@ namespace vl {
 // SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL or OPENCV. Throws FileError.
 Reconstruction ReadColmapBinaryModel(const std::filesystem::path& dir);
 
-// Writes the same three files (for tests and tools that hand a model to
-// COLMAP). Throws FileError.
-void WriteColmapBinaryModel(const std::filesystem::path& dir,
-                            const Reconstruction& reconstruction);
-
 struct MapperOptions {
   std::string colmap = "colmap";  // Executable (PATH lookup).
   int num_threads = 0;            // --Mapper.num_threads; <= 0: the pool's.

@@ -22,6 +22,9 @@ struct ReconstructedImage {
 struct TrackElement {
   int frame_index = 0;     // Video frame the observation is in.
   int keypoint_index = 0;  // Into that frame's FrameFeatures.
+  // The observed keypoint, pixels (pixel-centre convention); filled by
+  // ReadColmapBinaryModel and used by bundle adjustment.
+  Eigen::Vector2f xy = Eigen::Vector2f::Zero();
 };
 
 struct ReconstructedPoint {

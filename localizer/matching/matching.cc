@@ -1,0 +1,384 @@
+#include "localizer/matching/matching.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <mutex>
+#include <string>
+
+#include <spdlog/spdlog.h>
+#include <flann/flann.hpp>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+
+#include "localizer/base/error.h"
+
+namespace vl {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Keeps, for every train row matched several times, only its best query, then
+// sorts by distance.
+std::vector<FeatureMatch> OneToOne(std::vector<FeatureMatch> matches,
+                                   int train_size) {
+  std::vector<int> best(train_size, -1);
+  for (int m = 0; m < static_cast<int>(matches.size()); ++m) {
+    int& b = best[matches[m].index2];
+    if (b < 0 || matches[m].distance < matches[b].distance) b = m;
+  }
+  std::vector<FeatureMatch> kept;
+  kept.reserve(matches.size());
+  for (int m = 0; m < static_cast<int>(matches.size()); ++m) {
+    if (best[matches[m].index2] == m) kept.push_back(matches[m]);
+  }
+  std::sort(kept.begin(), kept.end(),
+            [](const FeatureMatch& a, const FeatureMatch& b) {
+              return a.distance < b.distance ||
+                     (a.distance == b.distance && a.index1 < b.index1);
+            });
+  return kept;
+}
+
+}  // namespace
+
+void DescriptorMatchOptions::Check() const {
+  CheckOption(ratio > 0.0 && ratio <= 1.0, "matching.ratio must be in (0, 1]");
+  CheckOption(flann_trees >= 1, "matching.flann_trees must be >= 1");
+  CheckOption(flann_checks >= 1, "matching.flann_checks must be >= 1");
+}
+
+struct DescriptorIndex::Impl {
+  DescriptorMatrix descriptors;  // FLANN keeps a pointer into this copy.
+  std::unique_ptr<flann::Index<flann::L2<unsigned char>>> index;
+  int checks = 64;
+};
+
+DescriptorIndex::DescriptorIndex(const DescriptorMatrix& descriptors,
+                                 const DescriptorMatchOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  options.Check();
+  impl_->descriptors = descriptors;
+  impl_->checks = options.flann_checks;
+  // FLANN's kd-tree needs at least two points to split.
+  if (descriptors.rows() >= 2) {
+    flann::Matrix<unsigned char> data(impl_->descriptors.data(),
+                                      static_cast<size_t>(descriptors.rows()),
+                                      kDescriptorDim);
+    impl_->index = std::make_unique<flann::Index<flann::L2<unsigned char>>>(
+        data, flann::KDTreeIndexParams(options.flann_trees));
+    impl_->index->buildIndex();
+  }
+}
+
+DescriptorIndex::~DescriptorIndex() = default;
+DescriptorIndex::DescriptorIndex(DescriptorIndex&&) noexcept = default;
+DescriptorIndex& DescriptorIndex::operator=(DescriptorIndex&&) noexcept =
+    default;
+
+int DescriptorIndex::size() const {
+  return static_cast<int>(impl_->descriptors.rows());
+}
+
+void DescriptorIndex::Knn2(const DescriptorMatrix& queries,
+                           std::vector<Eigen::Vector2i>* indices,
+                           std::vector<Eigen::Vector2f>* distances) const {
+  const size_t n = static_cast<size_t>(queries.rows());
+  indices->assign(n, Eigen::Vector2i(-1, -1));
+  distances->assign(
+      n, Eigen::Vector2f::Constant(std::numeric_limits<float>::infinity()));
+  if (n == 0 || size() == 0) return;
+  if (!impl_->index) {
+    // One row: it is every query's nearest neighbour.
+    for (size_t q = 0; q < n; ++q) {
+      const Eigen::VectorXf d = queries.row(q).cast<float>() -
+                                impl_->descriptors.row(0).cast<float>();
+      (*indices)[q] = Eigen::Vector2i(0, -1);
+      (*distances)[q].x() = d.norm();
+    }
+    return;
+  }
+  std::vector<size_t> idx(n * 2);
+  std::vector<float> dist(n * 2);
+  flann::Matrix<unsigned char> query_matrix(
+      const_cast<unsigned char*>(queries.data()), n, kDescriptorDim);
+  flann::Matrix<size_t> idx_matrix(idx.data(), n, 2);
+  flann::Matrix<float> dist_matrix(dist.data(), n, 2);
+  flann::SearchParams params(impl_->checks);
+  params.cores = 1;  // Parallelism comes from vl's pool, across frames.
+  impl_->index->knnSearch(query_matrix, idx_matrix, dist_matrix, 2, params);
+  for (size_t q = 0; q < n; ++q) {
+    for (int k = 0; k < 2; ++k) {
+      // FLANN's L2 is the squared distance.
+      (*indices)[q][k] = static_cast<int>(idx[q * 2 + k]);
+      (*distances)[q][k] = std::sqrt(dist[q * 2 + k]);
+    }
+  }
+}
+
+std::vector<FeatureMatch> MatchDescriptors(
+    const DescriptorMatrix& query, const DescriptorIndex& train,
+    const DescriptorMatchOptions& options) {
+  std::vector<Eigen::Vector2i> indices;
+  std::vector<Eigen::Vector2f> distances;
+  train.Knn2(query, &indices, &distances);
+  std::vector<FeatureMatch> matches;
+  for (size_t q = 0; q < indices.size(); ++q) {
+    if (indices[q][0] < 0) continue;
+    // A lone train row has no second neighbour: there is no ratio to test.
+    if (indices[q][1] < 0) continue;
+    if (distances[q][0] < options.ratio * distances[q][1]) {
+      matches.push_back({static_cast<int>(q), indices[q][0], distances[q][0]});
+    }
+  }
+  return OneToOne(std::move(matches), train.size());
+}
+
+std::vector<FeatureMatch> MatchDescriptorsBruteForce(
+    const DescriptorMatrix& query, const DescriptorMatrix& train,
+    double ratio) {
+  const Eigen::MatrixXf q = query.cast<float>();
+  const Eigen::MatrixXf t = train.cast<float>();
+  std::vector<FeatureMatch> matches;
+  if (t.rows() < 2) return matches;
+  const Eigen::VectorXf q2 = q.rowwise().squaredNorm();
+  const Eigen::VectorXf t2 = t.rowwise().squaredNorm();
+  const Eigen::MatrixXf cross = q * t.transpose();
+  for (Eigen::Index i = 0; i < q.rows(); ++i) {
+    float best = std::numeric_limits<float>::infinity(), second = best;
+    int best_j = -1;
+    for (Eigen::Index j = 0; j < t.rows(); ++j) {
+      const float d2 = std::max(0.0f, q2[i] + t2[j] - 2.0f * cross(i, j));
+      if (d2 < best) {
+        second = best;
+        best = d2;
+        best_j = static_cast<int>(j);
+      } else if (d2 < second) {
+        second = d2;
+      }
+    }
+    if (std::sqrt(best) < ratio * std::sqrt(second)) {
+      matches.push_back({static_cast<int>(i), best_j, std::sqrt(best)});
+    }
+  }
+  return OneToOne(std::move(matches), static_cast<int>(t.rows()));
+}
+
+void WindowSchedule::Check() const {
+  CheckOption(window >= 1, "matching.window must be >= 1 video frame");
+  CheckOption(full_gap_frames >= 0 && full_gap_frames <= window,
+              "matching.full_gap_frames must be in [0, window]");
+  CheckOption(min_budget >= 1, "matching.min_budget must be >= 1");
+  CheckOption(start_budget >= min_budget,
+              "matching.start_budget must be >= min_budget");
+}
+
+int MatchBudget(const WindowSchedule& schedule, int gap) {
+  gap = std::abs(gap);
+  if (gap > schedule.window) return 0;
+  if (gap <= schedule.full_gap_frames) return -1;
+  const int span = schedule.window - schedule.full_gap_frames;
+  // Linear from start_budget at full_gap_frames + 1 to min_budget at window.
+  const double t =
+      span <= 1 ? 1.0
+                : static_cast<double>(gap - schedule.full_gap_frames - 1) /
+                      (span - 1);
+  return static_cast<int>(
+      std::lround(schedule.start_budget +
+                  t * (schedule.min_budget - schedule.start_budget)));
+}
+
+std::vector<FramePair> SchedulePairs(const std::vector<int>& frame_indices,
+                                     const WindowSchedule& schedule) {
+  schedule.Check();
+  for (size_t i = 1; i < frame_indices.size(); ++i) {
+    CheckOption(
+        frame_indices[i] > frame_indices[i - 1],
+        "matching: frame indices must be strictly ascending in video mode");
+  }
+  std::vector<std::pair<int, FramePair>> by_gap;
+  const int n = static_cast<int>(frame_indices.size());
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const int gap = frame_indices[j] - frame_indices[i];
+      if (gap > schedule.window) break;
+      by_gap.push_back({gap, FramePair{i, j, MatchBudget(schedule, gap)}});
+    }
+  }
+  std::stable_sort(
+      by_gap.begin(), by_gap.end(),
+      [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<FramePair> pairs;
+  pairs.reserve(by_gap.size());
+  for (const auto& [gap, pair] : by_gap) pairs.push_back(pair);
+  return pairs;
+}
+
+std::vector<FramePair> AllPairs(int num_images) {
+  std::vector<FramePair> pairs;
+  for (int i = 0; i < num_images; ++i) {
+    for (int j = i + 1; j < num_images; ++j) pairs.push_back({i, j, -1});
+  }
+  return pairs;
+}
+
+void VerifyOptions::Check() const {
+  CheckOption(inlier_threshold_px > 0.0,
+              "verify.inlier_threshold_px must be > 0");
+  CheckOption(confidence > 0.0 && confidence < 1.0,
+              "verify.confidence must be in (0, 1)");
+  CheckOption(max_iterations >= 1, "verify.max_iterations must be >= 1");
+  CheckOption(min_inliers >= 5,
+              "verify.min_inliers must be >= 5 (five-point solver)");
+  CheckOption(min_matches >= min_inliers,
+              "verify.min_matches must be >= min_inliers");
+}
+
+TwoViewGeometry VerifyTwoView(const FrameFeatures& features1,
+                              const FrameFeatures& features2,
+                              const std::vector<FeatureMatch>& matches,
+                              const Camera& camera,
+                              const VerifyOptions& options) {
+  options.Check();
+  TwoViewGeometry result;
+  if (static_cast<int>(matches.size()) < options.min_matches) return result;
+  std::vector<cv::Point2d> p1, p2;
+  p1.reserve(matches.size());
+  p2.reserve(matches.size());
+  for (const FeatureMatch& m : matches) {
+    const Eigen::Vector2f& a = features1.keypoints.at(m.index1).xy;
+    const Eigen::Vector2f& b = features2.keypoints.at(m.index2).xy;
+    p1.emplace_back(a.x(), a.y());
+    p2.emplace_back(b.x(), b.y());
+  }
+  const cv::Matx33d K(camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0,
+                      1);
+  if (camera.model == Camera::Model::kOpenCV) {
+    const cv::Vec<double, 5> dist(camera.k1, camera.k2, camera.p1, camera.p2,
+                                  camera.k3);
+    // Back to pixels of the same K without distortion, so the threshold stays
+    // in pixels.
+    cv::undistortPoints(std::vector<cv::Point2d>(p1), p1, K, dist,
+                        cv::noArray(), K);
+    cv::undistortPoints(std::vector<cv::Point2d>(p2), p2, K, dist,
+                        cv::noArray(), K);
+  }
+  // OpenCV's RANSAC seeds its own generator with a constant, so this is
+  // deterministic.
+  cv::Mat mask;
+  const cv::Mat E = cv::findEssentialMat(
+      p1, p2, K, cv::RANSAC, options.confidence, options.inlier_threshold_px,
+      options.max_iterations, mask);
+  if (E.rows < 3 || E.cols != 3 || mask.empty()) return result;
+  const cv::Mat E1 = E.rowRange(0, 3).clone();
+  cv::Mat R, t;
+  cv::Mat pose_mask = mask.clone();
+  const int in_front = cv::recoverPose(E1, p1, p2, K, R, t, pose_mask);
+  for (size_t i = 0; i < matches.size(); ++i) {
+    if (mask.at<uint8_t>(static_cast<int>(i)))
+      result.inliers.push_back(matches[i]);
+  }
+  if (static_cast<int>(result.inliers.size()) < options.min_inliers ||
+      in_front < options.min_inliers) {
+    result.inliers.clear();
+    return result;
+  }
+  Eigen::Matrix3d R_eigen;
+  Eigen::Vector3d t_eigen;
+  cv::cv2eigen(R, R_eigen);
+  cv::cv2eigen(t, t_eigen);
+  cv::cv2eigen(E1, result.E);
+  result.cam2_from_cam1 = Rigid3d(R_eigen, t_eigen);
+  result.verified = true;
+  return result;
+}
+
+void MatchingOptions::Check() const {
+  descriptor.Check();
+  schedule.Check();
+  verify.Check();
+}
+
+MatchingResult MatchFrames(const std::vector<int>& frame_indices,
+                           const std::vector<FrameFeatures>& features,
+                           const Camera& camera, const MatchingOptions& options,
+                           ThreadPool* pool, const ProgressCallback& progress) {
+  options.Check();
+  CheckOption(frame_indices.size() == features.size(),
+              "matching: one FrameFeatures per frame index is required");
+  const Clock::time_point start = Clock::now();
+  MatchingResult result;
+  const std::vector<FramePair> pairs =
+      options.unordered ? AllPairs(static_cast<int>(features.size()))
+                        : SchedulePairs(frame_indices, options.schedule);
+  auto parallel_for = [pool](size_t n,
+                             const std::function<void(size_t)>& body) {
+    if (pool != nullptr) {
+      pool->ParallelFor(0, n, body);
+    } else {
+      for (size_t i = 0; i < n; ++i) body(i);
+    }
+  };
+
+  // Only frames that are the train side of some pair need an index.
+  std::vector<char> needs_index(features.size(), 0);
+  for (const FramePair& p : pairs) needs_index[p.image2] = 1;
+  std::vector<std::unique_ptr<DescriptorIndex>> indices(features.size());
+  parallel_for(features.size(), [&](size_t i) {
+    if (needs_index[i]) {
+      indices[i] = std::make_unique<DescriptorIndex>(features[i].descriptors,
+                                                     options.descriptor);
+    }
+  });
+  result.index_s = SecondsSince(start);
+
+  result.pairs.resize(pairs.size());
+  std::atomic<long long> match_ns{0}, verify_ns{0};
+  std::atomic<long> done{0};
+  ProgressMeter meter("match pairs", static_cast<long>(pairs.size()), progress);
+  std::mutex meter_mutex;
+  parallel_for(pairs.size(), [&](size_t k) {
+    const FramePair& pair = pairs[k];
+    PairResult& out = result.pairs[k];
+    out.image1 = pair.image1;
+    out.image2 = pair.image2;
+    const Clock::time_point t0 = Clock::now();
+    out.matches = MatchDescriptors(features[pair.image1].descriptors,
+                                   *indices[pair.image2], options.descriptor);
+    if (pair.budget >= 0 &&
+        static_cast<int>(out.matches.size()) > pair.budget) {
+      out.matches.resize(pair.budget);  // Sorted by distance: the best stay.
+    }
+    const Clock::time_point t1 = Clock::now();
+    out.geometry = VerifyTwoView(features[pair.image1], features[pair.image2],
+                                 out.matches, camera, options.verify);
+    const Clock::time_point t2 = Clock::now();
+    match_ns +=
+        std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
+    verify_ns +=
+        std::chrono::duration_cast<std::chrono::nanoseconds>(t2 - t1).count();
+    const long n = ++done;
+    if (progress) {
+      std::lock_guard<std::mutex> lock(meter_mutex);
+      meter.Update(n);
+    }
+  });
+  for (const PairResult& p : result.pairs)
+    result.pairs_verified += p.geometry.verified;
+  result.match_s = match_ns.load() * 1e-9;
+  result.verify_s = verify_ns.load() * 1e-9;
+  result.total_s = SecondsSince(start);
+  spdlog::info("matching: {} frames, {} pairs tried, {} verified in {:.1f} s",
+               features.size(), pairs.size(), result.pairs_verified,
+               result.total_s);
+  return result;
+}
+
+}  // namespace vl

@@ -1,0 +1,263 @@
+#include "localizer/sfm/colmap_database.h"
+
+#include <sqlite3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "localizer/base/error.h"
+#include "localizer/sfm/reconstruction.h"
+
+namespace vl {
+namespace {
+
+// COLMAP 3.8's schema, as `colmap database_creator` writes it.
+constexpr const char* kSchema = R"sql(
+CREATE TABLE IF NOT EXISTS cameras (
+  camera_id INTEGER PRIMARY KEY AUTOINCREMENT NOT NULL,
+  model INTEGER NOT NULL,
+  width INTEGER NOT NULL,
+  height INTEGER NOT NULL,
+  params BLOB,
+  prior_focal_length INTEGER NOT NULL);
+CREATE TABLE IF NOT EXISTS images (
+  image_id INTEGER PRIMARY KEY AUTOINCREMENT NOT NULL,
+  name TEXT NOT NULL UNIQUE,
+  camera_id INTEGER NOT NULL,
+  prior_qw REAL, prior_qx REAL, prior_qy REAL, prior_qz REAL,
+  prior_tx REAL, prior_ty REAL, prior_tz REAL,
+  CONSTRAINT image_id_check CHECK(image_id >= 0 and image_id < 2147483647),
+  FOREIGN KEY(camera_id) REFERENCES cameras(camera_id));
+CREATE UNIQUE INDEX IF NOT EXISTS index_name ON images(name);
+CREATE TABLE IF NOT EXISTS keypoints (
+  image_id INTEGER PRIMARY KEY NOT NULL,
+  rows INTEGER NOT NULL, cols INTEGER NOT NULL, data BLOB,
+  FOREIGN KEY(image_id) REFERENCES images(image_id) ON DELETE CASCADE);
+CREATE TABLE IF NOT EXISTS descriptors (
+  image_id INTEGER PRIMARY KEY NOT NULL,
+  rows INTEGER NOT NULL, cols INTEGER NOT NULL, data BLOB,
+  FOREIGN KEY(image_id) REFERENCES images(image_id) ON DELETE CASCADE);
+CREATE TABLE IF NOT EXISTS matches (
+  pair_id INTEGER PRIMARY KEY NOT NULL,
+  rows INTEGER NOT NULL, cols INTEGER NOT NULL, data BLOB);
+CREATE TABLE IF NOT EXISTS two_view_geometries (
+  pair_id INTEGER PRIMARY KEY NOT NULL,
+  rows INTEGER NOT NULL, cols INTEGER NOT NULL, data BLOB,
+  config INTEGER NOT NULL,
+  F BLOB, E BLOB, H BLOB, qvec BLOB, tvec BLOB);
+)sql";
+
+// COLMAP camera model ids (src/base/camera_models.h).
+constexpr int kColmapPinhole = 1;
+constexpr int kColmapOpenCV = 4;
+constexpr int kColmapFullOpenCV = 6;
+// TwoViewGeometry::CALIBRATED.
+constexpr int kConfigCalibrated = 2;
+
+class Database {
+ public:
+  explicit Database(const std::filesystem::path& path) : path_(path.string()) {
+    if (sqlite3_open(path_.c_str(), &db_) != SQLITE_OK) {
+      const std::string why = db_ ? sqlite3_errmsg(db_) : "cannot open";
+      sqlite3_close(db_);
+      throw FileError(path_, "cannot create SQLite database: " + why);
+    }
+  }
+  ~Database() { sqlite3_close(db_); }
+  Database(const Database&) = delete;
+  Database& operator=(const Database&) = delete;
+
+  void Exec(const char* sql) {
+    char* message = nullptr;
+    if (sqlite3_exec(db_, sql, nullptr, nullptr, &message) != SQLITE_OK) {
+      const std::string why = message ? message : "unknown";
+      sqlite3_free(message);
+      throw FileError(path_, "SQLite: " + why);
+    }
+  }
+  sqlite3_stmt* Prepare(const char* sql) {
+    sqlite3_stmt* stmt = nullptr;
+    if (sqlite3_prepare_v2(db_, sql, -1, &stmt, nullptr) != SQLITE_OK) Fail();
+    return stmt;
+  }
+  void Step(sqlite3_stmt* stmt) {
+    if (sqlite3_step(stmt) != SQLITE_DONE) Fail();
+    sqlite3_reset(stmt);
+    sqlite3_clear_bindings(stmt);
+  }
+  [[noreturn]] void Fail() {
+    throw FileError(path_, std::string("SQLite: ") + sqlite3_errmsg(db_));
+  }
+
+ private:
+  std::string path_;
+  sqlite3* db_ = nullptr;
+};
+
+// Finalises a statement on scope exit.
+struct Statement {
+  sqlite3_stmt* stmt;
+  ~Statement() { sqlite3_finalize(stmt); }
+};
+
+template <typename T>
+void BindBlob(sqlite3_stmt* stmt, int column, const std::vector<T>& data) {
+  sqlite3_bind_blob(stmt, column, data.data(),
+                    static_cast<int>(data.size() * sizeof(T)),
+                    SQLITE_TRANSIENT);
+}
+
+std::vector<uint32_t> MatchBlob(const std::vector<FeatureMatch>& matches) {
+  std::vector<uint32_t> data;
+  data.reserve(matches.size() * 2);
+  for (const FeatureMatch& m : matches) {
+    data.push_back(static_cast<uint32_t>(m.index1));
+    data.push_back(static_cast<uint32_t>(m.index2));
+  }
+  return data;
+}
+
+void InsertCamera(Database& db, const Camera& camera) {
+  // COLMAP puts pixel centres at .5; vl at integers.
+  std::vector<double> params = {camera.fx, camera.fy, camera.cx + 0.5,
+                                camera.cy + 0.5};
+  int model = kColmapPinhole;
+  if (camera.model == Camera::Model::kOpenCV) {
+    params.insert(params.end(), {camera.k1, camera.k2, camera.p1, camera.p2});
+    model = kColmapOpenCV;
+    if (camera.k3 != 0.0) {
+      params.insert(params.end(), {camera.k3, 0.0, 0.0, 0.0});
+      model = kColmapFullOpenCV;
+    }
+  }
+  Statement s{
+      db.Prepare("INSERT INTO cameras(camera_id, model, width, height, params, "
+                 "prior_focal_length) "
+                 "VALUES(1, ?, ?, ?, ?, 1)")};
+  sqlite3_bind_int(s.stmt, 1, model);
+  sqlite3_bind_int(s.stmt, 2, camera.width);
+  sqlite3_bind_int(s.stmt, 3, camera.height);
+  BindBlob(s.stmt, 4, params);
+  db.Step(s.stmt);
+}
+
+}  // namespace
+
+long long ColmapPairId(int image_id1, int image_id2) {
+  if (image_id1 > image_id2) std::swap(image_id1, image_id2);
+  return static_cast<long long>(image_id1) * kColmapMaxImageId + image_id2;
+}
+
+void WriteColmapDatabase(const std::filesystem::path& path,
+                         const Camera& camera,
+                         const std::vector<int>& frame_indices,
+                         const std::vector<FrameFeatures>& features,
+                         const std::vector<PairResult>& pairs) {
+  CheckOption(frame_indices.size() == features.size(),
+              "colmap database: one FrameFeatures per frame index is required");
+  const std::filesystem::path temp = path.string() + ".tmp";
+  std::error_code ec;
+  std::filesystem::remove(temp, ec);
+  try {
+    Database db(temp);
+    db.Exec(kSchema);
+    db.Exec("BEGIN TRANSACTION");
+    InsertCamera(db, camera);
+
+    Statement image{db.Prepare(
+        "INSERT INTO images(image_id, name, camera_id) VALUES(?, ?, 1)")};
+    Statement keypoints{
+        db.Prepare("INSERT INTO keypoints(image_id, rows, cols, data) "
+                   "VALUES(?, ?, 6, ?)")};
+    Statement descriptors{
+        db.Prepare("INSERT INTO descriptors(image_id, rows, cols, data) "
+                   "VALUES(?, ?, 128, ?)")};
+    for (size_t i = 0; i < features.size(); ++i) {
+      const int image_id = static_cast<int>(i) + 1;
+      const std::string name = ImageNameForFrame(frame_indices[i]);
+      sqlite3_bind_int(image.stmt, 1, image_id);
+      sqlite3_bind_text(image.stmt, 2, name.c_str(), -1, SQLITE_TRANSIENT);
+      db.Step(image.stmt);
+
+      // COLMAP's 6-column affine layout: x, y, a11, a12, a21, a22 with the
+      // shape scale * rotation(angle).
+      const FrameFeatures& f = features[i];
+      std::vector<float> kp;
+      kp.reserve(f.keypoints.size() * 6);
+      for (const Keypoint& k : f.keypoints) {
+        const float angle = k.angle * static_cast<float>(M_PI / 180.0);
+        const float s = k.scale * 0.5f;
+        kp.insert(kp.end(), {k.xy.x() + 0.5f, k.xy.y() + 0.5f,
+                             s * std::cos(angle), -s * std::sin(angle),
+                             s * std::sin(angle), s * std::cos(angle)});
+      }
+      sqlite3_bind_int(keypoints.stmt, 1, image_id);
+      sqlite3_bind_int(keypoints.stmt, 2, static_cast<int>(f.keypoints.size()));
+      BindBlob(keypoints.stmt, 3, kp);
+      db.Step(keypoints.stmt);
+
+      sqlite3_bind_int(descriptors.stmt, 1, image_id);
+      sqlite3_bind_int(descriptors.stmt, 2,
+                       static_cast<int>(f.descriptors.rows()));
+      sqlite3_bind_blob(descriptors.stmt, 3, f.descriptors.data(),
+                        static_cast<int>(f.descriptors.size()),
+                        SQLITE_TRANSIENT);
+      db.Step(descriptors.stmt);
+    }
+
+    Statement matches{db.Prepare(
+        "INSERT INTO matches(pair_id, rows, cols, data) VALUES(?, ?, 2, ?)")};
+    Statement geometry{
+        db.Prepare("INSERT INTO two_view_geometries(pair_id, rows, cols, data, "
+                   "config, F, E, H, qvec, "
+                   "tvec) VALUES(?, ?, 2, ?, ?, ?, ?, ?, ?, ?)")};
+    for (const PairResult& pair : pairs) {
+      // COLMAP orders the ids in a pair; index1 belongs to image1 < image2.
+      CheckOption(pair.image1 < pair.image2 &&
+                      pair.image2 < static_cast<int>(features.size()),
+                  "colmap database: pair with bad image positions");
+      if (pair.matches.empty()) continue;
+      const long long pair_id = ColmapPairId(pair.image1 + 1, pair.image2 + 1);
+      sqlite3_bind_int64(matches.stmt, 1, pair_id);
+      sqlite3_bind_int(matches.stmt, 2, static_cast<int>(pair.matches.size()));
+      BindBlob(matches.stmt, 3, MatchBlob(pair.matches));
+      db.Step(matches.stmt);
+      if (!pair.geometry.verified) continue;
+
+      const TwoViewGeometry& g = pair.geometry;
+      const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> E = g.E;
+      const std::vector<double> e(E.data(), E.data() + 9);
+      const std::vector<double> zero(9, 0.0);
+      const Eigen::Quaterniond& q = g.cam2_from_cam1.rotation;
+      const std::vector<double> qvec = {q.w(), q.x(), q.y(), q.z()};
+      const Eigen::Vector3d& t = g.cam2_from_cam1.translation;
+      const std::vector<double> tvec = {t.x(), t.y(), t.z()};
+      sqlite3_bind_int64(geometry.stmt, 1, pair_id);
+      sqlite3_bind_int(geometry.stmt, 2, static_cast<int>(g.inliers.size()));
+      BindBlob(geometry.stmt, 3, MatchBlob(g.inliers));
+      sqlite3_bind_int(geometry.stmt, 4, kConfigCalibrated);
+      BindBlob(geometry.stmt, 5, zero);
+      BindBlob(geometry.stmt, 6, e);
+      BindBlob(geometry.stmt, 7, zero);
+      BindBlob(geometry.stmt, 8, qvec);
+      BindBlob(geometry.stmt, 9, tvec);
+      db.Step(geometry.stmt);
+    }
+    db.Exec("COMMIT");
+  } catch (...) {
+    std::filesystem::remove(temp, ec);
+    throw;
+  }
+  std::filesystem::rename(temp, path, ec);
+  if (ec)
+    throw FileError(path.string(),
+                    "cannot move database into place: " + ec.message());
+}
+
+}  // namespace vl

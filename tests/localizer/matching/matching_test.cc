@@ -1,0 +1,305 @@
+#include "localizer/matching/matching.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <set>
+
+#include "localizer/base/error.h"
+
+namespace vl {
+namespace {
+
+DescriptorMatrix RandomDescriptors(int n, std::mt19937& rng) {
+  std::uniform_int_distribution<int> value(0, 120);
+  DescriptorMatrix d(n, kDescriptorDim);
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < kDescriptorDim; ++k)
+      d(i, k) = static_cast<uint8_t>(value(rng));
+  }
+  return d;
+}
+
+// `source` plus bounded noise, clamped to bytes.
+Eigen::Matrix<uint8_t, 1, kDescriptorDim> Perturb(
+    const Eigen::Matrix<uint8_t, 1, kDescriptorDim>& source, int amplitude,
+    std::mt19937& rng) {
+  std::uniform_int_distribution<int> noise(-amplitude, amplitude);
+  Eigen::Matrix<uint8_t, 1, kDescriptorDim> out;
+  for (int k = 0; k < kDescriptorDim; ++k) {
+    out[k] =
+        static_cast<uint8_t>(std::clamp(int(source[k]) + noise(rng), 0, 255));
+  }
+  return out;
+}
+
+TEST(MatchingOptions, DefaultsAreValid) {
+  EXPECT_NO_THROW(MatchingOptions().Check());
+  EXPECT_NO_THROW(DescriptorMatchOptions().Check());
+  EXPECT_NO_THROW(WindowSchedule().Check());
+  EXPECT_NO_THROW(VerifyOptions().Check());
+  EXPECT_EQ(DescriptorMatchOptions().ratio, 0.7);
+  EXPECT_EQ(WindowSchedule().window, 300);
+}
+
+TEST(MatchingOptions, RejectsBadValues) {
+  WindowSchedule s;
+  s.full_gap_frames = 400;
+  EXPECT_THROW(s.Check(), ConfigError);
+  s = WindowSchedule();
+  s.min_budget = 2000;
+  EXPECT_THROW(s.Check(), ConfigError);
+  DescriptorMatchOptions d;
+  d.ratio = 1.5;
+  EXPECT_THROW(d.Check(), ConfigError);
+  VerifyOptions v;
+  v.min_inliers = 3;
+  EXPECT_THROW(v.Check(), ConfigError);
+}
+
+TEST(WindowSchedule, BudgetsFallWithGap) {
+  WindowSchedule s;  // window 300, all up to 30, 1000 -> 100.
+  EXPECT_EQ(MatchBudget(s, 0), -1);
+  EXPECT_EQ(MatchBudget(s, 30), -1);
+  EXPECT_EQ(MatchBudget(s, -30), -1);
+  EXPECT_EQ(MatchBudget(s, 31), 1000);
+  EXPECT_EQ(MatchBudget(s, 300), 100);
+  EXPECT_EQ(MatchBudget(s, 301), 0);
+  const int mid = MatchBudget(s, 165);  // Half-way through the decay.
+  EXPECT_NEAR(mid, 550, 5);
+  int previous = 1000;
+  for (int gap = 31; gap <= 300; ++gap) {
+    const int b = MatchBudget(s, gap);
+    EXPECT_LE(b, previous);
+    EXPECT_GE(b, 100);
+    previous = b;
+  }
+}
+
+TEST(WindowSchedule, PairsWithinWindowNearestFirst) {
+  WindowSchedule s;
+  s.window = 10;
+  s.full_gap_frames = 4;
+  s.start_budget = 50;
+  s.min_budget = 10;
+  const std::vector<int> frames = {0, 2, 4, 6, 8, 10, 12, 30};
+  const std::vector<FramePair> pairs = SchedulePairs(frames, s);
+  // Frames 0..12 step 2: gaps <= 10 between them; frame 30 pairs with nothing.
+  int expected = 0;
+  for (int i = 0; i < 7; ++i) {
+    for (int j = i + 1; j < 7; ++j) expected += frames[j] - frames[i] <= 10;
+  }
+  ASSERT_EQ(static_cast<int>(pairs.size()), expected);
+  int last_gap = 0;
+  for (const FramePair& p : pairs) {
+    const int gap = frames[p.image2] - frames[p.image1];
+    EXPECT_LT(p.image1, p.image2);
+    EXPECT_LE(gap, 10);
+    EXPECT_GE(gap, last_gap);
+    last_gap = gap;
+    EXPECT_EQ(p.budget, MatchBudget(s, gap));
+  }
+  EXPECT_EQ(AllPairs(8).size(), 28u);
+  EXPECT_THROW(SchedulePairs({3, 1}, s), ConfigError);
+}
+
+TEST(DescriptorMatching, RatioTestKeepsDistinctRejectsAmbiguous) {
+  std::mt19937 rng(7);
+  DescriptorMatrix train = RandomDescriptors(600, rng);
+  // Rows 0..99 get near twins at 100..199: queries near them are ambiguous.
+  for (int i = 0; i < 100; ++i)
+    train.row(100 + i) = Perturb(train.row(i), 2, rng);
+  DescriptorMatrix query(300, kDescriptorDim);
+  for (int i = 0; i < 100; ++i)
+    query.row(i) = Perturb(train.row(i), 3, rng);  // Ambiguous.
+  for (int i = 0; i < 100; ++i) {
+    query.row(100 + i) = Perturb(train.row(300 + i), 6, rng);  // Distinct.
+  }
+  query.bottomRows(100) = RandomDescriptors(100, rng);  // Unrelated.
+
+  DescriptorMatchOptions options;
+  const DescriptorIndex index(train, options);
+  EXPECT_EQ(index.size(), 600);
+  for (const auto& matches : {MatchDescriptors(query, index, options),
+                              MatchDescriptorsBruteForce(query, train, 0.7)}) {
+    int ambiguous = 0, correct = 0, wrong = 0, unrelated = 0;
+    std::set<int> used;
+    for (const FeatureMatch& m : matches) {
+      EXPECT_TRUE(used.insert(m.index2).second) << "train row matched twice";
+      if (m.index1 < 100) {
+        ++ambiguous;
+      } else if (m.index1 < 200) {
+        (m.index2 == m.index1 + 200 ? correct : wrong)++;
+      } else {
+        ++unrelated;
+      }
+    }
+    EXPECT_EQ(ambiguous, 0);
+    EXPECT_GE(correct, 95);
+    EXPECT_EQ(wrong, 0);
+    EXPECT_LE(unrelated, 5);
+    for (size_t i = 1; i < matches.size(); ++i) {
+      EXPECT_LE(matches[i - 1].distance, matches[i].distance);
+    }
+  }
+}
+
+TEST(DescriptorMatching, TinyIndexes) {
+  std::mt19937 rng(3);
+  const DescriptorMatrix one = RandomDescriptors(1, rng);
+  const DescriptorMatrix query = RandomDescriptors(5, rng);
+  DescriptorMatchOptions options;
+  EXPECT_TRUE(
+      MatchDescriptors(query, DescriptorIndex(one, options), options).empty());
+  EXPECT_TRUE(MatchDescriptors(
+                  query,
+                  DescriptorIndex(DescriptorMatrix(0, kDescriptorDim), options),
+                  options)
+                  .empty());
+}
+
+// Two views of random points; the first `n_in` matches are true, the rest
+// random pixels.
+struct TwoViews {
+  Camera camera = Camera::Pinhole(800, 600, 700, 700, 399.5, 299.5);
+  FrameFeatures f1, f2;
+  std::vector<FeatureMatch> matches;
+  Rigid3d cam2_from_cam1;
+};
+
+TwoViews MakeTwoViews(int n_in, int n_out, unsigned seed) {
+  std::mt19937 rng(seed);
+  TwoViews v;
+  v.camera.model = Camera::Model::kPinhole;
+  v.cam2_from_cam1 =
+      Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(
+                  0.1, Eigen::Vector3d(0.2, 1, 0.1).normalized())),
+              Eigen::Vector3d(-1.0, 0.1, 0.2));
+  std::uniform_real_distribution<double> u(-1, 1), depth(4, 15), px(0, 800),
+      py(0, 600);
+  std::normal_distribution<double> noise(0, 0.3);
+  auto project = [&](const Eigen::Vector3d& p) {
+    return Eigen::Vector2f(
+        float(v.camera.fx * p.x() / p.z() + v.camera.cx + noise(rng)),
+        float(v.camera.fy * p.y() / p.z() + v.camera.cy + noise(rng)));
+  };
+  while (static_cast<int>(v.f1.keypoints.size()) < n_in) {
+    const double z = depth(rng);
+    const Eigen::Vector3d p(u(rng) * z * 0.5, u(rng) * z * 0.4, z);
+    const Eigen::Vector3d q = v.cam2_from_cam1 * p;
+    if (q.z() < 1) continue;
+    Keypoint a, b;
+    a.xy = project(p);
+    b.xy = project(q);
+    v.f1.keypoints.push_back(a);
+    v.f2.keypoints.push_back(b);
+  }
+  for (int i = 0; i < n_out; ++i) {
+    Keypoint a, b;
+    a.xy = Eigen::Vector2f(px(rng), py(rng));
+    b.xy = Eigen::Vector2f(px(rng), py(rng));
+    v.f1.keypoints.push_back(a);
+    v.f2.keypoints.push_back(b);
+  }
+  for (int i = 0; i < n_in + n_out; ++i) v.matches.push_back({i, i, 0.0f});
+  return v;
+}
+
+TEST(VerifyTwoView, RejectsOutliersAndRecoversPose) {
+  const TwoViews v = MakeTwoViews(200, 100, 11);
+  const TwoViewGeometry g =
+      VerifyTwoView(v.f1, v.f2, v.matches, v.camera, VerifyOptions());
+  ASSERT_TRUE(g.verified);
+  int true_inliers = 0, false_inliers = 0;
+  for (const FeatureMatch& m : g.inliers)
+    (m.index1 < 200 ? true_inliers : false_inliers)++;
+  EXPECT_GE(true_inliers, 190);
+  EXPECT_LE(false_inliers, 5);  // Random pixels rarely hit an epipolar line.
+  EXPECT_LT(RotationAngle(g.cam2_from_cam1.rotation, v.cam2_from_cam1.rotation),
+            0.01);
+  const Eigen::Vector3d t = v.cam2_from_cam1.translation.normalized();
+  EXPECT_GT(g.cam2_from_cam1.translation.normalized().dot(t), 0.99);
+}
+
+TEST(VerifyTwoView, RandomMatchesAreNotVerified) {
+  const TwoViews v = MakeTwoViews(0, 200, 12);
+  EXPECT_FALSE(
+      VerifyTwoView(v.f1, v.f2, v.matches, v.camera, VerifyOptions()).verified);
+  const TwoViews few = MakeTwoViews(10, 0, 13);
+  EXPECT_FALSE(
+      VerifyTwoView(few.f1, few.f2, few.matches, few.camera, VerifyOptions())
+          .verified);
+}
+
+TEST(MatchFrames, SyntheticVideoWithSchedule) {
+  // Frames along a line looking at a wall of points: each point has one
+  // descriptor (with per-view noise), so true matches are known.
+  std::mt19937 rng(5);
+  const Camera camera = Camera::Pinhole(640, 480, 500, 500, 319.5, 239.5);
+  const int n_points = 3000;
+  std::uniform_real_distribution<double> x(-20, 40), y(-6, 6), z(12, 20);
+  std::vector<Eigen::Vector3d> points(n_points);
+  for (auto& p : points) p = Eigen::Vector3d(x(rng), y(rng), z(rng));
+  const DescriptorMatrix point_descriptors = RandomDescriptors(n_points, rng);
+  std::vector<int> frames;
+  std::vector<FrameFeatures> features;
+  std::vector<std::vector<int>> point_of_keypoint;
+  for (int frame = 0; frame <= 40; frame += 4) {
+    const Eigen::Vector3d centre(frame * 0.5, 0, 0);
+    FrameFeatures f;
+    std::vector<int> ids;
+    for (int i = 0; i < n_points; ++i) {
+      const Eigen::Vector3d p = points[i] - centre;
+      const double u = camera.fx * p.x() / p.z() + camera.cx;
+      const double v = camera.fy * p.y() / p.z() + camera.cy;
+      if (u < 0 || u > 639 || v < 0 || v > 479) continue;
+      Keypoint k;
+      k.xy = Eigen::Vector2f(float(u), float(v));
+      f.keypoints.push_back(k);
+      ids.push_back(i);
+    }
+    f.descriptors.resize(static_cast<Eigen::Index>(ids.size()), kDescriptorDim);
+    for (size_t k = 0; k < ids.size(); ++k) {
+      f.descriptors.row(k) = Perturb(point_descriptors.row(ids[k]), 4, rng);
+    }
+    frames.push_back(frame);
+    features.push_back(std::move(f));
+    point_of_keypoint.push_back(ids);
+  }
+  MatchingOptions options;
+  options.schedule.window = 24;
+  options.schedule.full_gap_frames = 8;
+  options.schedule.start_budget = 300;
+  options.schedule.min_budget = 50;
+  ThreadPool pool(2);
+  const MatchingResult r =
+      MatchFrames(frames, features, camera, options, &pool);
+  EXPECT_EQ(r.pairs.size(), SchedulePairs(frames, options.schedule).size());
+  ASSERT_FALSE(r.pairs.empty());
+  int correct = 0, total = 0;
+  for (const PairResult& p : r.pairs) {
+    const int gap = frames[p.image2] - frames[p.image1];
+    const int budget = MatchBudget(options.schedule, gap);
+    if (budget >= 0) {
+      EXPECT_LE(static_cast<int>(p.matches.size()), budget);
+    }
+    EXPECT_TRUE(p.geometry.verified) << "gap " << gap;
+    for (const FeatureMatch& m : p.geometry.inliers) {
+      correct += point_of_keypoint[p.image1][m.index1] ==
+                 point_of_keypoint[p.image2][m.index2];
+      ++total;
+    }
+  }
+  EXPECT_EQ(r.pairs_verified, static_cast<int>(r.pairs.size()));
+  ASSERT_GT(total, 0);
+  EXPECT_GT(static_cast<double>(correct) / total, 0.99);
+
+  options.unordered = true;
+  const MatchingResult all =
+      MatchFrames(frames, features, camera, options, nullptr);
+  EXPECT_EQ(all.pairs.size(), frames.size() * (frames.size() - 1) / 2);
+}
+
+}  // namespace
+}  // namespace vl
