@@ -1,0 +1,1 @@
+vl_test(sfm_test SOURCES sfm_test.cc LIBS vl_sfm SQLite::SQLite3)

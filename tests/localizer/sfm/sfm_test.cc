@@ -1,0 +1,448 @@
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "localizer/base/error.h"
+#include "localizer/sfm/colmap_database.h"
+#include "localizer/sfm/colmap_model.h"
+#include "localizer/sfm/prior_bundle_adjustment.h"
+#include "localizer/sfm/reconstruction.h"
+#include "tests/localizer/sfm/synthetic_scene.h"
+
+namespace vl {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path TempDir(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() /
+      ("vl_sfm_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+bool ColmapAvailable() {
+  return std::system("colmap -h > /dev/null 2>&1") == 0;
+}
+
+TEST(ImageNames, RoundTrip) {
+  EXPECT_EQ(ImageNameForFrame(123), "frame_000123.png");
+  EXPECT_EQ(FrameIndexFromImageName(ImageNameForFrame(0)), 0);
+  EXPECT_EQ(FrameIndexFromImageName(ImageNameForFrame(1234567)), 1234567);
+  EXPECT_EQ(FrameIndexFromImageName("frame_12.jpg"), -1);
+  EXPECT_EQ(FrameIndexFromImageName("image_000012.png"), -1);
+}
+
+TEST(Options, DefaultsAreValid) {
+  EXPECT_NO_THROW(MapperOptions().Check());
+  EXPECT_NO_THROW(PriorBundleOptions().Check());
+  MapperOptions m;
+  m.min_model_size = 1;
+  EXPECT_THROW(m.Check(), ConfigError);
+  PriorBundleOptions p;
+  p.prior_sigma_m = 0;
+  EXPECT_THROW(p.Check(), ConfigError);
+}
+
+TEST(ColmapDatabase, PairId) {
+  EXPECT_EQ(ColmapPairId(1, 2), 2147483647LL + 2);
+  EXPECT_EQ(ColmapPairId(5, 3), 3 * 2147483647LL + 5);
+}
+
+// Reads one blob column of the row with key `id`.
+std::vector<char> ReadBlob(sqlite3* db, const std::string& sql, long long id,
+                           int* rows, int* cols) {
+  sqlite3_stmt* stmt = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt, nullptr), SQLITE_OK)
+      << sql;
+  sqlite3_bind_int64(stmt, 1, id);
+  std::vector<char> blob;
+  if (sqlite3_step(stmt) == SQLITE_ROW) {
+    *rows = sqlite3_column_int(stmt, 0);
+    *cols = sqlite3_column_int(stmt, 1);
+    const char* data = static_cast<const char*>(sqlite3_column_blob(stmt, 2));
+    blob.assign(data, data + sqlite3_column_bytes(stmt, 2));
+  } else {
+    ADD_FAILURE() << "no row " << id << " for " << sql;
+  }
+  sqlite3_finalize(stmt);
+  return blob;
+}
+
+TEST(ColmapDatabase, RoundTrip) {
+  const fs::path dir = TempDir("db");
+  Camera camera = Camera::Pinhole(640, 480, 500, 510, 319.5, 239.5);
+  std::vector<FrameFeatures> features(3);
+  std::mt19937 rng(1);
+  for (int i = 0; i < 3; ++i) {
+    const int n = 10 + i;
+    features[i].descriptors.resize(n, kDescriptorDim);
+    for (int k = 0; k < n; ++k) {
+      Keypoint kp;
+      kp.xy = Eigen::Vector2f(10.0f * k, 5.0f * i);
+      kp.scale = 4.0f;
+      kp.angle = 90.0f;
+      features[i].keypoints.push_back(kp);
+      for (int d = 0; d < kDescriptorDim; ++d)
+        features[i].descriptors(k, d) = uint8_t(rng());
+    }
+  }
+  PairResult verified{0, 2, {{1, 2, 10.0f}, {3, 4, 20.0f}, {5, 6, 30.0f}}, {}};
+  verified.geometry.verified = true;
+  verified.geometry.inliers = {{1, 2, 10.0f}, {5, 6, 30.0f}};
+  verified.geometry.E << 0, -1, 0, 1, 0, 0, 0, 0, 0;
+  PairResult unverified{1, 2, {{7, 8, 1.0f}}, {}};
+  const fs::path path = dir / "database.db";
+  WriteColmapDatabase(path, camera, {4, 6, 10}, features,
+                      {verified, unverified});
+  ASSERT_TRUE(fs::exists(path));
+  EXPECT_FALSE(fs::exists(dir / "database.db.tmp"));
+
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  int rows = 0, cols = 0;
+  {
+    sqlite3_stmt* stmt = nullptr;
+    ASSERT_EQ(sqlite3_prepare_v2(
+                  db, "SELECT model, width, height, params FROM cameras", -1,
+                  &stmt, nullptr),
+              SQLITE_OK);
+    ASSERT_EQ(sqlite3_step(stmt), SQLITE_ROW);
+    EXPECT_EQ(sqlite3_column_int(stmt, 0), 1);  // PINHOLE
+    EXPECT_EQ(sqlite3_column_int(stmt, 1), 640);
+    EXPECT_EQ(sqlite3_column_int(stmt, 2), 480);
+    ASSERT_EQ(sqlite3_column_bytes(stmt, 3), 4 * 8);
+    const double* p = static_cast<const double*>(sqlite3_column_blob(stmt, 3));
+    EXPECT_EQ(p[0], 500);
+    EXPECT_EQ(p[1], 510);
+    EXPECT_EQ(p[2], 320);  // +0.5: COLMAP's pixel centres.
+    EXPECT_EQ(p[3], 240);
+    sqlite3_finalize(stmt);
+  }
+  {
+    sqlite3_stmt* stmt = nullptr;
+    ASSERT_EQ(
+        sqlite3_prepare_v2(
+            db,
+            "SELECT image_id, name, camera_id FROM images ORDER BY image_id",
+            -1, &stmt, nullptr),
+        SQLITE_OK);
+    const char* names[] = {"frame_000004.png", "frame_000006.png",
+                           "frame_000010.png"};
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_EQ(sqlite3_step(stmt), SQLITE_ROW);
+      EXPECT_EQ(sqlite3_column_int(stmt, 0), i + 1);
+      EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(stmt, 1)),
+                   names[i]);
+      EXPECT_EQ(sqlite3_column_int(stmt, 2), 1);
+    }
+    EXPECT_EQ(sqlite3_step(stmt), SQLITE_DONE);
+    sqlite3_finalize(stmt);
+  }
+  for (int i = 0; i < 3; ++i) {
+    std::vector<char> kp = ReadBlob(
+        db, "SELECT rows, cols, data FROM keypoints WHERE image_id = ?", i + 1,
+        &rows, &cols);
+    ASSERT_EQ(rows, 10 + i);
+    ASSERT_EQ(cols, 6);
+    ASSERT_EQ(kp.size(), rows * cols * sizeof(float));
+    const float* k = reinterpret_cast<const float*>(kp.data());
+    EXPECT_FLOAT_EQ(k[6 * 3 + 0], 30.5f);
+    EXPECT_FLOAT_EQ(k[6 * 3 + 1], 5.0f * i + 0.5f);
+    // Affine shape of scale 2 rotated 90 degrees: [0 -2; 2 0].
+    EXPECT_NEAR(k[2], 0.0f, 1e-5);
+    EXPECT_NEAR(k[3], -2.0f, 1e-5);
+    EXPECT_NEAR(k[4], 2.0f, 1e-5);
+    std::vector<char> desc = ReadBlob(
+        db, "SELECT rows, cols, data FROM descriptors WHERE image_id = ?",
+        i + 1, &rows, &cols);
+    ASSERT_EQ(rows, 10 + i);
+    ASSERT_EQ(cols, 128);
+    ASSERT_EQ(desc.size(), size_t(rows) * 128);
+    EXPECT_EQ(
+        std::memcmp(desc.data(), features[i].descriptors.data(), desc.size()),
+        0);
+  }
+  {
+    std::vector<char> m =
+        ReadBlob(db, "SELECT rows, cols, data FROM matches WHERE pair_id = ?",
+                 1 * 2147483647LL + 3, &rows, &cols);
+    ASSERT_EQ(rows, 3);
+    ASSERT_EQ(cols, 2);
+    const uint32_t* ids = reinterpret_cast<const uint32_t*>(m.data());
+    EXPECT_EQ(ids[0], 1u);
+    EXPECT_EQ(ids[1], 2u);
+    EXPECT_EQ(ids[4], 5u);
+    EXPECT_EQ(ids[5], 6u);
+    ReadBlob(db, "SELECT rows, cols, data FROM matches WHERE pair_id = ?",
+             2 * 2147483647LL + 3, &rows, &cols);
+    EXPECT_EQ(rows, 1);
+  }
+  {
+    std::vector<char> g = ReadBlob(
+        db,
+        "SELECT rows, cols, data FROM two_view_geometries WHERE pair_id = ?",
+        1 * 2147483647LL + 3, &rows, &cols);
+    ASSERT_EQ(rows, 2);
+    const uint32_t* ids = reinterpret_cast<const uint32_t*>(g.data());
+    EXPECT_EQ(ids[2], 5u);
+    EXPECT_EQ(ids[3], 6u);
+    sqlite3_stmt* stmt = nullptr;
+    ASSERT_EQ(sqlite3_prepare_v2(db,
+                                 "SELECT COUNT(*), MIN(config), MAX(config) "
+                                 "FROM two_view_geometries",
+                                 -1, &stmt, nullptr),
+              SQLITE_OK);
+    ASSERT_EQ(sqlite3_step(stmt), SQLITE_ROW);
+    EXPECT_EQ(sqlite3_column_int(stmt, 0), 1);  // The unverified pair has none.
+    EXPECT_EQ(sqlite3_column_int(stmt, 1), 2);  // CALIBRATED.
+    sqlite3_finalize(stmt);
+  }
+  sqlite3_close(db);
+  EXPECT_THROW(WriteColmapDatabase(dir / "missing_dir" / "x.db", camera,
+                                   {4, 6, 10}, features, {}),
+               FileError);
+  fs::remove_all(dir);
+}
+
+// A minimal writer of COLMAP's binary model, for the reader test.
+template <typename T>
+void Put(std::ofstream& out, T value) {
+  out.write(reinterpret_cast<const char*>(&value), sizeof(T));
+}
+
+TEST(ColmapModel, ReadsBinaryModel) {
+  const fs::path dir = TempDir("model");
+  {
+    std::ofstream out(dir / "cameras.bin", std::ios::binary);
+    Put<uint64_t>(out, 1);
+    Put<uint32_t>(out, 1);
+    Put<int32_t>(out, 4);  // OPENCV
+    Put<uint64_t>(out, 1226);
+    Put<uint64_t>(out, 370);
+    for (double v : {707.0, 708.0, 601.5, 183.5, 0.1, -0.01, 0.001, 0.002})
+      Put(out, v);
+  }
+  const Eigen::Quaterniond q =
+      Eigen::Quaterniond(0.9, 0.1, -0.2, 0.3).normalized();
+  {
+    std::ofstream out(dir / "images.bin", std::ios::binary);
+    Put<uint64_t>(out, 2);
+    for (uint32_t id : {7u, 9u}) {
+      Put<uint32_t>(out, id);
+      for (double v : {q.w(), q.x(), q.y(), q.z()}) Put(out, v);
+      for (double v : {1.0 * id, 2.0, 3.0}) Put(out, v);
+      Put<uint32_t>(out, 1);
+      const std::string name = ImageNameForFrame(id * 10);
+      out.write(name.c_str(), name.size() + 1);
+      Put<uint64_t>(out, 3);
+      for (int k = 0; k < 3; ++k) {
+        Put<double>(out, 10.5 + k + id);
+        Put<double>(out, 20.5);
+        Put<uint64_t>(out, k == 1 ? 0 : std::numeric_limits<uint64_t>::max());
+      }
+    }
+  }
+  {
+    std::ofstream out(dir / "points3D.bin", std::ios::binary);
+    Put<uint64_t>(out, 1);
+    Put<uint64_t>(out, 0);
+    for (double v : {1.0, -2.0, 30.0}) Put(out, v);
+    for (int c = 0; c < 3; ++c) Put<uint8_t>(out, 100);
+    Put<double>(out, 0.7);
+    Put<uint64_t>(out, 2);
+    Put<uint32_t>(out, 7);
+    Put<uint32_t>(out, 1);
+    Put<uint32_t>(out, 9);
+    Put<uint32_t>(out, 1);
+  }
+  const Reconstruction rec = ReadColmapBinaryModel(dir);
+  EXPECT_EQ(rec.camera.model, Camera::Model::kOpenCV);
+  EXPECT_EQ(rec.camera.width, 1226);
+  EXPECT_DOUBLE_EQ(rec.camera.fy, 708.0);
+  EXPECT_DOUBLE_EQ(rec.camera.cx, 601.0);
+  EXPECT_DOUBLE_EQ(rec.camera.cy, 183.0);
+  EXPECT_DOUBLE_EQ(rec.camera.p2, 0.002);
+  ASSERT_EQ(rec.images.size(), 2u);
+  ASSERT_TRUE(rec.images.count(70));
+  ASSERT_TRUE(rec.images.count(90));
+  EXPECT_LT(RotationAngle(rec.images.at(90).cam_from_world.rotation, q), 1e-9);
+  EXPECT_DOUBLE_EQ(rec.images.at(90).cam_from_world.translation.x(), 9.0);
+  ASSERT_EQ(rec.points.size(), 1u);
+  EXPECT_DOUBLE_EQ(rec.points[0].xyz.z(), 30.0);
+  EXPECT_DOUBLE_EQ(rec.points[0].error_px, 0.7);
+  ASSERT_EQ(rec.points[0].track.size(), 2u);
+  EXPECT_EQ(rec.points[0].track[1].frame_index, 90);
+  EXPECT_EQ(rec.points[0].track[1].keypoint_index, 1);
+  EXPECT_FLOAT_EQ(rec.points[0].track[1].xy.x(), 10.5f + 1 + 9 - 0.5f);
+  EXPECT_FLOAT_EQ(rec.points[0].track[1].xy.y(), 20.0f);
+
+  const ReconstructionStats stats = ComputeStats(rec);
+  EXPECT_EQ(stats.registered_frames, 2);
+  EXPECT_EQ(stats.points, 1);
+  EXPECT_DOUBLE_EQ(stats.mean_track_length, 2.0);
+  EXPECT_DOUBLE_EQ(stats.mean_reprojection_error_px, 0.7);
+
+  // Truncated file: FileError naming it.
+  fs::resize_file(dir / "points3D.bin", 30);
+  try {
+    ReadColmapBinaryModel(dir);
+    ADD_FAILURE() << "no exception";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("points3D.bin"), std::string::npos);
+  }
+  fs::remove_all(dir);
+}
+
+TEST(ColmapMapper, ReconstructsSyntheticSurvey) {
+  if (!ColmapAvailable()) GTEST_SKIP() << "colmap not on PATH";
+  const testing::SyntheticScene scene =
+      testing::MakeSyntheticScene(12, 3, 1.0, 3);
+  ThreadPool pool(2);
+  MatchingOptions matching;
+  const MatchingResult matches = MatchFrames(
+      scene.frame_indices, scene.features, scene.camera, matching, &pool);
+  const fs::path dir = TempDir("mapper");
+  WriteColmapDatabase(dir / "database.db", scene.camera, scene.frame_indices,
+                      scene.features, matches.pairs);
+  const MapperResult r = RunColmapMapper(dir / "database.db", dir / "work",
+                                         MapperOptions(), &pool);
+  ASSERT_TRUE(r.success) << r.failure_reason;
+  EXPECT_TRUE(fs::exists(r.log_path));
+  EXPECT_EQ(r.stats.registered_frames, 12);
+  EXPECT_GT(r.stats.points, 500);
+  EXPECT_GT(r.stats.mean_track_length, 3.0);
+  EXPECT_LT(r.stats.mean_reprojection_error_px, 1.0);
+  ASSERT_GE(r.models.size(), 1u);
+  EXPECT_EQ(r.models[0].registered_frames, 12);
+  // The model equals the truth up to a similarity: relative rotations match
+  // and centres keep their spacing ratios.
+  const Rigid3d& a = r.reconstruction.images.at(0).cam_from_world;
+  const Rigid3d& b = r.reconstruction.images.at(33).cam_from_world;
+  const Eigen::Quaterniond relative = b.rotation * a.rotation.conjugate();
+  const Eigen::Quaterniond truth = scene.world_from_cam[11].Inverse().rotation *
+                                   scene.world_from_cam[0].rotation;
+  EXPECT_LT(RotationAngle(relative, truth), 0.5 * M_PI / 180);
+  const double d01 =
+      (r.reconstruction.images.at(3).cam_from_world.Inverse().translation -
+       a.Inverse().translation)
+          .norm();
+  const double d011 =
+      (b.Inverse().translation - a.Inverse().translation).norm();
+  EXPECT_NEAR(d011 / d01, 11.0, 0.2);
+  // Tracks refer to the keypoints of the database.
+  const ReconstructedPoint& p = r.reconstruction.points.front();
+  for (const TrackElement& e : p.track) {
+    const int image = e.frame_index / 3;
+    EXPECT_LT(
+        (scene.features[image].keypoints[e.keypoint_index].xy - e.xy).norm(),
+        1e-3);
+  }
+  fs::remove_all(dir);
+}
+
+TEST(ColmapMapper, FailureIsAStatusWithReason) {
+  const testing::SyntheticScene scene =
+      testing::MakeSyntheticScene(3, 1, 1.0, 4);
+  const fs::path dir = TempDir("mapper_fail");
+  WriteColmapDatabase(dir / "database.db", scene.camera, scene.frame_indices,
+                      scene.features, {});
+  MapperOptions missing;
+  missing.colmap = "/nonexistent/colmap";
+  const MapperResult r =
+      RunColmapMapper(dir / "database.db", dir / "work", missing, nullptr);
+  EXPECT_FALSE(r.success);
+  EXPECT_NE(r.failure_reason.find("nonexistent"), std::string::npos)
+      << r.failure_reason;
+  if (ColmapAvailable()) {
+    // No matches: COLMAP finds no initial pair and leaves no model.
+    const MapperResult none = RunColmapMapper(dir / "database.db", dir / "work",
+                                              MapperOptions(), nullptr);
+    EXPECT_FALSE(none.success);
+    EXPECT_FALSE(none.failure_reason.empty());
+  }
+  fs::remove_all(dir);
+}
+
+// A reconstruction of the synthetic scene with exact tracks whose camera path
+// has drifted (a growing sideways offset and a scale error), in a model frame.
+Reconstruction DriftedReconstruction(const testing::SyntheticScene& scene,
+                                     const Sim3d& model_from_world) {
+  Reconstruction rec;
+  rec.camera = scene.camera;
+  for (size_t f = 0; f < scene.frame_indices.size(); ++f) {
+    Rigid3d world_from_cam = scene.world_from_cam[f];
+    const double along = world_from_cam.translation.x();
+    world_from_cam.translation +=
+        Eigen::Vector3d(0.08 * along, 0.02 * along * along, 0.3);
+    ReconstructedImage image;
+    image.frame_index = scene.frame_indices[f];
+    image.cam_from_world =
+        model_from_world.TransformPose(world_from_cam).Inverse();
+    rec.images[image.frame_index] = image;
+  }
+  std::map<int, ReconstructedPoint> points;
+  for (size_t f = 0; f < scene.features.size(); ++f) {
+    for (size_t k = 0; k < scene.point_ids[f].size(); ++k) {
+      ReconstructedPoint& p = points[scene.point_ids[f][k]];
+      p.track.push_back(
+          {scene.frame_indices[f], int(k), scene.features[f].keypoints[k].xy});
+    }
+  }
+  for (auto& [id, p] : points) {
+    if (p.track.size() < 2) continue;
+    p.xyz =
+        model_from_world * (scene.points[id] + Eigen::Vector3d(0.1, 0.2, -0.1));
+    rec.points.push_back(p);
+  }
+  return rec;
+}
+
+TEST(PriorBundleAdjustment, PullsDriftedPathTowardPriors) {
+  const testing::SyntheticScene scene =
+      testing::MakeSyntheticScene(15, 2, 1.0, 5);
+  // The model frame: scaled, rotated and shifted from the world.
+  const Sim3d model_from_world(
+      0.5, Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ())),
+      Eigen::Vector3d(3, -1, 2));
+  const Reconstruction drifted = DriftedReconstruction(scene, model_from_world);
+  std::vector<PositionPrior> priors;
+  std::mt19937 rng(9);
+  std::normal_distribution<double> gps(0, 0.1);
+  for (size_t f = 0; f < scene.frame_indices.size(); ++f) {
+    priors.push_back({scene.frame_indices[f],
+                      scene.world_from_cam[f].translation +
+                          Eigen::Vector3d(gps(rng), gps(rng), gps(rng))});
+  }
+  PriorBundleOptions options;
+  options.prior_sigma_m = 0.1;
+  ThreadPool pool(2);
+  const PriorBundleResult r = BundleAdjustWithPriors(
+      drifted, priors, model_from_world.Inverse(), options, &pool);
+  EXPECT_EQ(r.priors_used, 15);
+  EXPECT_GT(r.prior_rms_before_m, 1.0);
+  EXPECT_LT(r.prior_rms_after_m, 0.2 * r.prior_rms_before_m);
+  EXPECT_LT(r.final_cost, r.initial_cost);
+  // In the prior (world) frame, close to the true path.
+  double worst = 0.0;
+  for (size_t f = 0; f < scene.frame_indices.size(); ++f) {
+    const Eigen::Vector3d centre =
+        r.reconstruction.images.at(scene.frame_indices[f])
+            .cam_from_world.Inverse()
+            .translation;
+    worst =
+        std::max(worst, (centre - scene.world_from_cam[f].translation).norm());
+  }
+  EXPECT_LT(worst, 0.25);
+  EXPECT_LT(ComputeStats(r.reconstruction).mean_reprojection_error_px, 1.0);
+}
+
+}  // namespace
+}  // namespace vl
