@@ -45,10 +45,12 @@ using FormatPtr = std::unique_ptr<AVFormatContext, FormatCloser>;
 FormatPtr OpenInput(const std::filesystem::path& path) {
   AVFormatContext* raw = nullptr;
   int rc = avformat_open_input(&raw, path.c_str(), nullptr, nullptr);
-  if (rc < 0) throw FileError(path.string(), "cannot open media: " + AvError(rc));
+  if (rc < 0)
+    throw FileError(path.string(), "cannot open media: " + AvError(rc));
   FormatPtr format(raw);
   rc = avformat_find_stream_info(format.get(), nullptr);
-  if (rc < 0) throw FileError(path.string(), "cannot read stream info: " + AvError(rc));
+  if (rc < 0)
+    throw FileError(path.string(), "cannot read stream info: " + AvError(rc));
   return format;
 }
 
@@ -68,57 +70,71 @@ AudioTrack DecodeAudio(const std::filesystem::path& path) {
       av_find_best_stream(format.get(), AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
   AVStream* stream = format->streams[audio_index];
   const AVCodec* codec = avcodec_find_decoder(stream->codecpar->codec_id);
-  if (codec == nullptr) throw FileError(path.string(), "no decoder for its audio codec");
-  std::unique_ptr<AVCodecContext, CodecFreer> decoder(avcodec_alloc_context3(codec));
-  if (!decoder) throw FileError(path.string(), "out of memory for the audio decoder");
+  if (codec == nullptr)
+    throw FileError(path.string(), "no decoder for its audio codec");
+  std::unique_ptr<AVCodecContext, CodecFreer> decoder(
+      avcodec_alloc_context3(codec));
+  if (!decoder)
+    throw FileError(path.string(), "out of memory for the audio decoder");
   int rc = avcodec_parameters_to_context(decoder.get(), stream->codecpar);
   if (rc >= 0) rc = avcodec_open2(decoder.get(), codec, nullptr);
-  if (rc < 0) throw FileError(path.string(), "cannot open audio decoder: " + AvError(rc));
+  if (rc < 0)
+    throw FileError(path.string(), "cannot open audio decoder: " + AvError(rc));
   if (decoder->ch_layout.nb_channels <= 0) {
     av_channel_layout_default(&decoder->ch_layout, 1);
   }
 
   AudioTrack track;
   track.sample_rate = decoder->sample_rate;
-  if (track.sample_rate <= 0) throw FileError(path.string(), "audio has no sample rate");
+  if (track.sample_rate <= 0)
+    throw FileError(path.string(), "audio has no sample rate");
 
   // Mix down to mono float at the native rate, so that onsets keep sample
   // accuracy.
   AVChannelLayout mono = AV_CHANNEL_LAYOUT_MONO;
   SwrContext* swr_raw = nullptr;
-  rc = swr_alloc_set_opts2(&swr_raw, &mono, AV_SAMPLE_FMT_FLT, track.sample_rate,
-                           &decoder->ch_layout, decoder->sample_fmt, decoder->sample_rate,
-                           0, nullptr);
+  rc =
+      swr_alloc_set_opts2(&swr_raw, &mono, AV_SAMPLE_FMT_FLT, track.sample_rate,
+                          &decoder->ch_layout, decoder->sample_fmt,
+                          decoder->sample_rate, 0, nullptr);
   std::unique_ptr<SwrContext, SwrFreer> swr(swr_raw);
   if (rc >= 0) rc = swr_init(swr.get());
-  if (rc < 0) throw FileError(path.string(), "cannot set up resampling: " + AvError(rc));
+  if (rc < 0)
+    throw FileError(path.string(), "cannot set up resampling: " + AvError(rc));
 
   std::unique_ptr<AVPacket, PacketFreer> packet(av_packet_alloc());
   std::unique_ptr<AVFrame, FrameFreer> frame(av_frame_alloc());
-  const double video_start =
-      video_index >= 0 ? StreamStart(format->streams[video_index]) : StreamStart(stream);
+  const double video_start = video_index >= 0
+                                 ? StreamStart(format->streams[video_index])
+                                 : StreamStart(stream);
   bool have_start = false;
 
   auto drain = [&]() {
     while (true) {
       const int r = avcodec_receive_frame(decoder.get(), frame.get());
       if (r == AVERROR(EAGAIN) || r == AVERROR_EOF) return;
-      if (r < 0) throw FileError(path.string(), "audio decoding failed: " + AvError(r));
+      if (r < 0)
+        throw FileError(path.string(), "audio decoding failed: " + AvError(r));
       if (!have_start) {
         const int64_t pts = frame->best_effort_timestamp;
-        const double first =
-            pts == AV_NOPTS_VALUE ? StreamStart(stream) : pts * av_q2d(stream->time_base);
+        const double first = pts == AV_NOPTS_VALUE
+                                 ? StreamStart(stream)
+                                 : pts * av_q2d(stream->time_base);
         track.start_s = first - video_start;
         have_start = true;
       }
       const int capacity = swr_get_out_samples(swr.get(), frame->nb_samples);
       const std::size_t old_size = track.samples.size();
-      track.samples.resize(old_size + static_cast<std::size_t>(std::max(capacity, 0)));
-      uint8_t* out = reinterpret_cast<uint8_t*>(track.samples.data() + old_size);
-      const int got =
-          swr_convert(swr.get(), &out, capacity,
-                      const_cast<const uint8_t**>(frame->extended_data), frame->nb_samples);
-      if (got < 0) throw FileError(path.string(), "audio resampling failed: " + AvError(got));
+      track.samples.resize(old_size +
+                           static_cast<std::size_t>(std::max(capacity, 0)));
+      uint8_t* out =
+          reinterpret_cast<uint8_t*>(track.samples.data() + old_size);
+      const int got = swr_convert(
+          swr.get(), &out, capacity,
+          const_cast<const uint8_t**>(frame->extended_data), frame->nb_samples);
+      if (got < 0)
+        throw FileError(path.string(),
+                        "audio resampling failed: " + AvError(got));
       track.samples.resize(old_size + static_cast<std::size_t>(got));
       av_frame_unref(frame.get());
     }
@@ -137,10 +153,12 @@ AudioTrack DecodeAudio(const std::filesystem::path& path) {
   }
   avcodec_send_packet(decoder.get(), nullptr);
   drain();
-  if (track.samples.empty()) throw FileError(path.string(), "audio track has no samples");
+  if (track.samples.empty())
+    throw FileError(path.string(), "audio track has no samples");
   spdlog::info("{}: {} audio samples at {} Hz ({:.2f} s), starting at {:.4f} s",
                path.string(), track.samples.size(), track.sample_rate,
-               track.samples.size() / static_cast<double>(track.sample_rate), track.start_s);
+               track.samples.size() / static_cast<double>(track.sample_rate),
+               track.start_s);
   return track;
 }
 
@@ -150,12 +168,13 @@ VideoInfo ProbeVideo(const std::filesystem::path& path) {
       av_find_best_stream(format.get(), AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
   if (video_index < 0) throw FileError(path.string(), "has no video stream");
   VideoInfo info;
-  info.has_audio =
-      av_find_best_stream(format.get(), AVMEDIA_TYPE_AUDIO, -1, -1, nullptr, 0) >= 0;
+  info.has_audio = av_find_best_stream(format.get(), AVMEDIA_TYPE_AUDIO, -1, -1,
+                                       nullptr, 0) >= 0;
   const AVStream* stream = format->streams[video_index];
   AVRational rate = stream->avg_frame_rate;
   if (rate.num <= 0 || rate.den <= 0) rate = stream->r_frame_rate;
-  if (rate.num <= 0 || rate.den <= 0) throw FileError(path.string(), "unknown frame rate");
+  if (rate.num <= 0 || rate.den <= 0)
+    throw FileError(path.string(), "unknown frame rate");
   info.fps = av_q2d(rate);
   info.width = stream->codecpar->width;
   info.height = stream->codecpar->height;
@@ -170,12 +189,14 @@ VideoInfo ProbeVideo(const std::filesystem::path& path) {
     }
     info.frames = static_cast<long>(std::lround(duration * info.fps));
   }
-  if (info.frames <= 0) throw FileError(path.string(), "cannot tell how many frames it has");
+  if (info.frames <= 0)
+    throw FileError(path.string(), "cannot tell how many frames it has");
   return info;
 }
 
 std::vector<double> FrameTimes(const VideoInfo& info) {
-  std::vector<double> times(static_cast<std::size_t>(std::max(info.frames, 0L)));
+  std::vector<double> times(
+      static_cast<std::size_t>(std::max(info.frames, 0L)));
   for (std::size_t i = 0; i < times.size(); ++i) times[i] = i / info.fps;
   return times;
 }

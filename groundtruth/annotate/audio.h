@@ -20,11 +20,11 @@ AudioTrack DecodeAudio(const std::filesystem::path& path);
 
 // What the annotation tools need to know about a video's frames.
 struct VideoInfo {
-  double fps = 0.0;   // Frames per second of the first video stream.
-  long frames = 0;    // Number of frames (counted from the stream or estimated).
+  double fps = 0.0;  // Frames per second of the first video stream.
+  long frames = 0;   // Number of frames (counted from the stream or estimated).
   bool has_audio = false;
-  int width = 0;      // Pixels.
-  int height = 0;     // Pixels.
+  int width = 0;   // Pixels.
+  int height = 0;  // Pixels.
 };
 
 // Throws FileError naming the file if it cannot be opened or has no video.

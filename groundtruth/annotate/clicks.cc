@@ -46,17 +46,19 @@ double Median(std::vector<double> v) {
 
 void ClickDetectorOptions::Check() const {
   CheckOption(highpass_hz > 0, "clicks: highpass_hz must be > 0");
-  CheckOption(envelope_ms > 0 && hop_ms > 0, "clicks: envelope_ms and hop_ms must be > 0");
+  CheckOption(envelope_ms > 0 && hop_ms > 0,
+              "clicks: envelope_ms and hop_ms must be > 0");
   CheckOption(background_s > 10 * envelope_ms / 1000.0,
               "clicks: background_s must be much longer than envelope_ms");
-  CheckOption(threshold_mads > 0 && min_ratio >= 1, "clicks: threshold_mads > 0, min_ratio >= 1");
+  CheckOption(threshold_mads > 0 && min_ratio >= 1,
+              "clicks: threshold_mads > 0, min_ratio >= 1");
   CheckOption(min_separation_s > 0 && merge_s >= 0 && max_event_s > 0,
               "clicks: min_separation_s and max_event_s > 0, merge_s >= 0");
   CheckOption(silence_rms >= 0, "clicks: silence_rms must be >= 0");
 }
 
-std::vector<Click> MergeDoublePresses(const std::vector<Click>& clicks, double merge_s,
-                                      int* merged) {
+std::vector<Click> MergeDoublePresses(const std::vector<Click>& clicks,
+                                      double merge_s, int* merged) {
   std::vector<Click> out;
   int count = 0;
   for (const Click& c : clicks) {
@@ -72,7 +74,8 @@ std::vector<Click> MergeDoublePresses(const std::vector<Click>& clicks, double m
   return out;
 }
 
-ClickDetection DetectClicks(const AudioTrack& audio, const ClickDetectorOptions& options) {
+ClickDetection DetectClicks(const AudioTrack& audio,
+                            const ClickDetectorOptions& options) {
   options.Check();
   ClickDetection result;
   const double rate = audio.sample_rate;
@@ -94,9 +97,11 @@ ClickDetection DetectClicks(const AudioTrack& audio, const ClickDetectorOptions&
   // RMS envelope, one value per hop, over a centred window.
   const long n = static_cast<long>(hp.size());
   const long hop = std::max(1L, std::lround(options.hop_ms * 1e-3 * rate));
-  const long half = std::max(1L, std::lround(options.envelope_ms * 1e-3 * rate / 2));
+  const long half =
+      std::max(1L, std::lround(options.envelope_ms * 1e-3 * rate / 2));
   std::vector<double> prefix(static_cast<std::size_t>(n) + 1, 0.0);
-  for (long i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + static_cast<double>(hp[i]) * hp[i];
+  for (long i = 0; i < n; ++i)
+    prefix[i + 1] = prefix[i] + static_cast<double>(hp[i]) * hp[i];
   const long frames = (n + hop - 1) / hop;
   std::vector<double> env(static_cast<std::size_t>(frames));
   for (long k = 0; k < frames; ++k) {
@@ -107,12 +112,14 @@ ClickDetection DetectClicks(const AudioTrack& audio, const ClickDetectorOptions&
 
   // Running median and MAD on a coarse grid, interpolated: clicks are rare, so
   // they barely move either statistic.
-  const long window = std::max(10L, std::lround(options.background_s * 1000.0 / options.hop_ms));
+  const long window = std::max(
+      10L, std::lround(options.background_s * 1000.0 / options.hop_ms));
   const long stride = std::max(1L, window / 10);
   std::vector<double> grid_med, grid_mad;
   for (long g = 0; g * stride < frames + stride; ++g) {
     const long c = std::min(g * stride, frames - 1);
-    const long a = std::max(0L, c - window / 2), b = std::min(frames, c + window / 2 + 1);
+    const long a = std::max(0L, c - window / 2),
+               b = std::min(frames, c + window / 2 + 1);
     std::vector<double> w(env.begin() + a, env.begin() + b);
     const double med = Median(w);
     for (double& v : w) v = std::abs(v - med);
@@ -122,7 +129,8 @@ ClickDetection DetectClicks(const AudioTrack& audio, const ClickDetectorOptions&
   }
   auto background = [&](long k, double* med, double* mad) {
     const double g = static_cast<double>(k) / stride;
-    const long g0 = std::min(static_cast<long>(g), static_cast<long>(grid_med.size()) - 1);
+    const long g0 =
+        std::min(static_cast<long>(g), static_cast<long>(grid_med.size()) - 1);
     const long g1 = std::min(g0 + 1, static_cast<long>(grid_med.size()) - 1);
     const double f = std::clamp(g - g0, 0.0, 1.0);
     *med = grid_med[g0] * (1 - f) + grid_med[g1] * f;
@@ -137,9 +145,11 @@ ClickDetection DetectClicks(const AudioTrack& audio, const ClickDetectorOptions&
   for (long k = 0; k < frames; ++k) {
     double med = 0, mad = 0;
     background(k, &med, &mad);
-    threshold[k] = std::max({med + options.threshold_mads * mad, options.min_ratio * med, floor});
+    threshold[k] = std::max(
+        {med + options.threshold_mads * mad, options.min_ratio * med, floor});
   }
-  const long join = std::max(1L, std::lround(options.min_separation_s * 1000.0 / options.hop_ms));
+  const long join = std::max(
+      1L, std::lround(options.min_separation_s * 1000.0 / options.hop_ms));
   std::vector<Click> presses;
   long k = 0;
   while (k < frames) {
@@ -185,35 +195,41 @@ ClickDetection DetectClicks(const AudioTrack& audio, const ClickDetectorOptions&
     click.confidence = std::clamp(1.0 - threshold[peak] / env[peak], 0.0, 1.0);
     presses.push_back(click);
   }
-  result.clicks = MergeDoublePresses(presses, options.merge_s, &result.merged_presses);
+  result.clicks =
+      MergeDoublePresses(presses, options.merge_s, &result.merged_presses);
   if (result.clicks.empty()) result.status = ClickStatus::kNoClicks;
-  spdlog::info("clicks: {} clicks ({} double presses merged), noise envelope {:.2e}",
-               result.clicks.size(), result.merged_presses, result.noise_rms);
+  spdlog::info(
+      "clicks: {} clicks ({} double presses merged), noise envelope {:.2e}",
+      result.clicks.size(), result.merged_presses, result.noise_rms);
   return result;
 }
 
-void WriteClicksCsv(const std::filesystem::path& path, const std::vector<Click>& clicks) {
+void WriteClicksCsv(const std::filesystem::path& path,
+                    const std::vector<Click>& clicks) {
   AtomicFile file(path);
   std::ostream& out = file.stream();
   out << "index,t,confidence\n";
   char line[96];
   for (std::size_t i = 0; i < clicks.size(); ++i) {
-    std::snprintf(line, sizeof(line), "%zu,%.6f,%.3f\n", i, clicks[i].t, clicks[i].confidence);
+    std::snprintf(line, sizeof(line), "%zu,%.6f,%.3f\n", i, clicks[i].t,
+                  clicks[i].confidence);
     out << line;
   }
   file.Commit();
 }
 
 namespace {
-void CheckIncreasing(const std::filesystem::path& path, const std::vector<Click>& clicks,
+void CheckIncreasing(const std::filesystem::path& path,
+                     const std::vector<Click>& clicks,
                      const std::vector<int>& lines) {
   for (std::size_t i = 0; i < clicks.size(); ++i) {
     if (clicks[i].t < 0) {
-      throw FileError(path.string(), "line " + std::to_string(lines[i]) + ": negative time");
+      throw FileError(path.string(),
+                      "line " + std::to_string(lines[i]) + ": negative time");
     }
     if (i > 0 && clicks[i].t <= clicks[i - 1].t) {
-      throw FileError(path.string(),
-                      "line " + std::to_string(lines[i]) + ": times must increase");
+      throw FileError(path.string(), "line " + std::to_string(lines[i]) +
+                                         ": times must increase");
     }
   }
 }
@@ -248,8 +264,9 @@ std::vector<Click> ReadClickTimes(const std::filesystem::path& path) {
     ++number;
     const auto first = line.find_first_not_of(" \t\r");
     if (first == std::string::npos || line[first] == '#') continue;
-    const bool numeric = std::isdigit(static_cast<unsigned char>(line[first])) ||
-                         line[first] == '.' || line[first] == '-' || line[first] == '+';
+    const bool numeric =
+        std::isdigit(static_cast<unsigned char>(line[first])) ||
+        line[first] == '.' || line[first] == '-' || line[first] == '+';
     if (!numeric && clicks.empty()) {
       return ReadClicksCsv(path);  // A header line: it is a CSV table.
     }
@@ -257,8 +274,8 @@ std::vector<Click> ReadClickTimes(const std::filesystem::path& path) {
     double t = 0.0;
     std::string rest;
     if (!(fields >> t) || (fields >> rest) || !std::isfinite(t)) {
-      throw FileError(path.string(),
-                      "line " + std::to_string(number) + ": expected one time in seconds");
+      throw FileError(path.string(), "line " + std::to_string(number) +
+                                         ": expected one time in seconds");
     }
     Click c;
     c.t = t;

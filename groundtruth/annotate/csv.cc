@@ -38,8 +38,8 @@ void CsvTable::RequireColumns(const std::vector<std::string>& names) const {
     if (Column(name) < 0) {
       std::string have;
       for (const auto& h : header) have += (have.empty() ? "" : ",") + h;
-      throw FileError(file.string(),
-                      "line 1: missing column '" + name + "' (header is '" + have + "')");
+      throw FileError(file.string(), "line 1: missing column '" + name +
+                                         "' (header is '" + have + "')");
     }
   }
 }
@@ -58,9 +58,9 @@ double CsvTable::Number(const Row& row, int column) const {
     used = 0;
   }
   if (used == 0 || used != text.size() || !std::isfinite(value)) {
-    throw FileError(file.string(), "line " + std::to_string(row.line) + ": column '" +
-                                       header[column] + "' is not a number: '" + text +
-                                       "'");
+    throw FileError(file.string(), "line " + std::to_string(row.line) +
+                                       ": column '" + header[column] +
+                                       "' is not a number: '" + text + "'");
   }
   return value;
 }
@@ -83,12 +83,14 @@ CsvTable ReadCsv(const std::filesystem::path& path) {
     }
     if (fields.size() != table.header.size()) {
       throw FileError(path.string(), "line " + std::to_string(number) + ": " +
-                                         std::to_string(fields.size()) + " fields, header has " +
+                                         std::to_string(fields.size()) +
+                                         " fields, header has " +
                                          std::to_string(table.header.size()));
     }
     table.rows.push_back({number, std::move(fields)});
   }
-  if (table.header.empty()) throw FileError(path.string(), "empty file (no header line)");
+  if (table.header.empty())
+    throw FileError(path.string(), "empty file (no header line)");
   return table;
 }
 

@@ -19,7 +19,8 @@ double Median(std::vector<double> v) {
 }
 }  // namespace
 
-Landmarks ReadLandmarks(const std::filesystem::path& file, const std::optional<Polyline>& path) {
+Landmarks ReadLandmarks(const std::filesystem::path& file,
+                        const std::optional<Polyline>& path) {
   const CsvTable table = ReadCsv(file);
   table.RequireColumns({"id"});
   const int id = table.Column("id");
@@ -27,7 +28,8 @@ Landmarks ReadLandmarks(const std::filesystem::path& file, const std::optional<P
   std::vector<Eigen::Vector3d> points;
   if (table.Column("distance_m") >= 0) {
     if (!path) {
-      throw FileError(file.string(), "landmarks given as distances need a path (--path)");
+      throw FileError(file.string(),
+                      "landmarks given as distances need a path (--path)");
     }
     const int d = table.Column("distance_m");
     for (const auto& row : table.rows) {
@@ -37,10 +39,12 @@ Landmarks ReadLandmarks(const std::filesystem::path& file, const std::optional<P
     out.route = *path;
   } else {
     table.RequireColumns({"x", "y", "z"});
-    const int x = table.Column("x"), y = table.Column("y"), z = table.Column("z");
+    const int x = table.Column("x"), y = table.Column("y"),
+              z = table.Column("z");
     for (const auto& row : table.rows) {
       out.ids.push_back(table.Text(row, id));
-      points.emplace_back(table.Number(row, x), table.Number(row, y), table.Number(row, z));
+      points.emplace_back(table.Number(row, x), table.Number(row, y),
+                          table.Number(row, z));
     }
     if (path) {
       for (const auto& p : points) out.distance_m.push_back(path->Project(p));
@@ -54,19 +58,22 @@ Landmarks ReadLandmarks(const std::filesystem::path& file, const std::optional<P
       out.route = Polyline(points);
     }
   }
-  if (out.ids.size() < 2) throw FileError(file.string(), "need at least two landmarks");
+  if (out.ids.size() < 2)
+    throw FileError(file.string(), "need at least two landmarks");
   for (std::size_t i = 1; i < out.distance_m.size(); ++i) {
     if (!(out.distance_m[i] > out.distance_m[i - 1])) {
-      throw FileError(file.string(), "line " + std::to_string(table.rows[i].line) +
-                                         ": landmark '" + out.ids[i] +
-                                         "' is not beyond the previous one along the route");
+      throw FileError(file.string(),
+                      "line " + std::to_string(table.rows[i].line) +
+                          ": landmark '" + out.ids[i] +
+                          "' is not beyond the previous one along the route");
     }
   }
   return out;
 }
 
 void PaceOptions::Check() const {
-  CheckOption(ambiguity > 0 && ambiguity < 0.5, "pace: ambiguity must be in (0, 0.5)");
+  CheckOption(ambiguity > 0 && ambiguity < 0.5,
+              "pace: ambiguity must be in (0, 0.5)");
   CheckOption(first_landmark >= 0, "pace: first_landmark must be >= 0");
 }
 
@@ -83,9 +90,11 @@ PaceGroundTruth InterpolateConstantPace(const std::vector<double>& click_times,
   if (m < 2 || m > available) {
     std::ostringstream why;
     why << m << " clicks for " << available << " landmarks";
-    if (options.first_landmark > 0) why << " (from landmark " << options.first_landmark << ")";
+    if (options.first_landmark > 0)
+      why << " (from landmark " << options.first_landmark << ")";
     why << (m < 2 ? ": need at least two clicks"
-                  : ": more clicks than landmarks; remove extra clicks (e.g. with --times)");
+                  : ": more clicks than landmarks; remove extra clicks (e.g. "
+                    "with --times)");
     result.error = why.str();
     return result;
   }
@@ -93,7 +102,8 @@ PaceGroundTruth InterpolateConstantPace(const std::vector<double>& click_times,
   // missed clicks.
   std::vector<double> spacing, intervals;
   for (int i = 1; i < n; ++i) spacing.push_back(s[i] - s[i - 1]);
-  for (int k = 1; k < m; ++k) intervals.push_back(click_times[k] - click_times[k - 1]);
+  for (int k = 1; k < m; ++k)
+    intervals.push_back(click_times[k] - click_times[k - 1]);
   const double pace = Median(spacing) / Median(intervals);  // m/s.
 
   int landmark = options.first_landmark;
@@ -105,8 +115,8 @@ PaceGroundTruth InterpolateConstantPace(const std::vector<double>& click_times,
     const int max_step = n - 1 - landmark - clicks_left;
     if (max_step < 1) {
       std::ostringstream why;
-      why << m << " clicks for " << available << " landmarks: click " << k << " at t="
-          << click_times[k] << " s has no landmark left";
+      why << m << " clicks for " << available << " landmarks: click " << k
+          << " at t=" << click_times[k] << " s has no landmark left";
       result.error = why.str();
       return result;
     }
@@ -124,7 +134,9 @@ PaceGroundTruth InterpolateConstantPace(const std::vector<double>& click_times,
     }
     const double step_m = (s[landmark + best] - s[landmark]) / best;
     if (second_err - best_err < 2 * options.ambiguity * step_m) {
-      spdlog::warn("pace: interval {} ({:.2f} s) is ambiguous between landmark steps", k, dt);
+      spdlog::warn(
+          "pace: interval {} ({:.2f} s) is ambiguous between landmark steps", k,
+          dt);
     }
     for (int j = 1; j < best; ++j) {
       const int skipped = landmark + j;
@@ -133,9 +145,11 @@ PaceGroundTruth InterpolateConstantPace(const std::vector<double>& click_times,
       missed.id = landmarks.ids[skipped];
       missed.t = click_times[k - 1] + dt * (s[skipped] - s[landmark]) /
                                           (s[landmark + best] - s[landmark]);
-      spdlog::warn("pace: missed click at landmark '{}' (about t={:.2f} s): interpolating "
-                   "across it",
-                   missed.id, missed.t);
+      spdlog::warn(
+          "pace: missed click at landmark '{}' (about t={:.2f} s): "
+          "interpolating "
+          "across it",
+          missed.id, missed.t);
       result.missed.push_back(missed);
     }
     landmark += best;
@@ -143,9 +157,10 @@ PaceGroundTruth InterpolateConstantPace(const std::vector<double>& click_times,
   }
   if (landmark != n - 1) {
     std::ostringstream why;
-    why << m << " clicks (+" << result.missed.size() << " missed) for " << available
-        << " landmarks: the last click matches landmark '" << landmarks.ids[landmark]
-        << "', not the last one '" << landmarks.ids[n - 1] << "'";
+    why << m << " clicks (+" << result.missed.size() << " missed) for "
+        << available << " landmarks: the last click matches landmark '"
+        << landmarks.ids[landmark] << "', not the last one '"
+        << landmarks.ids[n - 1] << "'";
     result.error = why.str();
     result.landmark_of_click.clear();
     return result;
@@ -156,12 +171,14 @@ PaceGroundTruth InterpolateConstantPace(const std::vector<double>& click_times,
     if (t < click_times.front() || t > click_times.back()) continue;
     while (k + 2 < click_times.size() && t > click_times[k + 1]) ++k;
     const double t0 = click_times[k], t1 = click_times[k + 1];
-    const double s0 = s[result.landmark_of_click[k]], s1 = s[result.landmark_of_click[k + 1]];
+    const double s0 = s[result.landmark_of_click[k]],
+                 s1 = s[result.landmark_of_click[k + 1]];
     const double f = (t - t0) / (t1 - t0);
     StampedPose pose;
     pose.t = t;
     pose.has_rotation = false;
-    pose.world_from_cam.translation = landmarks.route.PointAt(s0 + f * (s1 - s0));
+    pose.world_from_cam.translation =
+        landmarks.route.PointAt(s0 + f * (s1 - s0));
     result.positions.push_back(pose);
   }
   result.ok = true;

@@ -17,7 +17,9 @@ class Polyline {
   const std::vector<Eigen::Vector3d>& vertices() const { return vertices_; }
   // Arc length at each vertex; cumulative()[0] == 0.
   const std::vector<double>& cumulative() const { return cumulative_; }
-  double length() const { return cumulative_.empty() ? 0.0 : cumulative_.back(); }
+  double length() const {
+    return cumulative_.empty() ? 0.0 : cumulative_.back();
+  }
   // The point at `distance` metres from the start, extrapolated along the end
   // segments beyond [0, length()].
   Eigen::Vector3d PointAt(double distance) const;

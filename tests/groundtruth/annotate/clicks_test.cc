@@ -33,7 +33,8 @@ AudioTrack MakeSoundtrack(double duration_s, const std::vector<double>& clicks,
   for (double t = 0.2; t < duration_s; t += 0.55) {
     const long start = std::lround(t * rate);
     double scuff = 0.0;
-    for (long i = 0; i < rate * 8 / 100 && start + i < static_cast<long>(track.samples.size());
+    for (long i = 0; i < rate * 8 / 100 &&
+                     start + i < static_cast<long>(track.samples.size());
          ++i) {
       const double tau = static_cast<double>(i) / rate;
       scuff += 0.1 * (normal(rng) - scuff);
@@ -44,7 +45,8 @@ AudioTrack MakeSoundtrack(double duration_s, const std::vector<double>& clicks,
   }
   for (double t : clicks) {
     const long start = std::lround(t * rate);
-    for (long i = 0; i < rate / 100 && start + i < static_cast<long>(track.samples.size());
+    for (long i = 0;
+         i < rate / 100 && start + i < static_cast<long>(track.samples.size());
          ++i) {
       const double tau = static_cast<double>(i) / rate;
       track.samples[start + i] += static_cast<float>(
@@ -55,7 +57,9 @@ AudioTrack MakeSoundtrack(double duration_s, const std::vector<double>& clicks,
   return track;
 }
 
-TEST(ClickDetectorOptions, DefaultsAreValid) { EXPECT_NO_THROW(ClickDetectorOptions{}.Check()); }
+TEST(ClickDetectorOptions, DefaultsAreValid) {
+  EXPECT_NO_THROW(ClickDetectorOptions{}.Check());
+}
 
 TEST(ClickDetectorOptions, RejectsBadValues) {
   ClickDetectorOptions options;
@@ -108,7 +112,8 @@ TEST(DetectClicks, ReportsSilence) {
 
 TEST(MergeDoublePresses, KeepsTheFirstPress) {
   int merged = 0;
-  const auto out = MergeDoublePresses({{1.0, 0.5, 1}, {1.2, 0.9, 1}, {2.0, 0.4, 1}}, 0.3, &merged);
+  const auto out = MergeDoublePresses(
+      {{1.0, 0.5, 1}, {1.2, 0.9, 1}, {2.0, 0.4, 1}}, 0.3, &merged);
   ASSERT_EQ(out.size(), 2u);
   EXPECT_DOUBLE_EQ(out[0].t, 1.0);
   EXPECT_DOUBLE_EQ(out[0].confidence, 0.9);
@@ -119,12 +124,14 @@ class ClicksFiles : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = std::filesystem::temp_directory_path() /
-           ("vl_clicks_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+           ("vl_clicks_test_" +
+            std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
             ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::create_directories(dir_);
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::filesystem::path Write(const std::string& name, const std::string& text) {
+  std::filesystem::path Write(const std::string& name,
+                              const std::string& text) {
     std::ofstream(dir_ / name) << text;
     return dir_ / name;
   }
@@ -140,7 +147,8 @@ TEST_F(ClicksFiles, CsvRoundTrips) {
   EXPECT_NEAR(back[0].confidence, 0.5, 1e-3);
   // A hand list in either form.
   EXPECT_EQ(ReadClickTimes(dir_ / "c.csv").size(), 2u);
-  EXPECT_EQ(ReadClickTimes(Write("t.txt", "# hand made\n1.0\n\n2.5\n")).size(), 2u);
+  EXPECT_EQ(ReadClickTimes(Write("t.txt", "# hand made\n1.0\n\n2.5\n")).size(),
+            2u);
 }
 
 TEST_F(ClicksFiles, MalformedListsNameFileAndLine) {
@@ -149,11 +157,14 @@ TEST_F(ClicksFiles, MalformedListsNameFileAndLine) {
     FAIL() << "no error";
   } catch (const FileError& e) {
     EXPECT_NE(std::string(e.what()).find("bad.txt"), std::string::npos);
-    EXPECT_NE(std::string(e.what()).find("line 2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("line 2"), std::string::npos)
+        << e.what();
   }
   EXPECT_THROW(ReadClickTimes(Write("dec.txt", "2.0\n1.0\n")), FileError);
   EXPECT_THROW(ReadClickTimes(Write("empty.txt", "")), FileError);
-  EXPECT_THROW(ReadClicksCsv(Write("badcsv.csv", "index,t,confidence\n0,x,1\n")), FileError);
+  EXPECT_THROW(
+      ReadClicksCsv(Write("badcsv.csv", "index,t,confidence\n0,x,1\n")),
+      FileError);
 }
 
 }  // namespace

@@ -33,7 +33,8 @@ TEST(PaceOptions, DefaultsAreValid) { EXPECT_NO_THROW(PaceOptions{}.Check()); }
 
 TEST(InterpolateConstantPace, InterpolatesBetweenClicksOnly) {
   const std::vector<double> clicks = {2.0, 18.0, 34.0, 50.0, 66.0};
-  const auto gt = InterpolateConstantPace(clicks, StraightLandmarks(), FrameTimes(10, 80), {});
+  const auto gt = InterpolateConstantPace(clicks, StraightLandmarks(),
+                                          FrameTimes(10, 80), {});
   ASSERT_TRUE(gt.ok) << gt.error;
   EXPECT_TRUE(gt.missed.empty());
   ASSERT_EQ(gt.positions.size(), 641u);  // 2.0 s .. 66.0 s at 10 Hz.
@@ -41,14 +42,16 @@ TEST(InterpolateConstantPace, InterpolatesBetweenClicksOnly) {
   EXPECT_NEAR(gt.positions.back().t, 66.0, 1e-9);
   for (const auto& p : gt.positions) {
     EXPECT_FALSE(p.has_rotation);
-    EXPECT_NEAR(p.world_from_cam.translation.x(), 1.25 * (p.t - 2.0), 1e-6) << p.t;
+    EXPECT_NEAR(p.world_from_cam.translation.x(), 1.25 * (p.t - 2.0), 1e-6)
+        << p.t;
   }
 }
 
 TEST(InterpolateConstantPace, VaryingPaceBetweenClicks) {
   // Slower on the second stretch: constant pace within each interval.
   const std::vector<double> clicks = {0.0, 16.0, 36.0, 52.0, 68.0};
-  const auto gt = InterpolateConstantPace(clicks, StraightLandmarks(), {26.0}, {});
+  const auto gt =
+      InterpolateConstantPace(clicks, StraightLandmarks(), {26.0}, {});
   ASSERT_TRUE(gt.ok) << gt.error;
   ASSERT_EQ(gt.positions.size(), 1u);
   EXPECT_NEAR(gt.positions[0].world_from_cam.translation.x(), 30.0, 1e-9);
@@ -56,7 +59,8 @@ TEST(InterpolateConstantPace, VaryingPaceBetweenClicks) {
 
 TEST(InterpolateConstantPace, FlagsAMissedClickAndInterpolatesAcrossIt) {
   const std::vector<double> clicks = {2.0, 18.0, 50.5, 66.0};  // pole2 missed.
-  const auto gt = InterpolateConstantPace(clicks, StraightLandmarks(), {34.25}, {});
+  const auto gt =
+      InterpolateConstantPace(clicks, StraightLandmarks(), {34.25}, {});
   ASSERT_TRUE(gt.ok) << gt.error;
   ASSERT_EQ(gt.missed.size(), 1u);
   EXPECT_EQ(gt.missed[0].id, "pole2");
@@ -71,7 +75,8 @@ TEST(InterpolateConstantPace, CountMismatchIsAnError) {
   // Six clicks for five landmarks.
   auto gt = InterpolateConstantPace({1, 2, 3, 4, 5, 6}, landmarks, {}, {});
   EXPECT_FALSE(gt.ok);
-  EXPECT_NE(gt.error.find("6 clicks for 5 landmarks"), std::string::npos) << gt.error;
+  EXPECT_NE(gt.error.find("6 clicks for 5 landmarks"), std::string::npos)
+      << gt.error;
   // Three evenly spaced clicks cannot cover five landmarks.
   gt = InterpolateConstantPace({10, 20, 30}, landmarks, {}, {});
   EXPECT_FALSE(gt.ok);
@@ -99,7 +104,8 @@ TEST(ReadLandmarks, ReadsBothFormsAndProjectsOntoThePath) {
     ReadLandmarks(dir / "bad.csv", path);
     FAIL();
   } catch (const FileError& e) {
-    EXPECT_NE(std::string(e.what()).find("line 3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("line 3"), std::string::npos)
+        << e.what();
   }
   std::filesystem::remove_all(dir);
 }

@@ -1,0 +1,156 @@
+#include "groundtruth/annotate/align.h"
+
+#include <cmath>
+#include <sstream>
+
+#include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
+
+#include "groundtruth/annotate/csv.h"
+#include "localizer/base/error.h"
+#include "localizer/base/file_util.h"
+#include "localizer/geo/geodesy.h"
+
+namespace vl::annotate {
+
+std::vector<ControlPoint> ReadControlPoints(const std::filesystem::path& path) {
+  const CsvTable table = ReadCsv(path);
+  table.RequireColumns({"id", "x", "y", "z", "lat", "lon", "alt"});
+  std::vector<ControlPoint> points;
+  for (const auto& row : table.rows) {
+    ControlPoint p;
+    p.id = table.Text(row, table.Column("id"));
+    p.line = row.line;
+    p.model = {table.Number(row, table.Column("x")),
+               table.Number(row, table.Column("y")),
+               table.Number(row, table.Column("z"))};
+    p.geo.lat = table.Number(row, table.Column("lat"));
+    p.geo.lon = table.Number(row, table.Column("lon"));
+    p.geo.alt = table.Number(row, table.Column("alt"));
+    try {
+      CheckGeoPoint(p.geo, "point '" + p.id + "'");
+    } catch (const ConfigError& e) {
+      throw FileError(path.string(),
+                      "line " + std::to_string(row.line) + ": " + e.what());
+    }
+    points.push_back(p);
+  }
+  if (points.empty()) throw FileError(path.string(), "no control points");
+  return points;
+}
+
+void AlignOptions::Check() const {
+  sim3.Check();
+  CheckOption(warn_residual_m > 0, "align: warn_residual_m must be > 0");
+  CheckOption(duplicate_m >= 0, "align: duplicate_m must be >= 0");
+}
+
+Alignment AlignToGeo(const std::vector<ControlPoint>& points,
+                     const std::optional<GeoPoint>& origin,
+                     const AlignOptions& options) {
+  options.Check();
+  Alignment result;
+  if (points.size() < 3) {
+    result.error =
+        "need at least 3 control points, have " + std::to_string(points.size());
+    return result;
+  }
+  if (origin) {
+    result.origin = *origin;
+  } else {
+    for (const auto& p : points) {
+      result.origin.lat += p.geo.lat / points.size();
+      result.origin.lon += p.geo.lon / points.size();
+      result.origin.alt += p.geo.alt / points.size();
+    }
+  }
+  const EnuFrame enu(result.origin);
+  std::vector<Eigen::Vector3d> src, dst;
+  for (const auto& p : points) {
+    src.push_back(p.model);
+    dst.push_back(enu.ToEnu(p.geo));
+    result.ids.push_back(p.id);
+  }
+  // Name duplicates here: the estimator only knows indices.
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    for (std::size_t j = i + 1; j < points.size(); ++j) {
+      const bool same_model = (src[i] - src[j]).norm() <= options.duplicate_m;
+      const bool same_geo = (dst[i] - dst[j]).norm() <= options.duplicate_m;
+      if (points[i].id == points[j].id || same_model || same_geo) {
+        result.error = "control points '" + points[i].id + "' and '" +
+                       points[j].id + "' are duplicates (same " +
+                       (points[i].id == points[j].id ? "id"
+                        : same_model                 ? "model position"
+                                                     : "WGS84 position") +
+                       ")";
+        return result;
+      }
+    }
+  }
+  const Sim3Result fit = EstimateSim3(src, dst, options.sim3);
+  if (!fit.ok()) {
+    result.error = fit.status == Sim3Result::Status::kCollinear
+                       ? "control points are (nearly) collinear, which leaves "
+                         "the rotation "
+                         "about their line free: add a point off the line (" +
+                             fit.message + ")"
+                       : fit.message;
+    return result;
+  }
+  result.ok = true;
+  result.enu_from_model = fit.dst_from_src;
+  result.residuals_m = fit.residuals_m;
+  result.rms_m = fit.rms_m;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (fit.residuals_m[i] > options.warn_residual_m) {
+      std::ostringstream w;
+      w.precision(3);
+      w << "control point '" << points[i].id << "' has a residual of "
+        << fit.residuals_m[i] << " m (over " << options.warn_residual_m
+        << " m): check its coordinates";
+      result.warnings.push_back(w.str());
+      spdlog::warn("align: {}", w.str());
+    }
+  }
+  return result;
+}
+
+void WriteAlignJson(const std::filesystem::path& path, const Alignment& a) {
+  const Eigen::Matrix3d r = a.enu_from_model.rotation.toRotationMatrix();
+  nlohmann::json j;
+  j["scale"] = a.enu_from_model.scale;
+  j["rotation"] = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i)
+    j["rotation"].push_back({r(i, 0), r(i, 1), r(i, 2)});
+  const Eigen::Vector3d& t = a.enu_from_model.translation;
+  j["translation"] = {t.x(), t.y(), t.z()};
+  j["origin"] = {
+      {"lat", a.origin.lat}, {"lon", a.origin.lon}, {"alt", a.origin.alt}};
+  j["ids"] = a.ids;
+  j["residuals_m"] = a.residuals_m;
+  j["rms_m"] = a.rms_m;
+  WriteFileAtomic(path, j.dump(2) + "\n");
+}
+
+GeoPoint ParseGeoPoint(const std::string& text) {
+  const auto fields = SplitFields(text);
+  GeoPoint p;
+  double* out[3] = {&p.lat, &p.lon, &p.alt};
+  if (fields.size() != 3)
+    throw UsageError("expected LAT,LON,ALT, got '" + text + "'");
+  for (int i = 0; i < 3; ++i) {
+    std::size_t used = 0;
+    try {
+      *out[i] = std::stod(fields[i], &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != fields[i].size()) {
+      throw UsageError("expected LAT,LON,ALT, got '" + text + "'");
+    }
+  }
+  CheckGeoPoint(p, "origin");
+  return p;
+}
+
+}  // namespace vl::annotate

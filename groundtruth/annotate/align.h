@@ -1,0 +1,63 @@
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "localizer/dataset/manifest.h"
+#include "localizer/geometry/rigid3.h"
+#include "localizer/geometry/similarity.h"
+
+namespace vl::annotate {
+
+// A model point whose WGS84 position is known (surveyed or read off a map).
+struct ControlPoint {
+  std::string id;
+  Eigen::Vector3d model = Eigen::Vector3d::Zero();  // Model frame, model units.
+  GeoPoint geo;
+  int line = 0;  // Line in the file it came from (0 if none).
+};
+
+// CONTROL.csv (SPEC.md): `id,x,y,z,lat,lon,alt`. Throws FileError naming the
+// file and line for malformed rows and coordinates out of range.
+std::vector<ControlPoint> ReadControlPoints(const std::filesystem::path& path);
+
+struct AlignOptions {
+  Sim3Options sim3;  // Closed form + Huber refinement settings.
+  double warn_residual_m =
+      0.5;  // Residuals above this are warned about (metres).
+  double duplicate_m =
+      1e-3;  // Control points closer than this are duplicates (metres).
+  void Check() const;  // Throws ConfigError.
+};
+
+struct Alignment {
+  bool ok = false;
+  std::string
+      error;        // Why no transform: too few, duplicate or collinear points.
+  GeoPoint origin;  // ENU origin.
+  Sim3d enu_from_model;  // enu = s R p + t.
+  std::vector<std::string> ids;
+  std::vector<double> residuals_m;  // Per point, metres (ENU).
+  double rms_m = 0.0;
+  std::vector<std::string> warnings;  // Points with large residuals, by id.
+};
+
+// The similarity from model coordinates to local ENU metres about `origin`
+// (or the points' mean position when not given), robustly fitted.
+Alignment AlignToGeo(const std::vector<ControlPoint>& points,
+                     const std::optional<GeoPoint>& origin,
+                     const AlignOptions& options);
+
+// SPEC.md's align JSON, atomically.
+void WriteAlignJson(const std::filesystem::path& path,
+                    const Alignment& alignment);
+
+// Parses "LAT,LON,ALT"; throws UsageError for malformed text and ConfigError
+// for values out of range.
+GeoPoint ParseGeoPoint(const std::string& text);
+
+}  // namespace vl::annotate

@@ -1,0 +1,319 @@
+// vl-annotate: ground-truth tools for field recordings (SPEC.md): click
+// detection and constant-pace ground truth, chalk-mark photo assignment,
+// control-point alignment and trajectory export.
+
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "groundtruth/annotate/align.h"
+#include "groundtruth/annotate/audio.h"
+#include "groundtruth/annotate/clicks.h"
+#include "groundtruth/annotate/export.h"
+#include "groundtruth/annotate/marks.h"
+#include "groundtruth/annotate/pace.h"
+#include "groundtruth/annotate/path.h"
+#include "groundtruth/tools/annotate/bench.h"
+#include "groundtruth/tools/annotate/interactive.h"
+#include "localizer/base/error.h"
+#include "localizer/base/thread_pool.h"
+#include "localizer/base/tool_main.h"
+#include "localizer/geometry/tum.h"
+#include "localizer/model/model.h"
+
+namespace vl::annotate {
+namespace {
+
+struct ClicksArgs {
+  std::string video, out, landmarks, gt_out, times, path;
+  double merge_s = 0.3;
+  double height_m = 0.0;
+  int first_landmark = 0;
+  bool interactive = false;
+};
+
+int RunClicks(const ClicksArgs& a) {
+  if (!a.landmarks.empty() && a.gt_out.empty()) {
+    throw UsageError("--landmarks needs --gt-out GT.txt");
+  }
+  if (a.landmarks.empty() && !a.gt_out.empty()) {
+    throw UsageError("--gt-out needs --landmarks LANDMARKS.csv");
+  }
+  if (!a.times.empty() && a.interactive) {
+    throw UsageError("--times and --interactive exclude each other");
+  }
+  ClickDetectorOptions detector;
+  detector.merge_s = a.merge_s;
+  detector.Check();
+
+  std::vector<Click> clicks;
+  int merged = 0;
+  if (!a.times.empty()) {
+    clicks = MergeDoublePresses(ReadClickTimes(a.times), a.merge_s, &merged);
+  } else if (a.interactive) {
+    clicks = MergeDoublePresses(RecordClicksInteractively(a.video), a.merge_s,
+                                &merged);
+  } else {
+    const AudioTrack audio = DecodeAudio(a.video);
+    const ClickDetection detection = DetectClicks(audio, detector);
+    if (detection.status == ClickStatus::kSilent) {
+      throw FileError(a.video, "the audio track is silent");
+    }
+    if (detection.status == ClickStatus::kNoClicks) {
+      throw FileError(a.video, "no clicks found in the audio track");
+    }
+    clicks = detection.clicks;
+    merged = detection.merged_presses;
+  }
+  if (clicks.empty()) throw Error("no clicks recorded");
+
+  // Everything is computed before anything is written: a failure leaves no
+  // partial outputs.
+  std::optional<PaceGroundTruth> gt;
+  if (!a.landmarks.empty()) {
+    std::optional<Polyline> path;
+    if (!a.path.empty()) path = ReadPathCsv(a.path);
+    const Landmarks landmarks = ReadLandmarks(a.landmarks, path);
+    const VideoInfo info = ProbeVideo(a.video);
+    std::vector<double> times;
+    for (const Click& c : clicks) times.push_back(c.t);
+    PaceOptions pace;
+    pace.first_landmark = a.first_landmark;
+    gt = InterpolateConstantPace(times, landmarks, FrameTimes(info), pace);
+    if (!gt->ok)
+      throw Error(a.landmarks +
+                  ": clicks do not match the landmarks: " + gt->error);
+    for (auto& p : gt->positions)
+      p.world_from_cam.translation.z() += a.height_m;
+  }
+
+  if (!a.out.empty()) {
+    WriteClicksCsv(a.out, clicks);
+  } else {
+    std::printf("index,t,confidence\n");
+    for (std::size_t i = 0; i < clicks.size(); ++i) {
+      std::printf("%zu,%.6f,%.3f\n", i, clicks[i].t, clicks[i].confidence);
+    }
+  }
+  if (gt) {
+    std::string header =
+        "vl-annotate clicks: position-only ground truth at constant pace "
+        "between clicks (" +
+        a.video + ")";
+    for (const MissedClick& m : gt->missed) {
+      char note[160];
+      std::snprintf(
+          note, sizeof(note),
+          "\nmissed click: landmark %s (about t=%.2f s), interpolated across",
+          m.id.c_str(), m.t);
+      header += note;
+    }
+    WriteTum(a.gt_out, gt->positions, header);
+  }
+  std::fprintf(stderr, "%zu clicks (%d double presses merged)", clicks.size(),
+               merged);
+  if (gt) {
+    std::fprintf(stderr, "; %zu ground-truth positions, %zu missed clicks",
+                 gt->positions.size(), gt->missed.size());
+  }
+  std::fprintf(stderr, "\n");
+  return 0;
+}
+
+struct MarksArgs {
+  std::string photos, path, out, contact_sheet;
+  MarksOptions options;
+  int threads = 0;
+};
+
+int RunMarks(const MarksArgs& a) {
+  a.options.Check();
+  const Polyline path = ReadPathCsv(a.path);
+  ThreadPool pool(ResolveThreadCount(a.threads));
+  bool by_exif = false;
+  const std::vector<Photo> photos =
+      LoadPhotos(a.photos, a.options, &by_exif, &pool);
+  const MarksResult result = AssignMarks(photos, path, a.options);
+  WriteMarksCsv(a.out, result);
+  if (!a.contact_sheet.empty())
+    WriteContactSheet(a.contact_sheet, photos, result);
+  std::fprintf(stderr,
+               "%zu photos ordered by %s: marks %d..%d, %d duplicates, %zu "
+               "skipped marks\n",
+               photos.size(),
+               by_exif ? "EXIF time" : "file name (no EXIF times)",
+               result.rows.front().mark, result.rows.back().mark,
+               result.duplicates, result.skipped_marks.size());
+  return 0;
+}
+
+struct AlignArgs {
+  std::string points, origin, json, model, out, points_frame = "model";
+  AlignOptions options;
+};
+
+int RunAlign(const AlignArgs& a) {
+  if (a.json.empty() && a.model.empty())
+    throw UsageError("give --json OUT.json or --model IN.vlm");
+  if (!a.model.empty() && a.out.empty())
+    throw UsageError("--model needs --out OUT.vlm");
+  if (a.points_frame != "model" && a.points_frame != "world") {
+    throw UsageError("--points-frame must be model or world");
+  }
+  std::optional<GeoPoint> origin;
+  if (!a.origin.empty()) origin = ParseGeoPoint(a.origin);
+  const std::vector<ControlPoint> points = ReadControlPoints(a.points);
+  const Alignment alignment = AlignToGeo(points, origin, a.options);
+  if (!alignment.ok) throw FileError(a.points, alignment.error);
+  std::optional<Model> model;
+  if (!a.model.empty()) {
+    model = LoadModel(a.model);
+    // Points picked in the model's current world frame compose with it.
+    model->world_from_model =
+        a.points_frame == "world"
+            ? alignment.enu_from_model * model->world_from_model
+            : alignment.enu_from_model;
+    model->geo_origin = alignment.origin;
+  }
+  if (!a.json.empty()) WriteAlignJson(a.json, alignment);
+  if (model) SaveModel(a.out, *model);
+  std::fprintf(stderr,
+               "%zu control points: scale %.6f, rms %.3f m, max %.3f m\n",
+               points.size(), alignment.enu_from_model.scale, alignment.rms_m,
+               *std::max_element(alignment.residuals_m.begin(),
+                                 alignment.residuals_m.end()));
+  return 0;
+}
+
+struct ExportArgs {
+  std::string trajectory, origin, gpx, geojson, kml;
+  ExportOptions options;
+};
+
+int RunExport(const ExportArgs& a) {
+  if (a.gpx.empty() && a.geojson.empty() && a.kml.empty()) {
+    throw UsageError("give at least one of --gpx, --geojson, --kml");
+  }
+  const GeoPoint origin = ParseGeoPoint(a.origin);
+  ExportOptions options = a.options;
+  if (options.name.empty()) options.name = a.trajectory;
+  const Trajectory trajectory = ReadTum(a.trajectory);
+  if (trajectory.empty()) throw FileError(a.trajectory, "no poses");
+  if (!a.gpx.empty())
+    ExportTrack(trajectory, origin, a.gpx, TrackFormat::kGpx, options);
+  if (!a.geojson.empty()) {
+    ExportTrack(trajectory, origin, a.geojson, TrackFormat::kGeoJson, options);
+  }
+  if (!a.kml.empty())
+    ExportTrack(trajectory, origin, a.kml, TrackFormat::kKml, options);
+  std::fprintf(stderr, "exported %zu positions\n", trajectory.size());
+  return 0;
+}
+
+int Main(int argc, char** argv) {
+  CLI::App app{
+      "Ground-truth annotation: clicks, chalk marks, control-point alignment, "
+      "export"};
+  app.require_subcommand(1);
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level, "info, warn or debug");
+
+  ClicksArgs clicks;
+  auto* c = app.add_subcommand(
+      "clicks", "Detect clicker presses in a video's audio track");
+  c->add_option("VIDEO", clicks.video, "Video with an audio track")->required();
+  c->add_option("--out", clicks.out, "CLICKS.csv to write (default: print)");
+  c->add_option("--landmarks", clicks.landmarks,
+                "Landmarks passed, in order (id,x,y,z or id,distance_m)");
+  c->add_option("--gt-out", clicks.gt_out,
+                "Position-only TUM ground truth to write");
+  c->add_option("--path", clicks.path,
+                "Walked path (x,y,z CSV) the landmarks are along");
+  c->add_option("--times", clicks.times,
+                "Hand-made click times instead of the audio");
+  c->add_option("--merge-s", clicks.merge_s,
+                "Merge presses closer than this (s)");
+  c->add_option("--first-landmark", clicks.first_landmark,
+                "Landmark index of the first click");
+  c->add_option("--height-m", clicks.height_m,
+                "Camera height above the path (m)");
+  c->add_flag("--interactive", clicks.interactive,
+              "Play the video; a key press per landmark");
+
+  MarksArgs marks;
+  auto* m = app.add_subcommand(
+      "marks", "Assign chalk-mark photos to marks along a path");
+  m->add_option("PHOTO_DIR", marks.photos, "Folder of photos")->required();
+  m->add_option("--path", marks.path, "Path polyline CSV (x,y,z)")->required();
+  m->add_option("--spacing-m", marks.options.spacing_m, "Mark spacing (m)");
+  m->add_option("--start-mark", marks.options.start_mark,
+                "Mark of the first photo");
+  m->add_option("--skip", marks.options.skip, "Marks without a photo, e.g. 3,7")
+      ->delimiter(',');
+  m->add_option("--out", marks.out, "MARKS.csv to write")->required();
+  m->add_option("--contact-sheet", marks.contact_sheet,
+                "Labelled thumbnail sheet (PNG)");
+  m->add_option("--threads", marks.threads, "Worker threads (0 = all cores)");
+
+  AlignArgs align;
+  auto* al =
+      app.add_subcommand("align", "Fit model -> ENU from control points");
+  al->add_option("--points", align.points, "CONTROL.csv (id,x,y,z,lat,lon,alt)")
+      ->required();
+  al->add_option("--origin", align.origin,
+                 "ENU origin LAT,LON,ALT (default: points' mean)");
+  al->add_option("--json", align.json, "Alignment JSON to write");
+  al->add_option("--model", align.model, "Model to re-align (.vlm)");
+  al->add_option("--out", align.out, "Re-aligned model to write (.vlm)");
+  al->add_option(
+      "--points-frame", align.points_frame,
+      "x,y,z are in the model's own frame (model) or its current world frame");
+  al->add_option("--warn-residual-m", align.options.warn_residual_m,
+                 "Warn above this residual (m)");
+  al->add_option("--huber-m", align.options.sim3.huber_m,
+                 "Huber scale of the robust fit (m)");
+
+  ExportArgs exp;
+  auto* e = app.add_subcommand("export",
+                               "Write a TUM trajectory as GPX, GeoJSON or KML");
+  e->add_option("TRAJ", exp.trajectory, "TUM trajectory (ENU metres)")
+      ->required();
+  e->add_option("--origin", exp.origin, "ENU origin LAT,LON,ALT")->required();
+  e->add_option("--gpx", exp.gpx, "GPX file to write");
+  e->add_option("--geojson", exp.geojson, "GeoJSON file to write");
+  e->add_option("--kml", exp.kml, "KML file to write");
+  e->add_option("--epoch", exp.options.epoch_s,
+                "Unix time of t = 0 (GPX times)");
+  e->add_option("--name", exp.options.name, "Track name");
+
+  BenchArgs bench;
+  auto* b = app.add_subcommand(
+      "bench", "Score the annotation tools on a vl-synth dataset");
+  b->add_option("--dataset", bench.dataset, "DIR/dataset.yaml from vl-synth")
+      ->required();
+  b->add_option("--threads", bench.threads, "Worker threads (0 = all cores)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& ex) {
+    if (ex.get_exit_code() == 0) return app.exit(ex);  // --help.
+    throw UsageError(ex.what());
+  }
+  SetLogLevel(log_level);
+  if (c->parsed()) return RunClicks(clicks);
+  if (m->parsed()) return RunMarks(marks);
+  if (al->parsed()) return RunAlign(align);
+  if (e->parsed()) return RunExport(exp);
+  return RunBench(bench);
+}
+
+}  // namespace
+}  // namespace vl::annotate
+
+int main(int argc, char** argv) {
+  return vl::RunTool("vl-annotate",
+                     [&] { return vl::annotate::Main(argc, argv); });
+}
