@@ -4,7 +4,7 @@ vl_test(model_test
 
 vl_benchmark(model_index_benchmark
   SOURCES model_index_benchmark.cc
-  LIBS vl_model)
+  LIBS vl_model PkgConfig::FLANN)
 
 # libFuzzer target for the .vlm loader (clang only).
 if(VL_BUILD_FUZZERS)

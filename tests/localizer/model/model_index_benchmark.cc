@@ -1,7 +1,11 @@
 // Decides whether the .vlm stores the FLANN index or rebuilds it on load:
 // BM_BuildIndex measures the rebuild, BM_LoadModel the file load it is added
 // to, BM_Match one frame's matching (2000 query descriptors).
+#include <unistd.h>
+#include <filesystem>
+
 #include <benchmark/benchmark.h>
+#include <flann/flann.hpp>
 
 #include "localizer/model/model.h"
 #include "localizer/model/model_index.h"
@@ -42,5 +46,36 @@ void BM_Match(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Match)->Arg(20000)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+// The alternative: FLANN's own serializer. Saves the 4-tree index of the
+// same descriptors once, then measures loading it (the dataset must be
+// supplied again, i.e. the descriptors are still loaded from the model).
+void BM_LoadStoredFlannIndex(benchmark::State& state) {
+  const vl::Model model = vl::testing::MakeRandomModel(state.range(0), 1, 1);
+  std::vector<float> data(model.descriptors.size());
+  for (std::size_t i = 0; i < data.size(); ++i)
+    data[i] = model.descriptors.data()[i];
+  flann::Matrix<float> matrix(data.data(), model.descriptors.rows(),
+                              vl::kDescriptorDim);
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("vl_flann_bench_" + std::to_string(::getpid())))
+                               .string();
+  {
+    flann::Index<flann::L2<float>> index(matrix, flann::KDTreeIndexParams(4));
+    index.buildIndex();
+    index.save(path);
+  }
+  for (auto _ : state) {
+    flann::Index<flann::L2<float>> index(matrix, flann::SavedIndexParams(path));
+    benchmark::DoNotOptimize(index.size());
+  }
+  state.counters["index_bytes"] =
+      static_cast<double>(std::filesystem::file_size(path));
+  std::filesystem::remove(path);
+}
+BENCHMARK(BM_LoadStoredFlannIndex)
+    ->Arg(20000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -1,0 +1,95 @@
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "localizer/dataset/manifest.h"
+#include "localizer/geo/geodesy.h"
+#include "localizer/geometry/rigid3.h"
+#include "localizer/geometry/similarity.h"
+#include "localizer/geometry/tum.h"
+
+namespace vl {
+
+// `--align` of vl-build: survey-gt | none | control:FILE | gps:FILE.
+struct AlignSpec {
+  enum class Method { kNone, kSurveyGt, kControl, kGps };
+  Method method = Method::kSurveyGt;
+  std::filesystem::path file;  // For control: and gps:.
+
+  // Throws UsageError for anything else.
+  static AlignSpec Parse(const std::string& text);
+  std::string Name() const;  // "none", "survey-gt", "control", "gps".
+};
+
+struct AlignmentOptions {
+  // A reference pose is used for a frame if one lies within this of the
+  // frame's time (seconds); between two such poses it is interpolated.
+  double max_time_gap_s = 0.2;
+  // GPS fits are robust (Huber) at this scale: consumer GPS errs by metres.
+  double gps_huber_m = 3.0;
+  Sim3Options sim3;  // For survey-gt and control points.
+
+  void Check() const;
+};
+
+// A mapped camera: its time in the survey and its centre in the model frame.
+struct TimedCentre {
+  int frame_index = 0;
+  double t = 0.0;  // Seconds from the survey start.
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+};
+
+struct AlignmentResult {
+  bool ok = false;
+  std::string method;               // As AlignSpec::Name().
+  std::string message;              // Why it failed; empty when ok.
+  Sim3d world_from_model;           // Identity unless ok.
+  int points_used = 0;              // Correspondences in the fit.
+  std::vector<double> residuals_m;  // Per correspondence, metres.
+  double rms_m = 0.0;               // Metres.
+  std::vector<int> frames_used;     // Frame indices (camera-centre fits).
+};
+
+// Position of `reference` at time t, interpolated between the bracketing
+// poses if both lie within max_gap_s, else the nearest within max_gap_s.
+std::optional<Eigen::Vector3d> PositionAt(const Trajectory& reference, double t,
+                                          double max_gap_s);
+
+// Sim3 fit of mapped camera centres to reference positions at the same times
+// (survey ground truth, or GPS in ENU). Fails (a status) with < 3 usable
+// frames or collinear centres.
+AlignmentResult AlignCentres(const std::vector<TimedCentre>& centres,
+                             const Trajectory& reference,
+                             const Sim3Options& sim3, double max_time_gap_s,
+                             const std::string& method);
+
+// A row of control_points.csv: id,x,y,z,lat,lon,alt.
+struct ControlPoint {
+  std::string id;
+  Eigen::Vector3d xyz = Eigen::Vector3d::Zero();  // Model frame, metres.
+  GeoPoint geo;
+};
+
+// Header line `id,x,y,z,lat,lon,alt` required; throws FileError naming the
+// file and line.
+std::vector<ControlPoint> ReadControlPoints(const std::filesystem::path& path);
+
+// Fit of control points' model xyz to their WGS84 positions in ENU about
+// `origin` (as vl-annotate align does).
+AlignmentResult AlignControlPoints(const std::vector<ControlPoint>& points,
+                                   const GeoPoint& origin,
+                                   const Sim3Options& sim3);
+
+// A GPX track as a position trajectory in ENU about `origin`, with times
+// relative to the first fix (= the video start, unless time_offset_s says the
+// video started that many seconds after the first fix).
+Trajectory GpsTrajectory(const GpxTrack& track, const GeoPoint& origin,
+                         double time_offset_s = 0.0);
+
+}  // namespace vl

@@ -1,0 +1,94 @@
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "localizer/base/progress.h"
+#include "localizer/base/thread_pool.h"
+#include "localizer/features/sift.h"
+#include "localizer/mapping/alignment.h"
+#include "localizer/mapping/frame_selection.h"
+#include "localizer/matching/matching.h"
+#include "localizer/model/compression.h"
+#include "localizer/model/model.h"
+#include "localizer/sfm/colmap_model.h"
+#include "localizer/sfm/prior_bundle_adjustment.h"
+#include "localizer/sfm/reconstruction.h"
+
+namespace vl {
+
+// Everything vl-build does, as options. The tool maps its flags onto this.
+struct BuildOptions {
+  std::filesystem::path dataset;  // dataset.yaml.
+  std::string align =
+      "survey-gt";               // survey-gt | none | control:FILE | gps:FILE.
+  std::filesystem::path priors;  // TUM positions for prior BA; empty: none.
+  std::filesystem::path locations;  // CSV id,name,x,y,z (world); empty: none.
+  // Scratch folder for COLMAP (database, mapper output and log); empty: a
+  // fresh folder under the system temp dir, removed afterwards.
+  std::filesystem::path work_dir;
+  bool keep_work_dir = false;  // Keep the scratch folder (debugging).
+  // Keep each selected grey frame in BuildResult::images (for benchmarks).
+  bool keep_images = false;
+
+  FrameSelectionOptions selection;
+  SiftOptions sift;
+  MatchingOptions matching;
+  MapperOptions mapper;
+  PriorBundleOptions prior_bundle;
+  AlignmentOptions alignment;
+  CompressionOptions compression;
+
+  void Check() const;
+};
+
+// Per-stage wall seconds, in pipeline order.
+using StageTimes = std::vector<std::pair<std::string, double>>;
+
+struct BuildResult {
+  Model model;
+  std::string manifest_name;
+  FrameSelection selection;
+  std::vector<int> selected_frames;   // Frame indices, ascending.
+  std::map<int, double> frame_times;  // Selected frame -> seconds.
+  std::map<int, Image> images;        // Only with keep_images.
+  int frames_read = 0;
+  int registered_frames = 0;
+  int matched_pairs = 0;
+  int verified_pairs = 0;
+  ReconstructionStats reconstruction_stats;  // As mapped (before compression).
+  bool priors_used = false;
+  PriorBundleResult prior_bundle;  // Its reconstruction is cleared.
+  AlignmentResult alignment;
+  CompressionResult compression;  // Its point/descriptor arrays are moved out.
+  StageTimes stages_s;
+  double total_s = 0.0;
+};
+
+// Manifest -> frame selection -> SIFT (on the pool) -> matching -> COLMAP
+// mapper -> priors BA (optional) -> alignment -> compression -> Model. Bad
+// input (no readable frames, every frame rejected, COLMAP missing or failing,
+// no reconstruction, an alignment that fails) throws vl::Error with a one-line
+// reason; bad files throw FileError, bad options ConfigError.
+BuildResult BuildModel(const BuildOptions& options, ThreadPool* pool,
+                       const ProgressCallback& progress = {});
+
+// The report of SPEC.md (selected_frames, registered_frames, points,
+// descriptors, model_bytes, alignment {method, rms_m}, stages_s) plus the
+// storage table, skipped-frame counts, registered ratio, mean track length,
+// reprojection error, observation histogram and priors. JSON text.
+std::string BuildReportJson(const BuildResult& result,
+                            const BuildOptions& options, long model_bytes);
+
+// Named locations: CSV with header `id,name,x,y,z` (world metres). Throws
+// FileError naming the file and line.
+std::vector<NamedLocation> ReadLocations(const std::filesystem::path& path);
+
+// Camera centres of a reconstruction's images, with the frames' times.
+std::vector<TimedCentre> CameraCentres(
+    const Reconstruction& reconstruction,
+    const std::map<int, double>& frame_times);
+
+}  // namespace vl
