@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include "localizer/base/thread_pool.h"
 #include "localizer/dataset/manifest.h"
 
 namespace vl::synth {
@@ -16,12 +17,21 @@ namespace vl::synth {
 
 enum class WorldType { kStreet, kCafe };
 
+// A small high-contrast target for rendering tests: a white disc of radius
+// `radius_m` centred on a black square of side 6 * radius_m.
+struct TestMarker {
+  Eigen::Vector3d position;                // Disc centre, world metres.
+  Eigen::Vector3d normal{0.0, -1.0, 0.0};  // Facing direction, unit.
+  double radius_m = 0.05;                  // Disc radius, metres.
+};
+
 struct WorldOptions {
   WorldType type = WorldType::kStreet;
-  uint64_t seed = 1;          // Everything procedural derives from it.
-  double length_m = 60.0;     // Street length, or cafe room length (metres).
-  double texel_m = 0.01;      // Texture resolution at mip level 0 (metres/texel).
-  void Check() const;         // Throws ConfigError.
+  uint64_t seed = 1;       // Everything procedural derives from it.
+  double length_m = 60.0;  // Street length, or cafe room length (metres).
+  double texel_m = 0.01;   // Texture resolution at mip level 0 (metres/texel).
+  std::vector<TestMarker> markers;  // Extra test targets (normally none).
+  void Check() const;               // Throws ConfigError.
 };
 
 // A named point used by the annotation tools.
@@ -48,7 +58,11 @@ struct World {
   std::shared_ptr<const Scene> scene;
 };
 
-World MakeWorld(const WorldOptions& options);
+// Texture synthesis runs on `pool` when given (deterministic either way).
+World MakeWorld(const WorldOptions& options, ThreadPool* pool = nullptr);
+
+// Bytes held by the world's textures and surfaces.
+std::size_t WorldBytes(const World& world);
 
 // Parses "street" / "cafe"; throws UsageError listing the worlds otherwise.
 WorldType ParseWorldType(const std::string& name);

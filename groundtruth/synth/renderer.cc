@@ -1,0 +1,636 @@
+#include "groundtruth/synth/renderer.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <vector>
+
+#include "groundtruth/synth/scene.h"
+#include "localizer/base/error.h"
+
+namespace vl::synth {
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+using Eigen::Vector3f;
+
+constexpr float kNear = 0.05f;  // Near clipping distance, metres.
+constexpr int kBandRows = 8;    // Rows per parallel task.
+constexpr int kMaxAniso = 8;    // Most footprint samples per pixel.
+
+// Internal (supersampled) intrinsics and the undistorted ray of every pixel.
+struct Rays {
+  int width = 0, height = 0;
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+  bool separable = true;      // Pinhole: x depends on the column only.
+  std::vector<float> xs, ys;  // Separable normalised coordinates.
+  std::vector<float> xy;      // Per pixel (x, y) when distorted.
+  const Camera* camera = nullptr;
+  double max_r2 = 0;  // Largest squared normalised radius inside the image.
+
+  void At(int x, int y, float* xn, float* yn) const {
+    if (separable) {
+      *xn = xs[x];
+      *yn = ys[y];
+    } else {
+      const std::size_t i = 2 * (static_cast<std::size_t>(y) * width + x);
+      *xn = xy[i];
+      *yn = xy[i + 1];
+    }
+  }
+};
+
+Eigen::Vector2d Distort(const Camera& c, double x, double y) {
+  const double r2 = x * x + y * y;
+  const double radial = 1 + r2 * (c.k1 + r2 * (c.k2 + r2 * c.k3));
+  return {x * radial + 2 * c.p1 * x * y + c.p2 * (r2 + 2 * x * x),
+          y * radial + c.p1 * (r2 + 2 * y * y) + 2 * c.p2 * x * y};
+}
+
+bool HasDistortion(const Camera& c) {
+  return c.model == Camera::Model::kOpenCV &&
+         (c.k1 != 0 || c.k2 != 0 || c.p1 != 0 || c.p2 != 0 || c.k3 != 0);
+}
+
+void ForRange(ThreadPool* pool, int n,
+              const std::function<void(std::size_t)>& body) {
+  if (pool != nullptr) {
+    pool->ParallelFor(0, n, body);
+  } else {
+    for (int i = 0; i < n; ++i) body(i);
+  }
+}
+
+Rays MakeRays(const Camera& camera, int s, ThreadPool* pool) {
+  Rays r;
+  r.camera = &camera;
+  r.width = camera.width * s;
+  r.height = camera.height * s;
+  r.fx = camera.fx * s;
+  r.fy = camera.fy * s;
+  r.cx = (camera.cx + 0.5) * s - 0.5;
+  r.cy = (camera.cy + 0.5) * s - 0.5;
+  r.separable = !HasDistortion(camera);
+  if (r.separable) {
+    r.xs.resize(r.width);
+    r.ys.resize(r.height);
+    for (int x = 0; x < r.width; ++x)
+      r.xs[x] = static_cast<float>((x - r.cx) / r.fx);
+    for (int y = 0; y < r.height; ++y)
+      r.ys[y] = static_cast<float>((y - r.cy) / r.fy);
+    const double ax = std::max(r.cx, r.width - 1 - r.cx) / r.fx;
+    const double ay = std::max(r.cy, r.height - 1 - r.cy) / r.fy;
+    r.max_r2 = ax * ax + ay * ay;
+    return r;
+  }
+  r.xy.resize(2 * static_cast<std::size_t>(r.width) * r.height);
+  std::vector<double> row_r2(r.height, 0.0);
+  ForRange(pool, r.height, [&](std::size_t y) {
+    for (int x = 0; x < r.width; ++x) {
+      // Distorted normalised target; Newton-free fixed point as OpenCV does.
+      const double xd = (x - r.cx) / r.fx,
+                   yd = (static_cast<int>(y) - r.cy) / r.fy;
+      double xu = xd, yu = yd;
+      for (int it = 0; it < 20; ++it) {
+        const Eigen::Vector2d d = Distort(camera, xu, yu);
+        xu -= d.x() - xd;
+        yu -= d.y() - yd;
+      }
+      const std::size_t i = 2 * (y * r.width + x);
+      r.xy[i] = static_cast<float>(xu);
+      r.xy[i + 1] = static_cast<float>(yu);
+      row_r2[y] = std::max(row_r2[y], xu * xu + yu * yu);
+    }
+  });
+  r.max_r2 = *std::max_element(row_r2.begin(), row_r2.end());
+  return r;
+}
+
+// A surface set up for one frame: plane and axes in camera coordinates, so
+// that for the pixel ray d = (xn, yn, 1): depth t = c / (n . d), hit point
+// t * d, texture coordinates u = t (U . d) - u0, v = t (V . d) - v0.
+struct Prepared {
+  int index = 0;
+  Vector3f n, U, V;
+  float c = 0, u0 = 0, v0 = 0;
+  float size_u = 0, size_v = 0;
+  int x0 = 0, x1 = -1, y0 = 0, y1 = -1;  // Inclusive pixel bounds.
+};
+
+bool Active(Content content, bool alternate) {
+  return content == Content::kAlways ||
+         (content == Content::kAlternateOnly) == alternate;
+}
+
+// Pixel bounds of a surface: its outline clipped at the near plane and
+// projected (sampled densely along the edges when the lens distorts).
+bool Bounds(const Rays& rays, const std::array<Vector3d, 4>& corners_cam,
+            Prepared* p) {
+  std::vector<Vector3d> poly;
+  for (int i = 0; i < 4; ++i) {
+    const Vector3d& a = corners_cam[i];
+    const Vector3d& b = corners_cam[(i + 1) % 4];
+    const bool ain = a.z() >= kNear, bin = b.z() >= kNear;
+    if (ain) poly.push_back(a);
+    if (ain != bin)
+      poly.push_back(a + (b - a) * ((kNear - a.z()) / (b.z() - a.z())));
+  }
+  if (poly.empty()) return false;
+  double minx = 1e30, maxx = -1e30, miny = 1e30, maxy = -1e30;
+  bool full = false;
+  const bool distorted = !rays.separable;
+  const int steps = distorted ? 16 : 1;
+  for (std::size_t i = 0; i < poly.size() && !full; ++i) {
+    const Vector3d& a = poly[i];
+    const Vector3d& b = poly[(i + 1) % poly.size()];
+    for (int k = 0; k < steps; ++k) {
+      const Vector3d q = a + (b - a) * (static_cast<double>(k) / steps);
+      double x = q.x() / q.z(), y = q.y() / q.z();
+      if (distorted) {
+        if (x * x + y * y > 1.5 * rays.max_r2) {
+          full = true;
+          break;
+        }
+        const Eigen::Vector2d d = Distort(*rays.camera, x, y);
+        x = d.x();
+        y = d.y();
+      }
+      const double px = rays.fx * x + rays.cx, py = rays.fy * y + rays.cy;
+      minx = std::min(minx, px);
+      maxx = std::max(maxx, px);
+      miny = std::min(miny, py);
+      maxy = std::max(maxy, py);
+    }
+  }
+  if (full) {
+    p->x0 = 0;
+    p->y0 = 0;
+    p->x1 = rays.width - 1;
+    p->y1 = rays.height - 1;
+    return true;
+  }
+  p->x0 = std::max(0, static_cast<int>(std::floor(minx)) - 1);
+  p->y0 = std::max(0, static_cast<int>(std::floor(miny)) - 1);
+  p->x1 = std::min(rays.width - 1, static_cast<int>(std::ceil(maxx)) + 1);
+  p->y1 = std::min(rays.height - 1, static_cast<int>(std::ceil(maxy)) + 1);
+  return p->x0 <= p->x1 && p->y0 <= p->y1;
+}
+
+// Bilinear fetch at level texel coordinates (texel centres at i + 0.5).
+inline void Bilinear(const Texture::Level& l, float tu, float tv, float* out) {
+  const float x = tu - 0.5f, y = tv - 0.5f;
+  const float fx0 = std::floor(x), fy0 = std::floor(y);
+  const float ax = x - fx0, ay = y - fy0;
+  const int xi = static_cast<int>(fx0), yi = static_cast<int>(fy0);
+  const int xa = std::clamp(xi, 0, l.width - 1),
+            xb = std::clamp(xi + 1, 0, l.width - 1);
+  const int ya = std::clamp(yi, 0, l.height - 1),
+            yb = std::clamp(yi + 1, 0, l.height - 1);
+  const uint8_t* r0 = l.bgr.data() + static_cast<std::size_t>(ya) * l.width * 3;
+  const uint8_t* r1 = l.bgr.data() + static_cast<std::size_t>(yb) * l.width * 3;
+  const float w00 = (1 - ax) * (1 - ay), w10 = ax * (1 - ay),
+              w01 = (1 - ax) * ay, w11 = ax * ay;
+  for (int c = 0; c < 3; ++c) {
+    out[c] += w00 * r0[xa * 3 + c] + w10 * r0[xb * 3 + c] +
+              w01 * r1[xa * 3 + c] + w11 * r1[xb * 3 + c];
+  }
+}
+
+// Anisotropic trilinear filtering over the pixel footprint, given the
+// level-0 texel coordinates and their derivatives per pixel. BGR in [0, 255].
+void SampleTexture(const Texture& t, float tu, float tv, float dudx, float dvdx,
+                   float dudy, float dvdy, float* out) {
+  out[0] = out[1] = out[2] = 0;
+  const float lx = std::sqrt(dudx * dudx + dvdx * dvdx);
+  const float ly = std::sqrt(dudy * dudy + dvdy * dvdy);
+  float major = lx, mu = dudx, mv = dvdx;
+  float minor = ly;
+  if (ly > lx) {
+    major = ly;
+    mu = dudy;
+    mv = dvdy;
+    minor = lx;
+  }
+  int n = 1;
+  if (major > 1.0f) {
+    n = std::clamp(static_cast<int>(std::ceil(major / std::max(minor, 1e-3f))),
+                   1, kMaxAniso);
+  }
+  const float width = std::max(major / n, minor);
+  const float lod = width > 1.0f ? std::log2(width) : 0.0f;
+  const int last = static_cast<int>(t.levels.size()) - 1;
+  int l0 = std::min(static_cast<int>(lod), last);
+  float frac = std::min(lod - l0, 1.0f);
+  if (l0 == last) frac = 0;
+  const Texture::Level& a = t.levels[l0];
+  const float sa_u = static_cast<float>(a.width) / t.levels[0].width;
+  const float sa_v = static_cast<float>(a.height) / t.levels[0].height;
+  const float wa = (1 - frac) / n;
+  float acc_a[3] = {0, 0, 0}, acc_b[3] = {0, 0, 0};
+  for (int i = 0; i < n; ++i) {
+    const float s = (i + 0.5f) / n - 0.5f;
+    const float u = tu + s * mu, v = tv + s * mv;
+    Bilinear(a, u * sa_u, v * sa_v, acc_a);
+    if (frac > 0.02f) {
+      const Texture::Level& b = t.levels[l0 + 1];
+      Bilinear(b, u * b.width / t.levels[0].width,
+               v * b.height / t.levels[0].height, acc_b);
+    }
+  }
+  const float wb = frac / n;
+  for (int c = 0; c < 3; ++c) out[c] = acc_a[c] * wa + acc_b[c] * wb;
+}
+
+// Light colour of a black body at `kelvin`, relative to 6500 K (BGR gains).
+Vector3f WhiteBalance(double kelvin) {
+  auto rgb = [](double k) {
+    const double t = k / 100.0;
+    double r, g, b;
+    if (t <= 66) {
+      r = 255;
+      g = 99.4708025861 * std::log(t) - 161.1195681661;
+      b = t <= 19 ? 0 : 138.5177312231 * std::log(t - 10) - 305.0447927307;
+    } else {
+      r = 329.698727446 * std::pow(t - 60, -0.1332047592);
+      g = 288.1221695283 * std::pow(t - 60, -0.0755148492);
+      b = 255;
+    }
+    auto c = [](double v) { return std::clamp(v, 1.0, 255.0) / 255.0; };
+    return Vector3d(c(b), c(g), c(r));
+  };
+  const Vector3d ref = rgb(6500.0), v = rgb(kelvin);
+  Vector3d gains = v.cwiseQuotient(ref);
+  gains = gains.array().square();  // Gains on linear light.
+  return gains.cast<float>();
+}
+
+uint64_t Hash(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+// Two standard normal numbers from a counter, independent of thread order.
+void Gaussian2(uint64_t key, float* a, float* b) {
+  const uint64_t h = Hash(key);
+  const double u1 = (static_cast<double>(h >> 40) + 0.5) / 16777216.0;
+  const double u2 = (static_cast<double>(h & 0xffffff) + 0.5) / 16777216.0;
+  const double r = std::sqrt(-2.0 * std::log(u1));
+  *a = static_cast<float>(r * std::cos(2 * M_PI * u2));
+  *b = static_cast<float>(r * std::sin(2 * M_PI * u2));
+}
+
+struct FrameContext {
+  const Scene* scene = nullptr;
+  const Rays* rays = nullptr;
+  Matrix3d world_from_cam_r;
+  Vector3d center;
+  Vector3d sun;
+  bool alternate = false;
+  std::vector<const ShadowBox*> boxes;
+};
+
+bool InSunShadow(const FrameContext& f, const Vector3d& p, const Vector3d& n) {
+  const Vector3d& s = f.sun;
+  if (s.z() <= 0) return true;
+  for (const CanyonSide& side : f.scene->canyon) {
+    const double sy = s.y() * side.outward;
+    const double gap =
+        (side.y - p.y()) * side.outward;  // > 0: in front of the facade.
+    if (sy <= 1e-9 || gap <= 1e-3) continue;
+    const double lambda = gap / sy;
+    const Vector3d q = p + lambda * s;
+    for (const Vector3d& span : side.spans) {
+      if (q.x() >= span.x() && q.x() < span.y()) {
+        if (q.z() < span.z()) return true;
+        break;
+      }
+    }
+  }
+  const Vector3d o = p + 1e-3 * n;
+  for (const ShadowBox* b : f.boxes) {
+    double t0 = 1e-4, t1 = 1e30;
+    bool hit = true;
+    for (int k = 0; k < 3 && hit; ++k) {
+      if (std::abs(s[k]) < 1e-12) {
+        hit = o[k] >= b->min[k] && o[k] <= b->max[k];
+      } else {
+        double ta = (b->min[k] - o[k]) / s[k], tb = (b->max[k] - o[k]) / s[k];
+        if (ta > tb) std::swap(ta, tb);
+        t0 = std::max(t0, ta);
+        t1 = std::min(t1, tb);
+        hit = t0 <= t1;
+      }
+    }
+    if (hit) return true;
+  }
+  return false;
+}
+
+// Rasterises and shades rows [y0, y1) into linear BGR and depth.
+void RenderBand(const FrameContext& f, const std::vector<Prepared>& prepared,
+                int y0, int y1, float* linear, float* depth, int* ids,
+                float* us, float* vs) {
+  const Rays& r = *f.rays;
+  const int w = r.width;
+  for (const Prepared& p : prepared) {
+    const int ya = std::max(y0, p.y0), yb = std::min(y1 - 1, p.y1);
+    for (int y = ya; y <= yb; ++y) {
+      for (int x = p.x0; x <= p.x1; ++x) {
+        float xn, yn;
+        r.At(x, y, &xn, &yn);
+        const float den = p.n.x() * xn + p.n.y() * yn + p.n.z();
+        if (std::abs(den) < 1e-9f) continue;
+        const float t = p.c / den;
+        const std::size_t i = static_cast<std::size_t>(y) * w + x;
+        if (t < kNear || t >= depth[i]) continue;
+        const float u = t * (p.U.x() * xn + p.U.y() * yn + p.U.z()) - p.u0;
+        const float tol = 2e-4f * t;
+        if (u < -tol || u > p.size_u + tol) continue;
+        const float v = t * (p.V.x() * xn + p.V.y() * yn + p.V.z()) - p.v0;
+        if (v < -tol || v > p.size_v + tol) continue;
+        depth[i] = t;
+        ids[i] = static_cast<int>(&p - prepared.data());
+        us[i] = u;
+        vs[i] = v;
+      }
+    }
+  }
+  const Scene& scene = *f.scene;
+  const Matrix3d& R = f.world_from_cam_r;
+  for (int y = y0; y < y1; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      float* out = linear + 3 * i;
+      float xn, yn;
+      r.At(x, y, &xn, &yn);
+      if (ids[i] < 0) {
+        const Vector3d dir = R * Vector3d(xn, yn, 1.0);
+        const float e = static_cast<float>(
+            std::clamp(dir.z() / dir.norm() * 2.5, 0.0, 1.0));
+        const Vector3f sky =
+            scene.outdoor
+                ? Vector3f(scene.sky_horizon * (1 - e) + scene.sky_top * e)
+                : Vector3f(0.02f, 0.02f, 0.02f);
+        out[0] = sky.x();
+        out[1] = sky.y();
+        out[2] = sky.z();
+        continue;
+      }
+      const Prepared& p = prepared[ids[i]];
+      const Surface& s = scene.surfaces[p.index];
+      const Texture& tex = *scene.textures[s.texture];
+      const float t = depth[i];
+      const float den = p.n.x() * xn + p.n.y() * yn + p.n.z();
+      // Footprint: derivative of the hit point per pixel step.
+      const Vector3f d(xn, yn, 1.0f);
+      const Vector3f dpx = (t / static_cast<float>(r.fx)) *
+                           (Vector3f::UnitX() - d * (p.n.x() / den));
+      const Vector3f dpy = (t / static_cast<float>(r.fy)) *
+                           (Vector3f::UnitY() - d * (p.n.y() / den));
+      const float su = tex.levels[0].width / p.size_u,
+                  sv = tex.levels[0].height / p.size_v;
+      float albedo[3];
+      SampleTexture(tex, us[i] * su, vs[i] * sv, p.U.dot(dpx) * su,
+                    p.V.dot(dpx) * sv, p.U.dot(dpy) * su, p.V.dot(dpy) * sv,
+                    albedo);
+      // Normal facing the camera, in the world.
+      Vector3d n = s.Normal();
+      if (den > 0) n = -n;
+      const Vector3d pw = f.center + R * (Vector3d(xn, yn, 1.0) * t);
+      double irradiance = s.emission;
+      if (scene.outdoor) {
+        irradiance += scene.ambient * (0.75 + 0.25 * n.z());
+        const double cos_sun = n.dot(f.sun);
+        if (cos_sun > 0 && !InSunShadow(f, pw, n))
+          irradiance += scene.sun * cos_sun;
+      } else {
+        irradiance += scene.ambient;
+        for (const PointLight& l : scene.lights) {
+          const Vector3d to = l.position - pw;
+          const double d2 = to.squaredNorm() + 0.3;
+          const double c = n.dot(to);
+          if (c > 0) irradiance += l.power * c / (d2 * std::sqrt(d2));
+        }
+      }
+      const float e = static_cast<float>(irradiance) / (255.0f * 255.0f);
+      for (int c = 0; c < 3; ++c) out[c] = albedo[c] * albedo[c] * e;
+    }
+  }
+}
+
+}  // namespace
+
+void RenderOptions::Check() const {
+  CheckOption(supersample >= 1 && supersample <= 4,
+              "render supersample must be in [1, 4]");
+  CheckOption(
+      std::isfinite(noise_sigma) && noise_sigma >= 0 && noise_sigma < 100,
+      "render noise_sigma must be in [0, 100) DN");
+  CheckOption(std::isfinite(shot_noise) && shot_noise >= 0 && shot_noise < 10,
+              "render shot_noise must be in [0, 10) DN");
+  CheckOption(
+      std::isfinite(motion_blur) && motion_blur >= 0 && motion_blur <= 1,
+      "render motion_blur must be in [0, 1]");
+}
+
+Renderer::Renderer(const World& world, const RenderOptions& options)
+    : world_(world), options_(options) {
+  options_.Check();
+  CheckOption(world_.scene != nullptr,
+              "renderer needs a world made by MakeWorld");
+}
+
+Image Renderer::Render(const Camera& camera, const Rigid3d& world_from_cam,
+                       const Rigid3d& world_from_cam_shutter_open,
+                       const Rigid3d& world_from_cam_shutter_close,
+                       const Appearance& appearance, uint64_t noise_seed,
+                       ThreadPool* pool) const {
+  CheckOption(
+      camera.width > 0 && camera.height > 0 && camera.fx > 0 && camera.fy > 0,
+      "renderer needs a camera with positive size and focal lengths");
+  CheckOption(appearance.gain > 0 && appearance.gamma > 0 &&
+                  appearance.color_temperature_k > 1000,
+              "appearance gain and gamma must be positive, colour temperature "
+              "> 1000 K");
+  const Scene& scene = *world_.scene;
+  const int ss = options_.supersample;
+  const Rays rays = MakeRays(camera, ss, pool);
+  const int w = rays.width, h = rays.height;
+
+  FrameContext f;
+  f.scene = &scene;
+  f.rays = &rays;
+  f.world_from_cam_r = world_from_cam.RotationMatrix();
+  f.center = world_from_cam.translation;
+  f.sun = appearance.sun_direction.normalized();
+  f.alternate = appearance.alternate_content;
+  for (const ShadowBox& b : scene.shadow_boxes) {
+    if (Active(b.content, f.alternate)) f.boxes.push_back(&b);
+  }
+
+  // Surfaces in camera coordinates with their pixel bounds.
+  const Matrix3d cam_r = f.world_from_cam_r.transpose();
+  const Vector3d cam_t = -(cam_r * f.center);
+  std::vector<Prepared> prepared;
+  prepared.reserve(scene.surfaces.size());
+  for (std::size_t k = 0; k < scene.surfaces.size(); ++k) {
+    const Surface& s = scene.surfaces[k];
+    if (!Active(s.content, f.alternate)) continue;
+    const Vector3d o = cam_r * s.origin + cam_t;
+    const Vector3d u = cam_r * s.axis_u, v = cam_r * s.axis_v;
+    const std::array<Vector3d, 4> corners = {
+        o, o + u * s.size_u, o + u * s.size_u + v * s.size_v, o + v * s.size_v};
+    Prepared p;
+    if (!Bounds(rays, corners, &p)) continue;
+    const Vector3d n = u.cross(v);
+    p.index = static_cast<int>(k);
+    p.n = n.cast<float>();
+    p.c = static_cast<float>(n.dot(o));
+    p.U = u.cast<float>();
+    p.V = v.cast<float>();
+    p.u0 = static_cast<float>(u.dot(o));
+    p.v0 = static_cast<float>(v.dot(o));
+    p.size_u = static_cast<float>(s.size_u);
+    p.size_v = static_cast<float>(s.size_v);
+    prepared.push_back(p);
+  }
+
+  const std::size_t n_px = static_cast<std::size_t>(w) * h;
+  std::vector<float> linear(3 * n_px),
+      depth(n_px, std::numeric_limits<float>::infinity());
+  std::vector<int> ids(n_px, -1);
+  std::vector<float> us(n_px), vs(n_px);
+  const int bands = (h + kBandRows - 1) / kBandRows;
+  ForRange(pool, bands, [&](std::size_t b) {
+    const int y0 = static_cast<int>(b) * kBandRows;
+    RenderBand(f, prepared, y0, std::min(h, y0 + kBandRows), linear.data(),
+               depth.data(), ids.data(), us.data(), vs.data());
+  });
+
+  // Motion blur: each pixel averages the image along the path its scene
+  // point travels between the shutter poses (from its depth).
+  const double blur = options_.motion_blur;
+  const Matrix3d open_r =
+      world_from_cam_shutter_open.RotationMatrix().transpose();
+  const Matrix3d close_r =
+      world_from_cam_shutter_close.RotationMatrix().transpose();
+  const Vector3d open_c = world_from_cam_shutter_open.translation;
+  const Vector3d close_c = world_from_cam_shutter_close.translation;
+  const bool moving =
+      blur > 0 && ((open_c - close_c).norm() > 1e-9 ||
+                   world_from_cam_shutter_open.rotation.angularDistance(
+                       world_from_cam_shutter_close.rotation) > 1e-9);
+
+  const Vector3f wb = WhiteBalance(appearance.color_temperature_k) *
+                      static_cast<float>(appearance.gain);
+  // Display encoding: gamma 2 (the inverse of the texture decoding), then
+  // the appearance's extra gamma.
+  const bool extra_gamma = appearance.gamma != 1.0;
+  const float inv_extra_gamma = static_cast<float>(1.0 / appearance.gamma);
+  const int out_w = camera.width, out_h = camera.height;
+  Image image(out_w, out_h, 3);
+  const float read2 =
+      static_cast<float>(options_.noise_sigma * options_.noise_sigma);
+  const float shot = static_cast<float>(options_.shot_noise);
+
+  auto sample_linear = [&](float x, float y, float* acc) {
+    x = std::clamp(x, 0.0f, static_cast<float>(w - 1));
+    y = std::clamp(y, 0.0f, static_cast<float>(h - 1));
+    const int xi = std::min(static_cast<int>(x), w - 2 < 0 ? 0 : w - 2);
+    const int yi = std::min(static_cast<int>(y), h - 2 < 0 ? 0 : h - 2);
+    const float ax = std::min(x - xi, 1.0f), ay = std::min(y - yi, 1.0f);
+    const int xj = std::min(xi + 1, w - 1), yj = std::min(yi + 1, h - 1);
+    const float* p00 = &linear[3 * (static_cast<std::size_t>(yi) * w + xi)];
+    const float* p10 = &linear[3 * (static_cast<std::size_t>(yi) * w + xj)];
+    const float* p01 = &linear[3 * (static_cast<std::size_t>(yj) * w + xi)];
+    const float* p11 = &linear[3 * (static_cast<std::size_t>(yj) * w + xj)];
+    for (int c = 0; c < 3; ++c) {
+      acc[c] += (1 - ax) * (1 - ay) * p00[c] + ax * (1 - ay) * p10[c] +
+                (1 - ax) * ay * p01[c] + ax * ay * p11[c];
+    }
+  };
+  auto blurred = [&](int x, int y, float* out) {
+    const std::size_t i = static_cast<std::size_t>(y) * w + x;
+    if (!moving) {
+      for (int c = 0; c < 3; ++c) out[c] = linear[3 * i + c];
+      return;
+    }
+    float xn, yn;
+    rays.At(x, y, &xn, &yn);
+    const Vector3d ray = f.world_from_cam_r * Vector3d(xn, yn, 1.0);
+    const bool far = !std::isfinite(depth[i]);
+    const Vector3d pw = far ? ray : Vector3d(f.center + ray * depth[i]);
+    auto project = [&](const Matrix3d& r, const Vector3d& c,
+                       Eigen::Vector2d* px) {
+      const Vector3d q = far ? Vector3d(r * pw) : Vector3d(r * (pw - c));
+      if (q.z() < kNear) return false;
+      *px = {rays.fx * q.x() / q.z() + rays.cx,
+             rays.fy * q.y() / q.z() + rays.cy};
+      return true;
+    };
+    Eigen::Vector2d a, b;
+    const Eigen::Vector2d mid(rays.fx * xn + rays.cx, rays.fy * yn + rays.cy);
+    if (!project(open_r, open_c, &a) || !project(close_r, close_c, &b)) {
+      for (int c = 0; c < 3; ++c) out[c] = linear[3 * i + c];
+      return;
+    }
+    a = (a - mid) * blur;
+    b = (b - mid) * blur;
+    const double len = (b - a).norm();
+    if (len < 0.3) {
+      for (int c = 0; c < 3; ++c) out[c] = linear[3 * i + c];
+      return;
+    }
+    const int n = std::clamp(static_cast<int>(std::ceil(len * 1.5)), 2, 24);
+    out[0] = out[1] = out[2] = 0;
+    for (int k = 0; k < n; ++k) {
+      const Eigen::Vector2d o = a + (b - a) * ((k + 0.5) / n);
+      sample_linear(static_cast<float>(x + o.x()),
+                    static_cast<float>(y + o.y()), out);
+    }
+    for (int c = 0; c < 3; ++c) out[c] /= n;
+  };
+
+  const int out_bands = (out_h + kBandRows - 1) / kBandRows;
+  const float inv_ss2 = 1.0f / (ss * ss);
+  ForRange(pool, out_bands, [&](std::size_t band) {
+    const int y0 = static_cast<int>(band) * kBandRows,
+              y1 = std::min(out_h, y0 + kBandRows);
+    for (int y = y0; y < y1; ++y) {
+      uint8_t* row = image.row(y);
+      for (int x = 0; x < out_w; ++x) {
+        float acc[3] = {0, 0, 0};
+        for (int sy = 0; sy < ss; ++sy) {
+          for (int sx = 0; sx < ss; ++sx) {
+            float v[3];
+            blurred(x * ss + sx, y * ss + sy, v);
+            for (int c = 0; c < 3; ++c) acc[c] += v[c];
+          }
+        }
+        const uint64_t key =
+            Hash(noise_seed) + static_cast<uint64_t>(y) * out_w + x;
+        float g[4];
+        Gaussian2(key * 2, &g[0], &g[1]);
+        Gaussian2(key * 2 + 1, &g[2], &g[3]);
+        for (int c = 0; c < 3; ++c) {
+          const float lin = std::max(0.0f, acc[c] * inv_ss2 * wb[c]);
+          float display = std::sqrt(lin);
+          if (extra_gamma) display = std::pow(display, inv_extra_gamma);
+          const float dn = 255.0f * std::min(1.0f, display);
+          const float sigma = std::sqrt(read2 + shot * dn);
+          const float value = dn + sigma * g[c];
+          row[3 * x + c] =
+              static_cast<uint8_t>(std::clamp(std::lround(value), 0L, 255L));
+        }
+      }
+    }
+  });
+  return image;
+}
+
+}  // namespace vl::synth

@@ -1,0 +1,96 @@
+// Rendering speed of the synthetic street at 1280x720 and the SIFT keypoints
+// per frame (OpenCV defaults), as Google Benchmark counters.
+
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <memory>
+#include <string>
+
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "groundtruth/synth/renderer.h"
+#include "groundtruth/synth/world.h"
+#include "localizer/base/opencv_interop.h"
+#include "localizer/geometry/camera.h"
+
+namespace vl::synth {
+namespace {
+
+Rigid3d Walker(double x, double y, double yaw) {
+  const Eigen::Vector3d z(std::cos(yaw), std::sin(yaw), -0.06);
+  const Eigen::Vector3d xr = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d yd = z.normalized().cross(xr);
+  Eigen::Matrix3d r;
+  r << xr, yd, z.normalized();
+  return Rigid3d(r, Eigen::Vector3d(x, y, 1.6));
+}
+
+const World& Street(WorldType type) {
+  static ThreadPool pool(2);
+  static std::unique_ptr<World> worlds[2];
+  const int i = type == WorldType::kStreet ? 0 : 1;
+  if (!worlds[i]) {
+    WorldOptions o;
+    o.type = type;
+    o.length_m = type == WorldType::kStreet ? 60.0 : 20.0;
+    worlds[i] = std::make_unique<World>(MakeWorld(o, &pool));
+  }
+  return *worlds[i];
+}
+
+void BM_Render(benchmark::State& state) {
+  const WorldType type =
+      state.range(0) == 0 ? WorldType::kStreet : WorldType::kCafe;
+  const World& world = Street(type);
+  ThreadPool pool(static_cast<int>(state.range(1)));
+  const Camera camera =
+      Camera::Pinhole(1280, 720, 1000.0, 1000.0, 639.5, 359.5);
+  const Renderer renderer(world, RenderOptions());
+  const double y = type == WorldType::kStreet ? -5.0 : -0.3;
+  int frame = 0;
+  double keypoints = 0;
+  int sift_frames = 0;
+  cv::Ptr<cv::SIFT> sift = cv::SIFT::create();
+  for (auto _ : state) {
+    const double x = 3.0 + 0.05 * (frame % 300);
+    const Rigid3d pose = Walker(x, y, 0.15 * std::sin(frame * 0.05));
+    const Rigid3d open = Walker(x - 0.012, y, 0.15 * std::sin(frame * 0.05));
+    const Rigid3d close = Walker(x + 0.012, y, 0.15 * std::sin(frame * 0.05));
+    Image image =
+        renderer.Render(camera, pose, open, close, Appearance(), frame, &pool);
+    benchmark::DoNotOptimize(image.data());
+    if (frame % 10 == 0) {
+      state.PauseTiming();
+      std::vector<cv::KeyPoint> kp;
+      cv::Mat grey;
+      cv::cvtColor(AsMat(image), grey, cv::COLOR_BGR2GRAY);
+      sift->detect(grey, kp);
+      keypoints += kp.size();
+      ++sift_frames;
+      if (const char* dir = std::getenv("VL_BENCH_FRAMES");
+          dir != nullptr && frame == 0) {
+        cv::imwrite(std::string(dir) + "/" + world.name + ".png", AsMat(image));
+      }
+      state.ResumeTiming();
+    }
+    ++frame;
+  }
+  state.counters["fps"] =
+      benchmark::Counter(frame, benchmark::Counter::kIsRate);
+  state.counters["sift_keypoints"] =
+      sift_frames > 0 ? keypoints / sift_frames : 0.0;
+  state.counters["world_MB"] = WorldBytes(world) / 1e6;
+}
+
+BENCHMARK(BM_Render)
+    ->ArgsProduct({{0, 1}, {1, 2}})
+    ->ArgNames({"cafe", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(3.0);
+
+}  // namespace
+}  // namespace vl::synth
