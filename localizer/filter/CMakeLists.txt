@@ -1,0 +1,3 @@
+vl_library(vl_filter
+  SOURCES pose_filter.cc
+  PUBLIC_LIBS vl_base vl_geometry Eigen3::Eigen)

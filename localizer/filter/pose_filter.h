@@ -1,0 +1,104 @@
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "localizer/geometry/rigid3.h"
+
+namespace vl {
+
+// Euler convention of the filter, stated once:
+//
+//   world_from_cam.rotation = Rz(yaw) * Ry(pitch) * Rx(roll) * body_from_cam
+//
+// where body_from_cam is the fixed axis swap from OpenCV camera axes (x right,
+// y down, z forward) to a vehicle body (x forward, y left, z up). A level
+// camera looking along world +x has roll = pitch = yaw = 0; a forward-looking
+// camera keeps pitch near 0, far from the gimbal-lock at +-90 degrees. Angles
+// are radians; yaw and roll lie in (-pi, pi], pitch in [-pi/2, pi/2].
+Eigen::Vector3d RollPitchYawFromWorldFromCam(
+    const Eigen::Quaterniond& world_from_cam);
+Eigen::Quaterniond WorldFromCamFromRollPitchYaw(
+    const Eigen::Vector3d& roll_pitch_yaw);
+// Wraps an angle into (-pi, pi].
+double WrapAngle(double radians);
+
+struct FilterOptions {
+  // White-jerk process noise (constant-acceleration model), as the spectral
+  // density of the third derivative.
+  double position_jerk_psd = 4.0;  // (m/s^3)^2 per Hz.
+  double angle_jerk_psd = 1.0;     // (rad/s^3)^2 per Hz.
+  double position_sd_m = 0.05;  // Measurement noise of a PnP position, metres.
+  double angle_sd_rad = 0.01;   // Measurement noise of a PnP angle, radians.
+  // Uncertainty of the derivatives when the filter (re)starts from one pose.
+  double initial_velocity_sd = 5.0;       // m/s.
+  double initial_acceleration_sd = 5.0;   // m/s^2.
+  double initial_angular_rate_sd = 1.0;   // rad/s.
+  double initial_angular_accel_sd = 2.0;  // rad/s^2.
+  double gate_sigma = 4.0;  // Mahalanobis gate on a measurement (std devs).
+  int max_consecutive_rejections =
+      5;                     // This many rejections in a row re-initialise.
+  double max_coast_s = 2.0;  // Seconds without an accepted measurement before
+                             // the filter forgets its state (a tracking loss).
+
+  void Check() const;
+};
+
+enum class FilterOutcome {
+  kInitialised,    // First measurement (or first after Reset / a long coast).
+  kAccepted,       // Within the gate; state updated.
+  kRejected,       // Outside the gate; state unchanged.
+  kReinitialised,  // Outside the gate, but the run of rejections reached
+                   // max_consecutive_rejections: restarted from it.
+};
+std::string ToString(FilterOutcome outcome);
+
+struct FilterUpdate {
+  FilterOutcome outcome = FilterOutcome::kInitialised;
+  double mahalanobis = 0.0;  // Std devs of the innovation (0 when initialised).
+};
+
+// Linear Kalman filter over position and roll/pitch/yaw with their first and
+// second derivatives (18 states, constant acceleration), fed with PnP poses.
+class PoseFilter {
+ public:
+  static constexpr int kStates = 18;
+  using State = Eigen::Matrix<double, kStates, 1>;
+  using Covariance = Eigen::Matrix<double, kStates, kStates>;
+
+  explicit PoseFilter(const FilterOptions& options = {});
+
+  bool initialized() const { return initialized_; }
+  // Advances the state by dt seconds (>= 0). Coasting longer than
+  // max_coast_s without an accepted measurement resets the filter.
+  void Predict(double dt);
+  // The pose dt seconds ahead without changing the state: the prediction that
+  // gates correspondences. nullopt while uninitialised.
+  std::optional<Rigid3d> PredictedPose(double dt) const;
+  // The current estimate (world_from_cam); nullopt while uninitialised.
+  std::optional<Rigid3d> Pose() const;
+  // Fuses a measured world_from_cam at the current (predicted) time.
+  FilterUpdate Update(const Rigid3d& world_from_cam);
+  // Forgets the state (tracking loss); the next Update initialises.
+  void Reset();
+
+  // [position, velocity, acceleration, rpy, rpy rates, rpy accelerations].
+  const State& state() const { return x_; }
+  const Covariance& covariance() const { return p_; }
+  int consecutive_rejections() const { return rejections_; }
+
+ private:
+  void Initialise(const Eigen::Matrix<double, 6, 1>& z);
+  void Transition(double dt, State* x, Covariance* p) const;
+
+  FilterOptions options_;
+  bool initialized_ = false;
+  State x_ = State::Zero();
+  Covariance p_ = Covariance::Identity();
+  int rejections_ = 0;
+  double coast_s_ = 0.0;
+};
+
+}  // namespace vl

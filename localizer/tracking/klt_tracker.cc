@@ -1,0 +1,102 @@
+#include "localizer/tracking/klt_tracker.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+
+#include "localizer/base/error.h"
+#include "localizer/base/opencv_interop.h"
+
+namespace vl {
+
+void TrackerOptions::Check() const {
+  CheckOption(window_px >= 5 && window_px % 2 == 1,
+              "tracker window_px must be odd and >= 5");
+  CheckOption(pyramid_levels >= 0 && pyramid_levels <= 8,
+              "tracker pyramid_levels must be in [0, 8]");
+  CheckOption(max_iterations > 0, "tracker max_iterations must be positive");
+  CheckOption(epsilon > 0.0, "tracker epsilon must be positive");
+  CheckOption(forward_backward_px > 0.0,
+              "tracker forward_backward_px must be positive");
+  CheckOption(min_eigenvalue > 0.0, "tracker min_eigenvalue must be positive");
+  CheckOption(border_px >= 0.0, "tracker border_px must be >= 0");
+}
+
+namespace {
+
+cv::Mat Grey(const Image& image) {
+  const cv::Mat mat = AsMat(image);
+  if (mat.channels() == 1) return mat;
+  cv::Mat grey;
+  cv::cvtColor(mat, grey, cv::COLOR_BGR2GRAY);
+  return grey;
+}
+
+bool Inside(const cv::Point2f& p, const cv::Size& size, double border) {
+  return p.x >= border && p.y >= border && p.x <= size.width - 1 - border &&
+         p.y <= size.height - 1 - border;
+}
+
+}  // namespace
+
+TrackResult TrackPoints(const Image& previous, const Image& next,
+                        const std::vector<TrackedPoint>& points,
+                        const TrackerOptions& options) {
+  options.Check();
+  TrackResult result;
+  if (points.empty()) return result;
+  CheckOption(
+      previous.width() == next.width() && previous.height() == next.height(),
+      "TrackPoints: images differ in size");
+  const cv::Mat a = Grey(previous);
+  const cv::Mat b = Grey(next);
+
+  std::vector<cv::Point2f> start;
+  start.reserve(points.size());
+  for (const TrackedPoint& p : points) {
+    start.emplace_back(static_cast<float>(p.xy.x()),
+                       static_cast<float>(p.xy.y()));
+  }
+  const cv::Size window(options.window_px, options.window_px);
+  const cv::TermCriteria criteria(
+      cv::TermCriteria::COUNT | cv::TermCriteria::EPS, options.max_iterations,
+      options.epsilon);
+  // Pyramids are built once and shared by the forward and backward passes.
+  std::vector<cv::Mat> pyramid_a, pyramid_b;
+  const int levels = std::min(
+      cv::buildOpticalFlowPyramid(a, pyramid_a, window, options.pyramid_levels),
+      cv::buildOpticalFlowPyramid(b, pyramid_b, window,
+                                  options.pyramid_levels));
+
+  std::vector<cv::Point2f> forward, backward;
+  std::vector<uchar> status_f, status_b;
+  std::vector<float> err;
+  cv::calcOpticalFlowPyrLK(pyramid_a, pyramid_b, start, forward, status_f, err,
+                           window, levels, criteria, 0, options.min_eigenvalue);
+  backward = start;  // Initial guess for the backward pass.
+  cv::calcOpticalFlowPyrLK(
+      pyramid_b, pyramid_a, forward, backward, status_b, err, window, levels,
+      criteria, cv::OPTFLOW_USE_INITIAL_FLOW, options.min_eigenvalue);
+
+  const double fb2 = options.forward_backward_px * options.forward_backward_px;
+  result.points.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const cv::Point2f d = backward[i] - start[i];
+    const bool ok = status_f[i] && status_b[i] && std::isfinite(forward[i].x) &&
+                    std::isfinite(forward[i].y) && d.dot(d) <= fb2 &&
+                    Inside(forward[i], b.size(), options.border_px) &&
+                    Inside(start[i], a.size(), 0.0);
+    if (!ok) {
+      ++result.lost;
+      continue;
+    }
+    TrackedPoint moved = points[i];
+    moved.xy = Eigen::Vector2d(forward[i].x, forward[i].y);
+    result.points.push_back(moved);
+  }
+  return result;
+}
+
+}  // namespace vl

@@ -1,0 +1,47 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "localizer/base/image.h"
+
+namespace vl {
+
+// A 2D image point tied to the 3D model point it was matched to.
+struct TrackedPoint {
+  Eigen::Vector2d xy = Eigen::Vector2d::Zero();   // Pixels, current frame.
+  int64_t point_id = -1;                          // Model point id.
+  Eigen::Vector3d xyz = Eigen::Vector3d::Zero();  // Model point, world frame.
+  float descriptor_distance = 0.0f;  // L2 distance of the 2D-3D match.
+  int matched_frame = -1;            // Frame index the match was computed on.
+};
+
+struct TrackerOptions {
+  int window_px = 21;                // Side of the LK search window, pixels.
+  int pyramid_levels = 3;            // Pyramid levels above the base image.
+  int max_iterations = 30;           // LK iterations per level.
+  double epsilon = 0.01;             // LK convergence threshold, pixels.
+  double forward_backward_px = 0.5;  // Max forward-backward error, pixels.
+  double min_eigenvalue =
+      1e-4;                // LK minimum eigenvalue (cv::calcOpticalFlowPyrLK).
+  double border_px = 2.0;  // Points closer to the border are dropped, pixels.
+
+  void Check() const;
+};
+
+struct TrackResult {
+  std::vector<TrackedPoint> points;  // Survivors, positions in the next frame.
+  int lost = 0;                      // Points that failed and left the set.
+};
+
+// Tracks `points` from `previous` to `next` with pyramidal Lucas-Kanade and a
+// forward-backward check: a point whose backward track returns farther than
+// forward_backward_px from its start, or that leaves the image, is dropped.
+// Both images must have the same size (grey or BGR).
+TrackResult TrackPoints(const Image& previous, const Image& next,
+                        const std::vector<TrackedPoint>& points,
+                        const TrackerOptions& options);
+
+}  // namespace vl
