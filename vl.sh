@@ -18,7 +18,7 @@ PACKAGES=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libsqlite3-dev
   libavformat-dev libavcodec-dev libavutil-dev libswresample-dev libswscale-dev
   libexif-dev libpugixml-dev libgtest-dev libgmock-dev libbenchmark-dev
-  ffmpeg colmap gnuplot-nox chromium
+  ffmpeg colmap gnuplot-nox chromium clang libclang-rt-14-dev
 )
 
 log() { printf '[vl.sh] %s\n' "$*" >&2; }
