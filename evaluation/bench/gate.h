@@ -1,0 +1,30 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "evaluation/bench/scenario.h"
+
+namespace vl {
+
+// One figure of one run that misses its expectation.
+struct GateFailure {
+  std::string run_id;  // Empty when no run matched the expectation.
+  int line = 0;        // The expectation's line in the scenario.
+  std::string figure;  // "median_m", "coverage", ...
+  double bound = 0.0;
+  double achieved = 0.0;
+  bool upper = true;    // Bound is a maximum (errors) or a minimum (fractions).
+  std::string problem;  // Set instead of a figure: "no run matched", "failed".
+
+  // One line: which run and figure fell short and by how much.
+  std::string Describe() const;
+};
+
+// Checks every run of results.json against the scenario's expectations.
+std::vector<GateFailure> CheckExpectations(const Scenario& scenario,
+                                           const nlohmann::json& results);
+
+}  // namespace vl

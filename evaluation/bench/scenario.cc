@@ -1,0 +1,287 @@
+#include "evaluation/bench/scenario.h"
+
+#include <algorithm>
+#include <set>
+
+#include <yaml-cpp/yaml.h>
+
+#include "localizer/base/error.h"
+#include "localizer/base/file_util.h"
+
+namespace vl {
+namespace {
+
+// Reads YAML nodes and turns every problem into a FileError naming the file,
+// the line and the key.
+class Reader {
+ public:
+  explicit Reader(std::filesystem::path file) : file_(std::move(file)) {}
+
+  [[noreturn]] void Fail(const YAML::Node& node, const std::string& key,
+                         const std::string& problem) const {
+    const int line = node.Mark().line >= 0 ? node.Mark().line + 1 : 0;
+    throw FileError(file_.string(), "line " + std::to_string(line) + ": " +
+                                        (key.empty() ? "" : "'" + key + "' ") +
+                                        problem);
+  }
+
+  // Rejects keys of `map` that are not in `allowed`.
+  void CheckMap(const YAML::Node& map, const std::string& key,
+                const std::set<std::string>& allowed) const {
+    if (!map.IsMap()) Fail(map, key, "must be a mapping");
+    for (const auto& item : map) {
+      const std::string name = item.first.Scalar();
+      if (!allowed.count(name)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        Fail(item.first, (key.empty() ? "" : key + ".") + name,
+             "is not a known key (expected one of: " + list + ")");
+      }
+    }
+  }
+
+  template <typename T>
+  T As(const YAML::Node& node, const std::string& key,
+       const std::string& type) const {
+    if (!node.IsScalar()) Fail(node, key, "must be " + type);
+    try {
+      return node.as<T>();
+    } catch (const YAML::Exception&) {
+      Fail(node, key, "must be " + type + ", not '" + node.Scalar() + "'");
+    }
+  }
+
+  template <typename T>
+  void Optional(const YAML::Node& map, const std::string& parent,
+                const char* key, const std::string& type, T* value) const {
+    const YAML::Node node = map[key];
+    if (node) *value = As<T>(node, Join(parent, key), type);
+  }
+
+  template <typename T>
+  void Optional(const YAML::Node& map, const std::string& parent,
+                const char* key, const std::string& type,
+                std::optional<T>* value) const {
+    const YAML::Node node = map[key];
+    if (node) *value = As<T>(node, Join(parent, key), type);
+  }
+
+  template <typename T>
+  std::vector<T> List(const YAML::Node& node, const std::string& key,
+                      const std::string& type) const {
+    if (!node.IsSequence()) Fail(node, key, "must be a list");
+    if (node.size() == 0) Fail(node, key, "must not be empty");
+    std::vector<T> values;
+    for (const auto& item : node) values.push_back(As<T>(item, key, type));
+    return values;
+  }
+
+  static std::string Join(const std::string& parent, const char* key) {
+    return parent.empty() ? key : parent + "." + key;
+  }
+
+  const std::filesystem::path& file() const { return file_; }
+
+ private:
+  std::filesystem::path file_;
+};
+
+ScenarioDataset ReadDataset(const Reader& r, const YAML::Node& node, int i) {
+  const std::string key = "datasets[" + std::to_string(i) + "]";
+  r.CheckMap(node, key, {"name", "synthetic", "manifest", "queries"});
+  ScenarioDataset d;
+  if (!node["name"]) r.Fail(node, key + ".name", "is required");
+  d.name = r.As<std::string>(node["name"], key + ".name", "a string");
+  const YAML::Node synthetic = node["synthetic"];
+  const YAML::Node manifest = node["manifest"];
+  if (bool(synthetic) == bool(manifest)) {
+    r.Fail(node, key, "needs exactly one of 'synthetic' or 'manifest'");
+  }
+  if (synthetic) {
+    const std::string skey = key + ".synthetic";
+    r.CheckMap(synthetic, skey, {"world", "seed", "quick", "length_m", "size"});
+    SyntheticDataset s;
+    if (!synthetic["world"]) r.Fail(synthetic, skey + ".world", "is required");
+    r.Optional(synthetic, skey, "world", "a string", &s.world);
+    if (s.world != "street" && s.world != "cafe") {
+      r.Fail(synthetic["world"], skey + ".world", "must be street or cafe");
+    }
+    r.Optional(synthetic, skey, "seed", "an integer", &s.seed);
+    r.Optional(synthetic, skey, "quick", "true or false", &s.quick);
+    r.Optional(synthetic, skey, "length_m", "a number (metres)", &s.length_m);
+    if (s.length_m < 0) {
+      r.Fail(synthetic["length_m"], skey + ".length_m", "must be >= 0");
+    }
+    r.Optional(synthetic, skey, "size", "a string WxH", &s.size);
+    if (!s.size.empty() &&
+        (s.size.find('x') == std::string::npos ||
+         s.size.find_first_not_of("0123456789x") != std::string::npos)) {
+      r.Fail(synthetic["size"], skey + ".size", "must look like 640x360");
+    }
+    d.synthetic = s;
+  } else {
+    const std::filesystem::path path =
+        r.As<std::string>(manifest, key + ".manifest", "a path");
+    d.manifest = path.is_absolute()
+                     ? path
+                     : std::filesystem::absolute(r.file()).parent_path() / path;
+    d.manifest = d.manifest.lexically_normal();
+  }
+  if (node["queries"]) {
+    d.queries =
+        r.List<std::string>(node["queries"], key + ".queries", "a query name");
+  }
+  return d;
+}
+
+Expectation ReadExpectation(const Reader& r, const YAML::Node& node, int i) {
+  const std::string key = "expect[" + std::to_string(i) + "]";
+  r.CheckMap(
+      node, key,
+      {"dataset", "query", "median_m", "p68_m", "p90_m", "p95_m", "max_m",
+       "rmse_m", "rotation_median_deg", "rotation_p95_deg", "coverage",
+       "within_0_25m", "within_0_5m", "within_1m", "within_5m"});
+  Expectation e;
+  e.line = node.Mark().line + 1;
+  if (!node["dataset"]) r.Fail(node, key + ".dataset", "is required");
+  r.Optional(node, key, "dataset", "a string", &e.dataset);
+  r.Optional(node, key, "query", "a string", &e.query);
+  const std::string metres = "a number (metres)";
+  const std::string degrees = "a number (degrees)";
+  const std::string fraction = "a fraction in [0, 1]";
+  r.Optional(node, key, "median_m", metres, &e.median_m);
+  r.Optional(node, key, "p68_m", metres, &e.p68_m);
+  r.Optional(node, key, "p90_m", metres, &e.p90_m);
+  r.Optional(node, key, "p95_m", metres, &e.p95_m);
+  r.Optional(node, key, "max_m", metres, &e.max_m);
+  r.Optional(node, key, "rmse_m", metres, &e.rmse_m);
+  r.Optional(node, key, "rotation_median_deg", degrees, &e.rotation_median_deg);
+  r.Optional(node, key, "rotation_p95_deg", degrees, &e.rotation_p95_deg);
+  for (const auto& [name, value] :
+       std::vector<std::pair<const char*, std::optional<double>*>>{
+           {"coverage", &e.coverage},
+           {"within_0_25m", &e.within_0_25m},
+           {"within_0_5m", &e.within_0_5m},
+           {"within_1m", &e.within_1m},
+           {"within_5m", &e.within_5m}}) {
+    r.Optional(node, key, name, fraction, value);
+    if (*value && (**value < 0.0 || **value > 1.0)) {
+      r.Fail(node[name], key + "." + name, "must be " + fraction);
+    }
+  }
+  return e;
+}
+
+}  // namespace
+
+void Scenario::Check() const {
+  CheckOption(!name.empty(), "scenario needs a name");
+  CheckOption(!datasets.empty(), "scenario needs at least one dataset");
+  CheckOption(build.frame_step >= 1, "build.frame_step must be >= 1");
+  CheckOption(build.window >= 1, "build.window must be >= 1");
+  CheckOption(
+      !sweep.compression.empty() && !sweep.cores.empty() && !sweep.mode.empty(),
+      "sweep lists must not be empty");
+  for (const Compression& c : sweep.compression) {
+    CheckOption(c.min_frames >= 0, "sweep.compression min_frames must be >= 0");
+    CheckOption(c.descriptors == "all" || c.descriptors == "mean",
+                "sweep.compression descriptors must be all or mean");
+  }
+  for (int c : sweep.cores) CheckOption(c >= 1, "sweep.cores must be >= 1");
+  for (const std::string& m : sweep.mode) {
+    CheckOption(m == "offline" || m == "realtime",
+                "sweep.mode must be offline or realtime");
+  }
+  CheckOption(max_dt_s >= 0.0, "max_dt_s must be >= 0");
+  std::set<std::string> names;
+  for (const ScenarioDataset& d : datasets) {
+    CheckOption(names.insert(d.name).second,
+                "dataset name '" + d.name + "' is used twice");
+  }
+  for (const Expectation& e : expect) {
+    CheckOption(names.count(e.dataset),
+                "expectation on line " + std::to_string(e.line) +
+                    " names unknown dataset '" + e.dataset + "'");
+  }
+}
+
+Scenario ParseScenario(const std::string& text,
+                       const std::filesystem::path& file) {
+  const Reader r(file);
+  // Const, so that looking up an absent key never inserts it.
+  const YAML::Node root = [&] {
+    try {
+      return YAML::Load(text);
+    } catch (const YAML::ParserException& e) {
+      throw FileError(file.string(),
+                      "line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+    }
+  }();
+  r.CheckMap(root, "",
+             {"name", "datasets", "build", "sweep", "expect", "max_dt_s"});
+  Scenario s;
+  s.file = std::filesystem::absolute(file);
+  if (!root["name"]) r.Fail(root, "name", "is required");
+  r.Optional(root, "", "name", "a string", &s.name);
+  if (s.name.empty() || s.name.find_first_of("/\\ ") != std::string::npos) {
+    r.Fail(root["name"], "name",
+           "must be a non-empty word without / or spaces");
+  }
+  const YAML::Node datasets = root["datasets"];
+  if (!datasets) r.Fail(root, "datasets", "is required");
+  if (!datasets.IsSequence() || datasets.size() == 0) {
+    r.Fail(datasets, "datasets", "must be a non-empty list");
+  }
+  for (std::size_t i = 0; i < datasets.size(); ++i) {
+    s.datasets.push_back(ReadDataset(r, datasets[i], static_cast<int>(i)));
+  }
+  if (const YAML::Node build = root["build"]) {
+    r.CheckMap(build, "build", {"frame_step", "window", "align"});
+    r.Optional(build, "build", "frame_step", "an integer", &s.build.frame_step);
+    r.Optional(build, "build", "window", "an integer", &s.build.window);
+    r.Optional(build, "build", "align", "a string", &s.build.align);
+  }
+  if (const YAML::Node sweep = root["sweep"]) {
+    r.CheckMap(sweep, "sweep", {"compression", "cores", "mode"});
+    if (const YAML::Node list = sweep["compression"]) {
+      if (!list.IsSequence() || list.size() == 0) {
+        r.Fail(list, "sweep.compression", "must be a non-empty list");
+      }
+      s.sweep.compression.clear();
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string key = "sweep.compression[" + std::to_string(i) + "]";
+        r.CheckMap(list[i], key, {"min_frames", "descriptors"});
+        Compression c;
+        r.Optional(list[i], key, "min_frames", "an integer", &c.min_frames);
+        r.Optional(list[i], key, "descriptors", "all or mean", &c.descriptors);
+        s.sweep.compression.push_back(c);
+      }
+    }
+    if (sweep["cores"]) {
+      s.sweep.cores = r.List<int>(sweep["cores"], "sweep.cores", "an integer");
+    }
+    if (sweep["mode"]) {
+      s.sweep.mode = r.List<std::string>(sweep["mode"], "sweep.mode",
+                                         "offline or realtime");
+    }
+  }
+  if (const YAML::Node expect = root["expect"]) {
+    if (!expect.IsSequence()) r.Fail(expect, "expect", "must be a list");
+    for (std::size_t i = 0; i < expect.size(); ++i) {
+      s.expect.push_back(ReadExpectation(r, expect[i], static_cast<int>(i)));
+    }
+  }
+  r.Optional(root, "", "max_dt_s", "a number (seconds)", &s.max_dt_s);
+  try {
+    s.Check();
+  } catch (const ConfigError& e) {
+    throw FileError(file.string(), e.what());
+  }
+  return s;
+}
+
+Scenario ReadScenario(const std::filesystem::path& path) {
+  return ParseScenario(ReadFile(path), path);
+}
+
+}  // namespace vl

@@ -1,0 +1,706 @@
+#include "evaluation/report/report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include <spdlog/spdlog.h>
+
+#include "evaluation/bench/subprocess.h"
+#include "evaluation/metrics/diagnostics.h"
+#include "evaluation/metrics/metrics.h"
+#include "localizer/base/error.h"
+#include "localizer/base/file_util.h"
+
+namespace vl {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+std::string Base64(const std::string& bytes) {
+  static const char kAlphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
+    std::uint32_t v = 0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      v = (v << 8) | (k < n ? static_cast<unsigned char>(bytes[i + k]) : 0);
+    }
+    for (std::size_t k = 0; k < 4; ++k) {
+      out += k <= n ? kAlphabet[(v >> (18 - 6 * k)) & 63] : '=';
+    }
+  }
+  return out;
+}
+
+std::string Escape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+// gnuplot string literal (single quotes; a quote is doubled).
+std::string GpQuote(const std::string& text) {
+  std::string out = "'";
+  for (char c : text) {
+    out += c;
+    if (c == '\'') out += '\'';
+  }
+  return out + "'";
+}
+
+std::string Num(double v, int digits = 3) {
+  if (!std::isfinite(v)) return "–";
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.*f", digits, v);
+  return buffer;
+}
+
+std::optional<double> Get(const json& j,
+                          std::initializer_list<const char*> path) {
+  const json* node = &j;
+  for (const char* key : path) {
+    if (!node->is_object()) return std::nullopt;
+    const auto it = node->find(key);
+    if (it == node->end()) return std::nullopt;
+    node = &*it;
+  }
+  if (!node->is_number()) return std::nullopt;
+  return node->get<double>();
+}
+
+std::string Delta(std::optional<double> now, std::optional<double> base,
+                  int digits = 3) {
+  if (!now || !base) return "–";
+  const double d = *now - *base;
+  return (d >= 0 ? "+" : "") + Num(d, digits);
+}
+
+// One table, rendered both as HTML and as Markdown, and saved as CSV.
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+};
+
+class Report {
+ public:
+  Report(const json& results, fs::path dir, const ReportOptions& options)
+      : results_(results),
+        dir_(fs::absolute(dir)),
+        assets_(dir_ / "report"),
+        options_(options) {}
+
+  ReportOutput Write();
+
+ private:
+  void Heading(const std::string& text) {
+    html_ << "<h2>" << Escape(text) << "</h2>\n";
+    md_ << "\n## " << text << "\n\n";
+  }
+  void Paragraph(const std::string& text) {
+    html_ << "<p>" << Escape(text) << "</p>\n";
+    md_ << text << "\n\n";
+  }
+  void AddTable(const std::string& name, const Table& table);
+  // Runs gnuplot on `script` (which must `set output` to name.png); embeds the
+  // image. Returns false (with a warning) if it could not be drawn.
+  bool Plot(const std::string& name, const std::string& title,
+            const std::string& script);
+  fs::path RunFile(const json& run, const char* key) const {
+    if (!run.contains(key) || !run[key].is_string()) return {};
+    const fs::path p = run[key].get<std::string>();
+    return p.is_absolute() ? p : dir_ / p;
+  }
+  std::optional<CsvTable> TryCsv(const fs::path& path) {
+    if (path.empty() || !fs::exists(path)) return std::nullopt;
+    try {
+      return ReadCsvTable(path);
+    } catch (const Error& e) {
+      Warn(e.what());
+      return std::nullopt;
+    }
+  }
+  void Warn(const std::string& text) {
+    spdlog::warn("report: {}", text);
+    output_.warnings.push_back(text);
+  }
+  const json* BaselineRun(const std::string& id) const {
+    const auto it = baseline_runs_.find(id);
+    return it == baseline_runs_.end() ? nullptr : &it->second;
+  }
+  std::string Terminal(const std::string& name) const {
+    return "set terminal pngcairo size 900,540 font 'Sans,10'\nset output " +
+           GpQuote((assets_ / (name + ".png")).string()) + "\n";
+  }
+
+  void Summary(const std::vector<json>& runs);
+  void ErrorCdfs(const std::string& group, const std::vector<json>& runs);
+  void TrajectoryAndTracking(const std::string& group, const json& run);
+  void ModelStatistics(const std::vector<json>& runs);
+  void Storage(const std::vector<json>& runs);
+  void Timing(const std::vector<json>& runs);
+
+  const json& results_;
+  fs::path dir_;
+  fs::path assets_;
+  const ReportOptions& options_;
+  std::map<std::string, json> baseline_runs_;
+  fs::path gnuplot_;
+  std::ostringstream html_, md_;
+  ReportOutput output_;
+};
+
+void Report::AddTable(const std::string& name, const Table& table) {
+  std::ostringstream csv;
+  for (std::size_t i = 0; i < table.header.size(); ++i) {
+    csv << (i ? "," : "") << table.header[i];
+  }
+  csv << "\n";
+  for (const auto& row : table.rows) {
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      csv << (i ? "," : "") << (row[i] == "–" ? "" : row[i]);
+    }
+    csv << "\n";
+  }
+  WriteFileAtomic(assets_ / (name + ".csv"), csv.str());
+  html_ << "<table><tr>";
+  md_ << "|";
+  for (const auto& h : table.header) {
+    html_ << "<th>" << Escape(h) << "</th>";
+    md_ << " " << h << " |";
+  }
+  html_ << "</tr>\n";
+  md_ << "\n|";
+  for (std::size_t i = 0; i < table.header.size(); ++i) md_ << " --- |";
+  md_ << "\n";
+  for (const auto& row : table.rows) {
+    html_ << "<tr>";
+    md_ << "|";
+    for (const auto& cell : row) {
+      html_ << "<td>" << Escape(cell) << "</td>";
+      md_ << " " << cell << " |";
+    }
+    html_ << "</tr>\n";
+    md_ << "\n";
+  }
+  html_ << "</table>\n<p class=\"csv\">Numbers: report/" << Escape(name)
+        << ".csv</p>\n";
+  md_ << "\nNumbers: [report/" << name << ".csv](report/" << name
+      << ".csv)\n\n";
+}
+
+bool Report::Plot(const std::string& name, const std::string& title,
+                  const std::string& script) {
+  if (gnuplot_.empty()) {
+    Warn("gnuplot not found; figure '" + title + "' left out");
+    return false;
+  }
+  const fs::path script_file = assets_ / (name + ".gp");
+  const fs::path png = assets_ / (name + ".png");
+  WriteFileAtomic(script_file, Terminal(name) + script);
+  fs::remove(png);
+  ProcessOptions po;
+  po.argv = {gnuplot_.string(), script_file.string()};
+  po.log_file = assets_ / (name + ".log");
+  const ProcessResult r = RunProcess(po);
+  if (!r.ok() || !fs::exists(png) || fs::file_size(png) == 0) {
+    Warn("gnuplot failed on " + script_file.string() + " (" + r.Describe() +
+         "); figure '" + title + "' left out");
+    return false;
+  }
+  fs::remove(po.log_file);
+  html_ << "<figure><img alt=\"" << Escape(title)
+        << "\" src=\"data:image/png;base64," << Base64(ReadFile(png))
+        << "\"><figcaption>" << Escape(title) << "</figcaption></figure>\n";
+  md_ << "![" << title << "](report/" << name << ".png)\n\n";
+  ++output_.figures;
+  return true;
+}
+
+void Report::Summary(const std::vector<json>& runs) {
+  Heading("All runs");
+  Paragraph(
+      "Position error (m) of the filtered trajectory against ground truth; "
+      "coverage is the fraction of ground-truth frames with a pose. Delta "
+      "columns compare with the baseline run of the same id.");
+  Table t;
+  t.header = {"run",        "status",    "median m",       "p90 m",
+              "p95 m",      "max m",     "rot median deg", "coverage",
+              "0.25m/2deg", "0.5m/5deg", "5m/10deg",       "Δ median m",
+              "Δ p95 m",    "Δ coverage"};
+  for (const json& run : runs) {
+    const json* base = BaselineRun(run.value("id", ""));
+    const json empty;
+    const json& b = base ? *base : empty;
+    const auto bin = [&](const json& r, int i) -> std::optional<double> {
+      if (!r.contains("bins") || r["bins"].size() <= i) return std::nullopt;
+      return r["bins"][i].value("fraction", 0.0);
+    };
+    const auto s = [](std::optional<double> v, int digits = 3) {
+      return v ? Num(*v, digits) : "–";
+    };
+    t.rows.push_back({run.value("id", ""), run.value("status", ""),
+                      s(Get(run, {"position_error_m", "median"})),
+                      s(Get(run, {"position_error_m", "p90"})),
+                      s(Get(run, {"position_error_m", "p95"})),
+                      s(Get(run, {"position_error_m", "max"})),
+                      s(Get(run, {"rotation_error_deg", "median"}), 2),
+                      s(Get(run, {"coverage"})), s(bin(run, 0)), s(bin(run, 1)),
+                      s(bin(run, 2)),
+                      Delta(Get(run, {"position_error_m", "median"}),
+                            Get(b, {"position_error_m", "median"})),
+                      Delta(Get(run, {"position_error_m", "p95"}),
+                            Get(b, {"position_error_m", "p95"})),
+                      Delta(Get(run, {"coverage"}), Get(b, {"coverage"}))});
+    if (run.value("status", "") != "ok") {
+      t.rows.back()[1] = "failed: " + run.value("error", "");
+    }
+  }
+  AddTable("runs", t);
+}
+
+void Report::ErrorCdfs(const std::string& group,
+                       const std::vector<json>& runs) {
+  const std::string name = "cdf_" + std::to_string(output_.figures);
+  std::ostringstream plots;
+  Table t;
+  t.header = {"setting",           "kind",      "frames",
+              "median m",          "p90 m",     "p95 m",
+              "baseline median m", "Δ median m"};
+  int line = 0;
+  for (const json& run : runs) {
+    for (const auto& [key, kind, object] :
+         {std::tuple{"errors_csv", "filtered", ""},
+          std::tuple{"raw_errors_csv", "raw", "raw"}}) {
+      const auto table = TryCsv(RunFile(run, key));
+      if (!table) continue;
+      const json& stats = *object ? run.value(object, json::object()) : run;
+      const int total = stats.value("gt_frames", table->rows);
+      const auto cdf = ErrorCdf(table->Column("position_m"), total);
+      const fs::path data =
+          assets_ / (name + "_" + std::to_string(line) + ".dat");
+      std::ostringstream out;
+      out << "# position_m fraction_of_gt_frames\n0 0\n";
+      for (const auto& [e, f] : cdf) out << e << ' ' << f << '\n';
+      WriteFileAtomic(data, out.str());
+      const std::string label = run.value("setting", "") + " " + kind;
+      plots << (line ? ", \\\n     " : "plot ") << GpQuote(data.string())
+            << " using 1:2 with steps lw 2 dt " << (*object ? 2 : 1) << " lc "
+            << (line / 2 + 1) << " title " << GpQuote(label);
+      const json* base = BaselineRun(run.value("id", ""));
+      std::optional<double> base_median;
+      if (base) {
+        const json& bs = *object ? base->value(object, json::object()) : *base;
+        base_median = Get(bs, {"position_error_m", "median"});
+        if (base_median) {
+          const fs::path bdata =
+              assets_ / (name + "_" + std::to_string(line) + "_baseline.dat");
+          std::ostringstream bout;
+          bout << "# baseline median, p90, p95\n";
+          for (const auto& [q, k] :
+               {std::pair{0.5, "median"}, std::pair{0.9, "p90"},
+                std::pair{0.95, "p95"}}) {
+            if (const auto v = Get(bs, {"position_error_m", k})) {
+              bout << *v << ' ' << q * bs.value("coverage", 1.0) << '\n';
+            }
+          }
+          WriteFileAtomic(bdata, bout.str());
+          plots << ", \\\n     " << GpQuote(bdata.string())
+                << " using 1:2 with points pt 6 ps 1.5 lc " << (line / 2 + 1)
+                << " title " << GpQuote(label + " baseline");
+        }
+      }
+      const std::optional<double> median =
+          Get(stats, {"position_error_m", "median"});
+      t.rows.push_back(
+          {run.value("setting", ""), kind, std::to_string(table->rows),
+           median ? Num(*median) : "–",
+           Num(Get(stats, {"position_error_m", "p90"}).value_or(NAN)),
+           Num(Get(stats, {"position_error_m", "p95"}).value_or(NAN)),
+           base_median ? Num(*base_median) : "–", Delta(median, base_median)});
+      ++line;
+    }
+  }
+  if (line == 0) {
+    Warn("no per-frame errors for " + group);
+    return;
+  }
+  Plot(name, "Position error CDF, " + group,
+       "set title " + GpQuote("Position error CDF: " + group) +
+           " noenhanced\nset xlabel 'position error (m)'\n"
+           "set ylabel 'fraction of ground-truth frames'\nset key bottom "
+           "right noenhanced\nset logscale x\nset xrange [0.01:*]\n"
+           "set yrange [0:1]\nset grid\n" +
+           plots.str() + "\n");
+  AddTable(name, t);
+}
+
+void Report::TrajectoryAndTracking(const std::string& group, const json& run) {
+  const fs::path errors = RunFile(run, "errors_csv");
+  const auto table = TryCsv(errors);
+  if (!table) return;
+  const std::string id = run.value("id", "");
+  const std::string name = "trajectory_" + std::to_string(output_.figures);
+  Plot(name, "Top-down trajectory, " + id,
+       "set title " + GpQuote("Ground truth vs estimate (top-down): " + id) +
+           " noenhanced\nset xlabel 'x east (m)'\nset ylabel 'y north (m)'\n"
+           "set size ratio -1\nset datafile separator ','\nset key noenhanced\n"
+           "set grid\nplot " +
+           GpQuote(errors.string()) +
+           " using 2:3 with lines lw 2 lc rgb 'black' title 'ground truth', "
+           "'' using 5:6 with points pt 7 ps 0.4 lc rgb 'red' title "
+           "'estimate'\n");
+  Paragraph("Numbers: " + fs::relative(errors, dir_).string() +
+            " (t, ground truth and estimated positions, errors).");
+  const auto diagnostics = TryCsv(RunFile(run, "diagnostics"));
+  std::string script =
+      "set title " + GpQuote("Error and tracking over time: " + id) +
+      " noenhanced\nset xlabel 't (s)'\nset ylabel 'position error (m)'\n"
+      "set datafile separator ','\nset key noenhanced\nset grid\n";
+  std::string plot =
+      "plot " + GpQuote(errors.string()) +
+      " using 1:8 with linespoints pt 7 ps 0.3 lw 1 title 'position error (m)'";
+  if (diagnostics && diagnostics->Has("t")) {
+    const fs::path diag = RunFile(run, "diagnostics");
+    int axis_uses = 0;
+    for (const char* column : {"tracked", "inliers"}) {
+      if (!diagnostics->Has(column)) continue;
+      const auto& cols = diagnostics->columns;
+      const int t_index =
+          std::find(cols.begin(), cols.end(), "t") - cols.begin() + 1;
+      const int c_index =
+          std::find(cols.begin(), cols.end(), column) - cols.begin() + 1;
+      plot += ", " + GpQuote(diag.string()) + " using " +
+              std::to_string(t_index) + ":" + std::to_string(c_index) +
+              " axes x1y2 with lines title " + GpQuote(std::string(column));
+      ++axis_uses;
+    }
+    if (axis_uses)
+      script += "set y2label 'points'\nset y2tics\nset ytics nomirror\n";
+    else
+      Warn(id + ": diagnostics have no tracked/inliers columns");
+  }
+  Plot("time_" + std::to_string(output_.figures),
+       "Error, tracked points and inliers over time, " + id,
+       script + plot + "\n");
+  if (diagnostics) {
+    Paragraph(
+        "Numbers: " + fs::relative(RunFile(run, "diagnostics"), dir_).string() +
+        " (vl-localize diagnostics).");
+  }
+  (void)group;
+}
+
+void Report::ModelStatistics(const std::vector<json>& runs) {
+  Heading("Model statistics");
+  // One build report per dataset and compression setting.
+  std::map<std::string, std::map<int, json>> builds;  // dataset -> min_frames
+  std::map<std::string, std::string> build_files;
+  for (const json& run : runs) {
+    if (!run.contains("build")) continue;
+    const int mf = run["settings"].value("min_frames", 0);
+    builds[run.value("dataset", "")][mf] = run["build"];
+  }
+  if (builds.empty()) {
+    Paragraph("No build reports (vl-build --report) in these results.");
+    return;
+  }
+  Table t;
+  t.header = {"dataset",        "min_frames",        "points",
+              "descriptors",    "registered_frames", "selected_frames",
+              "alignment rms m"};
+  std::ostringstream plots;
+  std::ostringstream hist_plots;
+  int series = 0, hist_series = 0;
+  for (const auto& [dataset, by_mf] : builds) {
+    const fs::path data =
+        assets_ / ("points_" + std::to_string(series) + ".dat");
+    std::ostringstream out;
+    out << "# min_frames points\n";
+    for (const auto& [mf, b] : by_mf) {
+      const auto points = Get(b, {"points"});
+      out << mf << ' ' << points.value_or(NAN) << '\n';
+      t.rows.push_back({dataset, std::to_string(mf),
+                        Num(points.value_or(NAN), 0),
+                        Num(Get(b, {"descriptors"}).value_or(NAN), 0),
+                        Num(Get(b, {"registered_frames"}).value_or(NAN), 0),
+                        Num(Get(b, {"selected_frames"}).value_or(NAN), 0),
+                        Num(Get(b, {"alignment", "rms_m"}).value_or(NAN))});
+    }
+    WriteFileAtomic(data, out.str());
+    plots << (series ? ", " : "plot ") << GpQuote(data.string())
+          << " using 1:2 with linespoints lw 2 pt 7 title " << GpQuote(dataset);
+    ++series;
+    // Observations per point: a histogram (entry k = points seen k times),
+    // taken from the uncompressed model's report.
+    const json& b0 = by_mf.begin()->second;
+    const auto hist = b0.find("observations_per_point");
+    if (hist != b0.end() && hist->is_array() && !hist->empty()) {
+      double total = 0;
+      for (const auto& v : *hist) total += v.is_number() ? v.get<double>() : 0;
+      const fs::path hdata =
+          assets_ / ("observations_" + std::to_string(hist_series) + ".dat");
+      std::ostringstream hout;
+      hout << "# observations fraction_of_points_with_at_most_that_many\n";
+      double cumulative = 0;
+      for (std::size_t k = 0; k < hist->size(); ++k) {
+        cumulative += (*hist)[k].is_number() ? (*hist)[k].get<double>() : 0;
+        hout << k << ' ' << (total > 0 ? cumulative / total : 0) << '\n';
+      }
+      WriteFileAtomic(hdata, hout.str());
+      hist_plots << (hist_series ? ", " : "plot ") << GpQuote(hdata.string())
+                 << " using 1:2 with steps lw 2 title " << GpQuote(dataset);
+      ++hist_series;
+    }
+  }
+  Plot("points_kept", "Points kept per min-frames threshold",
+       "set title 'Points kept per min-frames threshold'\n"
+       "set xlabel 'min frames'\nset ylabel 'points'\nset grid\n"
+       "set key noenhanced\n" +
+           plots.str() + "\n");
+  if (hist_series) {
+    Plot("observations_cdf", "Observations per point (CDF)",
+         "set title 'Observations per point'\nset xlabel 'observations'\n"
+         "set ylabel 'fraction of points'\nset yrange [0:1]\nset grid\n"
+         "set key noenhanced bottom right\n" +
+             hist_plots.str() + "\n");
+  } else {
+    Paragraph(
+        "The build reports have no observations_per_point histogram, so the "
+        "observations-per-point CDF is left out.");
+  }
+  AddTable("model_statistics", t);
+}
+
+void Report::Storage(const std::vector<json>& runs) {
+  Heading("Storage and accuracy");
+  Table t;
+  t.header = {"dataset",           "query",      "compression",
+              "model MB",          "median m",   "p95 m",
+              "baseline model MB", "Δ model MB", "Δ median m"};
+  std::map<std::string, std::ostringstream> series;  // dataset/query
+  std::set<std::string> seen;
+  for (const json& run : runs) {
+    if (run.value("status", "") != "ok") continue;
+    const json& s = run["settings"];
+    const std::string compression = "mf" +
+                                    std::to_string(s.value("min_frames", 0)) +
+                                    "-" + s.value("descriptors", "");
+    const std::string key =
+        run.value("dataset", "") + "/" + run.value("query", "");
+    // One row per dataset, query and compression (the first core budget and
+    // mode of the sweep).
+    if (!seen.insert(key + "/" + compression).second) continue;
+    const auto bytes = Get(run, {"model_bytes"});
+    const auto median = Get(run, {"position_error_m", "median"});
+    const json* base = BaselineRun(run.value("id", ""));
+    const json empty;
+    const json& b = base ? *base : empty;
+    const auto mb = [](std::optional<double> v) -> std::optional<double> {
+      if (!v) return std::nullopt;
+      return *v / 1e6;
+    };
+    t.rows.push_back({run.value("dataset", ""), run.value("query", ""),
+                      compression, Num(mb(bytes).value_or(NAN)),
+                      Num(median.value_or(NAN)),
+                      Num(Get(run, {"position_error_m", "p95"}).value_or(NAN)),
+                      Num(mb(Get(b, {"model_bytes"})).value_or(NAN)),
+                      Delta(mb(bytes), mb(Get(b, {"model_bytes"}))),
+                      Delta(median, Get(b, {"position_error_m", "median"}))});
+    if (bytes && median) {
+      series[key] << *bytes / 1e6 << ' ' << *median << ' ' << compression
+                  << '\n';
+    }
+  }
+  if (t.rows.empty()) {
+    Paragraph("No finished runs.");
+    return;
+  }
+  std::ostringstream plots;
+  int i = 0;
+  for (const auto& [key, data] : series) {
+    const fs::path file = assets_ / ("storage_" + std::to_string(i) + ".dat");
+    WriteFileAtomic(file, "# model_MB median_m compression\n" + data.str());
+    plots << (i ? ", " : "plot ") << GpQuote(file.string())
+          << " using 1:2 with points pt 7 ps 1.5 title " << GpQuote(key)
+          << ", '' using 1:2:3 with labels offset 1,1 notitle";
+    ++i;
+  }
+  if (i) {
+    Plot("storage", "Model size vs accuracy",
+         "set title 'Model size vs median position error'\n"
+         "set xlabel 'model size (MB)'\nset ylabel 'median position error "
+         "(m)'\nset grid\nset key noenhanced\n" +
+             plots.str() + "\n");
+  }
+  AddTable("storage", t);
+}
+
+void Report::Timing(const std::vector<json>& runs) {
+  Heading("Timing per core budget");
+  Paragraph(
+      "Milliseconds per frame and stage from vl-localize --timing (median / "
+      "p95); runs never overlap and each is pinned to its core budget.");
+  std::set<std::string> stages;
+  for (const json& run : runs) {
+    if (run.contains("timing_ms")) {
+      for (const auto& [stage, v] : run["timing_ms"].items()) {
+        stages.insert(stage);
+      }
+    }
+  }
+  Table t;
+  t.header = {"run",           "cores", "mode", "poses/s", "latency median ms",
+              "latency p95 ms"};
+  for (const std::string& s : stages) {
+    t.header.push_back(s + " median ms");
+    t.header.push_back(s + " p95 ms");
+  }
+  t.header.push_back("Δ poses/s");
+  for (const json& run : runs) {
+    if (!run.contains("timing_ms")) continue;
+    const json& settings = run["settings"];
+    std::vector<std::string> row = {
+        run.value("id", ""),
+        std::to_string(settings.value("cores", 0)),
+        settings.value("mode", ""),
+        Num(Get(run, {"poses_per_s"}).value_or(NAN), 2),
+        Num(Get(run, {"latency_ms", "median"}).value_or(NAN), 1),
+        Num(Get(run, {"latency_ms", "p95"}).value_or(NAN), 1)};
+    for (const std::string& s : stages) {
+      row.push_back(
+          Num(Get(run, {"timing_ms", s.c_str(), "median"}).value_or(NAN), 2));
+      row.push_back(
+          Num(Get(run, {"timing_ms", s.c_str(), "p95"}).value_or(NAN), 2));
+    }
+    const json* base = BaselineRun(run.value("id", ""));
+    row.push_back(
+        base ? Delta(Get(run, {"poses_per_s"}), Get(*base, {"poses_per_s"}), 2)
+             : "–");
+    t.rows.push_back(row);
+  }
+  if (t.rows.empty()) {
+    Paragraph("No timing files in these results.");
+    return;
+  }
+  AddTable("timing", t);
+}
+
+ReportOutput Report::Write() {
+  EnsureWritableDirectory(assets_);
+  if (!options_.baseline.empty()) {
+    try {
+      const json base = json::parse(ReadFile(options_.baseline));
+      for (const json& run : base.value("runs", json::array())) {
+        baseline_runs_[run.value("id", "")] = run;
+      }
+    } catch (const std::exception& e) {
+      Warn(std::string("baseline ignored: ") + e.what());
+    }
+  }
+  gnuplot_ = options_.gnuplot.find('/') != std::string::npos
+                 ? fs::path(options_.gnuplot)
+                 : FindTool(options_.gnuplot, "");
+  if (!gnuplot_.empty() && !fs::exists(gnuplot_)) gnuplot_.clear();
+  const std::string title =
+      "vl-bench report: " + results_.value("scenario", std::string("?"));
+  md_ << "# " << title << "\n\n";
+  const std::vector<json> runs = results_.value("runs", std::vector<json>());
+  Paragraph(std::to_string(runs.size()) + " runs. Baseline: " +
+            (options_.baseline.empty()
+                 ? std::string("none")
+                 : options_.baseline.string() + " (" +
+                       std::to_string(baseline_runs_.size()) + " runs)") +
+            ".");
+  Summary(runs);
+  std::map<std::string, std::vector<json>> groups;
+  std::vector<std::string> order;
+  for (const json& run : runs) {
+    if (run.value("status", "") != "ok") continue;
+    const std::string group =
+        run.value("dataset", "") + " / " + run.value("query", "");
+    if (!groups.count(group)) order.push_back(group);
+    groups[group].push_back(run);
+  }
+  for (const std::string& group : order) {
+    Heading("Accuracy: " + group);
+    ErrorCdfs(group, groups[group]);
+    TrajectoryAndTracking(group, groups[group].front());
+  }
+  ModelStatistics(runs);
+  Storage(runs);
+  Timing(runs);
+  if (!output_.warnings.empty()) {
+    Heading("Warnings");
+    for (const std::string& w : output_.warnings) Paragraph(w);
+  }
+
+  // The check script records broken images and script errors into the DOM,
+  // where a headless browser's --dump-dom reveals them.
+  std::ostringstream page;
+  page << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\">\n<title>"
+       << Escape(title) << "</title>\n<script>\n"
+       << "(function(){var errors=[];\n"
+       << "window.addEventListener('error',function(e){errors.push("
+          "e.message||('failed to load '+(e.target&&e.target.tagName)));},"
+          "true);\n"
+       << "window.addEventListener('load',function(){var im=document.images,"
+          "broken=0;for(var i=0;i<im.length;i++){if(!im[i].complete||"
+          "im[i].naturalWidth===0)broken++;}\n"
+       << "var el=document.getElementById('vl-check');el.setAttribute("
+          "'data-status',(broken===0&&errors.length===0)?'ok':'fail');\n"
+       << "el.textContent='images='+im.length+' broken='+broken+' errors='+"
+          "errors.length+(errors.length?' '+errors.join('; '):'');});})();\n"
+       << "</script>\n<style>body{font-family:sans-serif;margin:2em;}"
+          "table{border-collapse:collapse;margin:1em 0;font-size:90%;}"
+          "td,th{border:1px solid #bbb;padding:2px 6px;text-align:right;}"
+          "img{max-width:100%;}.csv{color:#666;font-size:85%;}"
+          "#vl-check{display:none;}</style>\n</head><body>\n<h1>"
+       << Escape(title) << "</h1>\n"
+       << html_.str()
+       << "<pre id=\"vl-check\" data-status=\"pending\"></pre>\n"
+          "</body></html>\n";
+  output_.html = dir_ / "report.html";
+  output_.md = dir_ / "report.md";
+  WriteFileAtomic(output_.html, page.str());
+  WriteFileAtomic(output_.md, md_.str());
+  return output_;
+}
+
+}  // namespace
+
+void ReportOptions::Check() const {
+  CheckOption(!gnuplot.empty(), "report needs a gnuplot program name");
+}
+
+ReportOutput WriteReport(const json& results, const fs::path& dir,
+                         const ReportOptions& options) {
+  options.Check();
+  Report report(results, dir, options);
+  return report.Write();
+}
+
+}  // namespace vl

@@ -1,0 +1,49 @@
+# An example vl-bench scenario, every key shown. Run it with
+#   vl-bench scenarios/example.yaml --out bench-out/example
+# Unknown keys and wrong types are errors naming the key and its line.
+
+# Names the scenario in results and reports (one word). Required.
+name: example
+
+# Datasets to localize against, at least one. Each has a unique name and
+# exactly one source:
+#   synthetic: generated once by vl-synth and cached under DIR/cache/datasets/
+#     world: street | cafe   (required)
+#     seed: 1                (default 1)
+#     quick: false           (default false: vl-synth --quick, a short dataset)
+#     length_m: 0            (metres of route; default 0 = vl-synth's default)
+#     size: "640x360"        (image size WxH; default: vl-synth's)
+#   manifest: path/to/dataset.yaml   (relative to this file)
+# queries: the query names to run (default: all of the dataset's queries).
+datasets:
+  - name: street
+    synthetic: {world: street, seed: 1, quick: true}
+    queries: [same-day, different-day, marks]
+
+# vl-build settings shared by every model (defaults shown).
+build: {frame_step: 10, window: 300, align: survey-gt}
+
+# Every combination of these lists is one run (defaults: one compression
+# {min_frames: 0, descriptors: all}, cores [2], mode [offline]). A model is
+# built once per dataset and compression and cached by a hash of the manifest
+# and the settings; a finished run is not redone unless --rerun is given.
+sweep:
+  compression:            # vl-build --min-frames N --descriptors all|mean
+    - {min_frames: 0, descriptors: all}
+    - {min_frames: 10, descriptors: all}
+    - {min_frames: 10, descriptors: mean}
+  cores: [2, 1]           # CPU cores per run (affinity, --threads, --cores)
+  mode: [offline, realtime]   # realtime = vl-localize --realtime
+
+# Seconds: an estimated pose is paired with the ground-truth frame nearest in
+# time within this tolerance (default 0.02).
+max_dt_s: 0.02
+
+# The CI gate: every run of `dataset` (and `query`, if given) must meet every
+# bound listed, else vl-bench exits 3 naming the run, figure and shortfall.
+# Upper bounds: median_m p68_m p90_m p95_m max_m rmse_m (metres),
+#   rotation_median_deg rotation_p95_deg (degrees).
+# Lower bounds (fractions of ground-truth frames): coverage, within_0_25m,
+#   within_0_5m, within_1m, within_5m.
+expect:
+  - {dataset: street, query: same-day, median_m: 0.15, coverage: 0.95}

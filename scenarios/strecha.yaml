@@ -1,0 +1,20 @@
+# Strecha multi-view sets (fountain-P11, Herz-Jesus-P8; ../shared/datasets/
+# strecha): still photos, so every query is intermittent. Import them first,
+# from the repository root:
+#   vl-data import strecha ../shared/datasets/strecha fountain-P11 --out data/strecha-fountain
+#   vl-data import strecha ../shared/datasets/strecha Herz-Jesus-P8 --out data/strecha-herzjesu
+# which write data/<name>/dataset.yaml (paths below are relative to this
+# file). Then:
+#   vl-bench scenarios/strecha.yaml --out bench-out/strecha
+name: strecha
+datasets:
+  - name: fountain-P11
+    manifest: ../data/strecha-fountain/dataset.yaml
+  - name: herz-jesu-P8
+    manifest: ../data/strecha-herzjesu/dataset.yaml
+build: {frame_step: 1, window: 20, align: survey-gt}
+sweep:
+  compression:
+    - {min_frames: 0, descriptors: all}
+  cores: [2]
+  mode: [offline]

@@ -1,0 +1,78 @@
+#include "evaluation/bench/gate.h"
+
+#include <gtest/gtest.h>
+
+namespace vl {
+namespace {
+
+using nlohmann::json;
+
+Scenario WithExpectation(const std::string& expect) {
+  return ParseScenario(
+      "name: x\ndatasets:\n  - name: street\n    manifest: a.yaml\n"
+      "expect:\n" +
+          expect,
+      "/tmp/x.yaml");
+}
+
+json Results() {
+  return json::parse(R"({"runs": [
+    {"id": "a", "dataset": "street", "query": "same-day", "status": "ok",
+     "position_error_m": {"median": 0.1, "p95": 0.3}, "coverage": 0.9,
+     "within_m": {"0.5": 0.85}},
+    {"id": "b", "dataset": "street", "query": "marks", "status": "ok",
+     "position_error_m": {"median": 0.4, "p95": 0.9}, "coverage": 0.7}]})");
+}
+
+TEST(GateTest, MetExpectationsPass) {
+  EXPECT_TRUE(CheckExpectations(
+                  WithExpectation("  - {dataset: street, query: same-day, "
+                                  "median_m: 0.15, coverage: 0.9}\n"),
+                  Results())
+                  .empty());
+  EXPECT_TRUE(
+      CheckExpectations(WithExpectation("  - {dataset: street, p95_m: 1.0}\n"),
+                        Results())
+          .empty());
+}
+
+TEST(GateTest, ShortfallNamesRunFigureAndAmount) {
+  const auto failures = CheckExpectations(
+      WithExpectation("  - {dataset: street, median_m: 0.2, coverage: 0.8}\n"),
+      Results());
+  ASSERT_EQ(failures.size(), 2u);
+  EXPECT_EQ(failures[0].run_id, "b");
+  EXPECT_EQ(failures[0].figure, "median_m");
+  EXPECT_EQ(failures[0].line, 6);
+  const std::string text = failures[0].Describe();
+  EXPECT_NE(text.find("run b"), std::string::npos) << text;
+  EXPECT_NE(text.find("median_m = 0.4"), std::string::npos) << text;
+  EXPECT_NE(text.find("short by 0.2"), std::string::npos) << text;
+  EXPECT_EQ(failures[1].figure, "coverage");
+  EXPECT_FALSE(failures[1].upper);
+  EXPECT_NE(failures[1].Describe().find(">= 0.8"), std::string::npos);
+}
+
+TEST(GateTest, MissingRunsFiguresAndFailedRunsFail) {
+  EXPECT_EQ(
+      CheckExpectations(
+          WithExpectation("  - {dataset: street, query: other}\n"), Results())
+          .size(),
+      1u);
+  const auto no_figure = CheckExpectations(
+      WithExpectation(
+          "  - {dataset: street, query: marks, within_0_5m: 0.5}\n"),
+      Results());
+  ASSERT_EQ(no_figure.size(), 1u);
+  EXPECT_NE(no_figure[0].Describe().find("within_0_5m"), std::string::npos);
+  json failed = Results();
+  failed["runs"][0]["status"] = "failed";
+  failed["runs"][0]["error"] = "vl-localize failed (exit 1)";
+  const auto f = CheckExpectations(
+      WithExpectation("  - {dataset: street, query: same-day}\n"), failed);
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_NE(f[0].Describe().find("vl-localize failed"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace vl

@@ -1,0 +1,156 @@
+#include "evaluation/bench/runner.h"
+
+#include <cstdlib>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "evaluation/bench/scenario.h"
+#include "evaluation/bench/subprocess.h"
+#include "evaluation/metrics/metrics.h"
+#include "localizer/base/file_util.h"
+#include "localizer/geometry/tum.h"
+#include "tests/evaluation/bench/fake_bench.h"
+
+namespace vl {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+int CountLines(const fs::path& file, const std::string& prefix) {
+  std::ifstream in(file);
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) n += line.rfind(prefix, 0) == 0;
+  return n;
+}
+
+class RunnerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = testing::FreshDir("runner");
+    log_ = dir_ / "invocations.log";
+    ::setenv("VL_FAKE_LOG", log_.c_str(), 1);
+    testing::WriteText(dir_ / "fake.yaml", testing::FakeScenario());
+    scenario_ = ReadScenario(dir_ / "fake.yaml");
+    options_.out_dir = dir_ / "out";
+    options_.tools_dir = testing::FakeToolsDir();
+  }
+  void TearDown() override {
+    ::unsetenv("VL_FAKE_LOG");
+    fs::remove_all(dir_);
+  }
+
+  fs::path dir_, log_;
+  Scenario scenario_;
+  BenchOptions options_;
+};
+
+TEST_F(RunnerTest, DefaultOptionsAreValid) {
+  EXPECT_NO_THROW(BenchOptions().Check());
+}
+
+TEST_F(RunnerTest, StatisticsAgreeWithTheTrajectoriesTheyName) {
+  const json results = RunScenario(scenario_, options_);
+  // 2 queries x 2 compressions x 2 core budgets.
+  ASSERT_EQ(results["runs"].size(), 8u);
+  const json on_disk = json::parse(ReadFile(options_.out_dir / "results.json"));
+  EXPECT_EQ(on_disk, results);
+  for (const json& run : results["runs"]) {
+    SCOPED_TRACE(run.value("id", ""));
+    ASSERT_EQ(run["status"], "ok") << run.value("error", "");
+    const Trajectory gt = ReadTum(run["ground_truth"].get<std::string>());
+    const Trajectory est =
+        ReadTum(options_.out_dir / run["trajectory"].get<std::string>());
+    const ErrorMetrics m = ComputeErrorMetrics(
+        Associate(gt, est, AssociationOptions()), ErrorMetricsOptions());
+    EXPECT_DOUBLE_EQ(run["position_error_m"]["median"], m.position_m.median);
+    EXPECT_DOUBLE_EQ(run["position_error_m"]["p95"], m.position_m.p95);
+    EXPECT_DOUBLE_EQ(run["position_error_m"]["rmse"], m.position_m.rmse);
+    EXPECT_DOUBLE_EQ(run["coverage"], m.coverage);
+    // And the fabricated errors are the known ones: 0.1 m (+0.02 per
+    // min-frames, +0.05 for mean descriptors), 1 degree, every 10th frame
+    // missing; raw poses twice as far off.
+    const bool compressed = run["settings"]["min_frames"] == 10;
+    const double offset = compressed ? 0.35 : 0.1;
+    EXPECT_NEAR(run["position_error_m"]["median"], offset, 1e-6);
+    EXPECT_NEAR(run["position_error_m"]["max"], offset, 1e-6);
+    EXPECT_NEAR(run["rotation_error_deg"]["median"], 1.0, 1e-6);
+    EXPECT_NEAR(run["coverage"], 0.9, 1e-12);
+    EXPECT_NEAR(run["within_m"]["0.25"], compressed ? 0.0 : 0.9, 1e-12);
+    EXPECT_NEAR(run["within_m"]["0.5"], 0.9, 1e-12);
+    EXPECT_NEAR(run["raw"]["position_error_m"]["median"], 2 * offset, 1e-6);
+    EXPECT_DOUBLE_EQ(run["timing_ms"]["extract"]["median"],
+                     20.0 / run["settings"]["cores"].get<int>());
+    EXPECT_EQ(run["model_bytes"], compressed ? 500 * 140 : 1000 * 540);
+    EXPECT_EQ(run["build"]["points"], compressed ? 500 : 1000);
+    EXPECT_TRUE(
+        fs::exists(options_.out_dir / run["errors_csv"].get<std::string>()));
+  }
+  EXPECT_EQ(CountLines(log_, "vl-synth"), 1);
+  EXPECT_EQ(CountLines(log_, "vl-build"), 2);  // Once per compression.
+  EXPECT_EQ(CountLines(log_, "vl-localize"), 8);
+}
+
+TEST_F(RunnerTest, ResumesWithoutRedoingFinishedRuns) {
+  RunScenario(scenario_, options_);
+  // An interrupted sweep: one run's result is gone.
+  const fs::path runs = options_.out_dir / "runs";
+  fs::remove(runs / "street_same-day_mf0-all_c1_offline" / "result.json");
+  fs::remove(log_);
+  const json results = RunScenario(scenario_, options_);
+  EXPECT_EQ(results["runs"].size(), 8u);
+  EXPECT_EQ(CountLines(log_, "vl-synth"), 0);
+  EXPECT_EQ(CountLines(log_, "vl-build"), 0);
+  EXPECT_EQ(CountLines(log_, "vl-localize"), 1);
+  EXPECT_EQ(CountLines(log_, "vl-localize same-day 1 offline"), 1);
+  // A changed build setting is a new model, so its runs are redone.
+  scenario_.build.window = 60;
+  fs::remove(log_);
+  RunScenario(scenario_, options_);
+  EXPECT_EQ(CountLines(log_, "vl-build"), 2);
+  EXPECT_EQ(CountLines(log_, "vl-localize"), 8);
+}
+
+TEST_F(RunnerTest, MissingToolMarksRunsFailed) {
+  options_.tools_dir = dir_ / "no-tools";
+  const json results = RunScenario(scenario_, options_);
+  ASSERT_FALSE(results["runs"].empty());
+  for (const json& run : results["runs"]) {
+    EXPECT_EQ(run["status"], "failed");
+    EXPECT_NE(run["error"].get<std::string>().find("vl-synth not found"),
+              std::string::npos);
+  }
+}
+
+TEST(SubprocessTest, ExitCodesAffinityAndLogs) {
+  const fs::path dir = testing::FreshDir("subprocess");
+  ProcessOptions po;
+  po.argv = {"/bin/sh", "-c",
+             "grep Cpus_allowed_list /proc/self/status; exit 4"};
+  po.log_file = dir / "log.txt";
+  po.cpus = 1;
+  const ProcessResult r = RunProcess(po);
+  EXPECT_TRUE(r.started);
+  EXPECT_EQ(r.exit_code, 4);
+  EXPECT_FALSE(r.ok());
+  const std::string log = ReadFile(po.log_file);
+  const std::string first = std::to_string(AllowedCpus().front());
+  EXPECT_NE(log.find("Cpus_allowed_list:\t" + first + "\n"), std::string::npos)
+      << log;
+  po.argv = {(dir / "missing").string()};
+  EXPECT_FALSE(RunProcess(po).started);
+  EXPECT_EQ(FindTool("sh", dir), fs::path());
+  EXPECT_FALSE(FindTool("sh", "").empty());
+  fs::remove_all(dir);
+}
+
+TEST(ContentHashTest, StableAndSensitive) {
+  EXPECT_EQ(ContentHash(""), "cbf29ce484222325");
+  EXPECT_NE(ContentHash("a"), ContentHash("b"));
+  EXPECT_EQ(ContentHash("abc").size(), 16u);
+}
+
+}  // namespace
+}  // namespace vl

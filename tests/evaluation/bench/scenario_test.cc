@@ -1,0 +1,131 @@
+#include "evaluation/bench/scenario.h"
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "localizer/base/error.h"
+
+namespace vl {
+namespace {
+
+const std::filesystem::path kFile = "/tmp/scenarios/test.yaml";
+
+// The FileError message for parsing `text`, or "" if it parses.
+std::string ErrorOf(const std::string& text) {
+  try {
+    ParseScenario(text, kFile);
+  } catch (const FileError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ScenarioTest, ExampleParsesWithAllKeys) {
+  const Scenario s = ReadScenario(std::filesystem::path(VL_SOURCE_DIR) /
+                                  "scenarios" / "example.yaml");
+  EXPECT_EQ(s.name, "example");
+  ASSERT_EQ(s.datasets.size(), 1u);
+  ASSERT_TRUE(s.datasets[0].synthetic);
+  EXPECT_EQ(s.datasets[0].synthetic->world, "street");
+  EXPECT_TRUE(s.datasets[0].synthetic->quick);
+  EXPECT_EQ(s.datasets[0].queries.size(), 3u);
+  ASSERT_EQ(s.sweep.compression.size(), 3u);
+  EXPECT_EQ(s.sweep.compression[2].descriptors, "mean");
+  EXPECT_EQ(s.sweep.compression[2].min_frames, 10);
+  EXPECT_EQ(s.sweep.cores, (std::vector<int>{2, 1}));
+  EXPECT_EQ(s.sweep.mode.size(), 2u);
+  ASSERT_EQ(s.expect.size(), 1u);
+  EXPECT_EQ(s.expect[0].query, "same-day");
+  EXPECT_DOUBLE_EQ(*s.expect[0].median_m, 0.15);
+  EXPECT_FALSE(s.expect[0].p95_m);
+  EXPECT_GT(s.expect[0].line, 1);
+}
+
+TEST(ScenarioTest, EveryShippedScenarioParses) {
+  int n = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(
+           std::filesystem::path(VL_SOURCE_DIR) / "scenarios")) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    EXPECT_NO_THROW(ReadScenario(entry.path()));
+    ++n;
+  }
+  EXPECT_GE(n, 6);
+}
+
+TEST(ScenarioTest, DefaultsAreDocumentedValues) {
+  const Scenario s = ParseScenario(
+      "name: x\ndatasets:\n  - name: d\n    manifest: data/dataset.yaml\n",
+      kFile);
+  EXPECT_NO_THROW(s.Check());
+  EXPECT_EQ(s.build.frame_step, 10);
+  EXPECT_EQ(s.build.window, 300);
+  EXPECT_EQ(s.build.align, "survey-gt");
+  ASSERT_EQ(s.sweep.compression.size(), 1u);
+  EXPECT_EQ(s.sweep.compression[0].min_frames, 0);
+  EXPECT_EQ(s.sweep.compression[0].descriptors, "all");
+  EXPECT_EQ(s.sweep.cores, std::vector<int>{2});
+  EXPECT_EQ(s.sweep.mode, std::vector<std::string>{"offline"});
+  EXPECT_TRUE(s.datasets[0].queries.empty());
+  EXPECT_EQ(s.datasets[0].manifest, "/tmp/scenarios/data/dataset.yaml");
+  EXPECT_DOUBLE_EQ(s.max_dt_s, 0.02);
+}
+
+TEST(ScenarioTest, UnknownKeyNamesKeyAndLine) {
+  const std::string e = ErrorOf(
+      "name: x\ndatasets:\n  - name: d\n    manifest: a.yaml\n"
+      "build: {frame_step: 5, windw: 3}\n");
+  EXPECT_NE(e.find("test.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("line 5"), std::string::npos) << e;
+  EXPECT_NE(e.find("build.windw"), std::string::npos) << e;
+  const std::string top = ErrorOf(
+      "name: x\ndatasets:\n  - name: d\n    manifest: a.yaml\nexpects: []\n");
+  EXPECT_NE(top.find("line 5"), std::string::npos) << top;
+  EXPECT_NE(top.find("'expects'"), std::string::npos) << top;
+}
+
+TEST(ScenarioTest, WrongTypeNamesKeyAndLine) {
+  const std::string e = ErrorOf(
+      "name: x\ndatasets:\n  - name: d\n    manifest: a.yaml\nsweep:\n"
+      "  cores: [2, two]\n");
+  EXPECT_NE(e.find("line 6"), std::string::npos) << e;
+  EXPECT_NE(e.find("sweep.cores"), std::string::npos) << e;
+  EXPECT_NE(e.find("integer"), std::string::npos) << e;
+  const std::string seed = ErrorOf(
+      "name: x\ndatasets:\n  - name: d\n"
+      "    synthetic: {world: street, seed: 1.5}\n");
+  EXPECT_NE(seed.find("line 4"), std::string::npos) << seed;
+  EXPECT_NE(seed.find("datasets[0].synthetic.seed"), std::string::npos) << seed;
+  const std::string bound = ErrorOf(
+      "name: x\ndatasets:\n  - name: d\n    manifest: a.yaml\nexpect:\n"
+      "  - {dataset: d, median_m: small}\n");
+  EXPECT_NE(bound.find("line 6"), std::string::npos) << bound;
+  EXPECT_NE(bound.find("expect[0].median_m"), std::string::npos) << bound;
+}
+
+TEST(ScenarioTest, InvalidValuesAreRejected) {
+  const std::string base = "name: x\ndatasets:\n  - name: d\n";
+  EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\n    synthetic: {world: "
+                           "street}\n")
+                .find("exactly one"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(base + "    synthetic: {world: moon}\n").find("world"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\nsweep: {mode: [fast]}\n")
+                .find("sweep.mode"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\nexpect:\n  - {dataset: e}\n")
+                .find("unknown dataset 'e'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\nexpect:\n"
+                           "  - {dataset: d, coverage: 1.5}\n")
+                .find("coverage"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("datasets: []\n").find("'name' is required"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("name: [x\n").find("line"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace vl

@@ -1,0 +1,54 @@
+#pragma once
+
+#include <cstdlib>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "evaluation/bench/runner.h"
+#include "evaluation/bench/scenario.h"
+#include "evaluation/bench/subprocess.h"
+#include "evaluation/report/report.h"
+#include "localizer/base/file_util.h"
+#include "tests/evaluation/bench/fake_bench.h"
+
+namespace vl::testing {
+
+// Fabricated results (the fake tools of tests/evaluation/bench) and a baseline
+// whose medians are 0.05 m larger, in a fresh folder.
+class ReportFixture : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (FindTool("gnuplot", "").empty()) {
+      GTEST_SKIP() << "gnuplot is not installed (Debian gnuplot-nox)";
+    }
+    dir_ = FreshDir("report");
+    WriteText(dir_ / "fake.yaml", FakeScenario());
+    BenchOptions options;
+    options.out_dir = dir_ / "out";
+    options.tools_dir = FakeToolsDir();
+    results_ = RunScenario(ReadScenario(dir_ / "fake.yaml"), options);
+    nlohmann::json baseline = results_;
+    for (auto& run : baseline["runs"]) {
+      run["position_error_m"]["median"] =
+          run["position_error_m"]["median"].get<double>() + 0.05;
+    }
+    baseline_ = dir_ / "baseline.json";
+    WriteFileAtomic(baseline_, baseline.dump());
+  }
+  void TearDown() override {
+    if (!dir_.empty()) std::filesystem::remove_all(dir_);
+  }
+
+  ReportOutput Render() {
+    ReportOptions options;
+    options.baseline = baseline_;
+    return WriteReport(results_, dir_ / "out", options);
+  }
+
+  std::filesystem::path dir_, baseline_;
+  nlohmann::json results_;
+};
+
+}  // namespace vl::testing

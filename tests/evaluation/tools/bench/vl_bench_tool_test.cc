@@ -1,0 +1,95 @@
+// The CI gate end to end: vl-bench on fabricated runs (the fake tools of
+// tests/evaluation/bench) exits 0 when its expectations are met and 3 when one
+// is tightened beyond what was achieved, saying which run and figure.
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "evaluation/bench/subprocess.h"
+#include "localizer/base/file_util.h"
+#include "tests/evaluation/bench/fake_bench.h"
+
+namespace vl {
+namespace {
+
+namespace fs = std::filesystem;
+
+class VlBenchToolTest : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_ = testing::FreshDir("tool"); }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Runs vl-bench on a scenario with `expect`; returns the exit code and
+  // leaves its output in output_.
+  int Bench(const std::string& expect,
+            std::vector<std::string> extra = {"--no-report"}) {
+    const fs::path scenario = dir_ / "fake.yaml";
+    testing::WriteText(scenario, testing::FakeScenario(expect));
+    ProcessOptions po;
+    po.argv = {std::string(VL_BINARY_DIR) + "/bin/vl-bench",
+               scenario.string(),
+               "--out",
+               (dir_ / "out").string(),
+               "--tools-dir",
+               testing::FakeToolsDir().string()};
+    po.argv.insert(po.argv.end(), extra.begin(), extra.end());
+    po.log_file = dir_ / "output.txt";
+    const ProcessResult r = RunProcess(po);
+    output_ = ReadFile(po.log_file);
+    return r.exit_code;
+  }
+
+  fs::path dir_;
+  std::string output_;
+};
+
+// The fake runs achieve a median of 0.1 m (uncompressed) and 0.35 m
+// (min_frames 10, mean descriptors), coverage 0.9.
+TEST_F(VlBenchToolTest, GatePassesWhenExpectationsAreMet) {
+  EXPECT_EQ(Bench("expect:\n  - {dataset: street, query: same-day, median_m: "
+                  "0.4, coverage: 0.85}\n"),
+            0)
+      << output_;
+  EXPECT_NE(output_.find("all 1 expectations met"), std::string::npos)
+      << output_;
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "results.json"));
+}
+
+TEST_F(VlBenchToolTest, GateExitsThreeWhenAnExpectationIsTightened) {
+  ASSERT_EQ(Bench("expect:\n  - {dataset: street, median_m: 0.4}\n"), 0)
+      << output_;
+  // Tightened below the compressed model's 0.35 m: those runs fail; resumed,
+  // so nothing is rerun.
+  EXPECT_EQ(Bench("expect:\n  - {dataset: street, median_m: 0.3}\n"), 3)
+      << output_;
+  EXPECT_NE(output_.find("EXPECTATION FAILED: run "
+                         "street_same-day_mf10-mean_c2_offline: median_m = "
+                         "0.35, expected <= 0.3 (short by 0.05"),
+            std::string::npos)
+      << output_;
+  EXPECT_EQ(output_.find("mf0-all_c2_offline: median_m"), std::string::npos)
+      << output_;
+  EXPECT_EQ(Bench("expect:\n  - {dataset: street, coverage: 0.95}\n"), 3)
+      << output_;
+  EXPECT_NE(output_.find("coverage = 0.9, expected >= 0.95"), std::string::npos)
+      << output_;
+  // The gate alone, on the results already there.
+  EXPECT_EQ(Bench("expect:\n  - {dataset: street, median_m: 0.3}\n",
+                  {"--no-report", "--report-only"}),
+            3)
+      << output_;
+}
+
+TEST_F(VlBenchToolTest, UsageAndScenarioErrors) {
+  ProcessOptions po;
+  po.argv = {std::string(VL_BINARY_DIR) + "/bin/vl-bench", "--bogus"};
+  po.log_file = dir_ / "usage.txt";
+  EXPECT_EQ(RunProcess(po).exit_code, 2);
+  po.argv = {std::string(VL_BINARY_DIR) + "/bin/vl-bench", "--help"};
+  EXPECT_EQ(RunProcess(po).exit_code, 0);
+  EXPECT_EQ(Bench("bogus_key: 1\n"), 1);
+  EXPECT_NE(output_.find("line 12: 'bogus_key'"), std::string::npos) << output_;
+}
+
+}  // namespace
+}  // namespace vl
