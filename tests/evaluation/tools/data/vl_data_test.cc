@@ -1,0 +1,100 @@
+// Runs the vl-data binary: exit codes and messages per SPEC.md.
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "localizer/base/file_util.h"
+#include "localizer/dataset/manifest.h"
+#include "tests/localizer/geometry/test_util.h"
+
+namespace vl {
+namespace {
+namespace fs = std::filesystem;
+
+struct ToolRun {
+  int code = -1;
+  std::string err;
+};
+
+ToolRun VlData(const std::string& args, const fs::path& dir) {
+  const fs::path err = dir / "stderr.txt";
+  const std::string command = std::string(VL_DATA_TOOL) + " " + args + " >" +
+                              (dir / "stdout.txt").string() + " 2>" +
+                              err.string();
+  const int status = std::system(command.c_str());
+  ToolRun run;
+  run.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  run.err = ReadFile(err);
+  return run;
+}
+
+fs::path MakeKitti(const fs::path& root) {
+  const fs::path seq = root / "sequences" / "03";
+  fs::create_directories(seq / "image_0");
+  fs::create_directories(root / "poses");
+  std::ofstream(seq / "calib.txt") << "P0: 100 0 15.5 0 0 100 11.5 0 0 0 1 0\n";
+  std::ofstream times(seq / "times.txt");
+  std::ofstream poses(root / "poses" / "03.txt");
+  for (int i = 0; i < 4; ++i) {
+    char name[16];
+    std::snprintf(name, sizeof(name), "%06d.png", i);
+    cv::imwrite((seq / "image_0" / name).string(),
+                cv::Mat(24, 32, CV_8UC1, cv::Scalar(i)));
+    times << 0.1 * i << "\n";
+    poses << "1 0 0 " << i << " 0 1 0 0 0 0 1 " << 2 * i << "\n";
+  }
+  return root;
+}
+
+TEST(VlData, ExitCodes) {
+  const fs::path dir = testing_util::TempDir("vl_data_tool");
+  EXPECT_EQ(VlData("--help", dir).code, 0);
+  EXPECT_EQ(VlData("import --help", dir).code, 0);
+  ToolRun run = VlData("", dir);
+  EXPECT_EQ(run.code, 2);
+  run = VlData(
+      "import nuscenes " + dir.string() + " --out " + (dir / "o").string(),
+      dir);
+  EXPECT_EQ(run.code, 2);
+  EXPECT_NE(run.err.find("nuscenes"), std::string::npos) << run.err;
+  run = VlData("import kitti " + (dir / "none").string() + " --out " +
+                   (dir / "o").string(),
+               dir);
+  EXPECT_EQ(run.code, 2) << run.err;
+  run = VlData(
+      "import kitti " + dir.string() + " --out " + (dir / "o").string(), dir);
+  EXPECT_EQ(run.code, 1) << run.err;  // No KITTI layout inside.
+  EXPECT_NE(run.err.find("vl-data: error: "), std::string::npos) << run.err;
+}
+
+TEST(VlData, ImportsKitti) {
+  const fs::path dir = testing_util::TempDir("vl_data_tool");
+  const fs::path root = MakeKitti(dir / "kitti");
+  const std::string base =
+      "import kitti " + root.string() + " 03 --out " + (dir / "out").string();
+  ToolRun run = VlData(base + " --survey 0:3 --query 3:4", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  const DatasetManifest m = ReadDatasetManifest(dir / "out" / "dataset.yaml");
+  EXPECT_EQ(m.name, "kitti-03");
+  EXPECT_EQ(m.Query("query").kind, "continuous");
+  EXPECT_NE(ReadFile(m.Query("query").ground_truth)
+                .find("0.300000 3.000000000 0.000000000 6"),
+            std::string::npos);
+
+  run = VlData(base, dir);
+  EXPECT_EQ(run.code, 1);
+  EXPECT_NE(run.err.find("--force"), std::string::npos) << run.err;
+  EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
+  EXPECT_EQ(VlData(base + " --force", dir).code, 0);
+  EXPECT_EQ(VlData(base + " --survey 0:3 --force", dir).code, 2);
+  EXPECT_EQ(VlData(base + " --survey 0:3 --query 3:9 --force", dir).code, 2);
+}
+
+}  // namespace
+}  // namespace vl
