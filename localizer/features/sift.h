@@ -15,7 +15,8 @@ namespace vl {
 struct SiftOptions {
   // Keypoints kept per frame, the strongest by response; 0 keeps all.
   int max_features = 8000;
-  // Side of a tile core, pixels; 0 = whole-frame mode (no tiling).
+  // Side of a tile core, pixels; 0 = whole-frame mode (no tiling). Frames
+  // under 1.5 tiles in both directions are processed whole.
   int tile_size_px = 0;
   // Context added around each tile core, pixels. SIFT ignores ~5 px at image
   // borders and its blobs span several sigma, so keep this >= 16.
