@@ -118,6 +118,38 @@ struct Prepared {
   float c = 0, u0 = 0, v0 = 0;
   float size_u = 0, size_v = 0;
   int x0 = 0, x1 = -1, y0 = 0, y1 = -1;  // Inclusive pixel bounds.
+  // The projected outline (pinhole only; empty: use the bounds), for exact
+  // row spans.
+  std::vector<Eigen::Vector2f> outline;
+  float tile_u = 0, tile_v = 0;  // Texture repeat, metres; 0: stretched.
+
+  // Conservative pixel columns [*xa, *xb] of row y.
+  void Span(int y, int* xa, int* xb) const {
+    *xa = x0;
+    *xb = x1;
+    if (outline.empty()) return;
+    const float lo_y = y - 0.5f, hi_y = y + 0.5f;
+    float lo = 1e30f, hi = -1e30f;
+    for (std::size_t i = 0; i < outline.size(); ++i) {
+      const Eigen::Vector2f& a = outline[i];
+      const Eigen::Vector2f& b = outline[(i + 1) % outline.size()];
+      const float ey0 = std::min(a.y(), b.y()), ey1 = std::max(a.y(), b.y());
+      if (ey1 < lo_y || ey0 > hi_y) continue;
+      if (ey1 - ey0 < 1e-6f) {
+        lo = std::min({lo, a.x(), b.x()});
+        hi = std::max({hi, a.x(), b.x()});
+        continue;
+      }
+      for (const float yy : {std::max(lo_y, ey0), std::min(hi_y, ey1)}) {
+        const float x =
+            a.x() + (b.x() - a.x()) * ((yy - a.y()) / (b.y() - a.y()));
+        lo = std::min(lo, x);
+        hi = std::max(hi, x);
+      }
+    }
+    *xa = std::max(x0, static_cast<int>(std::floor(lo)) - 1);
+    *xb = std::min(x1, static_cast<int>(std::ceil(hi)) + 1);
+  }
 };
 
 bool Active(Content content, bool alternate) {
@@ -159,6 +191,7 @@ bool Bounds(const Rays& rays, const std::array<Vector3d, 4>& corners_cam,
         y = d.y();
       }
       const double px = rays.fx * x + rays.cx, py = rays.fy * y + rays.cy;
+      if (!distorted) p->outline.emplace_back(px, py);
       minx = std::min(minx, px);
       maxx = std::max(maxx, px);
       miny = std::min(miny, py);
@@ -180,15 +213,29 @@ bool Bounds(const Rays& rays, const std::array<Vector3d, 4>& corners_cam,
 }
 
 // Bilinear fetch at level texel coordinates (texel centres at i + 0.5).
+inline int Wrap(int i, int n) {
+  const int m = i % n;
+  return m < 0 ? m + n : m;
+}
+
+template <bool kWrap>
 inline void Bilinear(const Texture::Level& l, float tu, float tv, float* out) {
   const float x = tu - 0.5f, y = tv - 0.5f;
   const float fx0 = std::floor(x), fy0 = std::floor(y);
   const float ax = x - fx0, ay = y - fy0;
   const int xi = static_cast<int>(fx0), yi = static_cast<int>(fy0);
-  const int xa = std::clamp(xi, 0, l.width - 1),
-            xb = std::clamp(xi + 1, 0, l.width - 1);
-  const int ya = std::clamp(yi, 0, l.height - 1),
-            yb = std::clamp(yi + 1, 0, l.height - 1);
+  int xa, xb, ya, yb;
+  if (kWrap) {
+    xa = Wrap(xi, l.width);
+    xb = xa + 1 == l.width ? 0 : xa + 1;
+    ya = Wrap(yi, l.height);
+    yb = ya + 1 == l.height ? 0 : ya + 1;
+  } else {
+    xa = std::clamp(xi, 0, l.width - 1);
+    xb = std::clamp(xi + 1, 0, l.width - 1);
+    ya = std::clamp(yi, 0, l.height - 1);
+    yb = std::clamp(yi + 1, 0, l.height - 1);
+  }
   const uint8_t* r0 = l.bgr.data() + static_cast<std::size_t>(ya) * l.width * 3;
   const uint8_t* r1 = l.bgr.data() + static_cast<std::size_t>(yb) * l.width * 3;
   const float w00 = (1 - ax) * (1 - ay), w10 = ax * (1 - ay),
@@ -201,6 +248,7 @@ inline void Bilinear(const Texture::Level& l, float tu, float tv, float* out) {
 
 // Anisotropic trilinear filtering over the pixel footprint, given the
 // level-0 texel coordinates and their derivatives per pixel. BGR in [0, 255].
+template <bool kWrap>
 void SampleTexture(const Texture& t, float tu, float tv, float dudx, float dvdx,
                    float dudy, float dvdy, float* out) {
   out[0] = out[1] = out[2] = 0;
@@ -233,11 +281,11 @@ void SampleTexture(const Texture& t, float tu, float tv, float dudx, float dvdx,
   for (int i = 0; i < n; ++i) {
     const float s = (i + 0.5f) / n - 0.5f;
     const float u = tu + s * mu, v = tv + s * mv;
-    Bilinear(a, u * sa_u, v * sa_v, acc_a);
+    Bilinear<kWrap>(a, u * sa_u, v * sa_v, acc_a);
     if (frac > 0.02f) {
       const Texture::Level& b = t.levels[l0 + 1];
-      Bilinear(b, u * b.width / t.levels[0].width,
-               v * b.height / t.levels[0].height, acc_b);
+      Bilinear<kWrap>(b, u * b.width / t.levels[0].width,
+                      v * b.height / t.levels[0].height, acc_b);
     }
   }
   const float wb = frac / n;
@@ -274,14 +322,22 @@ uint64_t Hash(uint64_t x) {
   return x ^ (x >> 31);
 }
 
-// Two standard normal numbers from a counter, independent of thread order.
-void Gaussian2(uint64_t key, float* a, float* b) {
-  const uint64_t h = Hash(key);
-  const double u1 = (static_cast<double>(h >> 40) + 0.5) / 16777216.0;
-  const double u2 = (static_cast<double>(h & 0xffffff) + 0.5) / 16777216.0;
-  const double r = std::sqrt(-2.0 * std::log(u1));
-  *a = static_cast<float>(r * std::cos(2 * M_PI * u2));
-  *b = static_cast<float>(r * std::sin(2 * M_PI * u2));
+// Standard normal numbers, tabulated once: per-pixel Box-Muller would cost
+// as much as the shading.
+const std::vector<float>& NormalTable() {
+  static const std::vector<float> table = [] {
+    std::vector<float> t(1 << 16);
+    for (std::size_t i = 0; i < t.size(); i += 2) {
+      const uint64_t h = Hash(i);
+      const double u1 = (static_cast<double>(h >> 40) + 0.5) / 16777216.0;
+      const double u2 = (static_cast<double>(h & 0xffffff) + 0.5) / 16777216.0;
+      const double r = std::sqrt(-2.0 * std::log(u1));
+      t[i] = static_cast<float>(r * std::cos(2 * M_PI * u2));
+      t[i + 1] = static_cast<float>(r * std::sin(2 * M_PI * u2));
+    }
+    return t;
+  }();
+  return table;
 }
 
 struct FrameContext {
@@ -313,6 +369,14 @@ bool InSunShadow(const FrameContext& f, const Vector3d& p, const Vector3d& n) {
   }
   const Vector3d o = p + 1e-3 * n;
   for (const ShadowBox* b : f.boxes) {
+    // Cheap rejection: the ray's horizontal extent up to the box top.
+    const double reach = (b->max.z() - o.z()) / s.z();
+    if (reach <= 0) continue;
+    const double ex = o.x() + reach * s.x(), ey = o.y() + reach * s.y();
+    if (std::max(o.x(), ex) < b->min.x() || std::min(o.x(), ex) > b->max.x() ||
+        std::max(o.y(), ey) < b->min.y() || std::min(o.y(), ey) > b->max.y()) {
+      continue;
+    }
     double t0 = 1e-4, t1 = 1e30;
     bool hit = true;
     for (int k = 0; k < 3 && hit; ++k) {
@@ -333,14 +397,15 @@ bool InSunShadow(const FrameContext& f, const Vector3d& p, const Vector3d& n) {
 
 // Rasterises and shades rows [y0, y1) into linear BGR and depth.
 void RenderBand(const FrameContext& f, const std::vector<Prepared>& prepared,
-                int y0, int y1, float* linear, float* depth, int* ids,
-                float* us, float* vs) {
+                int y0, int y1, float* linear, float* depth, int* ids) {
   const Rays& r = *f.rays;
   const int w = r.width;
   for (const Prepared& p : prepared) {
     const int ya = std::max(y0, p.y0), yb = std::min(y1 - 1, p.y1);
     for (int y = ya; y <= yb; ++y) {
-      for (int x = p.x0; x <= p.x1; ++x) {
+      int xa, xb;
+      p.Span(y, &xa, &xb);
+      for (int x = xa; x <= xb; ++x) {
         float xn, yn;
         r.At(x, y, &xn, &yn);
         const float den = p.n.x() * xn + p.n.y() * yn + p.n.z();
@@ -355,8 +420,6 @@ void RenderBand(const FrameContext& f, const std::vector<Prepared>& prepared,
         if (v < -tol || v > p.size_v + tol) continue;
         depth[i] = t;
         ids[i] = static_cast<int>(&p - prepared.data());
-        us[i] = u;
-        vs[i] = v;
       }
     }
   }
@@ -392,12 +455,20 @@ void RenderBand(const FrameContext& f, const std::vector<Prepared>& prepared,
                            (Vector3f::UnitX() - d * (p.n.x() / den));
       const Vector3f dpy = (t / static_cast<float>(r.fy)) *
                            (Vector3f::UnitY() - d * (p.n.y() / den));
-      const float su = tex.levels[0].width / p.size_u,
-                  sv = tex.levels[0].height / p.size_v;
+      const float u = t * p.U.dot(d) - p.u0, v = t * p.V.dot(d) - p.v0;
+      const bool tiled = p.tile_u > 0;
+      const float su = tex.levels[0].width / (tiled ? p.tile_u : p.size_u);
+      const float sv = tex.levels[0].height / (tiled ? p.tile_v : p.size_v);
       float albedo[3];
-      SampleTexture(tex, us[i] * su, vs[i] * sv, p.U.dot(dpx) * su,
-                    p.V.dot(dpx) * sv, p.U.dot(dpy) * su, p.V.dot(dpy) * sv,
-                    albedo);
+      if (tiled) {
+        SampleTexture<true>(tex, u * su, v * sv, p.U.dot(dpx) * su,
+                            p.V.dot(dpx) * sv, p.U.dot(dpy) * su,
+                            p.V.dot(dpy) * sv, albedo);
+      } else {
+        SampleTexture<false>(tex, u * su, v * sv, p.U.dot(dpx) * su,
+                             p.V.dot(dpx) * sv, p.U.dot(dpy) * su,
+                             p.V.dot(dpy) * sv, albedo);
+      }
       // Normal facing the camera, in the world.
       Vector3d n = s.Normal();
       if (den > 0) n = -n;
@@ -497,19 +568,29 @@ Image Renderer::Render(const Camera& camera, const Rigid3d& world_from_cam,
     p.v0 = static_cast<float>(v.dot(o));
     p.size_u = static_cast<float>(s.size_u);
     p.size_v = static_cast<float>(s.size_v);
-    prepared.push_back(p);
+    p.tile_u = static_cast<float>(s.tile_u);
+    p.tile_v = static_cast<float>(s.tile_v);
+    prepared.push_back(std::move(p));
   }
 
   const std::size_t n_px = static_cast<std::size_t>(w) * h;
-  std::vector<float> linear(3 * n_px),
-      depth(n_px, std::numeric_limits<float>::infinity());
-  std::vector<int> ids(n_px, -1);
-  std::vector<float> us(n_px), vs(n_px);
+  // Per calling thread, reused across frames: page faults on fresh buffers
+  // cost more than the rendering of a frame's worth of pixels.
+  // Lambdas below must see the caller's buffers, not their own thread's:
+  // bind references (thread_local variables are never captured).
+  thread_local std::vector<float> linear_buffer, depth_buffer;
+  thread_local std::vector<int> id_buffer;
+  std::vector<float>& linear = linear_buffer;
+  std::vector<float>& depth = depth_buffer;
+  std::vector<int>& ids = id_buffer;
+  linear.resize(3 * n_px);
+  depth.assign(n_px, std::numeric_limits<float>::infinity());
+  ids.assign(n_px, -1);
   const int bands = (h + kBandRows - 1) / kBandRows;
   ForRange(pool, bands, [&](std::size_t b) {
     const int y0 = static_cast<int>(b) * kBandRows;
     RenderBand(f, prepared, y0, std::min(h, y0 + kBandRows), linear.data(),
-               depth.data(), ids.data(), us.data(), vs.data());
+               depth.data(), ids.data());
   });
 
   // Motion blur: each pixel averages the image along the path its scene
@@ -537,6 +618,7 @@ Image Renderer::Render(const Camera& camera, const Rigid3d& world_from_cam,
   const float read2 =
       static_cast<float>(options_.noise_sigma * options_.noise_sigma);
   const float shot = static_cast<float>(options_.shot_noise);
+  const std::vector<float>& normal = NormalTable();
 
   auto sample_linear = [&](float x, float y, float* acc) {
     x = std::clamp(x, 0.0f, static_cast<float>(w - 1));
@@ -614,9 +696,9 @@ Image Renderer::Render(const Camera& camera, const Rigid3d& world_from_cam,
         }
         const uint64_t key =
             Hash(noise_seed) + static_cast<uint64_t>(y) * out_w + x;
-        float g[4];
-        Gaussian2(key * 2, &g[0], &g[1]);
-        Gaussian2(key * 2 + 1, &g[2], &g[3]);
+        const uint64_t hk = Hash(key);
+        const float g[3] = {normal[hk & 0xffff], normal[(hk >> 16) & 0xffff],
+                            normal[(hk >> 32) & 0xffff]};
         for (int c = 0; c < 3; ++c) {
           const float lin = std::max(0.0f, acc[c] * inv_ss2 * wb[c]);
           float display = std::sqrt(lin);

@@ -40,7 +40,10 @@ struct Surface {
   int texture = 0;         // Index into Scene::textures.
   Content content = Content::kAlways;
   float emission = 0.0f;  // Self-lit radiance added to the lit albedo (lamps).
-  bool casts_shadow = false;  // Part of the analytic sun-shadow casters.
+  // Texture repeat period along u and v (metres); 0 stretches the texture
+  // over the surface.
+  double tile_u = 0.0;
+  double tile_v = 0.0;
   Eigen::Vector3d Normal() const { return axis_u.cross(axis_v); }
 };
 
@@ -75,8 +78,8 @@ struct Scene {
   bool outdoor = true;    // Sun and sky (street) or ceiling lights (cafe).
   double ambient = 0.35;  // Ambient irradiance relative to the sun.
   double sun = 1.0;       // Direct sun irradiance.
-  Eigen::Vector3f sky_top{0.35f, 0.55f, 0.85f};     // Linear BGR.
-  Eigen::Vector3f sky_horizon{0.75f, 0.8f, 0.85f};  // Linear BGR.
+  Eigen::Vector3f sky_top{0.85f, 0.5f, 0.3f};       // Linear BGR.
+  Eigen::Vector3f sky_horizon{0.9f, 0.82f, 0.75f};  // Linear BGR.
   std::size_t bytes() const;
 };
 

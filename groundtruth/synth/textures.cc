@@ -198,7 +198,7 @@ void Weather(cv::Mat& bgr, double tpm, double dirt, Rng& rng) {
     cv::Mat n = FractalNoise(size, 1.0 * tpm, 2, 0.5, rng);
     cv::Mat f;
     c.convertTo(f, CV_32F);
-    f = f.mul(1.0f + n * 0.06f);
+    f = f.mul(1.0f + n * 0.03f);
     f.convertTo(c, CV_8U);
   }
   cv::merge(ch, bgr);

@@ -49,7 +49,8 @@ class Builder {
 
   void AddQuad(const Vector3d& origin, const Vector3d& u, const Vector3d& v,
                double size_u, double size_v, int texture,
-               Content content = Content::kAlways, float emission = 0.0f) {
+               Content content = Content::kAlways, float emission = 0.0f,
+               double tile_m = 0.0) {
     Surface s;
     s.origin = origin;
     s.axis_u = u.normalized();
@@ -59,6 +60,8 @@ class Builder {
     s.texture = texture;
     s.content = content;
     s.emission = emission;
+    s.tile_u = tile_m;
+    s.tile_v = tile_m;
     scene_.surfaces.push_back(s);
   }
 
@@ -66,14 +69,23 @@ class Builder {
   // `texture` (one texture stretched per face) or by `front` for the face at
   // min y when given.
   void AddBox(const Vector3d& lo, const Vector3d& hi, int texture,
-              Content content, int front = -1, bool casts_shadow = false) {
+              Content content, int front = -1, bool casts_shadow = false,
+              double tile_m = 0.0) {
     const Vector3d d = hi - lo;
-    AddQuad({lo.x(), lo.y(), hi.z()}, kX, -kZ, d.x(), d.z(),
-            front >= 0 ? front : texture, content);
-    AddQuad({hi.x(), hi.y(), hi.z()}, -kX, -kZ, d.x(), d.z(), texture, content);
-    AddQuad({lo.x(), hi.y(), hi.z()}, -kY, -kZ, d.y(), d.z(), texture, content);
-    AddQuad({hi.x(), lo.y(), hi.z()}, kY, -kZ, d.y(), d.z(), texture, content);
-    AddQuad({lo.x(), hi.y(), hi.z()}, kX, -kY, d.x(), d.y(), texture, content);
+    if (front >= 0) {
+      AddQuad({lo.x(), lo.y(), hi.z()}, kX, -kZ, d.x(), d.z(), front, content);
+    } else {
+      AddQuad({lo.x(), lo.y(), hi.z()}, kX, -kZ, d.x(), d.z(), texture, content,
+              0.0f, tile_m);
+    }
+    AddQuad({hi.x(), hi.y(), hi.z()}, -kX, -kZ, d.x(), d.z(), texture, content,
+            0.0f, tile_m);
+    AddQuad({lo.x(), hi.y(), hi.z()}, -kY, -kZ, d.y(), d.z(), texture, content,
+            0.0f, tile_m);
+    AddQuad({hi.x(), lo.y(), hi.z()}, kY, -kZ, d.y(), d.z(), texture, content,
+            0.0f, tile_m);
+    AddQuad({lo.x(), hi.y(), hi.z()}, kX, -kY, d.x(), d.y(), texture, content,
+            0.0f, tile_m);
     if (casts_shadow) scene_.shadow_boxes.push_back({lo, hi, content});
   }
 
@@ -360,7 +372,7 @@ void BuildCafe(const WorldOptions& options, World* world, Builder* b) {
     return img;
   });
   b->AddBox({cx0, half_w - 1.0, 0}, {cx1, half_w - 0.3, 1.1}, wood,
-            Content::kAlways, counter_front);
+            Content::kAlways, counter_front, false, 1.0);
   const int behind =
       b->AddTexture([w = b->Texels(cx1 - cx0), h = b->Texels(1.2),
                      tpm](Rng& r) { return tex::Books(w, h, tpm, r); });
@@ -383,11 +395,11 @@ void BuildCafe(const WorldOptions& options, World* world, Builder* b) {
         });
     b->AddQuad({x + 1.8, -half_w + 0.35, 2.0}, -kX, -kZ, 1.8, 2.0, books);
     b->AddBox({x - 0.05, -half_w, 0}, {x, -half_w + 0.35, 2.05}, wood,
-              Content::kAlways);
+              Content::kAlways, -1, false, 1.0);
     b->AddBox({x + 1.8, -half_w, 0}, {x + 1.85, -half_w + 0.35, 2.05}, wood,
-              Content::kAlways);
+              Content::kAlways, -1, false, 1.0);
     b->AddBox({x - 0.05, -half_w, 2.0}, {x + 1.85, -half_w + 0.35, 2.05}, wood,
-              Content::kAlways);
+              Content::kAlways, -1, false, 1.0);
   }
   for (double x = 0.6; x + 1.0 < length - 0.5; x += Uniform(rng, 1.4, 2.4)) {
     const double pw = Uniform(rng, 0.4, 0.9), ph = pw * Uniform(rng, 0.7, 1.4);
@@ -415,17 +427,17 @@ void BuildCafe(const WorldOptions& options, World* world, Builder* b) {
       b->AddBox({tx - 0.4, ty - 0.4, 0.72}, {tx + 0.4, ty + 0.4, 0.76}, top,
                 Content::kAlways);
       b->AddBox({tx - 0.04, ty - 0.04, 0.0}, {tx + 0.04, ty + 0.04, 0.72}, wood,
-                Content::kAlways);
+                Content::kAlways, -1, false, 1.0);
       for (int c : {-1, 1}) {
         const double chx = tx + c * 0.6;
         b->AddBox({chx - 0.2, ty - 0.2, 0.42}, {chx + 0.2, ty + 0.2, 0.46},
-                  wood, Content::kAlways);
+                  wood, Content::kAlways, -1, false, 1.0);
         b->AddBox({chx - 0.03, ty - 0.03, 0.0}, {chx + 0.03, ty + 0.03, 0.42},
-                  wood, Content::kAlways);
+                  wood, Content::kAlways, -1, false, 1.0);
         const double bx = chx + c * 0.2;
         b->AddBox({std::min(bx, bx + c * 0.04), ty - 0.2, 0.46},
                   {std::max(bx, bx + c * 0.04), ty + 0.2, 0.95}, wood,
-                  Content::kAlways);
+                  Content::kAlways, -1, false, 1.0);
       }
       if (row < 0)
         world->landmarks.push_back(

@@ -75,8 +75,8 @@ double MeanAbsDiff(const Image& a, const Image& b) {
 
 WorldOptions SmallStreet() {
   WorldOptions o;
-  o.length_m = 40.0;
-  o.texel_m = 0.02;
+  o.length_m = 26.0;
+  o.texel_m = 0.03;
   return o;
 }
 
@@ -113,7 +113,10 @@ TEST(SynthWorld, ParsesNamesAndRejectsUnknown) {
 }
 
 TEST(SynthWorld, StreetHasRouteLandmarksAndControlPoints) {
-  const World world = MakeWorld(SmallStreet());
+  WorldOptions o;
+  o.length_m = 60.0;
+  o.texel_m = 0.05;  // Coarse: only the layout matters here.
+  const World world = MakeWorld(o);
   EXPECT_EQ(world.name, "street");
   EXPECT_GE(world.control_points.size(), 4u);
   ASSERT_GE(world.landmarks.size(), 2u);
@@ -121,7 +124,8 @@ TEST(SynthWorld, StreetHasRouteLandmarksAndControlPoints) {
               20.0, 1e-9);
   ASSERT_GE(world.route.size(), 2u);
   for (const auto& p : world.route) EXPECT_EQ(p.z(), 0.0);
-  EXPECT_GT(world.route.back().x() - world.route.front().x(), 30.0);
+  EXPECT_GT(world.route.back().x() - world.route.front().x(), 50.0);
+  ASSERT_EQ(world.landmarks.size(), 3u);
   EXPECT_NEAR(world.geo_origin.lat, 41.8708, 1e-6);
   EXPECT_GT(WorldBytes(world), 1000000u);
 }
@@ -209,7 +213,7 @@ TEST(SynthRender, AppearanceChangesTheImage) {
   const World world = MakeWorld(SmallStreet());
   const Camera camera = SmallCamera();
   // Looking at where the alternate-content van parks (0.45 of the length).
-  const Rigid3d pose = LookingAlong({12.0, -5.0, 1.6}, {1.0, 0.15, 0.0});
+  const Rigid3d pose = LookingAlong({4.0, -5.0, 1.6}, {1.0, 0.15, 0.0});
   const Image base = RenderStill(world, camera, pose, Quiet());
   Appearance alt;
   alt.alternate_content = true;
