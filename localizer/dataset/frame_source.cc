@@ -20,6 +20,8 @@ namespace vl {
 namespace fs = std::filesystem;
 namespace {
 
+constexpr int kCountSlack = 2;  // Frames.
+
 // Converts a decoded frame to what the caller asked for (8-bit, grey or BGR).
 Image ToFrameImage(const cv::Mat& decoded, bool grey) {
   cv::Mat mat = decoded;
@@ -75,11 +77,14 @@ class VideoFileSource : public FrameSource {
       mat = pending_;
       pending_ = cv::Mat();
     } else if (!capture_.read(mat) || mat.empty()) {
-      if (next_index_ < frame_count_) {
+      // Containers' frame counts (from the duration) can overstate by a
+      // frame or two; only an earlier failure is a broken file.
+      if (next_index_ < frame_count_ - kCountSlack) {
         throw FileError(name_, "frame " + std::to_string(next_index_) + " of " +
                                    std::to_string(frame_count_) +
                                    " cannot be decoded");
       }
+      frame_count_ = next_index_;
       return std::nullopt;
     }
     Frame frame;
@@ -316,8 +321,15 @@ bool IsDeviceNumber(const std::string& s) {
 
 }  // namespace
 
+void FrameSourceOptions::Check() const {
+  CheckOption(
+      fps >= 0.0 && std::isfinite(fps),
+      "FrameSourceOptions.fps must be >= 0, got " + std::to_string(fps));
+}
+
 std::unique_ptr<FrameSource> OpenFrameSource(
     const std::string& path_or_device, const FrameSourceOptions& options) {
+  options.Check();
   const fs::path path(path_or_device);
   std::error_code ec;
   if (IsDeviceNumber(path_or_device) && !fs::exists(path, ec)) {

@@ -10,9 +10,10 @@
 namespace vl {
 
 struct Frame {
-  int index = 0;          // 0-based frame number in the source.
-  double timestamp = 0.0;  // Seconds from the start (index / fps, or the times file).
-  Image image;            // BGR or grey, as stored.
+  int index = 0;  // 0-based frame number in the source.
+  // Seconds from the start (index / fps, or the times file).
+  double timestamp = 0.0;
+  Image image;  // BGR or grey, as stored.
 };
 
 // Frames of a video file (OpenCV's FFmpeg backend), an image folder (sorted by
@@ -41,12 +42,15 @@ struct FrameSourceOptions {
   // Frames per second for an image folder without times file; for a video,
   // overrides the container's rate if > 0.
   double fps = 0.0;
-  std::filesystem::path times;  // Times file for an image folder; empty if none.
-  bool grey = false;            // Convert frames to one channel.
+  // Times file for an image folder; empty if none.
+  std::filesystem::path times;
+  bool grey = false;  // Convert frames to one channel.
+
+  void Check() const;  // Throws ConfigError for a negative or non-finite fps.
 };
 
 // A video file, an image folder, or "0", "1", ... for a live camera.
-std::unique_ptr<FrameSource> OpenFrameSource(const std::string& path_or_device,
-                                             const FrameSourceOptions& options = {});
+std::unique_ptr<FrameSource> OpenFrameSource(
+    const std::string& path_or_device, const FrameSourceOptions& options = {});
 
 }  // namespace vl

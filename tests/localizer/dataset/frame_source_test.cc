@@ -46,6 +46,13 @@ void ExpectFileError(const std::string& input, const std::string& needle,
   }
 }
 
+TEST(FrameSource, DefaultOptionsAreValid) {
+  EXPECT_NO_THROW(FrameSourceOptions().Check());
+  FrameSourceOptions options;
+  options.fps = -1;
+  EXPECT_THROW(options.Check(), ConfigError);
+}
+
 TEST(FrameSource, VideoFile) {
   const fs::path dir = testing_util::TempDir("vl_frames");
   const fs::path file = WriteVideo(dir, 8);
