@@ -34,12 +34,16 @@ struct ModelIndexOptions {
 // kd-trees, kept out of this header).
 //
 // The index is rebuilt on load rather than stored in the .vlm. Measured with
-// model_index_benchmark (Release, 1 thread, 4 trees, random SIFT-like rows):
-// building took 18 ms for 20k descriptors and 110 ms for 100k, while a stored
-// FLANN index would add about 4 x 4 bytes x N (kd-tree node ids) plus node
-// headers to the file, ~13% of the 132 bytes a descriptor costs, and its load
-// (FLANN's own serializer) is not faster than a rebuild at these sizes. A
-// rebuild also keeps the file format independent of the FLANN version.
+// model_index_benchmark (Release, CPU time on the shared 2-core machine, 4
+// trees, random descriptors, one per point):
+//                          20k descriptors    100k descriptors
+//   load the .vlm           8 ms (3.2 MB)      41 ms (16.0 MB)
+//   rebuild the index     111 ms             828 ms
+//   load a stored index     3 ms (+0.87 MB)    22 ms (+4.03 MB)
+// Storing would cut start-up by ~0.1-0.8 s but add ~40 bytes per descriptor,
+// +30% on the 132 a descriptor costs, which works against the storage target
+// (>= 12x); the localizer pays the rebuild once per session, before the first
+// frame. Rebuilding also keeps the file format independent of FLANN's.
 class ModelIndex {
  public:
   // Indexes model.descriptors (copied as floats); the model need not outlive

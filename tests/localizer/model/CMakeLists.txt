@@ -6,10 +6,13 @@ vl_benchmark(model_index_benchmark
   SOURCES model_index_benchmark.cc
   LIBS vl_model PkgConfig::FLANN)
 
-# libFuzzer target for the .vlm loader (clang only).
+# libFuzzer target for the .vlm loader (clang only). The loader's source is
+# compiled into the fuzzer itself so that it carries coverage instrumentation.
 if(VL_BUILD_FUZZERS)
-  add_executable(model_loader_fuzzer model_loader_fuzzer.cc)
+  add_executable(model_loader_fuzzer model_loader_fuzzer.cc
+                 ${PROJECT_SOURCE_DIR}/localizer/model/model.cc)
   target_compile_options(model_loader_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(model_loader_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(model_loader_fuzzer PRIVATE vl_model)
+  target_include_directories(model_loader_fuzzer PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(model_loader_fuzzer PRIVATE vl_geometry vl_base Eigen3::Eigen)
 endif()

@@ -1,0 +1,252 @@
+// vl-build-bench: issue 3's measured targets on one dataset, in one run:
+// registered ratio and camera-centre error after survey-gt, compression ratio
+// all/all vs >=N/mean, and vl's build time against COLMAP's own pipeline
+// (feature_extractor + sequential_matcher + mapper as subprocesses) on the
+// same selected frames, with registered frames and error for both.
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "localizer/base/error.h"
+#include "localizer/base/file_util.h"
+#include "localizer/base/opencv_interop.h"
+#include "localizer/base/stats.h"
+#include "localizer/base/thread_pool.h"
+#include "localizer/base/tool_main.h"
+#include "localizer/dataset/manifest.h"
+#include "localizer/geometry/tum.h"
+#include "localizer/mapping/build_pipeline.h"
+#include "localizer/sfm/colmap_model.h"
+
+namespace {
+
+std::string Quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+double Run(const std::string& command, const std::filesystem::path& log) {
+  const auto start = std::chrono::steady_clock::now();
+  const int status =
+      std::system((command + " >>" + Quote(log.string()) + " 2>&1").c_str());
+  if (status != 0) {
+    throw vl::Error("command failed (see " + log.string() + "): " + command);
+  }
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+struct ColmapRun {
+  double extract_s = 0, match_s = 0, mapper_s = 0;
+  int registered = 0;
+  int points = 0;
+  vl::AlignmentResult alignment;
+};
+
+ColmapRun RunColmapPipeline(const vl::BuildResult& built,
+                            const vl::Camera& camera, const vl::Trajectory& gt,
+                            const std::filesystem::path& dir,
+                            const std::string& colmap, int threads,
+                            int max_features) {
+  const std::filesystem::path images = dir / "images", sparse = dir / "sparse";
+  const std::filesystem::path db = dir / "database.db",
+                              log = dir / "colmap.log";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(images);
+  std::filesystem::create_directories(sparse);
+  for (const auto& [frame, image] : built.images) {
+    cv::imwrite((images / vl::ImageNameForFrame(frame)).string(),
+                vl::AsMat(image));
+  }
+  // COLMAP puts pixel centres at .5; intrinsics fixed, as vl-build does.
+  char params[256];
+  const bool opencv = camera.model == vl::Camera::Model::kOpenCV;
+  if (opencv) {
+    std::snprintf(params, sizeof(params),
+                  "%.6f,%.6f,%.6f,%.6f,%.9f,%.9f,%.9f,%.9f", camera.fx,
+                  camera.fy, camera.cx + 0.5, camera.cy + 0.5, camera.k1,
+                  camera.k2, camera.p1, camera.p2);
+  } else {
+    std::snprintf(params, sizeof(params), "%.6f,%.6f,%.6f,%.6f", camera.fx,
+                  camera.fy, camera.cx + 0.5, camera.cy + 0.5);
+  }
+  const std::string t = std::to_string(threads);
+  ColmapRun run;
+  run.extract_s = Run(
+      colmap + " feature_extractor --database_path " + Quote(db.string()) +
+          " --image_path " + Quote(images.string()) +
+          " --ImageReader.single_camera 1 --ImageReader.camera_model " +
+          (opencv ? "OPENCV" : "PINHOLE") + " --ImageReader.camera_params " +
+          params + " --SiftExtraction.use_gpu 0 --SiftExtraction.num_threads " +
+          t + " --SiftExtraction.max_num_features " +
+          std::to_string(max_features),
+      log);
+  run.match_s =
+      Run(colmap + " sequential_matcher --database_path " + Quote(db.string()) +
+              " --SiftMatching.use_gpu 0 --SiftMatching.num_threads " + t,
+          log);
+  run.mapper_s =
+      Run(colmap + " mapper --database_path " + Quote(db.string()) +
+              " --image_path " + Quote(images.string()) + " --output_path " +
+              Quote(sparse.string()) + " --Mapper.num_threads " + t +
+              " --Mapper.ba_refine_focal_length 0"
+              " --Mapper.ba_refine_principal_point 0"
+              " --Mapper.ba_refine_extra_params 0",
+          log);
+  vl::Reconstruction best;
+  for (const auto& entry : std::filesystem::directory_iterator(sparse)) {
+    if (!entry.is_directory()) continue;
+    vl::Reconstruction r = vl::ReadColmapBinaryModel(entry.path());
+    if (r.images.size() > best.images.size()) best = std::move(r);
+  }
+  run.registered = static_cast<int>(best.images.size());
+  run.points = static_cast<int>(best.points.size());
+  run.alignment = vl::AlignCentres(vl::CameraCentres(best, built.frame_times),
+                                   gt, vl::Sim3Options{}, 0.2, "survey-gt");
+  return run;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return vl::RunTool("vl-build-bench", [&]() -> int {
+    CLI::App app{
+        "Measures vl-build against issue 3's targets and COLMAP's own "
+        "pipeline."};
+    vl::BuildOptions options;
+    options.selection.frame_step = 2;
+    options.compression.min_frames = 10;
+    options.compression.descriptors = vl::DescriptorMode::kMean;
+    std::string work, colmap = "colmap", json_out;
+    int threads = 0;
+    bool skip_colmap = false;
+    app.add_option("--dataset", options.dataset,
+                   "dataset.yaml (with survey ground truth)")
+        ->required();
+    app.add_option("--frame-step", options.selection.frame_step,
+                   "Use every K-th frame")
+        ->capture_default_str();
+    // Matched like COLMAP's sequential_matcher (10 neighbours each side) at
+    // the default frame step of 2.
+    options.matching.schedule.window = 20;
+    app.add_option("--window", options.matching.schedule.window,
+                   "Largest frame gap matched (video frames)")
+        ->capture_default_str();
+    app.add_option("--min-frames", options.compression.min_frames,
+                   "N of the >=N/mean compression row")
+        ->capture_default_str();
+    app.add_option("--max-features", options.sift.max_features,
+                   "SIFT keypoints per frame")
+        ->capture_default_str();
+    app.add_option("--threads", threads, "Worker threads (0 = all cores)");
+    app.add_option("--work-dir", work, "Scratch folder (kept)");
+    app.add_option("--colmap", colmap, "COLMAP executable")
+        ->capture_default_str();
+    app.add_option("--json", json_out, "Also write the figures as JSON");
+    app.add_flag("--skip-colmap", skip_colmap, "Only measure vl-build");
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::CallForHelp&) {
+      std::cout << app.help();
+      return 0;
+    } catch (const CLI::ParseError& e) {
+      throw vl::UsageError(e.what());
+    }
+    vl::SetLogLevel("warn");
+    const std::filesystem::path scratch =
+        work.empty() ? std::filesystem::temp_directory_path() / "vl-build-bench"
+                     : std::filesystem::path(work);
+    vl::EnsureWritableDirectory(scratch);
+    options.matching.schedule.full_gap_frames =
+        std::min(options.matching.schedule.full_gap_frames,
+                 options.matching.schedule.window);
+    options.work_dir = scratch / "vl";
+    options.keep_work_dir = true;
+    options.keep_images = true;
+    options.mapper.colmap = colmap;
+    vl::ThreadPool pool(vl::ResolveThreadCount(threads));
+    options.mapper.num_threads = pool.num_threads();
+
+    const vl::BuildResult built =
+        vl::BuildModel(options, &pool, vl::ConsoleProgress());
+    double vl_s = 0.0;
+    for (const auto& [stage, s] : built.stages_s) {
+      if (stage == "features" || stage == "matching" || stage == "mapper")
+        vl_s += s;
+    }
+    const vl::SummaryStats vl_err = vl::Summarize(built.alignment.residuals_m);
+    const vl::StorageTable& table = built.compression.table;
+    const double selected = static_cast<double>(built.selected_frames.size());
+
+    nlohmann::json j;
+    j["dataset"] = options.dataset.string();
+    j["selected_frames"] = built.selected_frames.size();
+    j["vl"] = {
+        {"registered_frames", built.registered_frames},
+        {"registered_ratio", built.registered_frames / selected},
+        {"points", built.reconstruction_stats.points},
+        {"centre_error_m",
+         {{"median", vl_err.median}, {"p90", vl_err.p90}, {"max", vl_err.max}}},
+        {"time_s", vl_s}};
+    j["compression"] = {{"all_all_bytes", table.all_all.bytes},
+                        {"min_mean_bytes", table.min_mean.bytes},
+                        {"min_frames", table.min_frames},
+                        {"ratio", table.CompressionRatio()}};
+    std::cout << "dataset: " << options.dataset.string() << " (every "
+              << options.selection.frame_step << " frames, " << selected
+              << " selected)\n"
+              << "vl:     registered " << built.registered_frames << "/"
+              << selected << " (" << 100.0 * built.registered_frames / selected
+              << "%), centre error median " << vl_err.median << " m (p90 "
+              << vl_err.p90 << ", max " << vl_err.max
+              << ") after survey-gt, features+matching+mapper " << vl_s
+              << " s\n"
+              << "storage: " << table.all_all.name << " "
+              << table.all_all.points << " pts " << table.all_all.descriptors
+              << " desc " << table.all_all.bytes << " B; " << table.min_all.name
+              << " " << table.min_all.points << " pts "
+              << table.min_all.descriptors << " desc " << table.min_all.bytes
+              << " B; " << table.min_mean.name << " " << table.min_mean.points
+              << " pts " << table.min_mean.bytes << " B; ratio "
+              << table.CompressionRatio() << "x (target >= 12x)\n";
+    if (!skip_colmap) {
+      const vl::DatasetManifest manifest =
+          vl::ReadDatasetManifest(options.dataset);
+      const vl::Camera camera = vl::ReadCameraYaml(manifest.camera);
+      const vl::Trajectory gt = vl::ReadTum(manifest.survey.ground_truth);
+      const ColmapRun c =
+          RunColmapPipeline(built, camera, gt, scratch / "colmap", colmap,
+                            pool.num_threads(), options.sift.max_features);
+      const double colmap_s = c.extract_s + c.match_s + c.mapper_s;
+      const vl::SummaryStats c_err = vl::Summarize(c.alignment.residuals_m);
+      j["colmap"] = {
+          {"registered_frames", c.registered},
+          {"points", c.points},
+          {"centre_error_m", {{"median", c_err.median}, {"p90", c_err.p90}}},
+          {"alignment_ok", c.alignment.ok},
+          {"time_s", colmap_s},
+          {"extract_s", c.extract_s},
+          {"match_s", c.match_s},
+          {"mapper_s", c.mapper_s}};
+      j["time_ratio_vl_over_colmap"] = vl_s / colmap_s;
+      std::cout << "colmap: registered " << c.registered << "/" << selected
+                << ", centre error median " << c_err.median << " m (p90 "
+                << c_err.p90 << ")"
+                << (c.alignment.ok ? "" : " [alignment failed]") << ", extract "
+                << c.extract_s << " s + match " << c.match_s << " s + mapper "
+                << c.mapper_s << " s = " << colmap_s << " s\n"
+                << "build time ratio vl/colmap: " << vl_s / colmap_s
+                << " (target <= 0.5)\n";
+    }
+    if (!json_out.empty()) vl::WriteFileAtomic(json_out, j.dump(2) + "\n");
+    return 0;
+  });
+}

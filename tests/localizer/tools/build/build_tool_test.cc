@@ -1,0 +1,173 @@
+// End-to-end tests of the vl-build binary: a small KITTI survey (the first 40
+// frames of sequence 07, every 2nd) through COLMAP to a model, and the exit
+// codes and no-partial-output guarantees on bad input.
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "localizer/base/file_util.h"
+#include "localizer/model/model.h"
+
+namespace vl {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kTool = fs::path(VL_BINARY_DIR) / "bin" / "vl-build";
+
+fs::path DataDir() {
+  if (const char* env = std::getenv("VL_DATA_DIR")) return env;
+  return fs::path(VL_SOURCE_DIR) / ".." / "shared" / "datasets";
+}
+
+int Run(const std::string& args, const fs::path& log) {
+  const std::string command =
+      kTool.string() + " " + args + " >" + log.string() + " 2>&1";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string Quote(const fs::path& p) { return "'" + p.string() + "'"; }
+
+class BuildToolTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("vl_build_tool_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // A manifest for the first `frames` KITTI 07 frames (image symlinks, times
+  // and TUM ground truth converted from the 3x4 poses). False if absent.
+  bool MakeKitti(int frames) {
+    const fs::path seq = DataDir() / "kitti" / "sequences" / "07";
+    if (!fs::exists(seq / "image_0")) return false;
+    fs::create_directories(dir_ / "images");
+    std::ifstream times_in(seq / "times.txt"),
+        poses_in(DataDir() / "kitti" / "poses" / "07.txt"),
+        calib(seq / "calib.txt");
+    std::ofstream times(dir_ / "times.txt"), gt(dir_ / "gt.txt");
+    for (int i = 0; i < frames; ++i) {
+      char name[32];
+      std::snprintf(name, sizeof(name), "%06d.png", i);
+      fs::create_symlink(seq / "image_0" / name, dir_ / "images" / name);
+      double t = 0.0;
+      times_in >> t;
+      times << t << "\n";
+      double m[12];
+      for (double& v : m) poses_in >> v;
+      const Eigen::Matrix3d r = (Eigen::Matrix3d() << m[0], m[1], m[2], m[4],
+                                 m[5], m[6], m[8], m[9], m[10])
+                                    .finished();
+      const Eigen::Quaterniond q(r);
+      gt << t << " " << m[3] << " " << m[7] << " " << m[11] << " " << q.x()
+         << " " << q.y() << " " << q.z() << " " << q.w() << "\n";
+    }
+    std::string label;
+    double p[12];
+    calib >> label;
+    for (double& v : p) calib >> v;
+    std::ofstream(dir_ / "camera.yaml")
+        << "model: PINHOLE\nwidth: 1226\nheight: 370\nfx: " << p[0]
+        << "\nfy: " << p[5] << "\ncx: " << p[2] << "\ncy: " << p[6] << "\n";
+    std::ofstream(dir_ / "dataset.yaml")
+        << "name: kitti-07-short\ncamera: camera.yaml\nsurvey:\n  video: "
+           "images\n"
+           "  times: times.txt\n  fps: 10\n  ground_truth: gt.txt\nqueries: "
+           "[]\n";
+    return true;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(BuildToolTest, UsageErrorsExitTwo) {
+  EXPECT_EQ(Run("", dir_ / "log"), 2);
+  EXPECT_EQ(Run("--dataset x.yaml --out m.vlm --align sideways", dir_ / "log"),
+            2);
+  EXPECT_EQ(Run("--help", dir_ / "log"), 0);
+}
+
+TEST_F(BuildToolTest, MissingDatasetExitsOneWithoutModel) {
+  EXPECT_EQ(Run("--dataset " + Quote(dir_ / "none.yaml") + " --out " +
+                    Quote(dir_ / "m.vlm"),
+                dir_ / "log"),
+            1);
+  EXPECT_FALSE(fs::exists(dir_ / "m.vlm"));
+  const std::string log = ReadFile(dir_ / "log");
+  EXPECT_NE(log.find("vl-build: error:"), std::string::npos) << log;
+  EXPECT_NE(log.find("none.yaml"), std::string::npos) << log;
+}
+
+TEST_F(BuildToolTest, UnwritableOutputExitsOne) {
+  if (!MakeKitti(4)) GTEST_SKIP() << "KITTI data not found under " << DataDir();
+  EXPECT_EQ(Run("--dataset " + Quote(dir_ / "dataset.yaml") +
+                    " --out /proc/nonexistent/m.vlm --frame-step 1",
+                dir_ / "log"),
+            1);
+}
+
+TEST_F(BuildToolTest, MissingColmapExitsOneWithoutModel) {
+  if (!MakeKitti(6)) GTEST_SKIP() << "KITTI data not found under " << DataDir();
+  EXPECT_EQ(
+      Run("--dataset " + Quote(dir_ / "dataset.yaml") + " --out " +
+              Quote(dir_ / "m.vlm") +
+              " --frame-step 1 --max-features 500 --colmap /nonexistent/colmap",
+          dir_ / "log"),
+      1);
+  EXPECT_FALSE(fs::exists(dir_ / "m.vlm"));
+  const std::string log = ReadFile(dir_ / "log");
+  EXPECT_NE(log.find("COLMAP"), std::string::npos) << log;
+}
+
+TEST_F(BuildToolTest, BuildsKittiModel) {
+  if (!MakeKitti(40))
+    GTEST_SKIP() << "KITTI data not found under " << DataDir();
+  if (std::system("colmap -h >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "colmap not installed";
+  std::ofstream(dir_ / "locations.csv") << "id,name,x,y,z\n1,start,0,0,0\n";
+  const int code =
+      Run("--dataset " + Quote(dir_ / "dataset.yaml") + " --out " +
+              Quote(dir_ / "m.vlm") + " --report " + Quote(dir_ / "b.json") +
+              " --ply " + Quote(dir_ / "m.ply") + " --locations " +
+              Quote(dir_ / "locations.csv") +
+              " --frame-step 2 --min-frames 3 --descriptors mean --threads 2",
+          dir_ / "log");
+  ASSERT_EQ(code, 0) << ReadFile(dir_ / "log");
+  const Model model = LoadModel(dir_ / "m.vlm");
+  const nlohmann::json report =
+      nlohmann::json::parse(ReadFile(dir_ / "b.json"));
+  EXPECT_EQ(report["selected_frames"].get<int>(), 20);
+  EXPECT_GE(report["registered_frames"].get<int>(), 15);
+  EXPECT_EQ(report["points"].get<long>(),
+            static_cast<long>(model.points.size()));
+  EXPECT_EQ(report["descriptors"].get<long>(),
+            static_cast<long>(model.descriptors.rows()));
+  // Mean descriptors: one per point.
+  EXPECT_EQ(model.descriptors.rows(), static_cast<long>(model.points.size()));
+  EXPECT_EQ(report["model_bytes"].get<long>(),
+            static_cast<long>(fs::file_size(dir_ / "m.vlm")));
+  EXPECT_EQ(report["alignment"]["method"], "survey-gt");
+  // KITTI's ground truth is metric; a 40-frame (~40 m) map aligns to < 1 m.
+  EXPECT_LT(report["alignment"]["rms_m"].get<double>(), 1.0);
+  EXPECT_GT(report["storage"]["compression_ratio"].get<double>(), 1.0);
+  for (const char* stage :
+       {"select", "features", "matching", "mapper", "align", "compress"}) {
+    EXPECT_TRUE(report["stages_s"].contains(stage)) << stage;
+  }
+  for (uint32_t n : model.observations) EXPECT_GE(n, 3u);
+  ASSERT_EQ(model.locations.size(), 1u);
+  EXPECT_EQ(model.locations[0].name, "start");
+  EXPECT_TRUE(fs::exists(dir_ / "m.ply"));
+}
+
+}  // namespace
+}  // namespace vl
