@@ -1,6 +1,6 @@
 # The CI gate: a small synthetic street (vl-synth --quick), one model, two
 # cores, offline. vl-bench exits 3 if a figure below is missed.
-#   vl-bench scenarios/ci.yaml --out bench-out/ci
+#   vl-bench scenarios/ci.yaml --out out/bench/ci
 name: ci
 datasets:
   - name: street

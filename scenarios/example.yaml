@@ -1,5 +1,5 @@
 # An example vl-bench scenario, every key shown. Run it with
-#   vl-bench scenarios/example.yaml --out bench-out/example
+#   vl-bench scenarios/example.yaml --out out/bench/example
 # Unknown keys and wrong types are errors naming the key and its line.
 
 # Names the scenario in results and reports (one word). Required.

@@ -1,5 +1,5 @@
 # Indoor: the synthetic cafe (all its queries).
-#   vl-bench scenarios/indoor.yaml --out bench-out/indoor
+#   vl-bench scenarios/indoor.yaml --out out/bench/indoor
 name: indoor
 datasets:
   - name: cafe

@@ -3,7 +3,7 @@
 #   vl-data import kitti ../shared/datasets/kitti 07 --out data/kitti-07
 # which writes data/kitti-07/dataset.yaml (the path below is relative to this
 # file). Then:
-#   vl-bench scenarios/kitti.yaml --out bench-out/kitti
+#   vl-bench scenarios/kitti.yaml --out out/bench/kitti
 # KITTI poses are relative to the first camera, so the model is aligned to
 # the survey ground truth.
 name: kitti

@@ -1,6 +1,6 @@
 # Outdoor: the synthetic street, all three query kinds, the compression
 # settings of issue 6 and both core budgets, offline and real-time.
-#   vl-bench scenarios/outdoor.yaml --out bench-out/outdoor
+#   vl-bench scenarios/outdoor.yaml --out out/bench/outdoor
 name: outdoor
 datasets:
   - name: street

@@ -5,7 +5,7 @@
 #   vl-data import strecha ../shared/datasets/strecha Herz-Jesus-P8 --out data/strecha-herzjesu
 # which write data/<name>/dataset.yaml (paths below are relative to this
 # file). Then:
-#   vl-bench scenarios/strecha.yaml --out bench-out/strecha
+#   vl-bench scenarios/strecha.yaml --out out/bench/strecha
 name: strecha
 datasets:
   - name: fountain-P11

@@ -1,5 +1,6 @@
 #include "evaluation/bench/runner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -257,7 +258,10 @@ Runner::Model Runner::BuildModel(const ScenarioDataset& d, const Prepared& p,
   }
   const BuildSettings& b = scenario_.build;
   std::ostringstream key;
-  key << ReadFile(p.manifest) << "\nframe_step=" << b.frame_step
+  // The path too: regenerated synthetic datasets can have identical
+  // manifests in different folders.
+  key << p.manifest.string() << "\n"
+      << ReadFile(p.manifest) << "\nframe_step=" << b.frame_step
       << " window=" << b.window << " align=" << b.align
       << " min_frames=" << c.min_frames << " descriptors=" << c.descriptors;
   m.hash = ContentHash(key.str());
@@ -293,7 +297,9 @@ Runner::Model Runner::BuildModel(const ScenarioDataset& d, const Prepared& p,
              "--descriptors",
              c.descriptors,
              "--report",
-             (tmp / "build.json").string()};
+             (tmp / "build.json").string(),
+             "--threads",
+             std::to_string(std::max<std::size_t>(1, AllowedCpus().size()))};
   po.log_file = tmp / "build.log";
   spdlog::info("building model for {} {}", d.name, CompressionName(c));
   const ProcessResult r = RunProcess(po);
@@ -501,6 +507,10 @@ json Runner::Run() {
     Progress progress;
     progress.stage = "vl-bench";
     progress.done = progress.total = static_cast<long>(specs.size());
+    const double total_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+            .count();
+    progress.rate = total_s > 0 ? specs.size() / total_s : 0.0;
     options_.progress(progress);
   }
   json results = {{"scenario", scenario_.name},

@@ -22,7 +22,7 @@ struct RunSpec {
 };
 
 struct BenchOptions {
-  std::filesystem::path out_dir = "bench-out";  // Results, cache and report.
+  std::filesystem::path out_dir = "out/bench";  // Results, cache, report.
   // Where vl-synth, vl-build and vl-localize are; empty = next to the running
   // executable, then PATH.
   std::filesystem::path tools_dir;

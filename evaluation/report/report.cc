@@ -457,8 +457,27 @@ void Report::ModelStatistics(const std::vector<json>& runs) {
     // Observations per point: a histogram (entry k = points seen k times),
     // taken from the uncompressed model's report.
     const json& b0 = by_mf.begin()->second;
-    const auto hist = b0.find("observations_per_point");
+    auto hist = b0.find("observations_histogram");
+    if (hist == b0.end()) hist = b0.find("observations_per_point");
     if (hist != b0.end() && hist->is_array() && !hist->empty()) {
+      // Points a min-frames threshold k would keep: those seen >= k times.
+      const fs::path kdata =
+          assets_ / ("points_hist_" + std::to_string(hist_series) + ".dat");
+      std::ostringstream kout;
+      kout << "# min_frames points_kept (from the observations histogram)\n";
+      double kept = 0;
+      std::vector<double> kept_by_k(hist->size());
+      for (std::size_t k = hist->size(); k-- > 0;) {
+        kept += (*hist)[k].is_number() ? (*hist)[k].get<double>() : 0;
+        kept_by_k[k] = kept;
+      }
+      for (std::size_t k = 0; k < kept_by_k.size(); ++k) {
+        kout << k << ' ' << kept_by_k[k] << '\n';
+      }
+      WriteFileAtomic(kdata, kout.str());
+      plots << ", " << GpQuote(kdata.string())
+            << " using 1:2 with steps lw 1 dt 2 title "
+            << GpQuote(dataset + " (histogram, before filtering)");
       double total = 0;
       for (const auto& v : *hist) total += v.is_number() ? v.get<double>() : 0;
       const fs::path hdata =
@@ -489,7 +508,7 @@ void Report::ModelStatistics(const std::vector<json>& runs) {
              hist_plots.str() + "\n");
   } else {
     Paragraph(
-        "The build reports have no observations_per_point histogram, so the "
+        "The build reports have no observations_histogram, so the "
         "observations-per-point CDF is left out.");
   }
   AddTable("model_statistics", t);

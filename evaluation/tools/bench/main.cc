@@ -36,7 +36,7 @@ int Main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("--out", out_dir,
-                 "Output folder (default: bench-out/<scenario name>)");
+                 "Output folder (default: out/bench/<scenario name>)");
   app.add_option("--tools-dir", tools_dir,
                  "Folder holding vl-synth, vl-build and vl-localize (default: "
                  "next to vl-bench, then PATH)");
@@ -44,7 +44,9 @@ int Main(int argc, char** argv) {
                  "Baseline results.json to compare with (default: "
                  "reports/baseline/results.json beside the scenarios folder, "
                  "if present)");
-  app.add_flag("--rerun", rerun, "Redo runs that already have a result");
+  app.add_flag("--rerun", rerun,
+               "Redo runs that already have a result (generated datasets and "
+               "models stay cached in DIR/cache/: delete it to redo them)");
   app.add_flag("--no-report", no_report, "Skip report.html / report.md");
   app.add_flag("--report-only", report_only,
                "Re-render the report and re-check expectations from an "
@@ -60,7 +62,7 @@ int Main(int argc, char** argv) {
   vl::SetLogLevel(log_level);
   const vl::Scenario scenario = vl::ReadScenario(scenario_file);
   const std::filesystem::path out =
-      out_dir.empty() ? std::filesystem::path("bench-out") / scenario.name
+      out_dir.empty() ? std::filesystem::path("out") / "bench" / scenario.name
                       : std::filesystem::path(out_dir);
 
   nlohmann::json results;
