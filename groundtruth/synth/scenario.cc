@@ -206,6 +206,7 @@ std::vector<VideoPlan> Generator::PlanVideos() const {
   survey.stream = 1;
   survey.motion = MakeMotion(w.route, base(1));
   plans.push_back(survey);
+  if (o_.survey_only) return plans;
 
   VideoPlan same;
   same.name = "same-day";
@@ -275,7 +276,8 @@ Trajectory Generator::RenderVideo(const VideoPlan& plan) {
   });
   ProgressMeter meter("render " + plan.name, static_cast<long>(poses.size()),
                       progress_);
-  const double half_shutter = 0.5 * o_.render.motion_blur / o_.fps;
+  // The renderer scales the frame-interval path by its motion_blur.
+  const double half_shutter = 0.5 / o_.fps;
   try {
     for (std::size_t i = 0; i < poses.size(); ++i) {
       const double t = poses[i].t;
@@ -460,6 +462,15 @@ ScenarioResult Generator::Run() {
     }
   }
 
+  if (o_.survey_only) {
+    manifest.marks.reset();
+    result_.manifest = out_ / "dataset.yaml";
+    WriteDatasetManifest(result_.manifest, manifest);
+    result_.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+            .count();
+    return result_;
+  }
   std::vector<int> skipped;
   const std::vector<Photo> photos = PlanMarks(&skipped);
   RenderMarks(photos);
@@ -484,8 +495,8 @@ ScenarioResult Generator::Run() {
 }  // namespace
 
 void ScenarioOptions::Check() const {
-  CheckOption(length_m >= 5.0 && length_m <= 2000.0,
-              "scenario: length_m must be in [5, 2000]");
+  CheckOption(length_m >= 10.0 && length_m <= 2000.0,
+              "scenario: length_m must be in [10, 2000]");
   CheckOption(width >= 16 && height >= 16 && width % 2 == 0 &&
                   height % 2 == 0 && width <= 7680 && height <= 4320,
               "scenario: the size must be even, from 16x16 to 7680x4320");

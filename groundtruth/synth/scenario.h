@@ -28,11 +28,16 @@ struct ScenarioOptions {
   double hfov_deg = 64.0;  // Horizontal field of view, degrees.
   bool vehicle = false;    // Drive (about 10 m/s) instead of walking.
   bool force = false;      // Overwrite an existing dataset in the folder.
-  int crf = 23;            // x264 quality of the videos (lower = better).
-  int jpeg_quality = 92;   // Quality of the chalk-mark photos, 1-100.
+  // Only the survey (video, ground truth, GPS) and the static files, for
+  // checks of the survey alone; its frames equal those of a full run.
+  bool survey_only = false;
+  int crf = 23;           // x264 quality of the videos (lower = better).
+  int jpeg_quality = 92;  // Quality of the chalk-mark photos, 1-100.
   double mark_spacing_m = 1.524;  // Chalk-mark spacing (5 ft), metres.
-  RenderOptions render;           // Sensor noise, motion blur, supersampling.
-  void Check() const;             // Throws ConfigError.
+  // Sensor noise and supersampling; the shutter is open for a quarter of the
+  // frame interval, a phone's daylight exposure (about 1/120 s at 30 fps).
+  RenderOptions render{.motion_blur = 0.25};
+  void Check() const;  // Throws ConfigError.
 };
 
 // The small preset for tests: about 640x360, a 15 m world, 10 fps.

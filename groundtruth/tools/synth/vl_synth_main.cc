@@ -43,6 +43,7 @@ int Main(int argc, char** argv) {
   double fps = 0.0;
   bool vehicle = false;
   bool force = false;
+  bool survey_only = false;
   int threads = 0;
   std::string log_level = "info";
   app.add_option("--world", world, "street or cafe")->required();
@@ -55,6 +56,8 @@ int Main(int argc, char** argv) {
   app.add_flag("--vehicle", vehicle,
                "Drive at about 10 m/s instead of walking");
   app.add_flag("--force", force, "Overwrite an existing dataset in --out");
+  app.add_flag("--survey-only", survey_only,
+               "Only the survey video, its ground truth and GPS (no queries)");
   app.add_option("--threads", threads, "Worker threads (0 = all cores)");
   app.add_option("--log-level", log_level, "info, warn or debug");
   try {
@@ -71,6 +74,7 @@ int Main(int argc, char** argv) {
   options.seed = seed;
   options.vehicle = vehicle;
   options.force = force;
+  options.survey_only = survey_only;
   if (quick) vl::synth::ApplyQuickPreset(&options);
   if (length_m != 0.0) options.length_m = length_m;
   if (!size.empty()) ParseSize(size, &options.width, &options.height);

@@ -1,0 +1,112 @@
+// The vl-synth command line: exit codes for bad input (SPEC.md) and an
+// end-to-end --quick run that must produce every output.
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "localizer/base/file_util.h"
+#include "localizer/dataset/manifest.h"
+#include "localizer/geo/geodesy.h"
+#include "localizer/geometry/camera.h"
+#include "localizer/geometry/tum.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kTool = VL_BINARY_DIR "/bin/vl-synth";
+
+int Run(const std::string& args) {
+  const std::string cmd = kTool + " " + args + " >/dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+fs::path TempDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() /
+                       ("vl_synth_cli_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  return dir;
+}
+
+TEST(VlSynthCli, HelpExitsZero) { EXPECT_EQ(Run("--help"), 0); }
+
+TEST(VlSynthCli, UsageErrorsExitTwo) {
+  const std::string out = TempDir("usage").string();
+  EXPECT_EQ(Run("--world moon --out " + out), 2);
+  EXPECT_EQ(Run("--out " + out), 2);                       // No --world.
+  EXPECT_EQ(Run("--world street"), 2);                     // No --out.
+  EXPECT_EQ(Run("--world street --out " + out + " --size 640"), 2);
+  EXPECT_EQ(Run("--world street --out " + out + " --size 641x360"), 2);
+  EXPECT_EQ(Run("--world street --out " + out + " --size 0x0"), 2);
+  EXPECT_EQ(Run("--world street --out " + out + " --fps -3"), 2);
+  EXPECT_EQ(Run("--world street --out " + out + " --length-m 1"), 2);
+  EXPECT_EQ(Run("--world street --out " + out + " --bogus"), 2);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(VlSynthCli, UnwritableOutputExitsOne) {
+  // /proc refuses new folders even to root.
+  EXPECT_EQ(Run("--world street --quick --out /proc/vl_synth_no"), 1);
+  const fs::path file = TempDir("file");
+  std::ofstream(file.string()) << "x";
+  EXPECT_EQ(Run("--world street --quick --out " + file.string()), 1);
+  fs::remove(file);
+}
+
+TEST(VlSynthCli, QuickRunWritesEveryOutputAndRefusesToOverwrite) {
+  const fs::path out = TempDir("quick");
+  ASSERT_EQ(Run("--world street --quick --size 320x180 --threads 2 --out " +
+                out.string()),
+            0);
+  for (const char* f :
+       {"dataset.yaml", "camera.yaml", "survey.mp4", "survey_gt.txt",
+        "survey.gpx", "query_same_day.mp4", "query_same_day_gt.txt",
+        "query_same_day_clicks.csv", "query_different_day.mp4",
+        "query_different_day_gt.txt", "query_different_day_clicks.csv",
+        "control_points.csv", "landmarks.csv", "path.csv", "marks_truth.csv",
+        "marks_times.txt", "marks_gt.txt"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+    EXPECT_GT(fs::file_size(out / f), 0u) << f;
+  }
+  const vl::DatasetManifest m = vl::ReadDatasetManifest(out / "dataset.yaml");
+  const vl::Camera cam = vl::ReadCameraYaml(m.camera);
+  EXPECT_EQ(cam.width, 320);
+  EXPECT_EQ(cam.height, 180);
+  ASSERT_EQ(m.queries.size(), 3u);
+  EXPECT_EQ(m.queries[0].name, "same-day");
+  EXPECT_EQ(m.queries[1].name, "different-day");
+  EXPECT_EQ(m.queries[2].name, "marks");
+  EXPECT_EQ(m.queries[2].kind, "intermittent");
+  ASSERT_TRUE(m.marks.has_value());
+  EXPECT_DOUBLE_EQ(m.marks->spacing_m, 1.524);
+  const vl::Trajectory marks_gt = vl::ReadTum(m.queries[2].ground_truth);
+  int photos = 0;
+  for (const auto& e : fs::directory_iterator(m.marks->photos)) {
+    photos += e.path().extension() == ".jpg";
+  }
+  EXPECT_EQ(photos, static_cast<int>(marks_gt.size()));
+  EXPECT_GE(photos, 5);
+  const vl::GpxTrack gps = vl::ReadGpx(m.survey.gps);
+  EXPECT_GE(gps.points.size(), 5u);
+  const std::string truth = vl::ReadFile(out / "marks_truth.csv");
+  EXPECT_NE(truth.find(",skipped"), std::string::npos);
+  EXPECT_NE(truth.find(",duplicate"), std::string::npos);
+
+  // An existing dataset is kept unless --force.
+  const std::string before = vl::ReadFile(out / "survey_gt.txt");
+  EXPECT_EQ(Run("--world street --quick --size 320x180 --seed 2 --out " +
+                out.string()),
+            1);
+  EXPECT_EQ(vl::ReadFile(out / "survey_gt.txt"), before);
+  fs::remove_all(out);
+}
+
+}  // namespace
