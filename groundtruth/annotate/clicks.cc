@@ -1,8 +1,9 @@
 #include "groundtruth/annotate/clicks.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
-#include <fstream>
+#include <cstdio>
 #include <numbers>
 #include <sstream>
 

@@ -44,11 +44,12 @@ std::map<int, double> ReadClickTruth(const fs::path& path) {
   return first;
 }
 
-// Horizontal and 3D errors of position-only `estimate` against the nearest
-// truth pose in time (same frame times, so exact matches).
+// Errors of position-only `estimate` against the truth pose at the same
+// time: horizontal, and along the route (the part the constant-pace model is
+// responsible for; the rest is the walker's offset from the path).
 void PrintPositionErrors(const char* what, const Trajectory& estimate,
-                         const Trajectory& truth) {
-  std::vector<double> horizontal, full;
+                         const Trajectory& truth, const Polyline& route) {
+  std::vector<double> horizontal, along;
   std::size_t j = 0;
   for (const auto& p : estimate) {
     while (j + 1 < truth.size() &&
@@ -56,17 +57,20 @@ void PrintPositionErrors(const char* what, const Trajectory& estimate,
       ++j;
     }
     if (truth.empty() || std::abs(truth[j].t - p.t) > 1e-3) continue;
-    const Eigen::Vector3d d =
-        p.world_from_cam.translation - truth[j].world_from_cam.translation;
-    horizontal.push_back(d.head<2>().norm());
-    full.push_back(d.norm());
+    const Eigen::Vector3d& e = p.world_from_cam.translation;
+    Eigen::Vector3d g = truth[j].world_from_cam.translation;
+    horizontal.push_back((e - g).head<2>().norm());
+    g.z() = e.z();
+    along.push_back(std::abs(route.Project(e) - route.Project(g)));
   }
-  const SummaryStats h = Summarize(horizontal), f = Summarize(full);
+  const SummaryStats h = Summarize(horizontal), a = Summarize(along);
   std::printf(
-      "  %s: %d frames, horizontal error median %.3f m, p90 %.3f m, max %.3f m "
-      "(3D median %.3f m)%s\n",
-      what, h.count, h.median, h.p90, h.max, f.median,
-      h.count > 0 && h.median < 0.5 ? "" : "  [target < 0.5 m missed]");
+      "  %s: %d frames, horizontal error median %.3f m, p90 %.3f m, max %.3f "
+      "m%s; "
+      "along the route median %.3f m, p90 %.3f m\n",
+      what, h.count, h.median, h.p90, h.max,
+      h.count > 0 && h.median < 0.5 ? "" : " (target < 0.5 m missed)", a.median,
+      a.p90);
 }
 
 void BenchClicks(const DatasetManifest& manifest) {
@@ -150,13 +154,14 @@ void BenchClicks(const DatasetManifest& manifest) {
                   gt.error.c_str());
     } else {
       PrintPositionErrors("ground truth from detected clicks", gt.positions,
-                          exact);
+                          exact, passed.route);
     }
     const PaceGroundTruth ideal =
         InterpolateConstantPace(oracle, passed, frame_times, {});
-    if (ideal.ok)
+    if (ideal.ok) {
       PrintPositionErrors("ground truth from true click times", ideal.positions,
-                          exact);
+                          exact, passed.route);
+    }
   }
 }
 
