@@ -407,7 +407,16 @@ ImportResult ImportStrecha(const fs::path& root, const fs::path& out,
   const double factor = options.max_size > 0 && longest > options.max_size
                             ? static_cast<double>(options.max_size) / longest
                             : 1.0;
-  const Camera out_camera = factor < 1.0 ? camera->Scaled(factor) : *camera;
+  Camera out_camera = factor < 1.0 ? camera->Scaled(factor) : *camera;
+  if (factor < 1.0) {
+    // Sizes are rounded to whole pixels, so each axis has its own exact factor.
+    const double sx = static_cast<double>(out_camera.width) / camera->width;
+    const double sy = static_cast<double>(out_camera.height) / camera->height;
+    out_camera.fx = camera->fx * sx;
+    out_camera.cx = (camera->cx + 0.5) * sx - 0.5;
+    out_camera.fy = camera->fy * sy;
+    out_camera.cy = (camera->cy + 0.5) * sy - 0.5;
+  }
   // Decodes each image to check its size; writes it downscaled, or links it.
   auto write_image = [&](const SourceFrame& f, const fs::path& target) {
     const cv::Mat mat = cv::imread(f.image.string(), cv::IMREAD_COLOR);

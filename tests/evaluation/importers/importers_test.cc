@@ -239,6 +239,19 @@ TEST(Strecha, DownscalesAndKeepsPoses) {
   ASSERT_EQ(gt.size(), 3u);
   for (int i = 0; i < 3; ++i) ExpectSamePose(gt[i].world_from_cam, PoseOf(i));
 
+  // 40 * 25 / 60 = 16.7 rows round to 17: the vertical factor is 17 / 40.
+  options.max_size = 25;
+  options.force = true;
+  ImportStrecha(root, dir / "out", options);
+  const Camera odd = ReadCameraYaml(dir / "out" / "camera.yaml");
+  EXPECT_EQ(odd.width, 25);
+  EXPECT_EQ(odd.height, 17);
+  EXPECT_NEAR(odd.fx, 50.0 * 25 / 60, 1e-12);
+  EXPECT_NEAR(odd.fy, 52.0 * 17 / 40, 1e-12);
+  EXPECT_NEAR(odd.cy, 20.0 * 17 / 40 - 0.5, 1e-12);
+  EXPECT_EQ(cv::imread((dir / "out" / "survey" / "000000.jpg").string()).rows,
+            17);
+
   // Without --max-size the images are linked as they are.
   options.max_size = 0;
   options.force = true;
