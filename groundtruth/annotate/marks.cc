@@ -71,6 +71,8 @@ void MarksOptions::Check() const {
                   duplicate_difference >= 0,
               "marks: duplicate_gap_ratio must be in [0, 1), "
               "duplicate_difference >= 0");
+  CheckOption(duplicate_relative >= 0 && duplicate_relative < 1,
+              "marks: duplicate_relative must be in [0, 1)");
   CheckOption(skip_gap_ratio > 1, "marks: skip_gap_ratio must be > 1");
   CheckOption(thumbnail_width >= 8, "marks: thumbnail_width must be >= 8");
 }
@@ -169,6 +171,18 @@ MarksResult AssignMarks(const std::vector<Photo>& photos, const Polyline& path,
   // Duplicates and skips are rarer than normal steps, so the median gap is a
   // step.
   const double median_gap = Median(gaps);
+  std::vector<double> differences(photos.size(), 0.0);
+  for (std::size_t i = 1; i < photos.size(); ++i) {
+    differences[i] =
+        ThumbnailDifference(photos[i].thumbnail, photos[i - 1].thumbnail);
+  }
+  // Too few pairs for a median to mean anything: the absolute test only.
+  const double similar =
+      photos.size() >= 4
+          ? std::max(options.duplicate_difference,
+                     options.duplicate_relative *
+                         Median({differences.begin() + 1, differences.end()}))
+          : options.duplicate_difference;
 
   int mark = options.start_mark;
   while (skip.count(mark)) {
@@ -182,11 +196,12 @@ MarksResult AssignMarks(const std::vector<Photo>& photos, const Polyline& path,
       const bool timed = photos[i].time_s && photos[i - 1].time_s;
       const double gap =
           timed ? *photos[i].time_s - *photos[i - 1].time_s : 0.0;
-      const bool duplicate =
-          timed && gap < options.duplicate_gap_ratio * median_gap &&
-          ThumbnailDifference(photos[i].thumbnail, photos[i - 1].thumbnail) <
-              options.duplicate_difference;
-      spdlog::debug("marks: {} gap {:.2f} s", photos[i].name, gap);
+      const double difference = differences[i];
+      const bool duplicate = timed &&
+                             gap < options.duplicate_gap_ratio * median_gap &&
+                             difference < similar;
+      spdlog::debug("marks: {} gap {:.2f} s, image difference {:.3f}",
+                    photos[i].name, gap, difference);
       if (duplicate) {
         row.duplicate = true;
         ++result.duplicates;

@@ -20,11 +20,15 @@ struct MarksOptions {
   std::vector<int> skip;     // Marks known to have no photo (mark numbers).
   // A photo within this fraction of the median gap after the previous one...
   double duplicate_gap_ratio = 0.6;  // (unitless)
-  // ...and this similar to it is a duplicate (mean absolute difference of
-  // thumbnails normalised to zero mean and unit deviation; unitless).
+  // ...and this similar to it is a duplicate: the mean absolute difference of
+  // thumbnails normalised to zero mean and unit deviation (unitless) is below
+  // duplicate_difference, or below duplicate_relative times the median
+  // difference between consecutive photos (hand-held retakes differ by a few
+  // degrees; consecutive marks by a step forward).
   double duplicate_difference = 0.25;
+  double duplicate_relative = 0.75;
   double skip_gap_ratio = 1.7;  // A gap this many median gaps long skips marks.
-  int thumbnail_width = 48;     // Thumbnail for the similarity test (pixels).
+  int thumbnail_width = 32;     // Thumbnail for the similarity test (pixels).
   void Check() const;           // Throws ConfigError.
 };
 
