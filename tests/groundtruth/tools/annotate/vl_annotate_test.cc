@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include "localizer/model/model.h"
+
 namespace {
 namespace fs = std::filesystem;
 
@@ -209,6 +211,36 @@ TEST_F(VlAnnotate, AlignAndExport) {
       Run("export " + P("traj.txt") + " --origin 41,-87 --gpx " + P("u.gpx")),
       2);
   EXPECT_FALSE(fs::exists(dir_ / "u.gpx"));
+}
+
+TEST_F(VlAnnotate, AlignRewritesAModelsTransform) {
+  vl::Model model;
+  model.camera = vl::Camera::Pinhole(64, 48, 50, 50, 31.5, 23.5);
+  model.points = {{1, 2, 3}};
+  model.observations = {1};
+  vl::SaveModel(dir_ / "in.vlm", model);
+  // Model frame = ENU about the origin, scaled by 0.5 (model units are 2 m).
+  WriteText("cp.csv",
+            "id,x,y,z,lat,lon,alt\n"
+            "a,0,0,0,41.0,-87.0,180\n"
+            "b,50,0,0,41.0,-86.99881,180\n"
+            "c,0,50,0,41.0009,-87.0,180\n"
+            "d,50,50,2.5,41.0009,-86.99881,185\n");
+  ASSERT_EQ(
+      Run("align --points " + P("cp.csv") + " --origin 41,-87,180 --model " +
+          P("in.vlm") + " --out " + P("out.vlm")),
+      0)
+      << err_;
+  const vl::Model out = vl::LoadModel(dir_ / "out.vlm");
+  EXPECT_NEAR(out.world_from_model.scale, 2.0, 0.01);
+  ASSERT_TRUE(out.geo_origin.has_value());
+  EXPECT_NEAR(out.geo_origin->lat, 41.0, 1e-12);
+  ASSERT_EQ(out.points.size(), 1u);
+  EXPECT_EQ(Run("align --points " + P("cp.csv") + " --model " +
+                P("missing.vlm") + " --out " + P("out2.vlm")),
+            1);
+  EXPECT_NE(err_.find("missing.vlm"), std::string::npos) << err_;
+  EXPECT_FALSE(fs::exists(dir_ / "out2.vlm"));
 }
 
 }  // namespace
