@@ -122,6 +122,7 @@ struct Prepared {
   // row spans.
   std::vector<Eigen::Vector2f> outline;
   float tile_u = 0, tile_v = 0;  // Texture repeat, metres; 0: stretched.
+  Vector3d normal_world;         // Unit.
 
   // Conservative pixel columns [*xa, *xb] of row y.
   void Span(int y, int* xa, int* xb) const {
@@ -271,8 +272,14 @@ void SampleTexture(const Texture& t, float tu, float tv, float dudx, float dvdx,
   const float lod = width > 1.0f ? std::log2(width) : 0.0f;
   const int last = static_cast<int>(t.levels.size()) - 1;
   int l0 = std::min(static_cast<int>(lod), last);
-  float frac = std::min(lod - l0, 1.0f);
+  // Blend levels only near the middle between them ("brilinear"): most
+  // pixels then read one level, with no visible popping.
+  float frac = std::clamp((lod - l0 - 0.3f) / 0.4f, 0.0f, 1.0f);
   if (l0 == last) frac = 0;
+  if (frac >= 1.0f) {
+    ++l0;
+    frac = 0;
+  }
   const Texture::Level& a = t.levels[l0];
   const float sa_u = static_cast<float>(a.width) / t.levels[0].width;
   const float sa_v = static_cast<float>(a.height) / t.levels[0].height;
@@ -282,7 +289,7 @@ void SampleTexture(const Texture& t, float tu, float tv, float dudx, float dvdx,
     const float s = (i + 0.5f) / n - 0.5f;
     const float u = tu + s * mu, v = tv + s * mv;
     Bilinear<kWrap>(a, u * sa_u, v * sa_v, acc_a);
-    if (frac > 0.02f) {
+    if (frac > 0.0f) {
       const Texture::Level& b = t.levels[l0 + 1];
       Bilinear<kWrap>(b, u * b.width / t.levels[0].width,
                       v * b.height / t.levels[0].height, acc_b);
@@ -470,7 +477,7 @@ void RenderBand(const FrameContext& f, const std::vector<Prepared>& prepared,
                              p.V.dot(dpy) * sv, albedo);
       }
       // Normal facing the camera, in the world.
-      Vector3d n = s.Normal();
+      Vector3d n = p.normal_world;
       if (den > 0) n = -n;
       const Vector3d pw = f.center + R * (Vector3d(xn, yn, 1.0) * t);
       double irradiance = s.emission;
@@ -568,6 +575,7 @@ Image Renderer::Render(const Camera& camera, const Rigid3d& world_from_cam,
     p.v0 = static_cast<float>(v.dot(o));
     p.size_u = static_cast<float>(s.size_u);
     p.size_v = static_cast<float>(s.size_v);
+    p.normal_world = s.Normal();
     p.tile_u = static_cast<float>(s.tile_u);
     p.tile_v = static_cast<float>(s.tile_v);
     prepared.push_back(std::move(p));
@@ -596,10 +604,16 @@ Image Renderer::Render(const Camera& camera, const Rigid3d& world_from_cam,
   // Motion blur: each pixel averages the image along the path its scene
   // point travels between the shutter poses (from its depth).
   const double blur = options_.motion_blur;
-  const Matrix3d open_r =
-      world_from_cam_shutter_open.RotationMatrix().transpose();
-  const Matrix3d close_r =
-      world_from_cam_shutter_close.RotationMatrix().transpose();
+  const Rigid3d open_from_mid =
+      world_from_cam_shutter_open.Inverse() * world_from_cam;
+  const Rigid3d close_from_mid =
+      world_from_cam_shutter_close.Inverse() * world_from_cam;
+  const Eigen::Matrix3f open_from_mid_r =
+      open_from_mid.RotationMatrix().cast<float>();
+  const Eigen::Matrix3f close_from_mid_r =
+      close_from_mid.RotationMatrix().cast<float>();
+  const Vector3f open_from_mid_t = open_from_mid.translation.cast<float>();
+  const Vector3f close_from_mid_t = close_from_mid.translation.cast<float>();
   const Vector3d open_c = world_from_cam_shutter_open.translation;
   const Vector3d close_c = world_from_cam_shutter_close.translation;
   const bool moving =
@@ -644,38 +658,39 @@ Image Renderer::Render(const Camera& camera, const Rigid3d& world_from_cam,
     }
     float xn, yn;
     rays.At(x, y, &xn, &yn);
-    const Vector3d ray = f.world_from_cam_r * Vector3d(xn, yn, 1.0);
+    const Vector3f d(xn, yn, 1.0f);
     const bool far = !std::isfinite(depth[i]);
-    const Vector3d pw = far ? ray : Vector3d(f.center + ray * depth[i]);
-    auto project = [&](const Matrix3d& r, const Vector3d& c,
-                       Eigen::Vector2d* px) {
-      const Vector3d q = far ? Vector3d(r * pw) : Vector3d(r * (pw - c));
-      if (q.z() < kNear) return false;
-      *px = {rays.fx * q.x() / q.z() + rays.cx,
-             rays.fy * q.y() / q.z() + rays.cy};
-      return true;
-    };
-    Eigen::Vector2d a, b;
-    const Eigen::Vector2d mid(rays.fx * xn + rays.cx, rays.fy * yn + rays.cy);
-    if (!project(open_r, open_c, &a) || !project(close_r, close_c, &b)) {
+    // The pixel's scene point in the shutter cameras' coordinates.
+    const Vector3f qa =
+        far ? Vector3f(open_from_mid_r * d)
+            : Vector3f(open_from_mid_r * (d * depth[i]) + open_from_mid_t);
+    const Vector3f qb =
+        far ? Vector3f(close_from_mid_r * d)
+            : Vector3f(close_from_mid_r * (d * depth[i]) + close_from_mid_t);
+    if (qa.z() < kNear || qb.z() < kNear) {
       for (int c = 0; c < 3; ++c) out[c] = linear[3 * i + c];
       return;
     }
-    a = (a - mid) * blur;
-    b = (b - mid) * blur;
-    const double len = (b - a).norm();
-    if (len < 0.3) {
+    const float fx = static_cast<float>(rays.fx),
+                fy = static_cast<float>(rays.fy);
+    const float bf = static_cast<float>(blur);
+    const float ax = (fx * (qa.x() / qa.z() - xn)) * bf,
+                ay = (fy * (qa.y() / qa.z() - yn)) * bf;
+    const float bx = (fx * (qb.x() / qb.z() - xn)) * bf,
+                by = (fy * (qb.y() / qb.z() - yn)) * bf;
+    const float len = std::sqrt((bx - ax) * (bx - ax) + (by - ay) * (by - ay));
+    if (len < 0.3f) {
       for (int c = 0; c < 3; ++c) out[c] = linear[3 * i + c];
       return;
     }
-    const int n = std::clamp(static_cast<int>(std::ceil(len * 1.5)), 2, 24);
+    const int n = std::clamp(static_cast<int>(std::ceil(len)), 2, 16);
     out[0] = out[1] = out[2] = 0;
     for (int k = 0; k < n; ++k) {
-      const Eigen::Vector2d o = a + (b - a) * ((k + 0.5) / n);
-      sample_linear(static_cast<float>(x + o.x()),
-                    static_cast<float>(y + o.y()), out);
+      const float s = (k + 0.5f) / n;
+      sample_linear(x + ax + (bx - ax) * s, y + ay + (by - ay) * s, out);
     }
-    for (int c = 0; c < 3; ++c) out[c] /= n;
+    const float inv = 1.0f / n;
+    for (int c = 0; c < 3; ++c) out[c] *= inv;
   };
 
   const int out_bands = (out_h + kBandRows - 1) / kBandRows;
@@ -707,7 +722,7 @@ Image Renderer::Render(const Camera& camera, const Rigid3d& world_from_cam,
           const float sigma = std::sqrt(read2 + shot * dn);
           const float value = dn + sigma * g[c];
           row[3 * x + c] =
-              static_cast<uint8_t>(std::clamp(std::lround(value), 0L, 255L));
+              static_cast<uint8_t>(std::clamp(value + 0.5f, 0.0f, 255.0f));
         }
       }
     }

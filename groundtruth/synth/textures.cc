@@ -126,6 +126,78 @@ void DrawDoor(cv::Mat& img, const cv::Rect& r, double tpm, Rng& rng) {
   }
 }
 
+// Small urban clutter over a wall: plaques with text, stickers, pipes,
+// vents, cracks and patches; `per_m2` items per square metre.
+void DrawClutter(cv::Mat& img, double tpm, double per_m2, Rng& rng) {
+  const int w = img.cols, h = img.rows;
+  const int count = static_cast<int>(w * h / (tpm * tpm) * per_m2);
+  for (int i = 0; i < count; ++i) {
+    const cv::Point p(UniformInt(rng, 0, w - 1), UniformInt(rng, 0, h - 1));
+    switch (UniformInt(rng, 0, 6)) {
+      case 0: {  // A plaque or small sign.
+        const cv::Size sz(Px(Uniform(rng, 0.15, 0.5), tpm),
+                          Px(Uniform(rng, 0.08, 0.3), tpm));
+        const cv::Rect r(p, sz);
+        const cv::Scalar bg = RandomColor(rng);
+        cv::rectangle(img, r, bg, cv::FILLED);
+        cv::rectangle(img, r, bg * 0.5, std::max(1, Px(0.008, tpm)));
+        DrawText(img, RandomText(rng, UniformInt(rng, 2, 6)),
+                 {r.x + sz.width / 10, r.y + sz.height * 2 / 3},
+                 sz.height * 0.4, RandomColor(rng, 0, 255), rng);
+        break;
+      }
+      case 1: {  // Stickers.
+        const int r = Px(Uniform(rng, 0.03, 0.08), tpm);
+        cv::circle(img, p, r, RandomColor(rng), cv::FILLED, cv::LINE_AA);
+        DrawShapes(img, cv::Rect(p.x - r, p.y - r, 2 * r, 2 * r), 2, rng);
+        break;
+      }
+      case 2: {  // A vent or a grille.
+        const cv::Rect r(p, cv::Size(Px(Uniform(rng, 0.2, 0.6), tpm),
+                                     Px(Uniform(rng, 0.15, 0.4), tpm)));
+        cv::rectangle(img, r, cv::Scalar::all(Uniform(rng, 60, 200)),
+                      cv::FILLED);
+        for (int y = r.y; y < r.y + r.height; y += std::max(3, Px(0.03, tpm))) {
+          cv::line(img, {r.x, y}, {r.x + r.width, y}, cv::Scalar::all(40), 1);
+        }
+        break;
+      }
+      case 3: {  // A crack.
+        cv::Point q = p;
+        for (int k = 0; k < UniformInt(rng, 3, 8); ++k) {
+          const cv::Point n = q + cv::Point(Px(Uniform(rng, -0.1, 0.1), tpm),
+                                            Px(Uniform(rng, 0.0, 0.12), tpm));
+          cv::line(img, q, n, cv::Scalar::all(50), 1, cv::LINE_AA);
+          q = n;
+        }
+        break;
+      }
+      case 4: {  // A patch of repaired or stained plaster.
+        const cv::Size ax(Px(Uniform(rng, 0.05, 0.3), tpm),
+                          Px(Uniform(rng, 0.05, 0.2), tpm));
+        const cv::Vec3b base = img.at<cv::Vec3b>(p);
+        const double k = Uniform(rng, 0.6, 1.3);
+        cv::ellipse(img, p, ax, Uniform(rng, 0, 180), 0, 360,
+                    cv::Scalar(base[0] * k, base[1] * k, base[2] * k),
+                    cv::FILLED, cv::LINE_AA);
+        break;
+      }
+      case 5:  // A tag.
+        DrawText(img, RandomText(rng, UniformInt(rng, 2, 5)), p,
+                 Px(Uniform(rng, 0.05, 0.2), tpm), RandomColor(rng, 0, 255),
+                 rng);
+        break;
+      default: {  // A bolt row or bracket.
+        for (int k = 0; k < UniformInt(rng, 2, 5); ++k) {
+          cv::circle(img, p + cv::Point(k * Px(0.08, tpm), 0),
+                     std::max(1, Px(0.012, tpm)), cv::Scalar::all(30),
+                     cv::FILLED, cv::LINE_AA);
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 
 double Uniform(Rng& rng, double lo, double hi) {
@@ -186,6 +258,8 @@ void Weather(cv::Mat& bgr, double tpm, double dirt, Rng& rng) {
   // Large stains, mid-scale blotches, fine grain.
   cv::Mat stains = FractalNoise(size, 2.0 * tpm, 5, 0.55, rng);
   Modulate(bgr, stains, 0.25 * dirt);
+  cv::Mat blotches = FractalNoise(size, 0.25 * tpm, 3, 0.6, rng);
+  Modulate(bgr, blotches, 0.12 * dirt);
   cv::Mat grain(size, CV_32F);
   cv::RNG cv_rng = CvRng(rng);
   cv_rng.fill(grain, cv::RNG::UNIFORM, -1.0, 1.0);
@@ -386,7 +460,14 @@ cv::Mat Sidewalk(int w, int h, double tpm, bool curb_at_top, Rng& rng) {
           p = q;
         }
       }
-      if (UniformInt(rng, 0, 10) == 0) {  // Gum or a stain.
+      for (int k = UniformInt(rng, 0, 3); k > 0; --k) {  // Litter, leaves.
+        const cv::Point c(x + UniformInt(rng, 0, t), y + UniformInt(rng, 0, t));
+        const int r = std::max(2, Px(Uniform(rng, 0.01, 0.04), tpm));
+        cv::ellipse(img, c, cv::Size(r, std::max(1, r / 2)),
+                    Uniform(rng, 0, 180), 0, 360, RandomColor(rng, 20, 200),
+                    cv::FILLED, cv::LINE_AA);
+      }
+      if (UniformInt(rng, 0, 3) == 0) {  // Gum or a stain.
         cv::circle(img, {x + UniformInt(rng, 0, t), y + UniformInt(rng, 0, t)},
                    UniformInt(rng, 2, std::max(3, t / 8)),
                    cv::Scalar::all(Uniform(rng, 60, 120)), cv::FILLED,
@@ -675,6 +756,17 @@ cv::Mat Facade(int w, int h, double tpm, bool brick, const cv::Rect& door_rect,
                Px(Uniform(rng, 0.15, 0.3), tpm), RandomColor(rng, 0, 255), rng);
     }
   }
+  DrawClutter(img, tpm, brick ? 0.05 : 0.6, rng);
+  if (!brick) {  // A drain pipe at one end.
+    const int x = UniformInt(rng, 0, 1) ? Px(0.15, tpm) : w - Px(0.15, tpm);
+    cv::line(img, {x, 0}, {x, h}, cv::Scalar::all(Uniform(rng, 60, 140)),
+             Px(0.08, tpm));
+    for (int y = Px(0.5, tpm); y < h; y += Px(1.5, tpm)) {
+      cv::rectangle(
+          img, cv::Rect(x - Px(0.06, tpm), y, Px(0.12, tpm), Px(0.03, tpm)),
+          cv::Scalar::all(40), cv::FILLED);
+    }
+  }
   Weather(img, tpm, brick ? 0.6 : 1.3, rng);
   return img;
 }
@@ -713,6 +805,7 @@ cv::Mat CafeWall(int w, int h, double tpm, const cv::Rect* door, Rng& rng) {
     cv::rectangle(img, r & cv::Rect(0, 0, w, h), cv::Scalar(235, 235, 235),
                   cv::FILLED);
   }
+  DrawClutter(img, tpm, 0.3, rng);
   Weather(img, tpm, 0.8, rng);
   return img;
 }

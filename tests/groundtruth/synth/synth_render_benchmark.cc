@@ -89,8 +89,34 @@ BENCHMARK(BM_Render)
     ->ArgsProduct({{0, 1}, {1, 2}})
     ->ArgNames({"cafe", "threads"})
     ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()  // CPU column: all threads, robust to a busy
+                               // machine.
     ->UseRealTime()
     ->MinTime(3.0);
+
+// World synthesis (textures painted on the pool), street of 60 m or cafe of
+// 20 m at the default 1 cm texels.
+void BM_MakeWorld(benchmark::State& state) {
+  ThreadPool pool(2);
+  WorldOptions o;
+  o.type = state.range(0) == 0 ? WorldType::kStreet : WorldType::kCafe;
+  o.length_m = state.range(0) == 0 ? 60.0 : 20.0;
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    const World world = MakeWorld(o, &pool);
+    bytes = WorldBytes(world);
+  }
+  state.counters["world_MB"] = bytes / 1e6;
+}
+
+BENCHMARK(BM_MakeWorld)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("cafe")
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
+    ->Iterations(1);
 
 }  // namespace
 }  // namespace vl::synth
