@@ -15,6 +15,7 @@
 
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
+#include "localizer/base/stats.h"
 #include "localizer/dataset/frame_source.h"
 #include "localizer/dataset/manifest.h"
 #include "localizer/geo/geodesy.h"
@@ -422,6 +423,7 @@ std::string BuildReportJson(const BuildResult& r, const BuildOptions& options,
   j["model_bytes"] = model_bytes;
   j["alignment"] = {{"method", r.alignment.method},
                     {"rms_m", r.alignment.rms_m},
+                    {"median_m", Percentile(r.alignment.residuals_m, 0.5)},
                     {"points_used", r.alignment.points_used},
                     {"scale", r.alignment.world_from_model.scale}};
   j["priors"] = {{"used", r.priors_used},
