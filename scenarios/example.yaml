@@ -29,6 +29,7 @@ build: {frame_step: 10, window: 300, align: survey-gt}
 # and the settings; a finished run is not redone unless --rerun is given.
 sweep:
   compression:            # vl-build --min-frames N --descriptors all|mean
+                          # (min_frames 0 = keep every point = vl-build 1)
     - {min_frames: 0, descriptors: all}
     - {min_frames: 10, descriptors: all}
     - {min_frames: 10, descriptors: mean}

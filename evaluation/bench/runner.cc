@@ -293,13 +293,15 @@ Runner::Model Runner::BuildModel(const ScenarioDataset& d, const Prepared& p,
              "--window",
              std::to_string(b.window),
              "--min-frames",
-             std::to_string(c.min_frames),
+             std::to_string(std::max(1, c.min_frames)),
              "--descriptors",
              c.descriptors,
              "--report",
              (tmp / "build.json").string(),
              "--threads",
              std::to_string(std::max<std::size_t>(1, AllowedCpus().size()))};
+  // Every point is seen in >= 1 frame, so min_frames 0 (the scenario's "no
+  // filtering") is vl-build's 1.
   po.log_file = tmp / "build.log";
   spdlog::info("building model for {} {}", d.name, CompressionName(c));
   const ProcessResult r = RunProcess(po);

@@ -70,10 +70,10 @@ TEST_F(RunnerTest, StatisticsAgreeWithTheTrajectoriesTheyName) {
     EXPECT_DOUBLE_EQ(run["position_error_m"]["rmse"], m.position_m.rmse);
     EXPECT_DOUBLE_EQ(run["coverage"], m.coverage);
     // And the fabricated errors are the known ones: 0.1 m (+0.02 per
-    // min-frames, +0.05 for mean descriptors), 1 degree, every 10th frame
-    // missing; raw poses twice as far off.
+    // min-frames above 1, +0.05 for mean descriptors), 1 degree, every 10th
+    // frame missing; raw poses twice as far off.
     const bool compressed = run["settings"]["min_frames"] == 10;
-    const double offset = compressed ? 0.35 : 0.1;
+    const double offset = compressed ? 0.33 : 0.1;
     EXPECT_NEAR(run["position_error_m"]["median"], offset, 1e-6);
     EXPECT_NEAR(run["position_error_m"]["max"], offset, 1e-6);
     EXPECT_NEAR(run["rotation_error_deg"]["median"], 1.0, 1e-6);

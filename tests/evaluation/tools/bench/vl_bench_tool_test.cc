@@ -43,7 +43,7 @@ class VlBenchToolTest : public ::testing::Test {
   std::string output_;
 };
 
-// The fake runs achieve a median of 0.1 m (uncompressed) and 0.35 m
+// The fake runs achieve a median of 0.1 m (uncompressed) and 0.33 m
 // (min_frames 10, mean descriptors), coverage 0.9.
 TEST_F(VlBenchToolTest, GatePassesWhenExpectationsAreMet) {
   EXPECT_EQ(Bench("expect:\n  - {dataset: street, query: same-day, median_m: "
@@ -58,13 +58,13 @@ TEST_F(VlBenchToolTest, GatePassesWhenExpectationsAreMet) {
 TEST_F(VlBenchToolTest, GateExitsThreeWhenAnExpectationIsTightened) {
   ASSERT_EQ(Bench("expect:\n  - {dataset: street, median_m: 0.4}\n"), 0)
       << output_;
-  // Tightened below the compressed model's 0.35 m: those runs fail; resumed,
+  // Tightened below the compressed model's 0.33 m: those runs fail; resumed,
   // so nothing is rerun.
   EXPECT_EQ(Bench("expect:\n  - {dataset: street, median_m: 0.3}\n"), 3)
       << output_;
   EXPECT_NE(output_.find("EXPECTATION FAILED: run "
                          "street_same-day_mf10-mean_c2_offline: median_m = "
-                         "0.35, expected <= 0.3 (short by 0.05"),
+                         "0.33, expected <= 0.3 (short by 0.03"),
             std::string::npos)
       << output_;
   EXPECT_EQ(output_.find("mf0-all_c2_offline: median_m"), std::string::npos)
