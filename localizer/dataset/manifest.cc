@@ -196,13 +196,13 @@ class Reader {
   fs::path dir_;
 };
 
-// `path` relative to `dir` when both are absolute; as given otherwise.
+// `path` (absolute, or relative to the working directory like the manifest's
+// own path) relative to the manifest's folder `dir` (absolute).
 std::string Relative(const fs::path& path, const fs::path& dir) {
-  if (path.is_absolute()) {
-    const fs::path relative = path.lexically_normal().lexically_relative(dir);
-    if (!relative.empty()) return relative.generic_string();
-  }
-  return path.generic_string();
+  const fs::path relative =
+      fs::absolute(path).lexically_normal().lexically_relative(dir);
+  return relative.empty() ? fs::absolute(path).generic_string()
+                          : relative.generic_string();
 }
 
 void EmitSequence(YAML::Emitter& out, const Sequence& s, const fs::path& dir,

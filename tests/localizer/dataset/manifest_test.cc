@@ -136,6 +136,23 @@ TEST(Manifest, RoundTripWritesRelativePaths) {
   EXPECT_DOUBLE_EQ(back.marks->spacing_m, 2.0);
 }
 
+TEST(Manifest, PathsRelativeToTheWorkingDirectory) {
+  const fs::path dir = MakeDatasetFolder();
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir.parent_path());
+  // As a tool given `--out <name>` would fill it in.
+  const fs::path out = dir.filename();
+  DatasetManifest m;
+  m.name = "relative";
+  m.camera = out / "camera.yaml";
+  m.survey.video = out / "survey.mp4";
+  WriteDatasetManifest(out / "dataset.yaml", m);
+  fs::current_path(cwd);
+  const DatasetManifest back = ReadDatasetManifest(dir / "dataset.yaml");
+  EXPECT_EQ(back.camera, dir / "camera.yaml");
+  EXPECT_EQ(back.survey.video, dir / "survey.mp4");
+}
+
 TEST(Manifest, ErrorsNameFileKeyAndLine) {
   const fs::path dir = MakeDatasetFolder();
   const fs::path file = dir / "dataset.yaml";
