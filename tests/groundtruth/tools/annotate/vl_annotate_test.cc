@@ -129,6 +129,26 @@ TEST_F(VlAnnotate, ClicksToGroundTruth) {
   EXPECT_LE(poses, 61);
 }
 
+TEST_F(VlAnnotate, HandMadeTimesWithAMissedClick) {
+  if (!HaveFfmpeg())
+    GTEST_SKIP() << "the ffmpeg command-line tool is not installed";
+  const fs::path video = MakeWalkVideo();
+  WriteText("landmarks.csv",
+            "id,x,y,z\nA,0,0,0\nB,4,0,0\nC,8,0,0\nD,12,0,0\nE,16,0,0\n");
+  WriteText("times.txt", "1.0\n2.5\n2.6\n4.0\n7.0\n");  // 2.6: a double press.
+  ASSERT_EQ(Run("clicks " + video.string() + " --times " + P("times.txt") +
+                " --out " + P("clicks.csv") + " --landmarks " +
+                P("landmarks.csv") + " --gt-out " + P("gt.txt")),
+            0)
+      << err_;
+  std::ifstream gt(dir_ / "gt.txt");
+  std::stringstream text;
+  text << gt.rdbuf();
+  EXPECT_NE(text.str().find("# missed click: landmark D"), std::string::npos)
+      << text.str();
+  EXPECT_NE(err_.find("missed click"), std::string::npos) << err_;
+}
+
 TEST_F(VlAnnotate, ClickMismatchLeavesNoOutputs) {
   if (!HaveFfmpeg())
     GTEST_SKIP() << "the ffmpeg command-line tool is not installed";
