@@ -64,13 +64,16 @@ void PrintPositionErrors(const char* what, const Trajectory& estimate,
     along.push_back(std::abs(route.Project(e) - route.Project(g)));
   }
   const SummaryStats h = Summarize(horizontal), a = Summarize(along);
+  // The constant-pace model answers for the along-route error (target
+  // < 0.5 m median); the horizontal error adds the walker's offset from the
+  // path, which clicks cannot observe.
   std::printf(
-      "  %s: %d frames, horizontal error median %.3f m, p90 %.3f m, max %.3f "
-      "m%s; "
-      "along the route median %.3f m, p90 %.3f m\n",
-      what, h.count, h.median, h.p90, h.max,
-      h.count > 0 && h.median < 0.5 ? "" : " (target < 0.5 m missed)", a.median,
-      a.p90);
+      "  %s: %d frames, along the route median %.3f m, p90 %.3f m, "
+      "max %.3f m%s; horizontal (incl. offset from the path) median %.3f m, "
+      "p90 %.3f m\n",
+      what, a.count, a.median, a.p90, a.max,
+      a.count > 0 && a.median < 0.5 ? "" : " (target < 0.5 m median missed)",
+      h.median, h.p90);
 }
 
 void BenchClicks(const DatasetManifest& manifest) {
