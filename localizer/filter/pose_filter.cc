@@ -24,18 +24,6 @@ Eigen::Matrix3d BodyFromCam() {
   return m;
 }
 
-Eigen::Matrix<double, 6, 1> Measurement(const Rigid3d& world_from_cam) {
-  Eigen::Matrix<double, 6, 1> z;
-  z.head<3>() = world_from_cam.translation;
-  z.tail<3>() = RollPitchYawFromWorldFromCam(world_from_cam.rotation);
-  return z;
-}
-
-Rigid3d PoseFromState(const PoseFilter::State& x) {
-  return Rigid3d(WorldFromCamFromRollPitchYaw(x.segment<3>(kAngles)),
-                 Eigen::Vector3d(x.segment<3>(kPos)));
-}
-
 }  // namespace
 
 double WrapAngle(double radians) {
@@ -77,6 +65,8 @@ void FilterOptions::Check() const {
   CheckOption(max_consecutive_rejections >= 1,
               "filter max_consecutive_rejections must be >= 1");
   CheckOption(max_coast_s > 0.0, "filter max_coast_s must be positive");
+  CheckOption(max_world_pitch_rad > 0.0 && max_world_pitch_rad < 1.5,
+              "filter max_world_pitch_rad must be in (0, 1.5)");
 }
 
 std::string ToString(FilterOutcome outcome) {
@@ -103,7 +93,33 @@ void PoseFilter::Reset() {
   coast_s_ = 0.0;
 }
 
-void PoseFilter::Initialise(const Eigen::Matrix<double, 6, 1>& z) {
+Eigen::Matrix<double, 6, 1> PoseFilter::Measure(
+    const Rigid3d& world_from_cam) const {
+  Eigen::Matrix<double, 6, 1> z;
+  z.head<3>() = world_from_cam.translation;
+  z.tail<3>() =
+      RollPitchYawFromWorldFromCam(frame_from_world_ * world_from_cam.rotation);
+  return z;
+}
+
+Rigid3d PoseFilter::PoseFromState(const State& x) const {
+  return Rigid3d(frame_from_world_.conjugate() *
+                     WorldFromCamFromRollPitchYaw(x.segment<3>(kAngles)),
+                 Eigen::Vector3d(x.segment<3>(kPos)));
+}
+
+void PoseFilter::Initialise(const Rigid3d& world_from_cam) {
+  frame_from_world_ = Eigen::Quaterniond::Identity();
+  const double world_pitch =
+      RollPitchYawFromWorldFromCam(world_from_cam.rotation).y();
+  if (std::abs(world_pitch) > options_.max_world_pitch_rad) {
+    // Level the initialising camera: frame_from_world * world_from_cam =
+    // body_from_cam.
+    frame_from_world_ = (Eigen::Quaterniond(BodyFromCam()) *
+                         world_from_cam.rotation.conjugate())
+                            .normalized();
+  }
+  const Eigen::Matrix<double, 6, 1> z = Measure(world_from_cam);
   x_.setZero();
   x_.segment<3>(kPos) = z.head<3>();
   x_.segment<3>(kAngles) = z.tail<3>();
@@ -179,18 +195,19 @@ std::optional<Rigid3d> PoseFilter::Pose() const {
 
 FilterUpdate PoseFilter::Update(const Rigid3d& world_from_cam) {
   FilterUpdate update;
-  const Eigen::Matrix<double, 6, 1> z = Measurement(world_from_cam);
-  if (!z.allFinite()) {
+  if (!world_from_cam.translation.allFinite() ||
+      !world_from_cam.rotation.coeffs().allFinite()) {
     // A NaN pose never enters the state.
     update.outcome = FilterOutcome::kRejected;
     update.mahalanobis = std::numeric_limits<double>::infinity();
     return update;
   }
   if (!initialized_) {
-    Initialise(z);
+    Initialise(world_from_cam);
     update.outcome = FilterOutcome::kInitialised;
     return update;
   }
+  const Eigen::Matrix<double, 6, 1> z = Measure(world_from_cam);
   Eigen::Matrix<double, 6, kStates> h =
       Eigen::Matrix<double, 6, kStates>::Zero();
   for (int i = 0; i < 3; ++i) {
@@ -209,7 +226,7 @@ FilterUpdate PoseFilter::Update(const Rigid3d& world_from_cam) {
   update.mahalanobis = std::sqrt(std::max(0.0, y.dot(s_ldlt.solve(y))));
   if (!(update.mahalanobis <= options_.gate_sigma)) {
     if (++rejections_ >= options_.max_consecutive_rejections) {
-      Initialise(z);
+      Initialise(world_from_cam);
       update.outcome = FilterOutcome::kReinitialised;
     } else {
       update.outcome = FilterOutcome::kRejected;

@@ -18,6 +18,13 @@ namespace vl {
 // camera looking along world +x has roll = pitch = yaw = 0; a forward-looking
 // camera keeps pitch near 0, far from the gimbal-lock at +-90 degrees. Angles
 // are radians; yaw and roll lie in (-pi, pi], pitch in [-pi/2, pi/2].
+//
+// The filter applies this convention in the world frame when, at
+// (re)initialisation, the camera's world pitch is within max_world_pitch_rad
+// (Earth-aligned worlds, z up). Otherwise (e.g. an unaligned SfM model whose z
+// is the first camera's forward axis, where pitch would sit at -90 degrees)
+// it uses a fixed frame in which the initialising camera is level; poses in
+// and out are always world_from_cam.
 Eigen::Vector3d RollPitchYawFromWorldFromCam(
     const Eigen::Quaterniond& world_from_cam);
 Eigen::Quaterniond WorldFromCamFromRollPitchYaw(
@@ -42,6 +49,8 @@ struct FilterOptions {
       5;                     // This many rejections in a row re-initialise.
   double max_coast_s = 2.0;  // Seconds without an accepted measurement before
                              // the filter forgets its state (a tracking loss).
+  double max_world_pitch_rad = 1.05;  // Above this |pitch| the angles use a
+                                      // camera-aligned frame (radians).
 
   void Check() const;
 };
@@ -85,12 +94,19 @@ class PoseFilter {
   void Reset();
 
   // [position, velocity, acceleration, rpy, rpy rates, rpy accelerations].
+  // The angles are in the frame of frame_from_world() (see the convention
+  // above).
   const State& state() const { return x_; }
+  const Eigen::Quaterniond& frame_from_world() const {
+    return frame_from_world_;
+  }
   const Covariance& covariance() const { return p_; }
   int consecutive_rejections() const { return rejections_; }
 
  private:
-  void Initialise(const Eigen::Matrix<double, 6, 1>& z);
+  void Initialise(const Rigid3d& world_from_cam);
+  Eigen::Matrix<double, 6, 1> Measure(const Rigid3d& world_from_cam) const;
+  Rigid3d PoseFromState(const State& x) const;
   void Transition(double dt, State* x, Covariance* p) const;
 
   FilterOptions options_;
@@ -99,6 +115,7 @@ class PoseFilter {
   Covariance p_ = Covariance::Identity();
   int rejections_ = 0;
   double coast_s_ = 0.0;
+  Eigen::Quaterniond frame_from_world_ = Eigen::Quaterniond::Identity();
 };
 
 }  // namespace vl

@@ -204,6 +204,31 @@ TEST(PoseFilter, YawCrossingPiIsSmooth) {
   EXPECT_NEAR(filter.state()(14), rate, 3 * kDeg);
 }
 
+TEST(PoseFilter, CameraLookingUpTheWorldZAxisAvoidsGimbalLock) {
+  // An unaligned SfM world: the first camera is the identity, looking along +z,
+  // which is pitch -90 degrees in the world's Euler angles.
+  PoseFilter filter;
+  const double dt = 1.0 / 30.0;
+  int accepted = 0;
+  for (int i = 0; i <= 60; ++i) {
+    const Eigen::Quaterniond r(
+        Eigen::AngleAxisd(0.01 * i, Eigen::Vector3d::UnitY()) *
+        Eigen::AngleAxisd(0.005 * i, Eigen::Vector3d::UnitX()));
+    const Rigid3d truth(r, Eigen::Vector3d(0.05 * i, 0, 0.02 * i));
+    if (i > 0) filter.Predict(dt);
+    accepted +=
+        filter.Update(truth).outcome == FilterOutcome::kAccepted ? 1 : 0;
+    EXPECT_LT(RotationAngle(filter.Pose()->rotation, truth.rotation), 1e-3)
+        << i;
+    EXPECT_LT((filter.Pose()->translation - truth.translation).norm(), 0.01)
+        << i;
+  }
+  EXPECT_EQ(accepted, 60);
+  EXPECT_GT(
+      RotationAngle(filter.frame_from_world(), Eigen::Quaterniond::Identity()),
+      1.0);
+}
+
 TEST(PoseFilter, ReinitialisesAfterConsecutiveRejections) {
   FilterOptions options;
   options.max_consecutive_rejections = 4;

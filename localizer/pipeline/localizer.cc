@@ -1,0 +1,342 @@
+#include "localizer/pipeline/localizer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+#include <unordered_map>
+
+#include <spdlog/spdlog.h>
+
+#include "localizer/base/error.h"
+
+namespace vl {
+
+namespace {
+
+double MsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(
+             std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+bool ByDistance(const TrackedPoint& a, const TrackedPoint& b) {
+  if (a.descriptor_distance != b.descriptor_distance) {
+    return a.descriptor_distance < b.descriptor_distance;
+  }
+  return a.point_id < b.point_id;  // Stable across runs.
+}
+
+}  // namespace
+
+LocalizerOptions::LocalizerOptions() {
+  // Tiles spread the keypoints over the frame (and over the pool's threads).
+  sift.tile_size_px = 384;
+  sift.max_features = 3000;
+}
+
+void LocalizerOptions::Check() const {
+  tracker.Check();
+  selection.Check();
+  pnp.Check();
+  filter.Check();
+  sift.Check();
+  index.Check();
+  CheckOption(match_ratio > 0.0 && match_ratio <= 1.0,
+              "localizer match_ratio must be in (0, 1]");
+  CheckOption(match_every >= 1, "localizer match_every must be >= 1");
+  CheckOption(rematch_below >= 0, "localizer rematch_below must be >= 0");
+  CheckOption(buffer_frames >= 1, "localizer buffer_frames must be >= 1");
+  CheckOption(max_tracked >= selection.top_k,
+              "localizer max_tracked must be >= selection top_k");
+  CheckOption(lost_after_frames >= 1,
+              "localizer lost_after_frames must be >= 1");
+}
+
+Localizer::Localizer(const Model& model, const Camera& camera,
+                     const LocalizerOptions& options, ThreadPool* pool)
+    : model_(model),
+      camera_(camera),
+      options_(options),
+      pool_(pool),
+      filter_(options.filter) {
+  options_.Check();
+  std::string why;
+  CheckOption(camera_.IsValid(&why), "query camera is invalid: " + why);
+  index_ = std::make_unique<ModelIndex>(model_, options_.index);
+  world_points_.reserve(model_.points.size());
+  for (std::size_t i = 0; i < model_.points.size(); ++i) {
+    world_points_.push_back(model_.WorldPoint(i));
+  }
+  spdlog::info("localizer: model with {} points, {} descriptors",
+               model_.points.size(), index_->size());
+}
+
+Localizer::~Localizer() { Finish(); }
+
+void Localizer::Finish() {
+  if (in_flight_) {
+    in_flight_->wait();
+    in_flight_.reset();
+  }
+}
+
+Localizer::MatchJob Localizer::Match(int frame_index,
+                                     const Image& image) const {
+  MatchJob job;
+  job.frame_index = frame_index;
+  auto start = std::chrono::steady_clock::now();
+  const FrameFeatures features = ExtractSift(image, options_.sift, pool_);
+  job.extract_ms = MsSince(start);
+  start = std::chrono::steady_clock::now();
+  const std::vector<Match2D3D> matches =
+      index_->Match(features.descriptors, options_.match_ratio, pool_);
+  job.match_ms = MsSince(start);
+  job.points.reserve(matches.size());
+  for (const Match2D3D& m : matches) {
+    TrackedPoint p;
+    p.xy = features.keypoints[m.query].xy.cast<double>();
+    p.point_id = m.point;
+    p.xyz = world_points_[m.point];
+    p.descriptor_distance = m.distance;
+    p.matched_frame = frame_index;
+    job.points.push_back(p);
+  }
+  return job;
+}
+
+void Localizer::Merge(std::vector<TrackedPoint> points) {
+  // A fresh match replaces a tracked point of the same model point; two image
+  // points claiming one model point keep the better descriptor distance.
+  std::unordered_map<int64_t, std::size_t> slot;
+  std::vector<TrackedPoint> merged;
+  merged.reserve(set_.size() + points.size());
+  auto add = [&](const TrackedPoint& p, bool fresh) {
+    const auto [it, inserted] = slot.emplace(p.point_id, merged.size());
+    if (inserted) {
+      merged.push_back(p);
+    } else if (fresh ? !(merged[it->second].matched_frame > p.matched_frame)
+                     : ByDistance(p, merged[it->second])) {
+      merged[it->second] = p;
+    }
+  };
+  for (const TrackedPoint& p : set_) add(p, false);
+  for (const TrackedPoint& p : points) add(p, true);
+  std::sort(merged.begin(), merged.end(), ByDistance);
+  if (static_cast<int>(merged.size()) > options_.max_tracked) {
+    merged.resize(options_.max_tracked);
+  }
+  set_ = std::move(merged);
+}
+
+int Localizer::Join(MatchJob job, const Image& current, int current_index,
+                    double* track_ms) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<TrackedPoint> points = std::move(job.points);
+  if (job.frame_index != current_index) {
+    auto it = std::find_if(
+        buffer_.begin(), buffer_.end(),
+        [&](const Buffered& b) { return b.index == job.frame_index; });
+    if (it == buffer_.end()) {
+      spdlog::debug("localizer: matches of frame {} arrived too late",
+                    job.frame_index);
+      return 0;
+    }
+    // Track through every buffered frame in between, then onto the current one.
+    for (auto next = std::next(it); next != buffer_.end() && !points.empty();
+         ++next) {
+      points =
+          TrackPoints(it->image, next->image, points, options_.tracker).points;
+      it = next;
+    }
+    if (!points.empty()) {
+      points = TrackPoints(it->image, current, points, options_.tracker).points;
+    }
+  }
+  *track_ms += MsSince(start);
+  const int joined = static_cast<int>(points.size());
+  Merge(std::move(points));
+  return joined;
+}
+
+FrameResult Localizer::Process(const Frame& frame) {
+  CheckOption(frame.image.width() == camera_.width &&
+                  frame.image.height() == camera_.height,
+              "frame " + std::to_string(frame.index) + " is " +
+                  std::to_string(frame.image.width()) + "x" +
+                  std::to_string(frame.image.height()) + " but the camera is " +
+                  std::to_string(camera_.width) + "x" +
+                  std::to_string(camera_.height));
+  FrameResult result;
+  result.index = frame.index;
+  result.t = frame.timestamp;
+
+  if (options_.stills) {
+    set_.clear();
+    buffer_.clear();
+    have_previous_ = false;
+    filter_.Reset();
+  }
+
+  // Track the set onto this frame.
+  auto start = std::chrono::steady_clock::now();
+  if (have_previous_ && !set_.empty()) {
+    set_ =
+        TrackPoints(buffer_.back().image, frame.image, set_, options_.tracker)
+            .points;
+  }
+  result.ms.track = MsSince(start);
+
+  // Matches: late results of the worker, or this frame's own.
+  if (options_.asynchronous) {
+    if (in_flight_ && in_flight_->wait_for(std::chrono::seconds(0)) ==
+                          std::future_status::ready) {
+      MatchJob job = in_flight_->get();
+      in_flight_.reset();
+      result.ms.extract = job.extract_ms;
+      result.ms.match = job.match_ms;
+      result.matched_frame = job.frame_index;
+      result.matched =
+          Join(std::move(job), frame.image, frame.index, &result.ms.track);
+    }
+    if (!in_flight_) {
+      // The worker sees only the frames it can keep up with.
+      in_flight_ =
+          pool_
+              ? pool_->Submit([this, index = frame.index, image = frame.image] {
+                  return Match(index, image);
+                })
+              : std::async(std::launch::async,
+                           [this, index = frame.index, image = frame.image] {
+                             return Match(index, image);
+                           });
+    }
+  } else if (options_.stills || frame.index % options_.match_every == 0 ||
+             static_cast<int>(set_.size()) < options_.rematch_below) {
+    MatchJob job = Match(frame.index, frame.image);
+    result.ms.extract = job.extract_ms;
+    result.ms.match = job.match_ms;
+    result.matched_frame = frame.index;
+    result.matched =
+        Join(std::move(job), frame.image, frame.index, &result.ms.track);
+  }
+  result.tracked = static_cast<int>(set_.size());
+
+  // Gate against the filter's prediction, keep the best, RANSAC PnP.
+  start = std::chrono::steady_clock::now();
+  const double dt =
+      have_previous_ ? std::max(0.0, frame.timestamp - previous_t_) : 0.0;
+  std::optional<Rigid3d> predicted_cam_from_world;
+  if (const auto predicted = filter_.PredictedPose(dt)) {
+    predicted_cam_from_world = predicted->Inverse();
+  }
+  std::vector<Correspondence> all;
+  all.reserve(set_.size());
+  for (const TrackedPoint& p : set_) {
+    all.push_back({p.xy, p.xyz, p.descriptor_distance, p.point_id});
+  }
+  std::vector<int> selected = SelectCorrespondences(
+      all, camera_, predicted_cam_from_world, options_.selection);
+  std::vector<Correspondence> chosen;
+  chosen.reserve(selected.size());
+  for (int i : selected) chosen.push_back(all[i]);
+  result.gated = static_cast<int>(chosen.size());
+  PnpOptions pnp = options_.pnp;
+  pnp.seed = options_.seed + static_cast<uint64_t>(frame.index);
+  PnpResult estimate = EstimatePose(chosen, camera_, pnp);
+  if (!estimate.ok() && predicted_cam_from_world) {
+    // A diverged prediction must not lock the localizer out: retry ungated.
+    const std::vector<int> ungated =
+        SelectCorrespondences(all, camera_, std::nullopt, options_.selection);
+    std::vector<Correspondence> retry;
+    for (int i : ungated) retry.push_back(all[i]);
+    PnpResult second = EstimatePose(retry, camera_, pnp);
+    if (second.ok()) {
+      selected = ungated;
+      chosen = std::move(retry);
+      estimate = std::move(second);
+      result.gated = static_cast<int>(chosen.size());
+    }
+  }
+  result.ms.pose = MsSince(start);
+  result.status = ToString(estimate.status);
+  last_inliers_.clear();
+  if (estimate.ok()) {
+    result.inliers = static_cast<int>(estimate.inliers.size());
+    result.raw_world_from_cam = estimate.cam_from_world.Inverse();
+    // Selected correspondences that PnP rejects leave the tracking set.
+    std::vector<char> keep(set_.size(), 1);
+    std::vector<char> inlier(chosen.size(), 0);
+    for (int i : estimate.inliers) inlier[i] = 1;
+    for (std::size_t j = 0; j < selected.size(); ++j) {
+      if (!inlier[j]) keep[selected[j]] = 0;
+    }
+    std::vector<TrackedPoint> kept;
+    for (std::size_t i = 0; i < set_.size(); ++i) {
+      if (!keep[i]) continue;
+      kept.push_back(set_[i]);
+    }
+    set_ = std::move(kept);
+    std::vector<int64_t> inlier_ids;
+    for (int i : estimate.inliers) inlier_ids.push_back(chosen[i].point_id);
+    for (int i = 0; i < static_cast<int>(set_.size()); ++i) {
+      if (std::find(inlier_ids.begin(), inlier_ids.end(), set_[i].point_id) !=
+          inlier_ids.end()) {
+        last_inliers_.push_back(i);
+      }
+    }
+  }
+
+  // Filter.
+  start = std::chrono::steady_clock::now();
+  if (options_.stills) {
+    if (result.raw_world_from_cam)
+      result.filtered_world_from_cam = result.raw_world_from_cam;
+  } else {
+    filter_.Predict(dt);
+    if (result.raw_world_from_cam) {
+      const FilterUpdate update = filter_.Update(*result.raw_world_from_cam);
+      if (update.outcome == FilterOutcome::kRejected)
+        result.status = "rejected";
+      if (update.outcome == FilterOutcome::kReinitialised) {
+        spdlog::info("localizer: filter re-initialised at frame {}",
+                     frame.index);
+      }
+    }
+    result.filtered_world_from_cam = filter_.Pose();
+  }
+  result.ms.filter = MsSince(start);
+
+  // Tracking loss and re-localisation are events, not errors.
+  if (result.raw_world_from_cam) {
+    if (lost_) spdlog::info("localizer: localized at frame {}", frame.index);
+    lost_ = false;
+    frames_without_pose_ = 0;
+  } else if (++frames_without_pose_ >= options_.lost_after_frames && !lost_) {
+    spdlog::info("localizer: tracking lost at frame {}", frame.index);
+    lost_ = true;
+    if (!options_.stills) filter_.Reset();
+  }
+
+  if (result.filtered_world_from_cam && !model_.locations.empty()) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const NamedLocation& location : model_.locations) {
+      const double d =
+          (location.position - result.filtered_world_from_cam->translation)
+              .squaredNorm();
+      if (d < best) {
+        best = d;
+        result.nearest_location = location.name;
+      }
+    }
+  }
+
+  buffer_.push_back({frame.index, frame.image});
+  // Only late (asynchronous) matches need older frames.
+  const int keep = options_.asynchronous ? options_.buffer_frames : 1;
+  while (static_cast<int>(buffer_.size()) > keep) buffer_.pop_front();
+  have_previous_ = true;
+  previous_t_ = frame.timestamp;
+  return result;
+}
+
+}  // namespace vl

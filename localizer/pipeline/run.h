@@ -1,0 +1,51 @@
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "localizer/base/progress.h"
+#include "localizer/dataset/frame_source.h"
+#include "localizer/geometry/tum.h"
+#include "localizer/pipeline/localizer.h"
+
+namespace vl {
+
+struct RunOptions {
+  // Frames arrive at the video's rate by the wall clock; a frame that finds
+  // the input queue full is dropped (status "dropped").
+  bool realtime = false;
+  double clock_scale =
+      1.0;               // Real-time clock speed-up (2 = twice as fast), > 0.
+  int queue_frames = 2;  // Input queue capacity in real-time mode, frames.
+
+  void Check() const;
+};
+
+struct RunSummary {
+  std::vector<FrameResult> frames;  // Every frame of the source, in order.
+  double wall_s = 0.0;              // Wall-clock seconds of the run.
+};
+
+// Feeds every frame of `source` to `localizer` (deterministically, or by the
+// wall clock with a reader thread and a bounded queue) and collects results.
+// `on_frame`, if set, sees each processed frame right after Process (on the
+// processing thread, while localizer.tracking_set() describes that frame).
+using FrameCallback = std::function<void(const Frame&, const FrameResult&)>;
+RunSummary RunLocalizer(FrameSource& source, Localizer& localizer,
+                        const RunOptions& options,
+                        const ProgressCallback& progress,
+                        const FrameCallback& on_frame = nullptr);
+
+// Filtered poses as a TUM trajectory (frames without a pose have no line).
+Trajectory FilteredTrajectory(const RunSummary& run);
+// TIMING.json per SPEC.md: frames, frames_with_pose, poses_per_s, latency_ms
+// {median, p95}, stages {extract|match|track|pose|filter: {count, mean_ms,
+// median_ms, p95_ms, max_ms}}, plus realtime and dropped frames.
+std::string TimingJson(const RunSummary& run, bool realtime);
+// One CSV line per frame (see the header written), atomically.
+void WriteDiagnosticsCsv(const std::filesystem::path& path,
+                         const RunSummary& run);
+
+}  // namespace vl

@@ -1,0 +1,175 @@
+#include "localizer/pipeline/localizer.h"
+
+#include <cmath>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "localizer/base/error.h"
+#include "localizer/pipeline/run.h"
+#include "tests/localizer/pipeline/planar_scene.h"
+
+namespace vl {
+namespace {
+
+double PositionError(const Rigid3d& a, const Rigid3d& b) {
+  return (a.translation - b.translation).norm();
+}
+
+TEST(LocalizerOptions, DefaultsAreValid) {
+  EXPECT_NO_THROW(LocalizerOptions().Check());
+  EXPECT_NO_THROW(RunOptions().Check());
+}
+
+TEST(LocalizerOptions, RejectsBadValues) {
+  LocalizerOptions options;
+  options.match_every = 0;
+  EXPECT_THROW(options.Check(), ConfigError);
+  options = {};
+  options.max_tracked = 10;
+  EXPECT_THROW(options.Check(), ConfigError);
+  RunOptions run;
+  run.clock_scale = 0.0;
+  EXPECT_THROW(run.Check(), ConfigError);
+}
+
+class PipelineTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    scene_ = new testing::PlanarScene(testing::MakePlanarScene(30));
+  }
+  static void TearDownTestSuite() {
+    delete scene_;
+    scene_ = nullptr;
+  }
+  RunSummary Run(const LocalizerOptions& options,
+                 const RunOptions& run_options = {}) {
+    ThreadPool pool(2);
+    Localizer localizer(scene_->model, scene_->camera, options, &pool);
+    testing::PlanarSource source(*scene_);
+    return RunLocalizer(source, localizer, run_options, nullptr);
+  }
+  static testing::PlanarScene* scene_;
+};
+testing::PlanarScene* PipelineTest::scene_ = nullptr;
+
+TEST_F(PipelineTest, TracksAndLocalizesEveryFrame) {
+  const RunSummary run = Run({});
+  ASSERT_EQ(run.frames.size(), scene_->world_from_cam.size());
+  int matched_frames = 0;
+  for (const FrameResult& r : run.frames) {
+    SCOPED_TRACE(r.index);
+    ASSERT_TRUE(r.raw_world_from_cam) << r.status;
+    ASSERT_TRUE(r.filtered_world_from_cam);
+    const Rigid3d& truth = scene_->world_from_cam[r.index];
+    EXPECT_LT(PositionError(*r.raw_world_from_cam, truth), 0.05);
+    EXPECT_LT(RotationAngle(r.raw_world_from_cam->rotation, truth.rotation),
+              0.005);
+    EXPECT_LT(PositionError(*r.filtered_world_from_cam, truth), 0.05);
+    EXPECT_GE(r.inliers, 12);
+    EXPECT_LE(r.gated, LocalizerOptions().selection.top_k);
+    EXPECT_FALSE(r.nearest_location.empty());
+    if (r.matched_frame >= 0) ++matched_frames;
+  }
+  // Matching every 5th frame: the frames in between rely on tracking alone.
+  EXPECT_LE(matched_frames, 10);
+  EXPECT_EQ(run.frames[0].matched_frame, 0);
+  EXPECT_EQ(run.frames[1].matched_frame, -1);
+  EXPECT_GT(run.frames[1].tracked, 50);
+}
+
+TEST_F(PipelineTest, SameInputAndSeedGiveTheSameTrajectory) {
+  LocalizerOptions options;
+  options.seed = 7;
+  const Trajectory a = FilteredTrajectory(Run(options));
+  const Trajectory b = FilteredTrajectory(Run(options));
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_FALSE(a.empty());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].t, b[i].t);
+    EXPECT_EQ(a[i].world_from_cam.translation, b[i].world_from_cam.translation);
+    EXPECT_EQ(a[i].world_from_cam.rotation.coeffs(),
+              b[i].world_from_cam.rotation.coeffs());
+  }
+}
+
+TEST_F(PipelineTest, StillsLocalizeFromMatchingAlone) {
+  LocalizerOptions options;
+  options.stills = true;
+  const RunSummary run = Run(options);
+  int with_pose = 0;
+  for (const FrameResult& r : run.frames) {
+    EXPECT_EQ(r.matched_frame, r.index);
+    EXPECT_EQ(r.tracked, r.matched);  // Nothing carried over.
+    if (!r.raw_world_from_cam) continue;
+    ++with_pose;
+    EXPECT_LT(
+        PositionError(*r.raw_world_from_cam, scene_->world_from_cam[r.index]),
+        0.05);
+  }
+  EXPECT_EQ(with_pose, static_cast<int>(run.frames.size()));
+}
+
+TEST_F(PipelineTest, UnrelatedModelGivesStatusesNotPoses) {
+  Model other = testing::MakePlanarScene(1, 99).model;
+  ThreadPool pool(2);
+  Localizer localizer(other, scene_->camera, {}, &pool);
+  testing::PlanarSource source(*scene_);
+  const RunSummary run = RunLocalizer(source, localizer, {}, nullptr);
+  for (const FrameResult& r : run.frames) {
+    EXPECT_NE(r.status, "ok");
+    if (r.raw_world_from_cam) {
+      EXPECT_TRUE(r.raw_world_from_cam->translation.allFinite());
+    }
+  }
+  EXPECT_TRUE(FilteredTrajectory(run).size() < run.frames.size() / 2);
+}
+
+TEST_F(PipelineTest, FrameOfTheWrongSizeIsAConfigError) {
+  ThreadPool pool(1);
+  Localizer localizer(scene_->model, scene_->camera, {}, &pool);
+  Frame frame;
+  frame.image = Image(320, 240, 1);
+  EXPECT_THROW(localizer.Process(frame), ConfigError);
+}
+
+TEST_F(PipelineTest, TimingAndDiagnosticsFollowTheSpec) {
+  const RunSummary run = Run({});
+  const nlohmann::json j = nlohmann::json::parse(TimingJson(run, false));
+  EXPECT_EQ(j["frames"], run.frames.size());
+  EXPECT_EQ(j["frames_with_pose"], run.frames.size());
+  EXPECT_GT(j["poses_per_s"].get<double>(), 0.0);
+  ASSERT_TRUE(j["latency_ms"].contains("median"));
+  ASSERT_TRUE(j["latency_ms"].contains("p95"));
+  for (const char* stage : {"extract", "match", "track", "pose", "filter"}) {
+    SCOPED_TRACE(stage);
+    const auto& s = j["stages"][stage];
+    for (const char* key :
+         {"count", "mean_ms", "median_ms", "p95_ms", "max_ms"}) {
+      EXPECT_TRUE(s.contains(key)) << key;
+    }
+    EXPECT_GT(s["count"].get<int>(), 0);
+    EXPECT_GE(s["max_ms"].get<double>(), s["median_ms"].get<double>());
+  }
+  EXPECT_LT(j["stages"]["extract"]["count"].get<int>(),
+            j["stages"]["track"]["count"].get<int>());
+
+  const std::filesystem::path csv =
+      std::filesystem::path(::testing::TempDir()) / "vl_pipeline_frames.csv";
+  WriteDiagnosticsCsv(csv, run);
+  std::ifstream in(csv);
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("frame,t,status,tracked,matched,gated,inliers,", 0),
+            0u);
+  int lines = 0;
+  while (std::getline(in, line)) {
+    ++lines;
+    EXPECT_NE(line.find(",ok,"), std::string::npos) << line;
+  }
+  EXPECT_EQ(lines, static_cast<int>(run.frames.size()));
+}
+
+}  // namespace
+}  // namespace vl

@@ -1,0 +1,73 @@
+#include <gtest/gtest.h>
+
+#include "localizer/pipeline/localizer.h"
+#include "localizer/pipeline/run.h"
+#include "tests/localizer/pipeline/planar_scene.h"
+
+namespace vl {
+namespace {
+
+// Real-time mode: a reader thread plays frames by the (sped-up) wall clock
+// into a bounded queue, matching runs asynchronously on the pool and late
+// matches are carried forward through the frame buffer. Meant for TSan too,
+// so it asserts on bookkeeping and accuracy, never on speed.
+TEST(RealtimePipeline, RunsThreadsAndAccountsForEveryFrame) {
+  const testing::PlanarScene scene = testing::MakePlanarScene(20);
+  ThreadPool pool(2);
+  LocalizerOptions options;
+  options.asynchronous = true;
+  Localizer localizer(scene.model, scene.camera, options, &pool);
+  testing::PlanarSource source(scene);
+  RunOptions run_options;
+  run_options.realtime = true;
+  run_options.clock_scale = 2.0;
+  run_options.queue_frames = 64;  // Room for every frame, so none is dropped.
+  int callbacks = 0;
+  const RunSummary run =
+      RunLocalizer(source, localizer, run_options, nullptr,
+                   [&](const Frame&, const FrameResult&) { ++callbacks; });
+  ASSERT_EQ(run.frames.size(), scene.world_from_cam.size());
+  EXPECT_EQ(callbacks, static_cast<int>(run.frames.size()));
+  int with_pose = 0, late_joins = 0;
+  for (std::size_t i = 0; i < run.frames.size(); ++i) {
+    const FrameResult& r = run.frames[i];
+    EXPECT_EQ(r.index, static_cast<int>(i));
+    EXPECT_NE(r.status, "dropped");
+    EXPECT_GE(r.latency_ms, 0.0);
+    if (r.matched_frame >= 0 && r.matched_frame < r.index) ++late_joins;
+    if (!r.filtered_world_from_cam) continue;
+    ++with_pose;
+    EXPECT_TRUE(r.filtered_world_from_cam->translation.allFinite());
+    if (r.raw_world_from_cam) {
+      EXPECT_LT((r.raw_world_from_cam->translation -
+                 scene.world_from_cam[i].translation)
+                    .norm(),
+                0.05);
+    }
+  }
+  // The first frame's matches arrive on a later frame and are tracked forward.
+  EXPECT_GE(late_joins, 1);
+  EXPECT_GE(with_pose, static_cast<int>(run.frames.size()) / 2);
+}
+
+TEST(RealtimePipeline, SmallQueueDropsInsteadOfBlocking) {
+  const testing::PlanarScene scene = testing::MakePlanarScene(12);
+  ThreadPool pool(1);
+  LocalizerOptions options;
+  options.asynchronous = true;
+  Localizer localizer(scene.model, scene.camera, options, &pool);
+  testing::PlanarSource source(scene);
+  RunOptions run_options;
+  run_options.realtime = true;
+  run_options.clock_scale = 1000.0;  // Frames arrive far faster than processed.
+  run_options.queue_frames = 1;
+  const RunSummary run = RunLocalizer(source, localizer, run_options, nullptr);
+  ASSERT_EQ(run.frames.size(), scene.world_from_cam.size());
+  int dropped = 0;
+  for (const FrameResult& r : run.frames)
+    dropped += r.status == "dropped" ? 1 : 0;
+  EXPECT_LT(dropped, static_cast<int>(run.frames.size()));
+}
+
+}  // namespace
+}  // namespace vl

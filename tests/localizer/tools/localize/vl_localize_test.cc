@@ -1,0 +1,120 @@
+// End-to-end: vl-localize on a tiny synthetic input (a model written with
+// SaveModel, frames written as PNGs), and its exit codes on bad input.
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "localizer/geometry/camera.h"
+#include "localizer/geometry/tum.h"
+#include "localizer/model/model.h"
+#include "tests/localizer/pipeline/planar_scene.h"
+
+namespace vl {
+namespace {
+
+namespace fs = std::filesystem;
+
+int Localize(const std::string& args) {
+  const std::string command = std::string(VL_BINARY_DIR) + "/bin/vl-localize " +
+                              args + " 2>/dev/null >/dev/null";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+class VlLocalizeTool : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ =
+        new fs::path(fs::path(::testing::TempDir()) / "vl_localize_tool_test");
+    fs::remove_all(*dir_);
+    fs::create_directories(*dir_ / "frames");
+    scene_ = new testing::PlanarScene(testing::MakePlanarScene(15));
+    SaveModel(*dir_ / "model.vlm", scene_->model);
+    WriteCameraYaml(*dir_ / "camera.yaml", scene_->camera);
+    Camera wrong = scene_->camera;
+    wrong.width = 800;
+    wrong.cx = 399.5;
+    WriteCameraYaml(*dir_ / "wrong_camera.yaml", wrong);
+    for (int i = 0; i < static_cast<int>(scene_->world_from_cam.size()); ++i) {
+      char name[32];
+      std::snprintf(name, sizeof(name), "%04d.png", i);
+      cv::imwrite((*dir_ / "frames" / name).string(), AsMat(scene_->Render(i)));
+    }
+    std::ofstream(*dir_ / "garbage.vlm") << "not a model";
+  }
+  static void TearDownTestSuite() {
+    delete scene_;
+    delete dir_;
+  }
+  static std::string P(const std::string& name) {
+    return (*dir_ / name).string();
+  }
+
+  static fs::path* dir_;
+  static testing::PlanarScene* scene_;
+};
+fs::path* VlLocalizeTool::dir_ = nullptr;
+testing::PlanarScene* VlLocalizeTool::scene_ = nullptr;
+
+TEST_F(VlLocalizeTool, LocalizesAndWritesAllOutputs) {
+  const std::string args =
+      "--model " + P("model.vlm") + " --video " + P("frames") + " --camera " +
+      P("camera.yaml") + " --fps 10 --out " + P("traj.txt") +
+      " --diagnostics " + P("frames.csv") + " --timing " + P("timing.json") +
+      " --overlay " + P("overlay.mp4") + " --threads 2 --cores 1 --seed 3";
+  ASSERT_EQ(Localize(args), 0);
+  const Trajectory trajectory = ReadTum(P("traj.txt"));
+  ASSERT_EQ(trajectory.size(), scene_->world_from_cam.size());
+  for (const StampedPose& pose : trajectory) {
+    const int i = static_cast<int>(std::lround(pose.t * 10));
+    EXPECT_LT((pose.world_from_cam.translation -
+               scene_->world_from_cam[i].translation)
+                  .norm(),
+              0.05)
+        << i;
+  }
+  EXPECT_TRUE(fs::exists(P("frames.csv")));
+  EXPECT_TRUE(fs::exists(P("timing.json")));
+  EXPECT_GT(fs::file_size(P("overlay.mp4")), 0u);
+}
+
+TEST_F(VlLocalizeTool, RealtimeModeRuns) {
+  ASSERT_EQ(Localize("--model " + P("model.vlm") + " --video " + P("frames") +
+                     " --camera " + P("camera.yaml") +
+                     " --fps 10 --realtime --clock-scale 4 --out " +
+                     P("traj_rt.txt") + " --timing " + P("timing_rt.json")),
+            0);
+  EXPECT_FALSE(ReadTum(P("traj_rt.txt")).empty());
+}
+
+TEST_F(VlLocalizeTool, UsageErrorsExitTwo) {
+  EXPECT_EQ(Localize("--model " + P("model.vlm") + " --video " + P("frames")),
+            2);
+  EXPECT_EQ(Localize("--model " + P("model.vlm") + " --video " + P("frames") +
+                     " --dataset d.yaml --query q --camera c.yaml --out x.txt"),
+            2);
+  EXPECT_EQ(Localize("--help"), 0);
+}
+
+TEST_F(VlLocalizeTool, BadInputExitsOne) {
+  const std::string tail = " --out " + P("bad.txt");
+  EXPECT_EQ(Localize("--model " + P("garbage.vlm") + " --video " + P("frames") +
+                     " --camera " + P("camera.yaml") + " --fps 10" + tail),
+            1);
+  EXPECT_EQ(
+      Localize("--model " + P("model.vlm") + " --video " + P("frames") +
+               " --camera " + P("wrong_camera.yaml") + " --fps 10" + tail),
+      1);
+  EXPECT_EQ(Localize("--model " + P("model.vlm") + " --video " +
+                     P("missing.mp4") + " --camera " + P("camera.yaml") + tail),
+            1);
+  EXPECT_FALSE(fs::exists(P("bad.txt")));
+}
+
+}  // namespace
+}  // namespace vl
