@@ -263,10 +263,20 @@ void SampleTexture(const Texture& t, float tu, float tv, float dudx, float dvdx,
     mv = dvdy;
     minor = lx;
   }
+  // Footprints near grazing incidence are unbounded; past the coarsest
+  // level their size no longer matters.
+  constexpr float kMaxFootprint = 1e5f;
+  if (major > kMaxFootprint) {
+    const float k = kMaxFootprint / major;
+    mu *= k;
+    mv *= k;
+    major = kMaxFootprint;
+    minor = std::min(minor, major);
+  }
   int n = 1;
   if (major > 1.0f) {
-    n = std::clamp(static_cast<int>(std::ceil(major / std::max(minor, 1e-3f))),
-                   1, kMaxAniso);
+    n = static_cast<int>(std::min(std::ceil(major / std::max(minor, 1e-3f)),
+                                  static_cast<float>(kMaxAniso)));
   }
   const float width = std::max(major / n, minor);
   const float lod = width > 1.0f ? std::log2(width) : 0.0f;

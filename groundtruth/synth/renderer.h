@@ -15,18 +15,23 @@ namespace vl::synth {
 // What differs between recording days. The survey and `same-day` use the
 // defaults; `different-day` changes illumination and some content.
 struct Appearance {
-  double gain = 1.0;                      // Multiplies linear radiance.
-  double gamma = 1.0;                     // Extra display gamma (1 = none).
-  double color_temperature_k = 6500.0;    // White balance of the light, kelvin.
-  Eigen::Vector3d sun_direction{0.3, -0.4, 0.87};  // Unit, towards the sun (street).
-  bool alternate_content = false;         // Swapped posters, an added occluder.
+  double gain = 1.0;                    // Multiplies linear radiance.
+  double gamma = 1.0;                   // Extra display gamma (1 = none).
+  double color_temperature_k = 6500.0;  // White balance of the light, kelvin.
+  Eigen::Vector3d sun_direction{0.3, -0.4,
+                                0.87};  // Unit, towards the sun (street).
+  bool alternate_content = false;       // Swapped posters, an added occluder.
 };
 
 struct RenderOptions {
-  int supersample = 1;          // Samples per pixel per axis on top of texture filtering.
-  double noise_sigma = 2.0;     // Read noise, 8-bit digital numbers (std dev).
-  double shot_noise = 0.02;     // Shot noise: sigma^2 = shot_noise * value (DN).
-  double motion_blur = 1.0;     // Fraction of the frame interval the shutter is open.
+  int supersample =
+      1;  // Samples per pixel per axis on top of texture filtering.
+  double noise_sigma = 2.0;  // Read noise, 8-bit digital numbers (std dev).
+  double shot_noise = 0.02;  // Shot noise: sigma^2 = shot_noise * value (DN).
+  // Fraction of the path between the shutter-open and -close poses handed to
+  // Render that is blurred (centred on the frame's pose); with poses a frame
+  // interval apart, the fraction of the interval the shutter is open. [0, 1].
+  double motion_blur = 0.5;
   void Check() const;
 };
 
@@ -43,8 +48,9 @@ class Renderer {
   // deterministic per frame.
   Image Render(const Camera& camera, const Rigid3d& world_from_cam,
                const Rigid3d& world_from_cam_shutter_open,
-               const Rigid3d& world_from_cam_shutter_close, const Appearance& appearance,
-               uint64_t noise_seed, ThreadPool* pool) const;
+               const Rigid3d& world_from_cam_shutter_close,
+               const Appearance& appearance, uint64_t noise_seed,
+               ThreadPool* pool) const;
 
  private:
   const World& world_;
