@@ -1,6 +1,8 @@
 # The CI gate: a small synthetic street (vl-synth --quick), one model, two
 # cores, offline. vl-bench exits 3 if a figure below is missed.
 #   vl-bench scenarios/ci.yaml --out out/bench/ci
+# reports/baseline/results.json is this scenario's measured run; the report
+# shows every figure's change against it.
 name: ci
 datasets:
   - name: street
@@ -12,11 +14,14 @@ sweep:
     - {min_frames: 0, descriptors: all}
   cores: [2]
   mode: [offline]
-# Thresholds: provisional bounds from the project's sub-metre goal, because
-# vl-localize did not yet exist when this file was written, so nothing could
-# be measured. Once a run has been measured, replace them with the measured
-# figures plus a margin (about 1.5x the errors, coverage minus 0.05) and say
-# so here, so that a real regression trips the gate.
+# Thresholds set from the measured figures of the baseline run (2026-12-13,
+# reports/baseline/results.json) with a margin of about 1.5x on errors and
+# 0.05 on coverage:
+#   same-day:      median 0.139 m, p95 1.22 m, coverage 1.00, rotation 9.9 deg
+#   different-day: median 0.200 m, p95 1.17 m, coverage 1.00, rotation 10.0 deg
+# The steady ~10 deg rotation error (raw poses too) looks like a frame
+# convention offset between the localizer and the ground truth; the bound
+# only stops it from growing. Re-measure and tighten when it is fixed.
 expect:
-  - {dataset: street, query: same-day, median_m: 0.5, p95_m: 2.0, coverage: 0.8}
-  - {dataset: street, query: different-day, median_m: 1.0, p95_m: 3.0, coverage: 0.6}
+  - {dataset: street, query: same-day, median_m: 0.21, p95_m: 1.8, coverage: 0.95, rotation_median_deg: 12}
+  - {dataset: street, query: different-day, median_m: 0.30, p95_m: 1.8, coverage: 0.95, rotation_median_deg: 12}

@@ -633,8 +633,17 @@ ReportOutput Report::Write() {
   if (!options_.baseline.empty()) {
     try {
       const json base = json::parse(ReadFile(options_.baseline));
-      for (const json& run : base.value("runs", json::array())) {
-        baseline_runs_[run.value("id", "")] = run;
+      // Run ids repeat across scenarios (a quick and a full street are both
+      // "street"), so only a baseline of the same scenario is comparable.
+      const std::string scenario = base.value("scenario", "");
+      if (scenario != results_.value("scenario", "")) {
+        Warn("baseline " + options_.baseline.string() + " is of scenario '" +
+             scenario + "', not '" + results_.value("scenario", "") +
+             "'; no comparison");
+      } else {
+        for (const json& run : base.value("runs", json::array())) {
+          baseline_runs_[run.value("id", "")] = run;
+        }
       }
     } catch (const std::exception& e) {
       Warn(std::string("baseline ignored: ") + e.what());

@@ -53,6 +53,16 @@ TEST_F(ReportTest, WritesSelfContainedHtmlAndMarkdown) {
   EXPECT_TRUE(fs::exists(dir_ / "out" / "report" / "storage.csv"));
 }
 
+TEST_F(ReportTest, BaselineOfAnotherScenarioIsNotCompared) {
+  nlohmann::json other = nlohmann::json::parse(ReadFile(baseline_));
+  other["scenario"] = "outdoor";
+  WriteFileAtomic(baseline_, other.dump());
+  const ReportOutput out = Render();
+  ASSERT_EQ(out.warnings.size(), 1u);
+  EXPECT_NE(out.warnings[0].find("scenario 'outdoor'"), std::string::npos);
+  EXPECT_EQ(ReadFile(out.html).find("<td>-0.050</td>"), std::string::npos);
+}
+
 TEST_F(ReportTest, MissingRunFilesAndGnuplotAreWarningsNotFailures) {
   for (auto& run : results_["runs"]) run.erase("errors_csv");
   ReportOptions options;
