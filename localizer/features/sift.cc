@@ -191,4 +191,8 @@ FrameFeatures ExtractSift(const Image& image, const SiftOptions& options,
   return Assemble(std::move(all), options.max_features);
 }
 
+void SetOpenCvThreads(int num_threads) {
+  cv::setNumThreads(std::max(1, num_threads));
+}
+
 }  // namespace vl

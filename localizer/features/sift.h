@@ -37,4 +37,9 @@ struct SiftOptions {
 FrameFeatures ExtractSift(const Image& image, const SiftOptions& options,
                           ThreadPool* pool = nullptr);
 
+// OpenCV parallelises inside cv::SIFT (and other calls) with its own threads.
+// Tools call this once with their --threads value so that OpenCV honours it
+// too; 1 when extraction already runs on vl's pool across tiles or frames.
+void SetOpenCvThreads(int num_threads);
+
 }  // namespace vl

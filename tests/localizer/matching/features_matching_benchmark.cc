@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <memory>
 #include <set>
 
 #include <opencv2/core.hpp>
@@ -66,7 +67,7 @@ double Agreement(const FrameFeatures& a, const FrameFeatures& b) {
 }
 
 void BM_SiftWholeFrame(benchmark::State& state) {
-  cv::setNumThreads(1);
+  SetOpenCvThreads(1);
   size_t n = 0;
   for (auto _ : state) {
     FrameFeatures f = ExtractSift(Frame(), Options(0));
@@ -79,14 +80,18 @@ void BM_SiftWholeFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_SiftWholeFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// Arg: pool threads; tiles of 320 px (4 x 2 tiles).
+// Arg: pool workers, 0 = no pool (tiles in turn on one thread); the calling
+// thread works beside the workers, so Arg(1) runs 2 threads. Tiles of 320 px
+// (4 x 2 tiles).
 void BM_SiftTiled(benchmark::State& state) {
-  cv::setNumThreads(1);
-  ThreadPool pool(static_cast<int>(state.range(0)));
+  SetOpenCvThreads(1);
+  std::unique_ptr<ThreadPool> pool;
+  if (state.range(0) > 0)
+    pool = std::make_unique<ThreadPool>(static_cast<int>(state.range(0)));
   const FrameFeatures whole = ExtractSift(Frame(), Options(0));
   FrameFeatures f;
   for (auto _ : state) {
-    f = ExtractSift(Frame(), Options(320), &pool);
+    f = ExtractSift(Frame(), Options(320), pool.get());
     benchmark::DoNotOptimize(f);
   }
   state.counters["keypoints"] = double(f.keypoints.size());
