@@ -10,4 +10,5 @@ vl_test(synth_scenario_unit_test
   LIBS vl_synth vl_geometry vl_base PkgConfig::FFMPEG opencv_core opencv_imgcodecs opencv_videoio)
 vl_test(synth_scenario_test
   SOURCES scenario_test.cc
-  LIBS vl_synth vl_dataset vl_geo vl_geometry vl_base)
+  LIBS vl_synth vl_dataset vl_geo vl_geometry vl_base
+  LABELS slow)

@@ -23,48 +23,49 @@ namespace fs = std::filesystem;
 
 const std::string kTool = VL_BINARY_DIR "/bin/vl-synth";
 
-int Run(const std::string& args) {
+int Synth(const std::string& args) {
   const std::string cmd = kTool + " " + args + " >/dev/null 2>&1";
   const int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
 fs::path TempDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("vl_synth_cli_" + name + "_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() /
+      ("vl_synth_cli_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   return dir;
 }
 
-TEST(VlSynthCli, HelpExitsZero) { EXPECT_EQ(Run("--help"), 0); }
+TEST(VlSynthCli, HelpExitsZero) { EXPECT_EQ(Synth("--help"), 0); }
 
 TEST(VlSynthCli, UsageErrorsExitTwo) {
   const std::string out = TempDir("usage").string();
-  EXPECT_EQ(Run("--world moon --out " + out), 2);
-  EXPECT_EQ(Run("--out " + out), 2);                       // No --world.
-  EXPECT_EQ(Run("--world street"), 2);                     // No --out.
-  EXPECT_EQ(Run("--world street --out " + out + " --size 640"), 2);
-  EXPECT_EQ(Run("--world street --out " + out + " --size 641x360"), 2);
-  EXPECT_EQ(Run("--world street --out " + out + " --size 0x0"), 2);
-  EXPECT_EQ(Run("--world street --out " + out + " --fps -3"), 2);
-  EXPECT_EQ(Run("--world street --out " + out + " --length-m 1"), 2);
-  EXPECT_EQ(Run("--world street --out " + out + " --bogus"), 2);
+  EXPECT_EQ(Synth("--world moon --out " + out), 2);
+  EXPECT_EQ(Synth("--out " + out), 2);    // No --world.
+  EXPECT_EQ(Synth("--world street"), 2);  // No --out.
+  EXPECT_EQ(Synth("--world street --out " + out + " --size 640"), 2);
+  EXPECT_EQ(Synth("--world street --out " + out + " --size 641x360"), 2);
+  EXPECT_EQ(Synth("--world street --out " + out + " --size 0x0"), 2);
+  EXPECT_EQ(Synth("--world street --out " + out + " --fps -3"), 2);
+  EXPECT_EQ(Synth("--world street --out " + out + " --length-m 1"), 2);
+  EXPECT_EQ(Synth("--world street --out " + out + " --bogus"), 2);
   EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(VlSynthCli, UnwritableOutputExitsOne) {
   // /proc refuses new folders even to root.
-  EXPECT_EQ(Run("--world street --quick --out /proc/vl_synth_no"), 1);
+  EXPECT_EQ(Synth("--world street --quick --out /proc/vl_synth_no"), 1);
   const fs::path file = TempDir("file");
   std::ofstream(file.string()) << "x";
-  EXPECT_EQ(Run("--world street --quick --out " + file.string()), 1);
+  EXPECT_EQ(Synth("--world street --quick --out " + file.string()), 1);
   fs::remove(file);
 }
 
 TEST(VlSynthCli, QuickRunWritesEveryOutputAndRefusesToOverwrite) {
   const fs::path out = TempDir("quick");
-  ASSERT_EQ(Run("--world street --quick --size 320x180 --threads 2 --out " +
-                out.string()),
+  ASSERT_EQ(Synth("--world street --quick --size 320x180 --threads 2 --out " +
+                  out.string()),
             0);
   for (const char* f :
        {"dataset.yaml", "camera.yaml", "survey.mp4", "survey_gt.txt",
@@ -102,8 +103,8 @@ TEST(VlSynthCli, QuickRunWritesEveryOutputAndRefusesToOverwrite) {
 
   // An existing dataset is kept unless --force.
   const std::string before = vl::ReadFile(out / "survey_gt.txt");
-  EXPECT_EQ(Run("--world street --quick --size 320x180 --seed 2 --out " +
-                out.string()),
+  EXPECT_EQ(Synth("--world street --quick --size 320x180 --seed 2 --out " +
+                  out.string()),
             1);
   EXPECT_EQ(vl::ReadFile(out / "survey_gt.txt"), before);
   fs::remove_all(out);
