@@ -81,11 +81,11 @@ TEST(Sift, OutputIsConsistentAndSortedByResponse) {
 }
 
 TEST(Sift, TiledAgreesWithWholeFrameWithoutDuplicates) {
-  const Image image = testing::TexturedImage(900, 600, 2);
+  const Image image = testing::TexturedImage(640, 480, 2);
   SiftOptions whole;
   whole.max_features = 0;
   SiftOptions tiled = whole;
-  tiled.tile_size_px = 256;
+  tiled.tile_size_px = 200;
   tiled.tile_overlap_px = 48;
   ThreadPool pool(2);
   const FrameFeatures a = ExtractSift(image, whole);
@@ -101,7 +101,7 @@ TEST(Sift, TiledAgreesWithWholeFrameWithoutDuplicates) {
 TEST(Sift, TilesWithoutOverlapLoseBorderKeypoints) {
   // The check above must be able to fail: without context around the cores,
   // keypoints near tile borders are lost.
-  const Image image = testing::TexturedImage(900, 600, 2);
+  const Image image = testing::TexturedImage(640, 480, 2);
   SiftOptions whole;
   whole.max_features = 0;
   SiftOptions tiled = whole;
@@ -113,10 +113,10 @@ TEST(Sift, TilesWithoutOverlapLoseBorderKeypoints) {
 }
 
 TEST(Sift, TiledHonoursMaxFeatures) {
-  const Image image = testing::TexturedImage(900, 600, 3);
+  const Image image = testing::TexturedImage(640, 480, 3);
   SiftOptions o;
   o.max_features = 500;
-  o.tile_size_px = 300;
+  o.tile_size_px = 200;
   ThreadPool pool(2);
   const FrameFeatures whole =
       ExtractSift(image, SiftOptions{.max_features = 500});

@@ -86,8 +86,9 @@ BENCHMARK(BM_SiftWholeFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
 void BM_SiftTiled(benchmark::State& state) {
   SetOpenCvThreads(1);
   std::unique_ptr<ThreadPool> pool;
-  if (state.range(0) > 0)
+  if (state.range(0) > 0) {
     pool = std::make_unique<ThreadPool>(static_cast<int>(state.range(0)));
+  }
   const FrameFeatures whole = ExtractSift(Frame(), Options(0));
   FrameFeatures f;
   for (auto _ : state) {
@@ -100,6 +101,7 @@ void BM_SiftTiled(benchmark::State& state) {
       double(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_SiftTiled)
+    ->Arg(0)
     ->Arg(1)
     ->Arg(2)
     ->Unit(benchmark::kMillisecond)
@@ -157,6 +159,7 @@ void BM_MatchFlann(benchmark::State& state) {
 }
 BENCHMARK(BM_MatchFlann)
     ->Arg(16)
+    ->Arg(32)
     ->Arg(64)
     ->Arg(256)
     ->Unit(benchmark::kMillisecond)
