@@ -25,7 +25,7 @@ fs::path DataDir() {
   return fs::path(VL_SOURCE_DIR) / ".." / "shared" / "datasets";
 }
 
-int Run(const std::string& args, const fs::path& log) {
+int RunBuild(const std::string& args, const fs::path& log) {
   const std::string command =
       kTool.string() + " " + args + " >" + log.string() + " 2>&1";
   const int status = std::system(command.c_str());
@@ -91,16 +91,17 @@ class BuildToolTest : public ::testing::Test {
 };
 
 TEST_F(BuildToolTest, UsageErrorsExitTwo) {
-  EXPECT_EQ(Run("", dir_ / "log"), 2);
-  EXPECT_EQ(Run("--dataset x.yaml --out m.vlm --align sideways", dir_ / "log"),
-            2);
-  EXPECT_EQ(Run("--help", dir_ / "log"), 0);
+  EXPECT_EQ(RunBuild("", dir_ / "log"), 2);
+  EXPECT_EQ(
+      RunBuild("--dataset x.yaml --out m.vlm --align sideways", dir_ / "log"),
+      2);
+  EXPECT_EQ(RunBuild("--help", dir_ / "log"), 0);
 }
 
 TEST_F(BuildToolTest, MissingDatasetExitsOneWithoutModel) {
-  EXPECT_EQ(Run("--dataset " + Quote(dir_ / "none.yaml") + " --out " +
-                    Quote(dir_ / "m.vlm"),
-                dir_ / "log"),
+  EXPECT_EQ(RunBuild("--dataset " + Quote(dir_ / "none.yaml") + " --out " +
+                         Quote(dir_ / "m.vlm"),
+                     dir_ / "log"),
             1);
   EXPECT_FALSE(fs::exists(dir_ / "m.vlm"));
   const std::string log = ReadFile(dir_ / "log");
@@ -110,16 +111,17 @@ TEST_F(BuildToolTest, MissingDatasetExitsOneWithoutModel) {
 
 TEST_F(BuildToolTest, UnwritableOutputExitsOne) {
   if (!MakeKitti(4)) GTEST_SKIP() << "KITTI data not found under " << DataDir();
-  EXPECT_EQ(Run("--dataset " + Quote(dir_ / "dataset.yaml") +
-                    " --out /proc/nonexistent/m.vlm --frame-step 1",
-                dir_ / "log"),
+  EXPECT_EQ(RunBuild("--dataset " + Quote(dir_ / "dataset.yaml") +
+                         " --out /proc/nonexistent/m.vlm --frame-step 1",
+                     dir_ / "log"),
             1);
 }
 
 TEST_F(BuildToolTest, MissingColmapExitsOneWithoutModel) {
   if (!MakeKitti(6)) GTEST_SKIP() << "KITTI data not found under " << DataDir();
   EXPECT_EQ(
-      Run("--dataset " + Quote(dir_ / "dataset.yaml") + " --out " +
+      RunBuild(
+          "--dataset " + Quote(dir_ / "dataset.yaml") + " --out " +
               Quote(dir_ / "m.vlm") +
               " --frame-step 1 --max-features 500 --colmap /nonexistent/colmap",
           dir_ / "log"),
@@ -135,13 +137,13 @@ TEST_F(BuildToolTest, BuildsKittiModel) {
   if (std::system("colmap -h >/dev/null 2>&1") != 0)
     GTEST_SKIP() << "colmap not installed";
   std::ofstream(dir_ / "locations.csv") << "id,name,x,y,z\n1,start,0,0,0\n";
-  const int code =
-      Run("--dataset " + Quote(dir_ / "dataset.yaml") + " --out " +
-              Quote(dir_ / "m.vlm") + " --report " + Quote(dir_ / "b.json") +
-              " --ply " + Quote(dir_ / "m.ply") + " --locations " +
-              Quote(dir_ / "locations.csv") +
-              " --frame-step 2 --min-frames 3 --descriptors mean --threads 2",
-          dir_ / "log");
+  const int code = RunBuild(
+      "--dataset " + Quote(dir_ / "dataset.yaml") + " --out " +
+          Quote(dir_ / "m.vlm") + " --report " + Quote(dir_ / "b.json") +
+          " --ply " + Quote(dir_ / "m.ply") + " --locations " +
+          Quote(dir_ / "locations.csv") +
+          " --frame-step 2 --min-frames 3 --descriptors mean --threads 2",
+      dir_ / "log");
   ASSERT_EQ(code, 0) << ReadFile(dir_ / "log");
   const Model model = LoadModel(dir_ / "m.vlm");
   const nlohmann::json report =
