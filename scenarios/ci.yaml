@@ -14,14 +14,23 @@ sweep:
     - {min_frames: 0, descriptors: all}
   cores: [2]
   mode: [offline]
-# Thresholds set from the measured figures of the baseline run (2026-12-13,
-# reports/baseline/results.json) with a margin of about 1.5x on errors and
-# 0.05 on coverage:
-#   same-day:      median 0.139 m, p95 1.22 m, coverage 1.00, rotation 9.9 deg
-#   different-day: median 0.200 m, p95 1.17 m, coverage 1.00, rotation 10.0 deg
-# The steady ~10 deg rotation error (raw poses too) looks like a frame
-# convention offset between the localizer and the ground truth; the bound
-# only stops it from growing. Re-measure and tighten when it is fixed.
+# Thresholds set from the measured figures of four runs of this scenario
+# (2026-12-13; the first is reports/baseline/results.json), as the worst of
+# them plus a margin. Measured ranges:
+#   same-day:      median 0.128-0.189 m, p95 0.73-1.60 m, raw (unfiltered)
+#                  median 0.076-0.079 m, raw p95 0.121-0.125 m, coverage 1.00,
+#                  rotation median 9.9-11.4 deg
+#   different-day: median 0.167-0.327 m, p95 0.92-2.56 m, raw median
+#                  0.148-0.161 m, raw p95 0.24-0.75 m, coverage 1.00,
+#                  rotation median 9.9-10.7 deg
+# The filtered figures vary from run to run (the filter predicts between raw
+# poses, and which frames get one varies), so their bounds are loose; the raw
+# median is steady and carries the tight bound. The steady ~10 deg rotation
+# error (raw poses too) looks like a frame-convention offset between the
+# localizer and the ground truth; its bound only stops it from growing.
+# Re-measure and tighten when either changes.
 expect:
-  - {dataset: street, query: same-day, median_m: 0.21, p95_m: 1.8, coverage: 0.95, rotation_median_deg: 12}
-  - {dataset: street, query: different-day, median_m: 0.30, p95_m: 1.8, coverage: 0.95, rotation_median_deg: 12}
+  - {dataset: street, query: same-day, raw_median_m: 0.10, raw_p95_m: 0.2,
+     median_m: 0.3, p95_m: 2.5, coverage: 0.95, rotation_median_deg: 13}
+  - {dataset: street, query: different-day, raw_median_m: 0.2, raw_p95_m: 1.0,
+     median_m: 0.45, p95_m: 3.5, coverage: 0.95, rotation_median_deg: 13}

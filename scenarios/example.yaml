@@ -42,7 +42,9 @@ max_dt_s: 0.02
 
 # The CI gate: every run of `dataset` (and `query`, if given) must meet every
 # bound listed, else vl-bench exits 3 naming the run, figure and shortfall.
-# Upper bounds: median_m p68_m p90_m p95_m max_m rmse_m (metres),
+# Upper bounds: median_m p68_m p90_m p95_m max_m rmse_m (metres, filtered
+#   trajectory), raw_median_m raw_p95_m (metres, the unfiltered poses of the
+#   diagnostics' raw_* columns),
 #   rotation_median_deg rotation_p95_deg (degrees).
 # Lower bounds (fractions of ground-truth frames): coverage, within_0_25m,
 #   within_0_5m, within_1m, within_5m.

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <functional>
 #include <optional>
+#include <vector>
 
 namespace vl {
 namespace {
@@ -10,39 +11,50 @@ namespace {
 struct Figure {
   const char* name;
   std::optional<double> Expectation::*bound;
-  const char* json_object;  // Where the figure is in a run; null = top level.
-  const char* json_key;
+  std::vector<const char*> path;  // Keys leading to the figure in a run.
   bool upper;
 };
 
 const Figure kFigures[] = {
-    {"median_m", &Expectation::median_m, "position_error_m", "median", true},
-    {"p68_m", &Expectation::p68_m, "position_error_m", "p68", true},
-    {"p90_m", &Expectation::p90_m, "position_error_m", "p90", true},
-    {"p95_m", &Expectation::p95_m, "position_error_m", "p95", true},
-    {"max_m", &Expectation::max_m, "position_error_m", "max", true},
-    {"rmse_m", &Expectation::rmse_m, "position_error_m", "rmse", true},
-    {"rotation_median_deg", &Expectation::rotation_median_deg,
-     "rotation_error_deg", "median", true},
-    {"rotation_p95_deg", &Expectation::rotation_p95_deg, "rotation_error_deg",
-     "p95", true},
-    {"coverage", &Expectation::coverage, nullptr, "coverage", false},
-    {"within_0_25m", &Expectation::within_0_25m, "within_m", "0.25", false},
-    {"within_0_5m", &Expectation::within_0_5m, "within_m", "0.5", false},
-    {"within_1m", &Expectation::within_1m, "within_m", "1", false},
-    {"within_5m", &Expectation::within_5m, "within_m", "5", false},
+    {"median_m", &Expectation::median_m, {"position_error_m", "median"}, true},
+    {"p68_m", &Expectation::p68_m, {"position_error_m", "p68"}, true},
+    {"p90_m", &Expectation::p90_m, {"position_error_m", "p90"}, true},
+    {"p95_m", &Expectation::p95_m, {"position_error_m", "p95"}, true},
+    {"max_m", &Expectation::max_m, {"position_error_m", "max"}, true},
+    {"rmse_m", &Expectation::rmse_m, {"position_error_m", "rmse"}, true},
+    {"rotation_median_deg",
+     &Expectation::rotation_median_deg,
+     {"rotation_error_deg", "median"},
+     true},
+    {"rotation_p95_deg",
+     &Expectation::rotation_p95_deg,
+     {"rotation_error_deg", "p95"},
+     true},
+    {"coverage", &Expectation::coverage, {"coverage"}, false},
+    {"within_0_25m", &Expectation::within_0_25m, {"within_m", "0.25"}, false},
+    {"within_0_5m", &Expectation::within_0_5m, {"within_m", "0.5"}, false},
+    {"within_1m", &Expectation::within_1m, {"within_m", "1"}, false},
+    {"within_5m", &Expectation::within_5m, {"within_m", "5"}, false},
+    {"raw_median_m",
+     &Expectation::raw_median_m,
+     {"raw", "position_error_m", "median"},
+     true},
+    {"raw_p95_m",
+     &Expectation::raw_p95_m,
+     {"raw", "position_error_m", "p95"},
+     true},
 };
 
 std::optional<double> Lookup(const nlohmann::json& run, const Figure& f) {
-  const nlohmann::json* object = &run;
-  if (f.json_object) {
-    const auto it = run.find(f.json_object);
-    if (it == run.end()) return std::nullopt;
-    object = &*it;
+  const nlohmann::json* node = &run;
+  for (const char* key : f.path) {
+    if (!node->is_object()) return std::nullopt;
+    const auto it = node->find(key);
+    if (it == node->end()) return std::nullopt;
+    node = &*it;
   }
-  const auto it = object->find(f.json_key);
-  if (it == object->end() || !it->is_number()) return std::nullopt;
-  return it->get<double>();
+  if (!node->is_number()) return std::nullopt;
+  return node->get<double>();
 }
 
 }  // namespace

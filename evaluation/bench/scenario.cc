@@ -136,11 +136,11 @@ ScenarioDataset ReadDataset(const Reader& r, const YAML::Node& node, int i) {
 
 Expectation ReadExpectation(const Reader& r, const YAML::Node& node, int i) {
   const std::string key = "expect[" + std::to_string(i) + "]";
-  r.CheckMap(
-      node, key,
-      {"dataset", "query", "median_m", "p68_m", "p90_m", "p95_m", "max_m",
-       "rmse_m", "rotation_median_deg", "rotation_p95_deg", "coverage",
-       "within_0_25m", "within_0_5m", "within_1m", "within_5m"});
+  r.CheckMap(node, key,
+             {"dataset", "query", "median_m", "p68_m", "p90_m", "p95_m",
+              "max_m", "rmse_m", "raw_median_m", "raw_p95_m",
+              "rotation_median_deg", "rotation_p95_deg", "coverage",
+              "within_0_25m", "within_0_5m", "within_1m", "within_5m"});
   Expectation e;
   e.line = node.Mark().line + 1;
   if (!node["dataset"]) r.Fail(node, key + ".dataset", "is required");
@@ -155,6 +155,8 @@ Expectation ReadExpectation(const Reader& r, const YAML::Node& node, int i) {
   r.Optional(node, key, "p95_m", metres, &e.p95_m);
   r.Optional(node, key, "max_m", metres, &e.max_m);
   r.Optional(node, key, "rmse_m", metres, &e.rmse_m);
+  r.Optional(node, key, "raw_median_m", metres, &e.raw_median_m);
+  r.Optional(node, key, "raw_p95_m", metres, &e.raw_p95_m);
   r.Optional(node, key, "rotation_median_deg", degrees, &e.rotation_median_deg);
   r.Optional(node, key, "rotation_p95_deg", degrees, &e.rotation_p95_deg);
   for (const auto& [name, value] :

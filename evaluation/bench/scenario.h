@@ -52,6 +52,8 @@ struct Expectation {
   // Upper bounds, metres / degrees.
   std::optional<double> median_m, p68_m, p90_m, p95_m, max_m, rmse_m;
   std::optional<double> rotation_median_deg, rotation_p95_deg;
+  // Of the unfiltered poses (vl-localize diagnostics raw_* columns), metres.
+  std::optional<double> raw_median_m, raw_p95_m;
   // Lower bounds, fractions in [0, 1] of ground-truth frames.
   std::optional<double> coverage;
   std::optional<double> within_0_25m, within_0_5m, within_1m, within_5m;

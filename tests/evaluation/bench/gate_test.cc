@@ -19,7 +19,8 @@ json Results() {
   return json::parse(R"({"runs": [
     {"id": "a", "dataset": "street", "query": "same-day", "status": "ok",
      "position_error_m": {"median": 0.1, "p95": 0.3}, "coverage": 0.9,
-     "within_m": {"0.5": 0.85}},
+     "within_m": {"0.5": 0.85},
+     "raw": {"position_error_m": {"median": 0.08, "p95": 0.2}}},
     {"id": "b", "dataset": "street", "query": "marks", "status": "ok",
      "position_error_m": {"median": 0.4, "p95": 0.9}, "coverage": 0.7}]})");
 }
@@ -51,6 +52,22 @@ TEST(GateTest, ShortfallNamesRunFigureAndAmount) {
   EXPECT_EQ(failures[1].figure, "coverage");
   EXPECT_FALSE(failures[1].upper);
   EXPECT_NE(failures[1].Describe().find(">= 0.8"), std::string::npos);
+}
+
+TEST(GateTest, RawFiguresAreGated) {
+  EXPECT_TRUE(CheckExpectations(
+                  WithExpectation("  - {dataset: street, query: same-day, "
+                                  "raw_median_m: 0.1, raw_p95_m: 0.25}\n"),
+                  Results())
+                  .empty());
+  const auto failures = CheckExpectations(
+      WithExpectation(
+          "  - {dataset: street, query: same-day, raw_median_m: 0.05}\n"),
+      Results());
+  ASSERT_EQ(failures.size(), 1u);
+  EXPECT_NE(failures[0].Describe().find("raw_median_m = 0.08"),
+            std::string::npos)
+      << failures[0].Describe();
 }
 
 TEST(GateTest, MissingRunsFiguresAndFailedRunsFail) {
