@@ -84,12 +84,21 @@ int Main(int argc, char** argv) {
   int step = 10;
   int threads = 0;
   double target_m = 0.05;
+  int max_features = 4096;
+  int overlap = 5;
   app.add_option("--dataset", dataset, "dataset.yaml")->required();
   app.add_option("--step", step, "Use every Nth survey frame")
       ->check(CLI::PositiveNumber);
   app.add_option("--work", work,
                  "Working folder (default: <dataset>/synth_check)");
   app.add_option("--threads", threads, "COLMAP threads (0 = all cores)");
+  app.add_option("--max-features", max_features,
+                 "SIFT features per image (COLMAP's default 8192 is slow on a "
+                 "CPU)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--overlap", overlap,
+                 "Sequential matcher: neighbours matched per image")
+      ->check(CLI::PositiveNumber);
   app.add_option("--target-m", target_m,
                  "Median error to pass, metres; exit 3 above it");
   try {
@@ -137,7 +146,8 @@ int Main(int argc, char** argv) {
   RunColmap("feature_extractor --database_path " + db + " --image_path " +
                 Quote((dir / "images").string()) +
                 " --SiftExtraction.use_gpu 0 --SiftExtraction.num_threads " +
-                nthreads +
+                nthreads + " --SiftExtraction.max_num_features " +
+                std::to_string(max_features) +
                 " --ImageReader.single_camera 1"
                 " --ImageReader.camera_model PINHOLE"
                 " --ImageReader.camera_params " +
@@ -145,7 +155,8 @@ int Main(int argc, char** argv) {
             log);
   RunColmap("sequential_matcher --database_path " + db +
                 " --SiftMatching.use_gpu 0 --SiftMatching.num_threads " +
-                nthreads,
+                nthreads + " --SequentialMatching.overlap " +
+                std::to_string(overlap),
             log);
   RunColmap("mapper --database_path " + db + " --image_path " +
                 Quote((dir / "images").string()) + " --output_path " +
