@@ -68,6 +68,8 @@ double Agreement(const FrameFeatures& a, const FrameFeatures& b) {
 
 void BM_SiftWholeFrame(benchmark::State& state) {
   SetOpenCvThreads(1);
+  // Warm-up outside the timing: the frame's creation and OpenCV's first call.
+  benchmark::DoNotOptimize(ExtractSift(Frame(), Options(0)));
   size_t n = 0;
   for (auto _ : state) {
     FrameFeatures f = ExtractSift(Frame(), Options(0));
