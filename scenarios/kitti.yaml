@@ -1,15 +1,15 @@
 # KITTI odometry sequence 07 (first 160 frames, ../shared/datasets/kitti).
 # Import it first, from the repository root:
-#   vl-data import kitti ../shared/datasets/kitti 07 --out data/kitti-07
-# which writes data/kitti-07/dataset.yaml (the path below is relative to this
-# file). Then:
+#   vl-data import kitti ../shared/datasets/kitti 07 --out out/data/kitti-07
+# which writes out/data/kitti-07/dataset.yaml (the path below is relative to this
+# file; out/ is ignored by git). Then:
 #   vl-bench scenarios/kitti.yaml --out out/bench/kitti
 # KITTI poses are relative to the first camera, so the model is aligned to
 # the survey ground truth.
 name: kitti
 datasets:
   - name: kitti-07
-    manifest: ../data/kitti-07/dataset.yaml
+    manifest: ../out/data/kitti-07/dataset.yaml
 build: {frame_step: 2, window: 50, align: survey-gt}
 sweep:
   compression:
