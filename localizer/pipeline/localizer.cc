@@ -20,10 +20,22 @@ double MsSince(std::chrono::steady_clock::time_point start) {
 }
 
 bool ByDistance(const TrackedPoint& a, const TrackedPoint& b) {
+  // A total order, so that results do not depend on the order in which
+  // features arrive (OpenCV's SIFT collects keypoints from several threads).
   if (a.descriptor_distance != b.descriptor_distance) {
     return a.descriptor_distance < b.descriptor_distance;
   }
-  return a.point_id < b.point_id;  // Stable across runs.
+  if (a.point_id != b.point_id) return a.point_id < b.point_id;
+  if (a.xy.x() != b.xy.x()) return a.xy.x() < b.xy.x();
+  return a.xy.y() < b.xy.y();
+}
+
+// Whether `a` should replace `b` for the same model point: the more recent
+// match wins, then the better one.
+bool Preferred(const TrackedPoint& a, const TrackedPoint& b) {
+  if (a.matched_frame != b.matched_frame)
+    return a.matched_frame > b.matched_frame;
+  return ByDistance(a, b);
 }
 
 }  // namespace
@@ -80,6 +92,12 @@ void Localizer::Finish() {
   }
 }
 
+void Localizer::WaitForMatchingJobs(int count) const {
+  for (int done = jobs_done_.load(); done < count; done = jobs_done_.load()) {
+    jobs_done_.wait(done);
+  }
+}
+
 Localizer::MatchJob Localizer::Match(int frame_index,
                                      const Image& image) const {
   MatchJob job;
@@ -110,17 +128,16 @@ void Localizer::Merge(std::vector<TrackedPoint> points) {
   std::unordered_map<int64_t, std::size_t> slot;
   std::vector<TrackedPoint> merged;
   merged.reserve(set_.size() + points.size());
-  auto add = [&](const TrackedPoint& p, bool fresh) {
+  auto add = [&](const TrackedPoint& p) {
     const auto [it, inserted] = slot.emplace(p.point_id, merged.size());
     if (inserted) {
       merged.push_back(p);
-    } else if (fresh ? !(merged[it->second].matched_frame > p.matched_frame)
-                     : ByDistance(p, merged[it->second])) {
+    } else if (Preferred(p, merged[it->second])) {
       merged[it->second] = p;
     }
   };
-  for (const TrackedPoint& p : set_) add(p, false);
-  for (const TrackedPoint& p : points) add(p, true);
+  for (const TrackedPoint& p : set_) add(p);
+  for (const TrackedPoint& p : points) add(p);
   std::sort(merged.begin(), merged.end(), ByDistance);
   if (static_cast<int>(merged.size()) > options_.max_tracked) {
     merged.resize(options_.max_tracked);
@@ -200,15 +217,14 @@ FrameResult Localizer::Process(const Frame& frame) {
     }
     if (!in_flight_) {
       // The worker sees only the frames it can keep up with.
+      auto job = [this, index = frame.index, image = frame.image] {
+        MatchJob done = Match(index, image);
+        ++jobs_done_;
+        jobs_done_.notify_all();
+        return done;
+      };
       in_flight_ =
-          pool_
-              ? pool_->Submit([this, index = frame.index, image = frame.image] {
-                  return Match(index, image);
-                })
-              : std::async(std::launch::async,
-                           [this, index = frame.index, image = frame.image] {
-                             return Match(index, image);
-                           });
+          pool_ ? pool_->Submit(job) : std::async(std::launch::async, job);
     }
   } else if (options_.stills || frame.index % options_.match_every == 0 ||
              static_cast<int>(set_.size()) < options_.rematch_below) {

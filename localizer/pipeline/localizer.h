@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <deque>
 #include <future>
@@ -93,6 +94,11 @@ class Localizer {
   // Waits for matching in flight (asynchronous mode).
   void Finish();
 
+  // Asynchronous matching jobs finished so far; WaitForMatchingJobs blocks
+  // (without spinning) until at least `count` have. Safe from any thread.
+  int matching_jobs_completed() const { return jobs_done_.load(); }
+  void WaitForMatchingJobs(int count) const;
+
   const std::vector<TrackedPoint>& tracking_set() const { return set_; }
   const std::vector<int>& last_inliers() const {
     return last_inliers_;
@@ -129,6 +135,7 @@ class Localizer {
   std::vector<int> last_inliers_;
   std::deque<Buffered> buffer_;
   std::optional<std::future<MatchJob>> in_flight_;
+  mutable std::atomic<int> jobs_done_{0};
   bool have_previous_ = false;
   double previous_t_ = 0.0;
   int frames_without_pose_ = 0;

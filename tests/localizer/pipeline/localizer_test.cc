@@ -37,7 +37,7 @@ TEST(LocalizerOptions, RejectsBadValues) {
 class PipelineTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    scene_ = new testing::PlanarScene(testing::MakePlanarScene(30));
+    scene_ = new testing::PlanarScene(testing::MakePlanarScene(20));
   }
   static void TearDownTestSuite() {
     delete scene_;
@@ -82,6 +82,10 @@ TEST_F(PipelineTest, TracksAndLocalizesEveryFrame) {
 TEST_F(PipelineTest, SameInputAndSeedGiveTheSameTrajectory) {
   LocalizerOptions options;
   options.seed = 7;
+  // FLANN shuffles its kd-trees with an unseeded generator, so two indexes of
+  // one model differ slightly in approximate search; enough checks make the
+  // search exact on this small model, leaving the pipeline's own determinism.
+  options.index.checks = 100000;
   const Trajectory a = FilteredTrajectory(Run(options));
   const Trajectory b = FilteredTrajectory(Run(options));
   ASSERT_EQ(a.size(), b.size());

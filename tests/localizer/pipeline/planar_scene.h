@@ -6,6 +6,7 @@
 // reference image for known camera poses.
 
 #include <cmath>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -107,9 +108,14 @@ inline PlanarScene MakePlanarScene(int frames, int seed = 1) {
 // Frames rendered on demand, as a FrameSource.
 class PlanarSource : public FrameSource {
  public:
-  explicit PlanarSource(const PlanarScene& scene) : scene_(scene) {}
+  // `before_frame(i)`, if set, runs before frame i is rendered (tests use it
+  // to hold the reader back).
+  explicit PlanarSource(const PlanarScene& scene,
+                        std::function<void(int)> before_frame = nullptr)
+      : scene_(scene), before_frame_(std::move(before_frame)) {}
   std::optional<Frame> Next() override {
     if (next_ >= frame_count()) return std::nullopt;
+    if (before_frame_) before_frame_(next_);
     Frame frame;
     frame.index = next_;
     frame.timestamp = next_ / scene_.fps;
@@ -128,6 +134,7 @@ class PlanarSource : public FrameSource {
 
  private:
   const PlanarScene& scene_;
+  std::function<void(int)> before_frame_;
   int next_ = 0;
   std::string name_ = "planar-scene";
 };

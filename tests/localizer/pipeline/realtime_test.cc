@@ -17,10 +17,14 @@ TEST(RealtimePipeline, RunsThreadsAndAccountsForEveryFrame) {
   LocalizerOptions options;
   options.asynchronous = true;
   Localizer localizer(scene.model, scene.camera, options, &pool);
-  testing::PlanarSource source(scene);
+  // Frame 3 and later wait until the first matching job is done, so its
+  // matches must join late (on frame 3) however slow the machine is.
+  testing::PlanarSource source(scene, [&](int index) {
+    if (index >= 3) localizer.WaitForMatchingJobs(1);
+  });
   RunOptions run_options;
   run_options.realtime = true;
-  run_options.clock_scale = 2.0;
+  run_options.clock_scale = 4.0;
   run_options.queue_frames = 64;  // Room for every frame, so none is dropped.
   int callbacks = 0;
   const RunSummary run =
@@ -47,6 +51,7 @@ TEST(RealtimePipeline, RunsThreadsAndAccountsForEveryFrame) {
   }
   // The first frame's matches arrive on a later frame and are tracked forward.
   EXPECT_GE(late_joins, 1);
+  EXPECT_GE(localizer.matching_jobs_completed(), 1);
   EXPECT_GE(with_pose, static_cast<int>(run.frames.size()) / 2);
 }
 
