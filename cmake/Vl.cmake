@@ -40,6 +40,8 @@ function(vl_test name)
     VL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     VL_BINARY_DIR="${PROJECT_BINARY_DIR}")
   set(labels unit ${ARG_LABELS})
+  # gtest_discover_tests splits PROPERTIES values at ';': escape the list.
+  string(REPLACE ";" "\\;" labels "${labels}")
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
     DISCOVERY_TIMEOUT 60
