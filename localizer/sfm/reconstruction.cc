@@ -1,7 +1,7 @@
 #include "localizer/sfm/reconstruction.h"
 
 #include <cstdio>
-#include <regex>
+#include <string_view>
 
 namespace vl {
 
@@ -29,10 +29,21 @@ std::string ImageNameForFrame(int frame_index) {
 }
 
 int FrameIndexFromImageName(const std::string& name) {
-  static const std::regex pattern("frame_([0-9]{1,9})\\.png");
-  std::smatch match;
-  if (!std::regex_match(name, match, pattern)) return -1;
-  return std::stoi(match[1].str());
+  constexpr std::string_view kPrefix = "frame_", kSuffix = ".png";
+  const std::string_view n(name);
+  if (n.size() <= kPrefix.size() + kSuffix.size() || !n.starts_with(kPrefix) ||
+      !n.ends_with(kSuffix)) {
+    return -1;
+  }
+  const std::string_view digits =
+      n.substr(kPrefix.size(), n.size() - kPrefix.size() - kSuffix.size());
+  if (digits.size() > 9) return -1;
+  int value = 0;
+  for (const char c : digits) {
+    if (c < '0' || c > '9') return -1;
+    value = value * 10 + (c - '0');
+  }
+  return value;
 }
 
 }  // namespace vl
