@@ -85,7 +85,8 @@ TEST_F(PipelineTest, SameInputAndSeedGiveTheSameTrajectory) {
   // FLANN shuffles its kd-trees with an unseeded generator, so two indexes of
   // one model differ slightly in approximate search; enough checks make the
   // search exact on this small model, leaving the pipeline's own determinism.
-  options.index.checks = 100000;
+  options.index.trees = 1;
+  options.index.checks = 2048;  // >= the model's 1500 descriptors.
   const Trajectory a = FilteredTrajectory(Run(options));
   const Trajectory b = FilteredTrajectory(Run(options));
   ASSERT_EQ(a.size(), b.size());
@@ -105,7 +106,8 @@ TEST_F(PipelineTest, StillsLocalizeFromMatchingAlone) {
   int with_pose = 0;
   for (const FrameResult& r : run.frames) {
     EXPECT_EQ(r.matched_frame, r.index);
-    EXPECT_EQ(r.tracked, r.matched);  // Nothing carried over.
+    // Nothing carried over: the set is this frame's matches (up to the cap).
+    EXPECT_EQ(r.tracked, std::min(r.matched, options.max_tracked));
     if (!r.raw_world_from_cam) continue;
     ++with_pose;
     EXPECT_LT(
