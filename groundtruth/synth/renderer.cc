@@ -148,8 +148,12 @@ struct Prepared {
         hi = std::max(hi, x);
       }
     }
-    *xa = std::max(x0, static_cast<int>(std::floor(lo)) - 1);
-    *xb = std::min(x1, static_cast<int>(std::ceil(hi)) + 1);
+    if (lo > hi) {  // The row misses the outline.
+      *xb = *xa - 1;
+      return;
+    }
+    *xa = std::max(x0, static_cast<int>(std::max(std::floor(lo), -1e6f)) - 1);
+    *xb = std::min(x1, static_cast<int>(std::min(std::ceil(hi), 1e6f)) + 1);
   }
 };
 
@@ -206,10 +210,18 @@ bool Bounds(const Rays& rays, const std::array<Vector3d, 4>& corners_cam,
     p->y1 = rays.height - 1;
     return true;
   }
-  p->x0 = std::max(0, static_cast<int>(std::floor(minx)) - 1);
-  p->y0 = std::max(0, static_cast<int>(std::floor(miny)) - 1);
-  p->x1 = std::min(rays.width - 1, static_cast<int>(std::ceil(maxx)) + 1);
-  p->y1 = std::min(rays.height - 1, static_cast<int>(std::ceil(maxy)) + 1);
+  // Clamped before the conversion: outlines near the near plane project far
+  // outside the image.
+  auto lower = [](double v, int limit) {
+    return std::max(limit, static_cast<int>(std::max(std::floor(v), -1e6)) - 1);
+  };
+  auto upper = [](double v, int limit) {
+    return std::min(limit, static_cast<int>(std::min(std::ceil(v), 1e6)) + 1);
+  };
+  p->x0 = lower(minx, 0);
+  p->y0 = lower(miny, 0);
+  p->x1 = upper(maxx, rays.width - 1);
+  p->y1 = upper(maxy, rays.height - 1);
   return p->x0 <= p->x1 && p->y0 <= p->y1;
 }
 
@@ -693,7 +705,8 @@ Image Renderer::Render(const Camera& camera, const Rigid3d& world_from_cam,
       for (int c = 0; c < 3; ++c) out[c] = linear[3 * i + c];
       return;
     }
-    const int n = std::clamp(static_cast<int>(std::ceil(len)), 2, 16);
+    const int n =
+        std::clamp(static_cast<int>(std::ceil(std::min(len, 16.0f))), 2, 16);
     out[0] = out[1] = out[2] = 0;
     for (int k = 0; k < n; ++k) {
       const float s = (k + 0.5f) / n;
