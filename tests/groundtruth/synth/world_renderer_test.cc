@@ -76,7 +76,7 @@ double MeanAbsDiff(const Image& a, const Image& b) {
 WorldOptions SmallStreet() {
   WorldOptions o;
   o.length_m = 26.0;
-  o.texel_m = 0.03;
+  o.texel_m = 0.05;  // Coarse textures keep the tests quick.
   return o;
 }
 
@@ -245,7 +245,7 @@ TEST(SynthRender, CafeRendersALitRoom) {
   WorldOptions o;
   o.type = WorldType::kCafe;
   o.length_m = 12.0;
-  o.texel_m = 0.02;
+  o.texel_m = 0.04;
   const World world = MakeWorld(o);
   EXPECT_EQ(world.name, "cafe");
   EXPECT_GE(world.control_points.size(), 4u);
