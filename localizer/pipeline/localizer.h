@@ -72,7 +72,9 @@ struct FrameResult {
   std::optional<Rigid3d> filtered_world_from_cam;  // Kalman filter pose.
   int matched_frame =
       -1;  // Frame whose matches joined on this frame; -1 if none.
-  double latency_ms = 0.0;  // Frame arrival to pose (real-time runs).
+  // Frame arrival to pose: by the wall clock in real-time runs, from reading
+  // the frame otherwise.
+  double latency_ms = 0.0;
   std::string
       nearest_location;  // Model's nearest named location; empty if none.
 };

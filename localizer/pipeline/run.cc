@@ -49,7 +49,12 @@ RunSummary RunLocalizer(FrameSource& source, Localizer& localizer,
   const Clock::time_point start = Clock::now();
   if (!options.realtime) {
     while (std::optional<Frame> frame = source.Next()) {
+      // Off the clock, a frame "arrives" when it has been read.
+      const Clock::time_point arrived = Clock::now();
       run.frames.push_back(localizer.Process(*frame));
+      run.frames.back().latency_ms =
+          std::chrono::duration<double, std::milli>(Clock::now() - arrived)
+              .count();
       if (on_frame) on_frame(*frame, run.frames.back());
       meter.Update(static_cast<long>(run.frames.size()));
     }

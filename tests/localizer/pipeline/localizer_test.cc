@@ -148,6 +148,7 @@ TEST_F(PipelineTest, TimingAndDiagnosticsFollowTheSpec) {
   EXPECT_GT(j["poses_per_s"].get<double>(), 0.0);
   ASSERT_TRUE(j["latency_ms"].contains("median"));
   ASSERT_TRUE(j["latency_ms"].contains("p95"));
+  EXPECT_GT(j["latency_ms"]["median"].get<double>(), 0.0);
   for (const char* stage : {"extract", "match", "track", "pose", "filter"}) {
     SCOPED_TRACE(stage);
     const auto& s = j["stages"][stage];
