@@ -186,7 +186,7 @@ void Generator::PrepareFolder() {
   EnsureWritableDirectory(out_);
   // Photos of an earlier run would otherwise mix with this run's.
   fs::remove_all(out_ / "marks");
-  fs::create_directories(out_ / "marks");
+  if (!o_.survey_only) fs::create_directories(out_ / "marks");
 }
 
 std::vector<VideoPlan> Generator::PlanVideos() const {
