@@ -49,8 +49,17 @@ void AlignmentOptions::Check() const {
   sim3.Check();
 }
 
-std::optional<Eigen::Vector3d> PositionAt(const Trajectory& reference, double t,
-                                          double max_gap_s) {
+namespace {
+
+// The reference poses bracketing time t: the pose is a + w * (b - a).
+struct Bracket {
+  const StampedPose* a = nullptr;
+  const StampedPose* b = nullptr;
+  double w = 0.0;
+};
+
+std::optional<Bracket> FindBracket(const Trajectory& reference, double t,
+                                   double max_gap_s) {
   if (reference.empty()) return std::nullopt;
   const auto after = std::lower_bound(
       reference.begin(), reference.end(), t,
@@ -61,15 +70,30 @@ std::optional<Eigen::Vector3d> PositionAt(const Trajectory& reference, double t,
   const bool next_ok = next != nullptr && next->t - t <= max_gap_s;
   const bool prev_ok = prev != nullptr && t - prev->t <= max_gap_s;
   if (next_ok && prev_ok && next->t > prev->t) {
-    const double a = (t - prev->t) / (next->t - prev->t);
-    return (1.0 - a) * prev->world_from_cam.translation +
-           a * next->world_from_cam.translation;
+    return Bracket{prev, next, (t - prev->t) / (next->t - prev->t)};
   }
   if (next_ok && (!prev_ok || next->t - t <= t - prev->t)) {
-    return next->world_from_cam.translation;
+    return Bracket{next, next, 0.0};
   }
-  if (prev_ok) return prev->world_from_cam.translation;
+  if (prev_ok) return Bracket{prev, prev, 0.0};
   return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<Eigen::Vector3d> PositionAt(const Trajectory& reference, double t,
+                                          double max_gap_s) {
+  const auto br = FindBracket(reference, t, max_gap_s);
+  if (!br) return std::nullopt;
+  return (1.0 - br->w) * br->a->world_from_cam.translation +
+         br->w * br->b->world_from_cam.translation;
+}
+
+std::optional<Rigid3d> PoseAt(const Trajectory& reference, double t,
+                              double max_gap_s) {
+  const auto br = FindBracket(reference, t, max_gap_s);
+  if (!br || !br->a->has_rotation || !br->b->has_rotation) return std::nullopt;
+  return Interpolate(br->a->world_from_cam, br->b->world_from_cam, br->w);
 }
 
 namespace {
@@ -91,18 +115,32 @@ AlignmentResult FromSim3(const Sim3Result& fit, const std::string& method,
   return result;
 }
 
+Eigen::Vector3d Mean(const std::vector<Eigen::Vector3d>& points) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : points) sum += p;
+  return sum / static_cast<double>(points.size());
+}
+
+AlignmentResult WithFrames(AlignmentResult result, std::vector<int> frames) {
+  if (result.ok) result.frames_used = std::move(frames);
+  return result;
+}
+
 }  // namespace
 
 AlignmentResult AlignCentres(const std::vector<TimedCentre>& centres,
                              const Trajectory& reference,
                              const Sim3Options& sim3, double max_time_gap_s,
-                             const std::string& method) {
+                             const std::string& method,
+                             double orientation_lever_m) {
   Trajectory sorted = reference;
   std::sort(
       sorted.begin(), sorted.end(),
       [](const StampedPose& a, const StampedPose& b) { return a.t < b.t; });
   std::vector<Eigen::Vector3d> src, dst;
+  std::vector<Eigen::Quaterniond> src_rotation, dst_rotation;
   std::vector<int> frames;
+  bool all_oriented = true;
   for (const TimedCentre& c : centres) {
     const auto p = PositionAt(sorted, c.t, max_time_gap_s);
     if (!p) continue;
@@ -112,11 +150,53 @@ AlignmentResult AlignCentres(const std::vector<TimedCentre>& centres,
     src.push_back(c.centre);
     dst.push_back(*p);
     frames.push_back(c.frame_index);
+    const auto pose = PoseAt(sorted, c.t, max_time_gap_s);
+    all_oriented = all_oriented && pose.has_value();
+    src_rotation.push_back(c.model_from_cam);
+    dst_rotation.push_back(pose ? pose->rotation
+                                : Eigen::Quaterniond::Identity());
   }
-  AlignmentResult result = FromSim3(EstimateSim3(src, dst, sim3), method,
-                                    static_cast<int>(src.size()));
-  if (result.ok) result.frames_used = std::move(frames);
-  return result;
+  const int used = static_cast<int>(src.size());
+  if (!all_oriented || orientation_lever_m <= 0.0 || src.size() < 3) {
+    return WithFrames(FromSim3(EstimateSim3(src, dst, sim3), method, used),
+                      std::move(frames));
+  }
+  // The spread of the centres fixes the scale of the lever in the model
+  // frame (even for collinear centres); the axis tips then fix the rotation.
+  const Eigen::Vector3d src_mean = Mean(src), dst_mean = Mean(dst);
+  double src_spread = 0.0, dst_spread = 0.0;
+  for (std::size_t i = 0; i < src.size(); ++i) {
+    src_spread += (src[i] - src_mean).squaredNorm();
+    dst_spread += (dst[i] - dst_mean).squaredNorm();
+  }
+  if (src_spread <= 0.0 || dst_spread <= 0.0) {
+    return WithFrames(FromSim3(EstimateSim3(src, dst, sim3), method, used),
+                      std::move(frames));
+  }
+  const double model_lever =
+      orientation_lever_m * std::sqrt(src_spread / dst_spread);
+  std::vector<Eigen::Vector3d> src_all = src, dst_all = dst;
+  for (std::size_t i = 0; i < src.size(); ++i) {
+    for (int axis = 0; axis < 3; ++axis) {
+      const Eigen::Vector3d e = Eigen::Vector3d::Unit(axis);
+      src_all.push_back(src[i] + model_lever * (src_rotation[i] * e));
+      dst_all.push_back(dst[i] + orientation_lever_m * (dst_rotation[i] * e));
+    }
+  }
+  Sim3Result fit = EstimateSim3(src_all, dst_all, sim3);
+  if (fit.ok()) {
+    fit.residuals_m.clear();
+    fit.max_residual_m = 0.0;
+    double sum_sq = 0.0;
+    for (std::size_t i = 0; i < src.size(); ++i) {
+      const double r = (fit.dst_from_src * src[i] - dst[i]).norm();
+      fit.residuals_m.push_back(r);
+      sum_sq += r * r;
+      fit.max_residual_m = std::max(fit.max_residual_m, r);
+    }
+    fit.rms_m = std::sqrt(sum_sq / src.size());
+  }
+  return WithFrames(FromSim3(fit, method, used), std::move(frames));
 }
 
 std::vector<ControlPoint> ReadControlPoints(const std::filesystem::path& path) {

@@ -38,11 +38,13 @@ struct AlignmentOptions {
   void Check() const;
 };
 
-// A mapped camera: its time in the survey and its centre in the model frame.
+// A mapped camera: its time in the survey, its centre and its orientation in
+// the model frame.
 struct TimedCentre {
   int frame_index = 0;
   double t = 0.0;  // Seconds from the survey start.
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond model_from_cam = Eigen::Quaterniond::Identity();
 };
 
 struct AlignmentResult {
@@ -64,10 +66,25 @@ std::optional<Eigen::Vector3d> PositionAt(const Trajectory& reference, double t,
 // Sim3 fit of mapped camera centres to reference positions at the same times
 // (survey ground truth, or GPS in ENU). Fails (a status) with < 3 usable
 // frames or collinear centres.
+//
+// When the reference carries orientations (survey ground truth), they are
+// fitted too: a survey along a straight street has nearly collinear centres,
+// whose roll about the street axis the centres alone barely fix (it showed as
+// a steady 10 degree rotation error and decimetres of lateral error). Each
+// camera then adds the tips of its axes at `orientation_lever_m` (world
+// metres) to the fit, so one degree of misalignment costs as much as
+// orientation_lever_m * 1.7 cm of position. Residuals and rms are of the
+// centres only.
 AlignmentResult AlignCentres(const std::vector<TimedCentre>& centres,
                              const Trajectory& reference,
                              const Sim3Options& sim3, double max_time_gap_s,
-                             const std::string& method);
+                             const std::string& method,
+                             double orientation_lever_m = 1.0);
+
+// Pose of `reference` at time t (slerp between the bracketing poses), under
+// the same rules as PositionAt. nullopt for position-only references.
+std::optional<Rigid3d> PoseAt(const Trajectory& reference, double t,
+                              double max_gap_s);
 
 // A row of control_points.csv: id,x,y,z,lat,lon,alt.
 struct ControlPoint {

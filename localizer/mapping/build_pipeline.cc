@@ -159,8 +159,9 @@ std::vector<TimedCentre> CameraCentres(
   for (const auto& [frame, image] : reconstruction.images) {
     const auto t = frame_times.find(frame);
     if (t == frame_times.end()) continue;
-    centres.push_back(TimedCentre{frame, t->second,
-                                  image.cam_from_world.Inverse().translation});
+    const Rigid3d model_from_cam = image.cam_from_world.Inverse();
+    centres.push_back(TimedCentre{frame, t->second, model_from_cam.translation,
+                                  model_from_cam.rotation});
   }
   return centres;
 }

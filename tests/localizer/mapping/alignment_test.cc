@@ -21,10 +21,13 @@ void MakeSurvey(std::vector<TimedCentre>* centres, Trajectory* gt) {
   for (int i = 0; i < 40; ++i) {
     const double t = 0.1 * i;
     const Eigen::Vector3d c(i * 0.5, std::sin(i * 0.2) * 2.0, 0.1 * i);
-    if (i % 2 == 0) centres->push_back(TimedCentre{i, t, c});
+    const Eigen::Quaterniond model_from_cam(
+        Eigen::AngleAxisd(0.05 * i, Eigen::Vector3d::UnitZ()));
+    if (i % 2 == 0) centres->push_back(TimedCentre{i, t, c, model_from_cam});
     StampedPose pose;
     pose.t = t;
-    pose.world_from_cam.translation = kWorldFromModel * c;
+    pose.world_from_cam =
+        kWorldFromModel.TransformPose(Rigid3d(model_from_cam, c));
     gt->push_back(pose);
   }
 }
@@ -42,6 +45,60 @@ TEST(AlignmentTest, ParsesSpecs) {
   EXPECT_EQ(AlignSpec::Parse("gps:x.gpx").Name(), "gps");
   EXPECT_THROW(AlignSpec::Parse("gps:"), UsageError);
   EXPECT_THROW(AlignSpec::Parse("survey"), UsageError);
+}
+
+// A straight survey (the street): centres on a line with 3 cm of sway and
+// 0.5 cm of reference noise leave the roll about the line to the noise; the
+// orientations fix it.
+TEST(AlignmentTest, SurveyGtOrientationsFixRollOfAStraightSurvey) {
+  const Sim3d world_from_model(
+      2.0, Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ())),
+      Eigen::Vector3d(5, 1, 0));
+  std::vector<TimedCentre> centres;
+  Trajectory gt;
+  for (int i = 0; i < 60; ++i) {
+    const double t = 0.1 * i;
+    const Eigen::Vector3d c(0.7 * i, 0.03 * std::sin(1.7 * i),
+                            0.03 * std::cos(2.3 * i));
+    // Looking along the line, camera y down.
+    const Eigen::Quaterniond model_from_cam(
+        (Eigen::Matrix3d() << 0, 0, 1, -1, 0, 0, 0, -1, 0).finished());
+    centres.push_back(TimedCentre{i, t, c, model_from_cam});
+    StampedPose pose;
+    pose.t = t;
+    pose.world_from_cam = world_from_model.TransformPose(Rigid3d(
+        model_from_cam,
+        // 1 cm of noise in the reference positions.
+        c + 0.005 * Eigen::Vector3d(std::sin(7.1 * i), std::cos(5.3 * i),
+                                    std::sin(3.7 * i))));
+    gt.push_back(pose);
+  }
+  const AlignmentResult oriented =
+      AlignCentres(centres, gt, Sim3Options{}, 0.2, "survey-gt");
+  ASSERT_TRUE(oriented.ok) << oriented.message;
+  EXPECT_LT(RotationAngle(oriented.world_from_model.rotation,
+                          world_from_model.rotation),
+            0.2 * M_PI / 180.0);
+  const AlignmentResult centres_only =
+      AlignCentres(centres, gt, Sim3Options{}, 0.2, "survey-gt", 0.0);
+  ASSERT_TRUE(centres_only.ok) << centres_only.message;
+  EXPECT_GT(RotationAngle(centres_only.world_from_model.rotation,
+                          world_from_model.rotation),
+            RotationAngle(oriented.world_from_model.rotation,
+                          world_from_model.rotation));
+}
+
+TEST(AlignmentTest, PoseAtSlerps) {
+  Trajectory gt(2);
+  gt[0].t = 0.0;
+  gt[1].t = 1.0;
+  gt[1].world_from_cam.rotation =
+      Eigen::Quaterniond(Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitZ()));
+  const auto pose = PoseAt(gt, 0.25, 2.0);
+  ASSERT_TRUE(pose.has_value());
+  EXPECT_NEAR(Eigen::AngleAxisd(pose->rotation).angle(), 0.25, 1e-9);
+  gt[1].has_rotation = false;
+  EXPECT_FALSE(PoseAt(gt, 0.25, 2.0).has_value());
 }
 
 TEST(AlignmentTest, PositionAtInterpolates) {
@@ -78,10 +135,14 @@ TEST(AlignmentTest, TooFewOrCollinearIsAStatus) {
       AlignCentres(centres, gt, Sim3Options{}, 0.2, "survey-gt");
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.message.find("2 usable"), std::string::npos) << r.message;
+  // Collinear centres against a position-only reference (GPS-like) leave the
+  // roll free. (With orientations in the reference they would not.)
   std::vector<TimedCentre> line;
   for (int i = 0; i < 10; ++i)
     line.push_back(TimedCentre{i, 0.1 * i, Eigen::Vector3d(i, 0, 0)});
-  r = AlignCentres(line, gt, Sim3Options{}, 0.2, "survey-gt");
+  Trajectory positions_only = gt;
+  for (StampedPose& p : positions_only) p.has_rotation = false;
+  r = AlignCentres(line, positions_only, Sim3Options{}, 0.2, "survey-gt");
   EXPECT_FALSE(r.ok);
   // Frames far from any reference time are not used.
   for (TimedCentre& c : centres) c.t += 100.0;
