@@ -163,7 +163,11 @@ int Main(int argc, char** argv) {
                 Quote((dir / "sparse").string()) +
                 " --Mapper.ba_refine_focal_length 0"
                 " --Mapper.ba_refine_principal_point 0"
-                " --Mapper.ba_refine_extra_params 0 --Mapper.num_threads " +
+                " --Mapper.ba_refine_extra_params 0"
+                // A walk looks straight ahead: COLMAP's default rejects
+                // forward-motion initial pairs and needs 16 degrees.
+                " --Mapper.init_max_forward_motion 1.0"
+                " --Mapper.init_min_tri_angle 2 --Mapper.num_threads " +
                 nthreads,
             log);
 
