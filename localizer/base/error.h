@@ -5,9 +5,10 @@
 
 namespace vl {
 
-// Exceptions are for bad files, configs and command lines; they are caught once,
-// in each tool's main (see tool_main.h). Expected run-time failures (a frame
-// that does not localize) are statuses in result structs, never exceptions.
+// Exceptions are for bad files, configs and command lines; they are caught
+// once, in each tool's main (see tool_main.h). Expected run-time failures (a
+// frame that does not localize) are statuses in result structs, never
+// exceptions.
 class Error : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

@@ -15,9 +15,12 @@ namespace fs = std::filesystem;
 std::string ReadFile(const fs::path& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw FileError(path.string(), "no such file");
-  if (fs::is_directory(path, ec)) throw FileError(path.string(), "is a directory");
+  if (fs::is_directory(path, ec))
+    throw FileError(path.string(), "is a directory");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw FileError(path.string(), std::string("cannot open: ") + std::strerror(errno));
+  if (!in)
+    throw FileError(path.string(),
+                    std::string("cannot open: ") + std::strerror(errno));
   std::ostringstream buffer;
   buffer << in.rdbuf();
   if (in.bad()) throw FileError(path.string(), "read error");
@@ -28,14 +31,16 @@ namespace {
 fs::path TempPathFor(const fs::path& path) {
   static std::atomic<int> counter{0};
   fs::path temp = path;
-  temp += ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+  temp +=
+      ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
   return temp;
 }
 }  // namespace
 
 void WriteFileAtomic(const fs::path& path, const std::string& contents) {
   AtomicFile file(path);
-  file.stream().write(contents.data(), static_cast<std::streamsize>(contents.size()));
+  file.stream().write(contents.data(),
+                      static_cast<std::streamsize>(contents.size()));
   file.Commit();
 }
 
@@ -43,7 +48,8 @@ AtomicFile::AtomicFile(fs::path path)
     : path_(std::move(path)), temp_path_(TempPathFor(path_)) {
   stream_.open(temp_path_, std::ios::binary | std::ios::trunc);
   if (!stream_) {
-    throw FileError(path_.string(), std::string("cannot write: ") + std::strerror(errno));
+    throw FileError(path_.string(),
+                    std::string("cannot write: ") + std::strerror(errno));
   }
 }
 
@@ -63,16 +69,20 @@ void AtomicFile::Commit() {
   }
   std::error_code ec;
   fs::rename(temp_path_, path_, ec);
-  if (ec) throw FileError(path_.string(), "cannot rename into place: " + ec.message());
+  if (ec)
+    throw FileError(path_.string(),
+                    "cannot rename into place: " + ec.message());
   committed_ = true;
 }
 
 void EnsureWritableDirectory(const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw FileError(dir.string(), "cannot create directory: " + ec.message());
+  if (ec)
+    throw FileError(dir.string(), "cannot create directory: " + ec.message());
   if (!fs::is_directory(dir)) throw FileError(dir.string(), "not a directory");
-  if (::access(dir.c_str(), W_OK) != 0) throw FileError(dir.string(), "not writable");
+  if (::access(dir.c_str(), W_OK) != 0)
+    throw FileError(dir.string(), "not writable");
 }
 
 }  // namespace vl

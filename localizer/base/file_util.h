@@ -12,7 +12,8 @@ std::string ReadFile(const std::filesystem::path& path);
 // Writes `contents` to `path` atomically: to a temporary file beside it, then
 // renamed over it, so a reader (or a crash) never sees a half-written file and
 // an existing file survives a failed write.
-void WriteFileAtomic(const std::filesystem::path& path, const std::string& contents);
+void WriteFileAtomic(const std::filesystem::path& path,
+                     const std::string& contents);
 
 // The same for writers that stream: write to stream(), then Commit(). Without
 // Commit() (an exception on the way) the temporary file is removed and `path`

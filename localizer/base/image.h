@@ -7,9 +7,10 @@
 namespace vl {
 
 // An 8-bit image with 1 (grey) or 3 (BGR, OpenCV's order) interleaved channels.
-// Copies share pixels (like cv::Mat); Clone() copies them. This is the image type
-// of every public header, so that OpenCV's headers stay out of them; inside .cc
-// files, localizer/base/opencv_interop.h views it as a cv::Mat without copying.
+// Copies share pixels (like cv::Mat); Clone() copies them. This is the image
+// type of every public header, so that OpenCV's headers stay out of them;
+// inside .cc files, localizer/base/opencv_interop.h views it as a cv::Mat
+// without copying.
 class Image {
  public:
   Image() = default;
@@ -27,7 +28,9 @@ class Image {
 
   uint8_t* data() { return pixels_ ? pixels_->data() : nullptr; }
   const uint8_t* data() const { return pixels_ ? pixels_->data() : nullptr; }
-  uint8_t* row(int y) { return data() + static_cast<std::size_t>(y) * stride(); }
+  uint8_t* row(int y) {
+    return data() + static_cast<std::size_t>(y) * stride();
+  }
   const uint8_t* row(int y) const {
     return data() + static_cast<std::size_t>(y) * stride();
   }

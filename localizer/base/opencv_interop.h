@@ -22,7 +22,8 @@ inline cv::Mat AsMat(const Image& image) {
 
 // Copies an 8-bit 1- or 3-channel cv::Mat into a new Image.
 inline Image ToImage(const cv::Mat& mat) {
-  CV_Assert(mat.depth() == CV_8U && (mat.channels() == 1 || mat.channels() == 3));
+  CV_Assert(mat.depth() == CV_8U &&
+            (mat.channels() == 1 || mat.channels() == 3));
   Image image(mat.cols, mat.rows, mat.channels());
   mat.copyTo(AsMat(image));
   return image;

@@ -2,7 +2,8 @@
 
 namespace vl {
 
-ProgressMeter::ProgressMeter(std::string stage, long total, ProgressCallback callback,
+ProgressMeter::ProgressMeter(std::string stage, long total,
+                             ProgressCallback callback,
                              std::chrono::milliseconds interval)
     : stage_(std::move(stage)),
       total_(total),
@@ -17,7 +18,8 @@ Progress ProgressMeter::Make(long done) const {
   p.done = done;
   p.total = total_;
   const double elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_)
+          .count();
   p.rate = elapsed > 0 ? done / elapsed : 0.0;
   p.eta_s = (p.rate > 0 && total_ > done) ? (total_ - done) / p.rate : 0.0;
   return p;

@@ -40,12 +40,12 @@ ProgressCallback ConsoleProgress() {
     *last = now;
     const int eta = static_cast<int>(p.eta_s + 0.5);
     if (p.total > 0) {
-      std::fprintf(stderr, "%s%s: %ld/%ld (%.1f/s, ETA %d:%02d)%s", tty ? "\r\033[K" : "",
-                   p.stage.c_str(), p.done, p.total, p.rate, eta / 60, eta % 60,
-                   (tty && !final) ? "" : "\n");
+      std::fprintf(stderr, "%s%s: %ld/%ld (%.1f/s, ETA %d:%02d)%s",
+                   tty ? "\r\033[K" : "", p.stage.c_str(), p.done, p.total,
+                   p.rate, eta / 60, eta % 60, (tty && !final) ? "" : "\n");
     } else {
-      std::fprintf(stderr, "%s%s: %ld (%.1f/s)%s", tty ? "\r\033[K" : "", p.stage.c_str(),
-                   p.done, p.rate, tty ? "" : "\n");
+      std::fprintf(stderr, "%s%s: %ld (%.1f/s)%s", tty ? "\r\033[K" : "",
+                   p.stage.c_str(), p.done, p.rate, tty ? "" : "\n");
     }
     std::fflush(stderr);
   };

@@ -16,10 +16,11 @@ struct GeoPoint {
 
 // A video (file or image folder) and its ground truth.
 struct Sequence {
-  std::string name;                  // Query name; "survey" for the survey.
-  std::filesystem::path video;       // Video file or image folder (absolute).
-  std::filesystem::path times;       // Times file for an image folder; empty if none.
-  double fps = 0.0;                  // Frames per second; 0 = take it from the video.
+  std::string name;             // Query name; "survey" for the survey.
+  std::filesystem::path video;  // Video file or image folder (absolute).
+  std::filesystem::path
+      times;         // Times file for an image folder; empty if none.
+  double fps = 0.0;  // Frames per second; 0 = take it from the video.
   std::filesystem::path ground_truth;  // TUM file; empty if none.
   std::filesystem::path gps;           // GPX track; empty if none.
   std::string kind = "continuous";     // "continuous" or "intermittent".

@@ -14,14 +14,15 @@ struct Camera {
   enum class Model { kPinhole, kOpenCV };
 
   Model model = Model::kPinhole;
-  int width = 0;   // Pixels.
-  int height = 0;  // Pixels.
+  int width = 0;              // Pixels.
+  int height = 0;             // Pixels.
   double fx = 0.0, fy = 0.0;  // Focal lengths, pixels.
   double cx = 0.0, cy = 0.0;  // Principal point, pixels.
   // OPENCV radial (k1, k2, k3) and tangential (p1, p2) distortion; unitless.
   double k1 = 0.0, k2 = 0.0, p1 = 0.0, p2 = 0.0, k3 = 0.0;
 
-  static Camera Pinhole(int width, int height, double fx, double fy, double cx, double cy);
+  static Camera Pinhole(int width, int height, double fx, double fy, double cx,
+                        double cy);
 
   // False (with the reason in *why) for non-positive sizes or focal lengths,
   // non-finite values or a principal point outside the image.

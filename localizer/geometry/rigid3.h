@@ -7,10 +7,10 @@ namespace vl {
 
 // The one pose type of vl: a rigid transform, named for what it maps.
 //
-//   Rigid3d world_from_cam;             // camera coordinates -> world coordinates
-//   Eigen::Vector3d p_world = world_from_cam * p_cam;
-//   Rigid3d cam_from_world = world_from_cam.Inverse();
-//   Rigid3d a_from_c = a_from_b * b_from_c;
+//   Rigid3d world_from_cam;             // camera coordinates -> world
+//   coordinates Eigen::Vector3d p_world = world_from_cam * p_cam; Rigid3d
+//   cam_from_world = world_from_cam.Inverse(); Rigid3d a_from_c = a_from_b *
+//   b_from_c;
 //
 // p_a = rotation * p_b + translation. For world_from_cam the translation is
 // the camera centre in the world. Cameras use OpenCV's axes (x right, y down,
@@ -43,11 +43,13 @@ struct Rigid3d {
 };
 
 inline Rigid3d operator*(const Rigid3d& a_from_b, const Rigid3d& b_from_c) {
-  return Rigid3d(a_from_b.rotation * b_from_c.rotation,
-                 a_from_b.rotation * b_from_c.translation + a_from_b.translation);
+  return Rigid3d(
+      a_from_b.rotation * b_from_c.rotation,
+      a_from_b.rotation * b_from_c.translation + a_from_b.translation);
 }
 
-// Interpolates between poses: slerp of rotation, linear translation; t in [0, 1].
+// Interpolates between poses: slerp of rotation, linear translation; t in [0,
+// 1].
 Rigid3d Interpolate(const Rigid3d& a, const Rigid3d& b, double t);
 
 // Angle of the relative rotation between two poses, in radians, in [0, pi].
@@ -80,12 +82,14 @@ struct Sim3d {
   // Maps a pose b_from_cam to a_from_cam: the camera centre is transformed and
   // the orientation rotated; scale does not change a camera's axes.
   Rigid3d TransformPose(const Rigid3d& b_from_cam) const {
-    return Rigid3d(rotation * b_from_cam.rotation, (*this) * b_from_cam.translation);
+    return Rigid3d(rotation * b_from_cam.rotation,
+                   (*this) * b_from_cam.translation);
   }
 };
 
 inline Sim3d operator*(const Sim3d& a_from_b, const Sim3d& b_from_c) {
-  return Sim3d(a_from_b.scale * b_from_c.scale, a_from_b.rotation * b_from_c.rotation,
+  return Sim3d(a_from_b.scale * b_from_c.scale,
+               a_from_b.rotation * b_from_c.rotation,
                a_from_b * b_from_c.translation);
 }
 

@@ -23,7 +23,8 @@ using Trajectory = std::vector<StampedPose>;
 // closely (times to 1 us, positions to 1e-9 m, quaternions to 1e-12).
 std::string FormatTumLine(const StampedPose& pose);
 // Parses one non-comment line; nullopt with *why set if malformed.
-std::optional<StampedPose> ParseTumLine(const std::string& line, std::string* why);
+std::optional<StampedPose> ParseTumLine(const std::string& line,
+                                        std::string* why);
 
 // Throws FileError naming the file and line on a malformed line, NaN or
 // non-unit quaternion (|q| off by more than 1e-3; normalised otherwise).

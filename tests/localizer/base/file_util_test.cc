@@ -11,10 +11,11 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path TempDir() {
-  fs::path dir = fs::temp_directory_path() /
-                 ("vl_file_util_" + std::to_string(::testing::UnitTest::GetInstance()
-                                                       ->random_seed()) +
-                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  fs::path dir =
+      fs::temp_directory_path() /
+      ("vl_file_util_" +
+       std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+       ::testing::UnitTest::GetInstance()->current_test_info()->name());
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -37,7 +38,8 @@ TEST(FileUtil, UncommittedWriteLeavesOldFileAndNoTemp) {
     f.stream() << "new but abandoned";
   }
   EXPECT_EQ(ReadFile(file), "old");
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
+  EXPECT_EQ(
+      std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
 }
 
 TEST(FileUtil, MissingFileErrorNamesFile) {
@@ -45,7 +47,8 @@ TEST(FileUtil, MissingFileErrorNamesFile) {
     ReadFile("/nonexistent/vl/x.yaml");
     FAIL();
   } catch (const FileError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/vl/x.yaml"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/vl/x.yaml"),
+              std::string::npos);
   }
 }
 
