@@ -3,7 +3,8 @@
 # Debian packages it needs (if missing), configures and builds incrementally
 # (ccache), then runs.
 #
-#   ./vl.sh demo     the main job on the built-in synthetic scenario
+#   ./vl.sh demo     the main job on the built-in synthetic scenario: generate
+#                    it, build a model, localize the queries, write the report
 #   ./vl.sh test     the test suite (ctest)
 #   ./vl.sh sanitize the unit tests under AddressSanitizer + UBSan
 #   ./vl.sh format   check formatting (clang-format, Google style)
@@ -71,9 +72,10 @@ case "$cmd" in
     ensure_packages
     build_release
     out=${VL_DEMO_OUT:-$ROOT/out/demo}
-    log "generating the synthetic street scenario in $out"
-    build/release/bin/vl-synth --world street --out "$out/street" --force "$@"
-    log "done: $out/street/dataset.yaml"
+    scenario=${VL_DEMO_SCENARIO:-$ROOT/scenarios/ci.yaml}
+    log "synthetic street -> vl-build -> vl-localize -> report, in $out"
+    build/release/bin/vl-bench "$scenario" --out "$out" "$@"
+    log "report: $out/report.html ($out/report.md, $out/results.json)"
     ;;
   test)
     ensure_packages
