@@ -11,6 +11,7 @@
 #include "evaluation/bench/runner.h"
 #include "evaluation/bench/scenario.h"
 #include "evaluation/report/report.h"
+#include "localizer/base/command_line.h"
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
 #include "localizer/base/tool_main.h"
@@ -52,12 +53,8 @@ int Main(int argc, char** argv) {
                "Re-render the report and re-check expectations from an "
                "existing DIR/results.json, running nothing");
   app.add_option("--log-level", log_level, "warn, info or debug");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    throw vl::UsageError(e.what());
+  if (const auto exit_code = vl::ParseCommandLine(app, argc, argv)) {
+    return *exit_code;
   }
   vl::SetLogLevel(log_level);
   const vl::Scenario scenario = vl::ReadScenario(scenario_file);

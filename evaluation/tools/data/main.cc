@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "evaluation/importers/importers.h"
+#include "localizer/base/command_line.h"
 #include "localizer/base/error.h"
 #include "localizer/base/tool_main.h"
 
@@ -60,12 +61,8 @@ int Main(int argc, char** argv) {
   import->add_flag("--force", options.force,
                    "Replace the image folders of an earlier import");
   app.add_option("--log-level", log_level, "warn, info or debug");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    throw vl::UsageError(e.what());
+  if (const auto exit_code = vl::ParseCommandLine(app, argc, argv)) {
+    return *exit_code;
   }
   vl::SetLogLevel(log_level);
   if (survey_range.empty() != query_range.empty()) {

@@ -18,6 +18,7 @@
 #include "groundtruth/annotate/path.h"
 #include "groundtruth/tools/annotate/bench.h"
 #include "groundtruth/tools/annotate/interactive.h"
+#include "localizer/base/command_line.h"
 #include "localizer/base/error.h"
 #include "localizer/base/thread_pool.h"
 #include "localizer/base/tool_main.h"
@@ -296,11 +297,8 @@ int Main(int argc, char** argv) {
       ->required();
   b->add_option("--threads", bench.threads, "Worker threads (0 = all cores)");
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& ex) {
-    if (ex.get_exit_code() == 0) return app.exit(ex);  // --help.
-    throw UsageError(ex.what());
+  if (const auto exit_code = vl::ParseCommandLine(app, argc, argv)) {
+    return *exit_code;
   }
   SetLogLevel(log_level);
   if (c->parsed()) return RunClicks(clicks);

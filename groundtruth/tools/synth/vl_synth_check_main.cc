@@ -15,6 +15,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "localizer/base/command_line.h"
 #include "localizer/base/error.h"
 #include "localizer/base/stats.h"
 #include "localizer/base/thread_pool.h"
@@ -101,12 +102,8 @@ int Main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--target-m", target_m,
                  "Median error to pass, metres; exit 3 above it");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    throw vl::UsageError(e.what());
+  if (const auto exit_code = vl::ParseCommandLine(app, argc, argv)) {
+    return *exit_code;
   }
 
   const vl::DatasetManifest manifest = vl::ReadDatasetManifest(dataset);

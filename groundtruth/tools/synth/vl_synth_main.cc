@@ -8,6 +8,7 @@
 
 #include "groundtruth/synth/scenario.h"
 #include "groundtruth/synth/world.h"
+#include "localizer/base/command_line.h"
 #include "localizer/base/error.h"
 #include "localizer/base/thread_pool.h"
 #include "localizer/base/tool_main.h"
@@ -60,12 +61,8 @@ int Main(int argc, char** argv) {
                "Only the survey video, its ground truth and GPS (no queries)");
   app.add_option("--threads", threads, "Worker threads (0 = all cores)");
   app.add_option("--log-level", log_level, "info, warn or debug");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    throw vl::UsageError(e.what());
+  if (const auto exit_code = vl::ParseCommandLine(app, argc, argv)) {
+    return *exit_code;
   }
 
   vl::SetLogLevel(log_level);

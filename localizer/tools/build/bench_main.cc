@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "localizer/base/command_line.h"
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
 #include "localizer/base/opencv_interop.h"
@@ -152,13 +153,8 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     app.add_option("--json", json_out, "Also write the figures as JSON");
     app.add_flag("--skip-colmap", skip_colmap, "Only measure vl-build");
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::CallForHelp&) {
-      std::cout << app.help();
-      return 0;
-    } catch (const CLI::ParseError& e) {
-      throw vl::UsageError(e.what());
+    if (const auto exit_code = vl::ParseCommandLine(app, argc, argv)) {
+      return *exit_code;
     }
     vl::SetLogLevel("warn");
     const std::filesystem::path scratch =

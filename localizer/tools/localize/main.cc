@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "localizer/base/command_line.h"
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
 #include "localizer/base/thread_pool.h"
@@ -100,13 +101,8 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     app.add_option("--log-level", log_level, "warn | info | debug")
         ->capture_default_str();
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-      std::cout << app.help();
-      return 0;
-    } catch (const CLI::ParseError& e) {
-      throw vl::UsageError(e.what());
+    if (const auto exit_code = vl::ParseCommandLine(app, argc, argv)) {
+      return *exit_code;
     }
     const bool from_dataset = !dataset.empty() || !query.empty();
     const bool from_video = !video.empty() || !camera_path.empty();
