@@ -1,5 +1,7 @@
 #include "localizer/pipeline/localizer.h"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <fstream>
 
@@ -163,7 +165,8 @@ TEST_F(PipelineTest, TimingAndDiagnosticsFollowTheSpec) {
             j["stages"]["track"]["count"].get<int>());
 
   const std::filesystem::path csv =
-      std::filesystem::path(::testing::TempDir()) / "vl_pipeline_frames.csv";
+      std::filesystem::path(::testing::TempDir()) /
+      ("vl_pipeline_frames_" + std::to_string(::getpid()) + ".csv");
   WriteDiagnosticsCsv(csv, run);
   std::ifstream in(csv);
   std::string header, line;

@@ -1,6 +1,7 @@
 // End-to-end: vl-localize on a tiny synthetic input (a model written with
 // SaveModel, frames written as PNGs), and its exit codes on bad input.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -30,8 +31,10 @@ int Localize(const std::string& args) {
 class VlLocalizeTool : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
+    // One folder per process: ctest runs this suite's tests in parallel.
     dir_ =
-        new fs::path(fs::path(::testing::TempDir()) / "vl_localize_tool_test");
+        new fs::path(fs::path(::testing::TempDir()) /
+                     ("vl_localize_tool_test_" + std::to_string(::getpid())));
     fs::remove_all(*dir_);
     fs::create_directories(*dir_ / "frames");
     scene_ = new testing::PlanarScene(testing::MakePlanarScene(15));
