@@ -43,9 +43,9 @@ ScenarioOptions Tiny(uint64_t seed) {
 }
 
 fs::path TempDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("vl_scenario_test_" + name + "_" +
-                        std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() /
+      ("vl_scenario_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   return dir;
 }
@@ -53,18 +53,16 @@ fs::path TempDir(const std::string& name) {
 Recorded Generate(const ScenarioOptions& o, const fs::path& out) {
   Recorded rec;
   ThreadPool pool(2);
-  GenerateScenario(o, out, &pool, {},
-                   [&](const std::string& seq, long index, const Rigid3d& pose,
-                       const Image& image) {
-                     EXPECT_EQ(index,
-                               static_cast<long>(rec.poses[seq].size()));
-                     rec.poses[seq].push_back(pose);
-                     const std::string bytes(
-                         reinterpret_cast<const char*>(image.data()),
-                         image.size_bytes());
-                     rec.frame_hashes[seq].push_back(
-                         std::hash<std::string>{}(bytes));
-                   });
+  GenerateScenario(
+      o, out, &pool, {},
+      [&](const std::string& seq, long index, const Rigid3d& pose,
+          const Image& image) {
+        EXPECT_EQ(index, static_cast<long>(rec.poses[seq].size()));
+        rec.poses[seq].push_back(pose);
+        const std::string bytes(reinterpret_cast<const char*>(image.data()),
+                                image.size_bytes());
+        rec.frame_hashes[seq].push_back(std::hash<std::string>{}(bytes));
+      });
   return rec;
 }
 
@@ -108,13 +106,13 @@ TEST_F(ScenarioTest, GroundTruthIsExactlyThePosesRendered) {
     ASSERT_EQ(gt.size(), rendered.size()) << seq;
     ASSERT_GT(gt.size(), 3u) << seq;
     for (std::size_t i = 0; i < gt.size(); ++i) {
-      EXPECT_LT((gt[i].world_from_cam.translation - rendered[i].translation)
-                    .norm(),
-                1e-8)
+      EXPECT_LT(
+          (gt[i].world_from_cam.translation - rendered[i].translation).norm(),
+          1e-8)
           << seq << " " << i;
-      EXPECT_LT(RotationAngle(gt[i].world_from_cam.rotation,
-                              rendered[i].rotation),
-                1e-9)
+      EXPECT_LT(
+          RotationAngle(gt[i].world_from_cam.rotation, rendered[i].rotation),
+          1e-9)
           << seq << " " << i;
       if (seq != "marks") EXPECT_NEAR(gt[i].t, i / 5.0, 1e-6);
     }
@@ -196,8 +194,7 @@ TEST_F(ScenarioTest, ClickTruthMarksLandmarkPassesInsideTheVideo) {
   std::string line;
   std::getline(in, line);
   EXPECT_EQ(line, "index,t");
-  const double duration =
-      recorded_->poses.at("same-day").size() / 5.0;
+  const double duration = recorded_->poses.at("same-day").size() / 5.0;
   int rows = 0;
   while (std::getline(in, line)) {
     const double t = std::stod(line.substr(line.find(',') + 1));
