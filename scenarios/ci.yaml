@@ -14,23 +14,18 @@ sweep:
     - {min_frames: 0, descriptors: all}
   cores: [2]
   mode: [offline]
-# Thresholds set from the measured figures of four runs of this scenario
-# (2026-12-13; the first is reports/baseline/results.json), as the worst of
-# them plus a margin. Measured ranges:
-#   same-day:      median 0.128-0.189 m, p95 0.73-1.60 m, raw (unfiltered)
-#                  median 0.076-0.079 m, raw p95 0.121-0.125 m, coverage 1.00,
-#                  rotation median 9.9-11.4 deg
-#   different-day: median 0.167-0.327 m, p95 0.92-2.56 m, raw median
-#                  0.148-0.161 m, raw p95 0.24-0.75 m, coverage 1.00,
-#                  rotation median 9.9-10.7 deg
-# The filtered figures vary from run to run (the filter predicts between raw
-# poses, and which frames get one varies), so their bounds are loose; the raw
-# median is steady and carries the tight bound. The steady ~10 deg rotation
-# error (raw poses too) looks like a frame-convention offset between the
-# localizer and the ground truth; its bound only stops it from growing.
-# Re-measure and tighten when either changes.
+# Thresholds set from the measured run in reports/baseline/results.json
+# (2026-12-13, after survey-gt alignment started fitting camera orientations,
+# which removed a steady 10 deg roll error), with a margin of about 3x for
+# run-to-run variation (COLMAP's multi-threaded mapper and FLANN make models
+# and matches differ slightly between runs). Measured:
+#   same-day:      median 0.024 m, p95 0.090 m, raw median 0.021 m, raw p95
+#                  0.098 m, coverage 1.00, rotation median 0.23 deg
+#   different-day: median 0.105 m, p95 0.405 m, raw median 0.106 m, raw p95
+#                  0.315 m, coverage 1.00, rotation median 0.46 deg
+# The old roll error (same-day median 0.14 m, rotation 10 deg) fails these.
 expect:
-  - {dataset: street, query: same-day, raw_median_m: 0.10, raw_p95_m: 0.2,
-     median_m: 0.3, p95_m: 2.5, coverage: 0.95, rotation_median_deg: 13}
-  - {dataset: street, query: different-day, raw_median_m: 0.2, raw_p95_m: 1.0,
-     median_m: 0.45, p95_m: 3.5, coverage: 0.95, rotation_median_deg: 13}
+  - {dataset: street, query: same-day, raw_median_m: 0.08, raw_p95_m: 0.3,
+     median_m: 0.08, p95_m: 0.3, coverage: 0.95, rotation_median_deg: 1.0}
+  - {dataset: street, query: different-day, raw_median_m: 0.3, raw_p95_m: 1.0,
+     median_m: 0.3, p95_m: 1.2, coverage: 0.95, rotation_median_deg: 1.5}
