@@ -31,7 +31,7 @@ endfunction()
 
 # vl_test(<name> SOURCES ... LIBS ... [LABELS ...])
 # One GoogleTest executable; its cases are registered with CTest one by one.
-# Label `slow` marks tests the sanitizer job leaves out.
+# LABELS slow marks tests the sanitizer job leaves out (others are `unit`).
 function(vl_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
@@ -39,9 +39,12 @@ function(vl_test name)
   target_compile_definitions(${name} PRIVATE
     VL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     VL_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  set(labels unit ${ARG_LABELS})
-  # gtest_discover_tests splits PROPERTIES values at ';': escape the list.
-  string(REPLACE ";" "\\;" labels "${labels}")
+  # One label per test: gtest_discover_tests writes PROPERTIES values
+  # unquoted, so a list would be split into separate properties.
+  set(labels unit)
+  if(ARG_LABELS)
+    list(GET ARG_LABELS 0 labels)
+  endif()
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
     DISCOVERY_TIMEOUT 60

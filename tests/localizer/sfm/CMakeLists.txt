@@ -4,10 +4,9 @@ vl_test(kitti_sfm_test
   SOURCES kitti_sfm_test.cc
   LIBS vl_sfm ${OpenCV_LIBS}
   LABELS slow)
-# vl_test hands LABELS "unit;slow" to gtest_discover_tests unescaped, so
-# set_tests_properties splits the list and the `slow` label is lost; set it
-# (and a timeout for a shared 2-core machine) after discovery.
+# vl_test's 600 s timeout is short for SfM on a shared 2-core machine: raise
+# it after discovery.
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/kitti_sfm_labels.cmake
-     "set_tests_properties(KittiSfm.Sequence07EvenFrames PROPERTIES LABELS \"unit;slow\" TIMEOUT 1500)\n")
+     "set_tests_properties(KittiSfm.Sequence07EvenFrames PROPERTIES LABELS slow TIMEOUT 1500)\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
              ${CMAKE_CURRENT_BINARY_DIR}/kitti_sfm_labels.cmake)
