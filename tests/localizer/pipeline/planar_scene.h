@@ -19,6 +19,7 @@
 #include "localizer/dataset/frame_source.h"
 #include "localizer/features/sift.h"
 #include "localizer/model/model.h"
+#include "tests/localizer/tracking/synthetic_texture.h"
 
 namespace vl::testing {
 
@@ -51,18 +52,7 @@ struct PlanarScene {
 };
 
 inline cv::Mat SceneTexture(int width, int height, int seed) {
-  cv::RNG rng(seed);
-  cv::Mat sum = cv::Mat::zeros(height, width, CV_32F);
-  for (const double sigma : {1.0, 3.0, 8.0}) {
-    cv::Mat noise(height, width, CV_32F);
-    rng.fill(noise, cv::RNG::UNIFORM, 0.0, 1.0);
-    cv::GaussianBlur(noise, noise, cv::Size(0, 0), sigma);
-    cv::normalize(noise, noise, 0.0, 1.0, cv::NORM_MINMAX);
-    sum += noise;
-  }
-  cv::Mat out;
-  cv::normalize(sum, out, 0, 255, cv::NORM_MINMAX, CV_8U);
-  return out;
+  return TexturedImage(width, height, seed, {1.0, 3.0, 8.0});
 }
 
 // `frames` query poses drifting sideways and turning slightly; the model's

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <initializer_list>
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -7,10 +9,13 @@ namespace vl::testing {
 
 // A grey image of random blobs at several scales, so that every pyramid level
 // has texture for LK to lock onto.
-inline cv::Mat TexturedImage(int width, int height, int seed) {
+// `sigmas` are the blob scales (Gaussian sigma, pixels).
+inline cv::Mat TexturedImage(int width, int height, int seed,
+                             std::initializer_list<double> sigmas = {1.5, 4.0,
+                                                                     10.0}) {
   cv::RNG rng(seed);
   cv::Mat sum = cv::Mat::zeros(height, width, CV_32F);
-  for (const double sigma : {1.5, 4.0, 10.0}) {
+  for (const double sigma : sigmas) {
     cv::Mat noise(height, width, CV_32F);
     rng.fill(noise, cv::RNG::UNIFORM, 0.0, 1.0);
     cv::GaussianBlur(noise, noise, cv::Size(0, 0), sigma);
