@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <mutex>
 
-#include <flann/flann.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/flann.hpp>
 
 #include "localizer/base/error.h"
 
@@ -21,8 +21,27 @@ struct ModelIndex::Impl {
   ModelIndexOptions options;
   std::vector<float> data;
   std::vector<uint32_t> point_of_row;
-  std::unique_ptr<flann::Index<flann::L2<float>>> index;
+  std::unique_ptr<cvflann::KDTreeIndex<cvflann::L2<float>>> index;
 };
+
+namespace {
+
+// Restores the calling thread's OpenCV generator on scope exit, so that
+// seeding the index leaves no trace on other OpenCV calls of this thread.
+class ScopedOpenCvRng {
+ public:
+  explicit ScopedOpenCvRng(uint64_t seed) : saved_(cv::theRNG()) {
+    cv::theRNG() = cv::RNG(seed);
+  }
+  ~ScopedOpenCvRng() { cv::theRNG() = saved_; }
+  ScopedOpenCvRng(const ScopedOpenCvRng&) = delete;
+  ScopedOpenCvRng& operator=(const ScopedOpenCvRng&) = delete;
+
+ private:
+  cv::RNG saved_;
+};
+
+}  // namespace
 
 ModelIndex::ModelIndex(const Model& model, const ModelIndexOptions& options)
     : impl_(std::make_unique<Impl>()) {
@@ -36,14 +55,14 @@ ModelIndex::ModelIndex(const Model& model, const ModelIndexOptions& options)
   }
   impl_->point_of_row = model.descriptor_point;
   if (rows == 0) return;
-  // FLANN draws its split dimensions from rand(); seed it (under a lock, as
-  // the generator is global) for reproducible trees.
-  static std::mutex rand_mutex;
-  std::lock_guard lock(rand_mutex);
-  flann::seed_random(options.seed);
-  flann::Matrix<float> matrix(impl_->data.data(), rows, kDescriptorDim);
-  impl_->index = std::make_unique<flann::Index<flann::L2<float>>>(
-      matrix, flann::KDTreeIndexParams(options.trees));
+  // OpenCV's copy of FLANN, not libflann: libflann 1.9 shuffles each tree's
+  // points with a generator seeded from std::random_device, so two indexes of
+  // one model differed and so did two runs of the localizer. OpenCV's draws
+  // the shuffle and the split dimensions from the thread's cv::theRNG().
+  ScopedOpenCvRng rng(options.seed);
+  cvflann::Matrix<float> matrix(impl_->data.data(), rows, kDescriptorDim);
+  impl_->index = std::make_unique<cvflann::KDTreeIndex<cvflann::L2<float>>>(
+      matrix, cvflann::KDTreeIndexParams(options.trees));
   impl_->index->buildIndex();
 }
 
@@ -64,20 +83,20 @@ std::vector<Match2D3D> ModelIndex::Match(const DescriptorMatrix& query,
   }
   std::vector<int> indices(static_cast<std::size_t>(n) * k, -1);
   std::vector<float> dists(static_cast<std::size_t>(n) * k, 0.0f);
-  flann::SearchParams params(impl_->options.checks);
+  const cvflann::SearchParams params(impl_->options.checks);
 
   constexpr int kChunk = 256;
   const int chunks = (n + kChunk - 1) / kChunk;
   const auto search_chunk = [&](std::size_t c) {
     const int begin = static_cast<int>(c) * kChunk;
     const int count = std::min(kChunk, n - begin);
-    flann::Matrix<float> q(
+    const cvflann::Matrix<float> q(
         qdata.data() + static_cast<std::size_t>(begin) * kDescriptorDim, count,
         kDescriptorDim);
-    flann::Matrix<int> idx(indices.data() + static_cast<std::size_t>(begin) * k,
-                           count, k);
-    flann::Matrix<float> dst(dists.data() + static_cast<std::size_t>(begin) * k,
-                             count, k);
+    cvflann::Matrix<int> idx(
+        indices.data() + static_cast<std::size_t>(begin) * k, count, k);
+    cvflann::Matrix<float> dst(
+        dists.data() + static_cast<std::size_t>(begin) * k, count, k);
     impl_->index->knnSearch(q, idx, dst, k, params);
   };
   if (pool != nullptr) {

@@ -25,13 +25,14 @@ struct ModelIndexOptions {
   int neighbours = 4;  // Descriptors fetched per query (count, >= 2), so that
                        // the second best belongs to a different point when a
                        // point has several descriptors.
-  unsigned seed = 1;   // For the trees' random split dimensions.
+  unsigned seed = 1;   // For the trees' shuffles and split dimensions.
 
   void Check() const;
 };
 
 // Nearest-neighbour search of a model's descriptors (FLANN randomised
-// kd-trees, kept out of this header).
+// kd-trees, OpenCV's copy, kept out of this header). Deterministic: one model
+// and seed give one index, so one query gives the same matches in every run.
 //
 // The index is rebuilt on load rather than stored in the .vlm. Measured with
 // model_index_benchmark (Release, CPU time on the shared 2-core machine, 4

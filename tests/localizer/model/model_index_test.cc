@@ -1,6 +1,7 @@
 #include "localizer/model/model_index.h"
 
 #include <random>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -43,6 +44,36 @@ TEST(ModelIndexTest, FindsNoisyCopies) {
   }
   EXPECT_GE(correct, 190);
   EXPECT_EQ(matches, index.Match(query, 0.8));
+}
+
+// Approximate search (few checks, far noisy queries) depends on the trees:
+// one seed gives one index, whichever thread builds or queries it.
+TEST(ModelIndexTest, SameSeedGivesTheSameMatches) {
+  const Model model = testing::MakeRandomModel(6000, 1, 21);
+  std::mt19937 rng(22);
+  std::uniform_int_distribution<int> noise(-40, 40);
+  DescriptorMatrix query(600, kDescriptorDim);
+  for (int q = 0; q < query.rows(); ++q) {
+    for (int d = 0; d < kDescriptorDim; ++d) {
+      query(q, d) = static_cast<uint8_t>(
+          std::clamp(model.descriptors(q * 7, d) + noise(rng), 0, 255));
+    }
+  }
+  ModelIndexOptions options;
+  options.checks = 8;
+  const ModelIndex a(model, options);
+  std::vector<Match2D3D> from_other_thread;
+  std::thread([&] {
+    const ModelIndex b(model, options);
+    ThreadPool pool(2);
+    from_other_thread = b.Match(query, 1.0, &pool);
+  }).join();
+  const std::vector<Match2D3D> matches = a.Match(query, 1.0);
+  EXPECT_EQ(matches, from_other_thread);
+  // The check can fail: another seed builds other trees, other matches.
+  options.seed = 2;
+  const ModelIndex c(model, options);
+  EXPECT_NE(matches, c.Match(query, 1.0));
 }
 
 TEST(ModelIndexTest, RatioTestIgnoresSecondDescriptorOfSamePoint) {

@@ -3,12 +3,15 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "localizer/base/error.h"
+#include "localizer/geometry/tum.h"
 #include "localizer/pipeline/run.h"
 #include "tests/localizer/pipeline/planar_scene.h"
 
@@ -81,24 +84,30 @@ TEST_F(PipelineTest, TracksAndLocalizesEveryFrame) {
   EXPECT_GT(run.frames[1].tracked, 50);
 }
 
+std::string ReadAll(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The default (deterministic) mode with the default, approximate model index:
+// two runs write byte-identical trajectories (the index is rebuilt per run).
 TEST_F(PipelineTest, SameInputAndSeedGiveTheSameTrajectory) {
   LocalizerOptions options;
   options.seed = 7;
-  // FLANN shuffles its kd-trees with an unseeded generator, so two indexes of
-  // one model differ slightly in approximate search; enough checks make the
-  // search exact on this small model, leaving the pipeline's own determinism.
-  options.index.trees = 1;
-  options.index.checks = 2048;  // >= the model's 1500 descriptors.
-  const Trajectory a = FilteredTrajectory(Run(options));
-  const Trajectory b = FilteredTrajectory(Run(options));
-  ASSERT_EQ(a.size(), b.size());
-  ASSERT_FALSE(a.empty());
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    EXPECT_EQ(a[i].t, b[i].t);
-    EXPECT_EQ(a[i].world_from_cam.translation, b[i].world_from_cam.translation);
-    EXPECT_EQ(a[i].world_from_cam.rotation.coeffs(),
-              b[i].world_from_cam.rotation.coeffs());
-  }
+  const std::filesystem::path dir = ::testing::TempDir();
+  const std::string stem = "vl_pipeline_same_" + std::to_string(::getpid());
+  const std::filesystem::path a = dir / (stem + "_a.txt");
+  const std::filesystem::path b = dir / (stem + "_b.txt");
+  const RunSummary first = Run(options);
+  WriteTum(a, FilteredTrajectory(first), "run a");
+  WriteTum(b, FilteredTrajectory(Run(options)), "run a");
+  const std::string bytes = ReadAll(a);
+  ASSERT_FALSE(FilteredTrajectory(first).empty());
+  EXPECT_EQ(bytes, ReadAll(b));
+  std::filesystem::remove(a);
+  std::filesystem::remove(b);
 }
 
 TEST_F(PipelineTest, StillsLocalizeFromMatchingAlone) {

@@ -87,6 +87,25 @@ TEST_F(VlLocalizeTool, LocalizesAndWritesAllOutputs) {
   EXPECT_GT(fs::file_size(P("overlay.mp4")), 0u);
 }
 
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The default mode is for CI regression: same input and seed, same bytes.
+TEST_F(VlLocalizeTool, SameInputAndSeedWriteTheSameTrajectory) {
+  const std::string args = "--model " + P("model.vlm") + " --video " +
+                           P("frames") + " --camera " + P("camera.yaml") +
+                           " --fps 10 --threads 2 --seed 5 --out ";
+  ASSERT_EQ(Localize(args + P("same_a.txt")), 0);
+  ASSERT_EQ(Localize(args + P("same_b.txt")), 0);
+  const std::string a = ReadAll(P("same_a.txt"));
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, ReadAll(P("same_b.txt")));
+}
+
 TEST_F(VlLocalizeTool, RealtimeModeRuns) {
   // By the wall clock, whether the first match lands before the clip ends
   // depends on the machine: "no frame localized" (exit 1) is a valid outcome,
