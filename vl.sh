@@ -7,7 +7,10 @@
 #                    it, build a model, localize the queries, write the report
 #   ./vl.sh test     the test suite (ctest)
 #   ./vl.sh sanitize the unit tests under AddressSanitizer + UBSan
+#   ./vl.sh tsan     the threaded tests under ThreadSanitizer
 #   ./vl.sh format   check formatting (clang-format, Google style)
+#   ./vl.sh fuzz [S] fuzz the .vlm model loader (libFuzzer, clang) for S
+#                    seconds (default 60) from a corpus of valid models
 #   ./vl.sh build    just build (Release) into build/release
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -89,6 +92,35 @@ case "$cmd" in
     cmake --build build/asan -j "$JOBS"
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
       ctest --test-dir build/asan --output-on-failure -j "$JOBS" -LE slow "$@"
+    ;;
+  fuzz)
+    ensure_packages
+    seconds=${1:-60}
+    configure build/fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
+      -DCMAKE_CXX_COMPILER=clang++ -DVL_BUILD_FUZZERS=ON -DVL_BUILD_BENCHMARKS=OFF
+    cmake --build build/fuzz -j "$JOBS" --target model_loader_fuzzer model_fuzz_seeds
+    corpus=build/fuzz/corpus/model_loader
+    build/fuzz/bin/model_fuzz_seeds "$corpus"
+    # Crashes go to build/fuzz/artifacts/ (a non-zero exit fails CI).
+    mkdir -p build/fuzz/artifacts
+    build/fuzz/bin/model_loader_fuzzer -max_total_time="$seconds" -max_len=8192 \
+      -print_final_stats=1 -artifact_prefix=build/fuzz/artifacts/ "$corpus"
+    ;;
+  tsan)
+    # The tests that run threads: thread pool and queues, the model index
+    # queried from the pool, the tracker, the pipeline in both modes.
+    # TSAN_TESTS=(base_test model_test tracking_test pipeline_realtime_test
+    # pipeline_test): build and run only these. Cold ccache, 2 cores:
+    # TSAN_TIMING_PLACEHOLDER
+    tsan_tests=(base_test model_test tracking_test pipeline_realtime_test pipeline_test)
+    ensure_packages
+    configure build/tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVL_SANITIZE=thread \
+      -DVL_BUILD_BENCHMARKS=OFF
+    cmake --build build/tsan -j "$JOBS" --target "${tsan_tests[@]}"
+    for t in "${tsan_tests[@]}"; do
+      log "ThreadSanitizer: $t"
+      TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" build/tsan/bin/"$t" "$@"
+    done
     ;;
   format)
     files=$(git ls-files '*.h' '*.cc')

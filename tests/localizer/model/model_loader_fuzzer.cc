@@ -1,11 +1,9 @@
 // libFuzzer target for the .vlm loader: every input must parse or throw
 // FileError, without crashes, leaks or undefined behaviour. Each input is
 // tried twice: as a whole file, and as a payload behind a valid header (so
-// that the fuzzer is not stopped by the checksum). Build and run:
-//   cmake -S . -B build/fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++
-//   -DVL_BUILD_FUZZERS=ON cmake --build build/fuzz --target model_loader_fuzzer
-//   build/fuzz/bin/model_loader_fuzzer -max_total_time=60 -max_len=4096
-//   CORPUS_DIR
+// that the fuzzer is not stopped by the checksum). `./vl.sh fuzz [SECONDS]`
+// builds it with clang, writes a seed corpus of valid models
+// (model_fuzz_seeds) and runs it; CI runs it for 60 s.
 #include <cstdint>
 #include <cstring>
 #include <string>
