@@ -15,4 +15,8 @@ if(VL_BUILD_FUZZERS)
   target_link_options(model_loader_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
   target_include_directories(model_loader_fuzzer PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(model_loader_fuzzer PRIVATE vl_base Eigen3::Eigen)
+  # Its seed corpus: small valid models (./vl.sh fuzz writes and uses it).
+  add_executable(model_fuzz_seeds model_fuzz_seeds.cc)
+  target_include_directories(model_fuzz_seeds PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(model_fuzz_seeds PRIVATE vl_model)
 endif()
