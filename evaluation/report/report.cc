@@ -247,10 +247,14 @@ void Report::Summary(const std::vector<json>& runs) {
       "coverage is the fraction of ground-truth frames with a pose. Delta "
       "columns compare with the baseline run of the same id.");
   Table t;
-  t.header = {"run",        "status",    "median m",       "p90 m",
-              "p95 m",      "max m",     "rot median deg", "coverage",
-              "0.25m/2deg", "0.5m/5deg", "5m/10deg",       "Δ median m",
-              "Δ p95 m",    "Δ coverage"};
+  t.header = {"run",         "status",    "median m",
+              "p68 m",       "p90 m",     "p95 m",
+              "max m",       "rmse m",    "rot median deg",
+              "rot p95 deg", "coverage",  "within 0.25m",
+              "within 0.5m", "within 1m", "within 5m",
+              "0.25m/2deg",  "0.5m/5deg", "5m/10deg",
+              "Δ median m",  "Δ p95 m",   "Δ rmse m",
+              "Δ coverage"};
   for (const json& run : runs) {
     const json* base = BaselineRun(run.value("id", ""));
     const json empty;
@@ -262,18 +266,33 @@ void Report::Summary(const std::vector<json>& runs) {
     const auto s = [](std::optional<double> v, int digits = 3) {
       return v ? Num(*v, digits) : "–";
     };
-    t.rows.push_back({run.value("id", ""), run.value("status", ""),
+    const auto within = [&](const char* m) {
+      return s(Get(run, {"within_m", m}));
+    };
+    t.rows.push_back({run.value("id", ""),
+                      run.value("status", ""),
                       s(Get(run, {"position_error_m", "median"})),
+                      s(Get(run, {"position_error_m", "p68"})),
                       s(Get(run, {"position_error_m", "p90"})),
                       s(Get(run, {"position_error_m", "p95"})),
                       s(Get(run, {"position_error_m", "max"})),
+                      s(Get(run, {"position_error_m", "rmse"})),
                       s(Get(run, {"rotation_error_deg", "median"}), 2),
-                      s(Get(run, {"coverage"})), s(bin(run, 0)), s(bin(run, 1)),
+                      s(Get(run, {"rotation_error_deg", "p95"}), 2),
+                      s(Get(run, {"coverage"})),
+                      within("0.25"),
+                      within("0.5"),
+                      within("1"),
+                      within("5"),
+                      s(bin(run, 0)),
+                      s(bin(run, 1)),
                       s(bin(run, 2)),
                       Delta(Get(run, {"position_error_m", "median"}),
                             Get(b, {"position_error_m", "median"})),
                       Delta(Get(run, {"position_error_m", "p95"}),
                             Get(b, {"position_error_m", "p95"})),
+                      Delta(Get(run, {"position_error_m", "rmse"}),
+                            Get(b, {"position_error_m", "rmse"})),
                       Delta(Get(run, {"coverage"}), Get(b, {"coverage"}))});
     if (run.value("status", "") != "ok") {
       t.rows.back()[1] = "failed: " + run.value("error", "");
@@ -375,6 +394,22 @@ void Report::TrajectoryAndTracking(const std::string& group, const json& run) {
            "'estimate'\n");
   Paragraph("Numbers: " + fs::relative(errors, dir_).string() +
             " (t, ground truth and estimated positions, errors).");
+  if (const json* base = BaselineRun(id)) {
+    Paragraph("Change against the baseline run: median " +
+              Delta(Get(run, {"position_error_m", "median"}),
+                    Get(*base, {"position_error_m", "median"})) +
+              " m, max " +
+              Delta(Get(run, {"position_error_m", "max"}),
+                    Get(*base, {"position_error_m", "max"})) +
+              " m, coverage " +
+              Delta(Get(run, {"coverage"}), Get(*base, {"coverage"})) +
+              ", rotation median " +
+              Delta(Get(run, {"rotation_error_deg", "median"}),
+                    Get(*base, {"rotation_error_deg", "median"}), 2) +
+              " deg.");
+  } else {
+    Paragraph("No baseline run " + id + " to compare with.");
+  }
   const auto diagnostics = TryCsv(RunFile(run, "diagnostics"));
   std::string script =
       "set title " + GpQuote("Error and tracking over time: " + id) +
@@ -416,39 +451,71 @@ void Report::TrajectoryAndTracking(const std::string& group, const json& run) {
 
 void Report::ModelStatistics(const std::vector<json>& runs) {
   Heading("Model statistics");
-  // One build report per dataset and compression setting.
-  std::map<std::string, std::map<int, json>> builds;  // dataset -> min_frames
-  std::map<std::string, std::string> build_files;
-  for (const json& run : runs) {
-    if (!run.contains("build")) continue;
-    const int mf = run["settings"].value("min_frames", 0);
-    builds[run.value("dataset", "")][mf] = run["build"];
-  }
+  // One build report per dataset and compression setting (min_frames,
+  // descriptors), for these results and for the baseline.
+  using Builds =
+      std::map<std::string, std::map<std::pair<int, std::string>, json>>;
+  const auto collect = [](const auto& run_list) {
+    Builds builds;
+    for (const json& run : run_list) {
+      if (!run.contains("build") || !run.contains("settings")) continue;
+      const json& s = run["settings"];
+      builds[run.value("dataset", "")][{
+          s.value("min_frames", 0), s.value("descriptors", "")}] = run["build"];
+    }
+    return builds;
+  };
+  const Builds builds = collect(runs);
+  std::vector<json> baseline_list;
+  for (const auto& [id, run] : baseline_runs_) baseline_list.push_back(run);
+  const Builds baseline = collect(baseline_list);
   if (builds.empty()) {
     Paragraph("No build reports (vl-build --report) in these results.");
     return;
   }
   Table t;
-  t.header = {"dataset",        "min_frames",        "points",
-              "descriptors",    "registered_frames", "selected_frames",
-              "alignment rms m"};
+  t.header = {
+      "dataset",         "min_frames", "descriptor mode",   "points",
+      "descriptors",     "model MB",   "registered_frames", "selected_frames",
+      "alignment rms m", "Δ points",   "Δ model MB"};
   std::ostringstream plots;
   std::ostringstream hist_plots;
   int series = 0, hist_series = 0;
-  for (const auto& [dataset, by_mf] : builds) {
+  for (const auto& [dataset, by_setting] : builds) {
     const fs::path data =
         assets_ / ("points_" + std::to_string(series) + ".dat");
     std::ostringstream out;
     out << "# min_frames points\n";
-    for (const auto& [mf, b] : by_mf) {
+    std::set<int> plotted;
+    for (const auto& [setting, b] : by_setting) {
+      const auto& [mf, descriptor_mode] = setting;
       const auto points = Get(b, {"points"});
-      out << mf << ' ' << points.value_or(NAN) << '\n';
-      t.rows.push_back({dataset, std::to_string(mf),
-                        Num(points.value_or(NAN), 0),
-                        Num(Get(b, {"descriptors"}).value_or(NAN), 0),
-                        Num(Get(b, {"registered_frames"}).value_or(NAN), 0),
-                        Num(Get(b, {"selected_frames"}).value_or(NAN), 0),
-                        Num(Get(b, {"alignment", "rms_m"}).value_or(NAN))});
+      // Both descriptor modes keep the same points.
+      if (plotted.insert(mf).second) {
+        out << mf << ' ' << points.value_or(NAN) << '\n';
+      }
+      const json* base = nullptr;
+      if (const auto d = baseline.find(dataset); d != baseline.end()) {
+        if (const auto it = d->second.find(setting); it != d->second.end()) {
+          base = &it->second;
+        }
+      }
+      const json empty;
+      const json& bb = base ? *base : empty;
+      const auto mb = [](std::optional<double> v) -> std::optional<double> {
+        if (!v) return std::nullopt;
+        return *v / 1e6;
+      };
+      t.rows.push_back(
+          {dataset, std::to_string(mf), descriptor_mode,
+           Num(points.value_or(NAN), 0),
+           Num(Get(b, {"descriptors"}).value_or(NAN), 0),
+           Num(mb(Get(b, {"model_bytes"})).value_or(NAN)),
+           Num(Get(b, {"registered_frames"}).value_or(NAN), 0),
+           Num(Get(b, {"selected_frames"}).value_or(NAN), 0),
+           Num(Get(b, {"alignment", "rms_m"}).value_or(NAN)),
+           Delta(points, Get(bb, {"points"}), 0),
+           Delta(mb(Get(b, {"model_bytes"})), mb(Get(bb, {"model_bytes"})))});
     }
     WriteFileAtomic(data, out.str());
     plots << (series ? ", " : "plot ") << GpQuote(data.string())
@@ -456,7 +523,7 @@ void Report::ModelStatistics(const std::vector<json>& runs) {
     ++series;
     // Observations per point: a histogram (entry k = points seen k times),
     // taken from the uncompressed model's report.
-    const json& b0 = by_mf.begin()->second;
+    const json& b0 = by_setting.begin()->second;
     auto hist = b0.find("observations_histogram");
     if (hist == b0.end()) hist = b0.find("observations_per_point");
     if (hist != b0.end() && hist->is_array() && !hist->empty()) {
@@ -517,9 +584,10 @@ void Report::ModelStatistics(const std::vector<json>& runs) {
 void Report::Storage(const std::vector<json>& runs) {
   Heading("Storage and accuracy");
   Table t;
-  t.header = {"dataset",           "query",      "compression",
-              "model MB",          "median m",   "p95 m",
-              "baseline model MB", "Δ model MB", "Δ median m"};
+  t.header = {"dataset",     "query",    "compression",       "points",
+              "descriptors", "model MB", "median m",          "p95 m",
+              "coverage",    "Δ points", "baseline model MB", "Δ model MB",
+              "Δ median m"};
   std::map<std::string, std::ostringstream> series;  // dataset/query
   std::set<std::string> seen;
   for (const json& run : runs) {
@@ -542,13 +610,17 @@ void Report::Storage(const std::vector<json>& runs) {
       if (!v) return std::nullopt;
       return *v / 1e6;
     };
-    t.rows.push_back({run.value("dataset", ""), run.value("query", ""),
-                      compression, Num(mb(bytes).value_or(NAN)),
-                      Num(median.value_or(NAN)),
-                      Num(Get(run, {"position_error_m", "p95"}).value_or(NAN)),
-                      Num(mb(Get(b, {"model_bytes"})).value_or(NAN)),
-                      Delta(mb(bytes), mb(Get(b, {"model_bytes"}))),
-                      Delta(median, Get(b, {"position_error_m", "median"}))});
+    t.rows.push_back(
+        {run.value("dataset", ""), run.value("query", ""), compression,
+         Num(Get(run, {"build", "points"}).value_or(NAN), 0),
+         Num(Get(run, {"build", "descriptors"}).value_or(NAN), 0),
+         Num(mb(bytes).value_or(NAN)), Num(median.value_or(NAN)),
+         Num(Get(run, {"position_error_m", "p95"}).value_or(NAN)),
+         Num(Get(run, {"coverage"}).value_or(NAN)),
+         Delta(Get(run, {"build", "points"}), Get(b, {"build", "points"}), 0),
+         Num(mb(Get(b, {"model_bytes"})).value_or(NAN)),
+         Delta(mb(bytes), mb(Get(b, {"model_bytes"}))),
+         Delta(median, Get(b, {"position_error_m", "median"}))});
     if (bytes && median) {
       series[key] << *bytes / 1e6 << ' ' << *median << ' ' << compression
                   << '\n';
@@ -582,7 +654,9 @@ void Report::Timing(const std::vector<json>& runs) {
   Heading("Timing per core budget");
   Paragraph(
       "Milliseconds per frame and stage from vl-localize --timing (median / "
-      "p95); runs never overlap and each is pinned to its core budget.");
+      "p95); runs never overlap and each is pinned to its core budget. "
+      "Frames without a pose are the video frames vl-localize gave no pose "
+      "(in realtime mode, those dropped or missed to keep up).");
   std::set<std::string> stages;
   for (const json& run : runs) {
     if (run.contains("timing_ms")) {
@@ -592,20 +666,36 @@ void Report::Timing(const std::vector<json>& runs) {
     }
   }
   Table t;
-  t.header = {"run",           "cores", "mode", "poses/s", "latency median ms",
+  t.header = {"run",
+              "cores",
+              "mode",
+              "frames",
+              "frames without pose",
+              "poses/s",
+              "latency median ms",
               "latency p95 ms"};
   for (const std::string& s : stages) {
     t.header.push_back(s + " median ms");
     t.header.push_back(s + " p95 ms");
   }
   t.header.push_back("Δ poses/s");
+  t.header.push_back("Δ frames without pose");
+  t.header.push_back("Δ latency median ms");
   for (const json& run : runs) {
     if (!run.contains("timing_ms")) continue;
     const json& settings = run["settings"];
+    const auto without_pose = [](const json& r) -> std::optional<double> {
+      const auto frames = Get(r, {"frames"});
+      const auto with_pose = Get(r, {"frames_with_pose"});
+      if (!frames || !with_pose) return std::nullopt;
+      return *frames - *with_pose;
+    };
     std::vector<std::string> row = {
         run.value("id", ""),
         std::to_string(settings.value("cores", 0)),
         settings.value("mode", ""),
+        Num(Get(run, {"frames"}).value_or(NAN), 0),
+        Num(without_pose(run).value_or(NAN), 0),
         Num(Get(run, {"poses_per_s"}).value_or(NAN), 2),
         Num(Get(run, {"latency_ms", "median"}).value_or(NAN), 1),
         Num(Get(run, {"latency_ms", "p95"}).value_or(NAN), 1)};
@@ -616,9 +706,12 @@ void Report::Timing(const std::vector<json>& runs) {
           Num(Get(run, {"timing_ms", s.c_str(), "p95"}).value_or(NAN), 2));
     }
     const json* base = BaselineRun(run.value("id", ""));
-    row.push_back(
-        base ? Delta(Get(run, {"poses_per_s"}), Get(*base, {"poses_per_s"}), 2)
-             : "–");
+    const json empty;
+    const json& b = base ? *base : empty;
+    row.push_back(Delta(Get(run, {"poses_per_s"}), Get(b, {"poses_per_s"}), 2));
+    row.push_back(Delta(without_pose(run), without_pose(b), 0));
+    row.push_back(Delta(Get(run, {"latency_ms", "median"}),
+                        Get(b, {"latency_ms", "median"}), 1));
     t.rows.push_back(row);
   }
   if (t.rows.empty()) {
