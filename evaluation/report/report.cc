@@ -168,6 +168,7 @@ class Report {
   fs::path assets_;
   const ReportOptions& options_;
   std::map<std::string, json> baseline_runs_;
+  fs::path baseline_file_;  // The baseline compared with (empty = none).
   fs::path gnuplot_;
   std::ostringstream html_, md_;
   ReportOutput output_;
@@ -723,16 +724,27 @@ void Report::Timing(const std::vector<json>& runs) {
 
 ReportOutput Report::Write() {
   EnsureWritableDirectory(assets_);
+  baseline_file_ = options_.baseline;
   if (!options_.baseline.empty()) {
     try {
-      const json base = json::parse(ReadFile(options_.baseline));
+      json base = json::parse(ReadFile(options_.baseline));
       // Run ids repeat across scenarios (a quick and a full street are both
       // "street"), so only a baseline of the same scenario is comparable.
+      // Other scenarios' baselines sit beside it, one folder per scenario
+      // (reports/baseline/indoor/results.json).
+      const std::string wanted = results_.value("scenario", "");
+      const fs::path sibling =
+          options_.baseline.parent_path() / wanted / "results.json";
+      if (base.value("scenario", "") != wanted && !wanted.empty() &&
+          fs::exists(sibling)) {
+        base = json::parse(ReadFile(sibling));
+        baseline_file_ = sibling;
+      }
       const std::string scenario = base.value("scenario", "");
-      if (scenario != results_.value("scenario", "")) {
+      if (scenario != wanted) {
         Warn("baseline " + options_.baseline.string() + " is of scenario '" +
-             scenario + "', not '" + results_.value("scenario", "") +
-             "'; no comparison");
+             scenario + "', not '" + wanted + "' (and there is no " +
+             sibling.string() + "); no comparison");
       } else {
         for (const json& run : base.value("runs", json::array())) {
           baseline_runs_[run.value("id", "")] = run;
@@ -751,9 +763,9 @@ ReportOutput Report::Write() {
   md_ << "# " << title << "\n\n";
   const std::vector<json> runs = results_.value("runs", std::vector<json>());
   Paragraph(std::to_string(runs.size()) + " runs. Baseline: " +
-            (options_.baseline.empty()
+            (baseline_file_.empty()
                  ? std::string("none")
-                 : options_.baseline.string() + " (" +
+                 : baseline_file_.string() + " (" +
                        std::to_string(baseline_runs_.size()) + " runs)") +
             ".");
   Summary(runs);

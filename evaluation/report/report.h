@@ -10,7 +10,8 @@ namespace vl {
 
 struct ReportOptions {
   // A baseline results.json (e.g. reports/baseline/results.json); every
-  // figure shows its change against it. Empty = no comparison.
+  // figure shows its change against it. Empty = no comparison. When it is of
+  // another scenario, NAME/results.json beside it is used for scenario NAME.
   std::filesystem::path baseline;
   // gnuplot program: a path, or a name looked up on PATH.
   std::string gnuplot = "gnuplot";

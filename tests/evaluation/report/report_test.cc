@@ -63,6 +63,26 @@ TEST_F(ReportTest, BaselineOfAnotherScenarioIsNotCompared) {
   EXPECT_EQ(ReadFile(out.html).find("<td>-0.050</td>"), std::string::npos);
 }
 
+TEST_F(ReportTest, BaselineOfTheSameScenarioIsFoundBesideAnother) {
+  // reports/baseline/results.json is ci's; fake's is in fake/ beside it.
+  const nlohmann::json own = nlohmann::json::parse(ReadFile(baseline_));
+  fs::create_directories(dir_ / "fake");
+  WriteFileAtomic(dir_ / "fake" / "results.json", own.dump());
+  nlohmann::json other = own;
+  other["scenario"] = "ci";
+  for (auto& run : other["runs"]) run["position_error_m"]["median"] = 9.0;
+  WriteFileAtomic(baseline_, other.dump());
+  const ReportOutput out = Render();
+  EXPECT_TRUE(out.warnings.empty()) << out.warnings.front();
+  const std::string md = ReadFile(out.md);
+  EXPECT_NE(md.find((dir_ / "fake" / "results.json").string()),
+            std::string::npos);
+  EXPECT_NE(ReadFile(out.html).find("<td>-0.050</td>"), std::string::npos);
+  fs::remove_all(dir_ / "fake");
+  EXPECT_NE(Render().warnings.at(0).find("is of scenario 'ci'"),
+            std::string::npos);
+}
+
 TEST_F(ReportTest, MissingRunFilesAndGnuplotAreWarningsNotFailures) {
   for (auto& run : results_["runs"]) run.erase("errors_csv");
   ReportOptions options;
