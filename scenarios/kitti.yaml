@@ -2,18 +2,26 @@
 # Import it first, from the repository root:
 #   vl-data import kitti ../shared/datasets/kitti 07 --out out/data/kitti-07
 # which writes out/data/kitti-07/dataset.yaml (the path below is relative to this
-# file; out/ is ignored by git). Then:
+# file; out/ is ignored by git): even frames are the survey, odd frames the
+# query. Then:
 #   vl-bench scenarios/kitti.yaml --out out/bench/kitti
 # KITTI poses are relative to the first camera, so the model is aligned to
-# the survey ground truth.
+# the survey ground truth. Every survey frame is used (frame_step 1): the car
+# pulls away from rest, and with every second survey frame (4 m apart at
+# speed) COLMAP's map of the first 20 m came out distorted (alignment rms
+# 12-16 m, query errors up to 50 m). `peer: colmap` also localizes the query
+# with COLMAP's own tools on the same survey frames (see scenarios/README.md).
 name: kitti
 datasets:
   - name: kitti-07
     manifest: ../out/data/kitti-07/dataset.yaml
-build: {frame_step: 2, window: 50, align: survey-gt}
+build: {frame_step: 1, window: 10, align: survey-gt}
 sweep:
   compression:
     - {min_frames: 0, descriptors: all}
-    - {min_frames: 3, descriptors: mean}
   cores: [2]
   mode: [offline]
+peer: colmap
+expect:
+  - {dataset: kitti-07, query: query, median_m: 0.25, coverage: 0.95,
+     peer_median_ratio: 1.2, peer_time_ratio: 0.1}

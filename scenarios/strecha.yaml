@@ -10,8 +10,10 @@ name: strecha
 datasets:
   - name: fountain-P11
     manifest: ../out/data/strecha-fountain/dataset.yaml
+    leave_one_out: true
   - name: herz-jesu-P8
     manifest: ../out/data/strecha-herzjesu/dataset.yaml
+    leave_one_out: true
 build: {frame_step: 1, window: 20, align: survey-gt}
 sweep:
   compression:

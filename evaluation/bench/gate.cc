@@ -43,6 +43,14 @@ const Figure kFigures[] = {
      &Expectation::raw_p95_m,
      {"raw", "position_error_m", "p95"},
      true},
+    {"peer_median_ratio",
+     &Expectation::peer_median_ratio,
+     {"peer_ratio", "median"},
+     true},
+    {"peer_time_ratio",
+     &Expectation::peer_time_ratio,
+     {"peer_ratio", "time_per_frame"},
+     true},
 };
 
 std::optional<double> Lookup(const nlohmann::json& run, const Figure& f) {

@@ -10,6 +10,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "evaluation/bench/leave_one_out.h"
+#include "evaluation/bench/peer.h"
 #include "evaluation/bench/subprocess.h"
 #include "evaluation/metrics/diagnostics.h"
 #include "evaluation/metrics/metrics.h"
@@ -140,6 +142,101 @@ std::optional<json> TryReadJson(const fs::path& path) {
   }
 }
 
+// Percentile of per-fold figures. With one frame per fold (leave-one-out)
+// the per-fold medians and p95s are the frames' own values, so this is exact.
+double FoldPercentile(const std::vector<double>& values, double q) {
+  return values.empty() ? 0.0 : Percentile(values, q);
+}
+
+// Writes into `dir` what one vl-localize run over every fold's frames would
+// have written: trajectory.txt (by time), frames.csv (frame column renumbered
+// in fold order) and timing.json (SPEC.md keys). Folds without an output are
+// skipped.
+void MergeFoldOutputs(const std::vector<fs::path>& fold_dirs,
+                      const fs::path& dir) {
+  Trajectory trajectory;
+  std::string csv_header, csv_rows;
+  int csv_row = 0;
+  TimingSummary merged;
+  double pose_seconds = 0.0;
+  std::map<std::string, std::vector<double>> medians, p95s, means;
+  std::vector<double> latency_medians, latency_p95s;
+  for (const fs::path& fold : fold_dirs) {
+    if (fs::exists(fold / "trajectory.txt")) {
+      for (const StampedPose& p : ReadTum(fold / "trajectory.txt")) {
+        trajectory.push_back(p);
+      }
+    }
+    if (fs::exists(fold / "frames.csv")) {
+      std::istringstream in(ReadFile(fold / "frames.csv"));
+      std::string line;
+      if (std::getline(in, line)) {
+        if (csv_header.empty()) csv_header = line;
+        if (line == csv_header) {
+          while (std::getline(in, line)) {
+            if (line.empty()) continue;
+            const auto comma = line.find(',');
+            csv_rows += std::to_string(csv_row++) +
+                        (comma == std::string::npos ? "" : line.substr(comma)) +
+                        "\n";
+          }
+        } else {
+          spdlog::warn("{}: columns differ from the first fold's; skipped",
+                       (fold / "frames.csv").string());
+        }
+      }
+    }
+    if (fs::exists(fold / "timing.json")) {
+      const TimingSummary t = ReadTiming(fold / "timing.json");
+      merged.frames += t.frames;
+      merged.frames_with_pose += t.frames_with_pose;
+      if (t.poses_per_s > 0) pose_seconds += t.frames_with_pose / t.poses_per_s;
+      latency_medians.push_back(t.latency_median_ms);
+      latency_p95s.push_back(t.latency_p95_ms);
+      for (const auto& [name, stage] : t.stages) {
+        StageTiming& m = merged.stages[name];
+        m.count += stage.count;
+        m.max_ms = std::max(m.max_ms, stage.max_ms);
+        for (int i = 0; i < stage.count; ++i)
+          means[name].push_back(stage.mean_ms);
+        medians[name].push_back(stage.median_ms);
+        p95s[name].push_back(stage.p95_ms);
+      }
+    }
+  }
+  std::sort(
+      trajectory.begin(), trajectory.end(),
+      [](const StampedPose& a, const StampedPose& b) { return a.t < b.t; });
+  WriteTum(dir / "trajectory.txt", trajectory,
+           "leave-one-out: each pose from a model without its image; "
+           "world_from_cam");
+  if (!csv_header.empty()) {
+    WriteFileAtomic(dir / "frames.csv", csv_header + "\n" + csv_rows);
+  }
+  if (latency_medians.empty()) return;
+  json stages = json::object();
+  for (auto& [name, m] : merged.stages) {
+    double sum = 0.0;
+    for (double v : means[name]) sum += v;
+    stages[name] = {{"count", m.count},
+                    {"mean_ms", m.count > 0 ? sum / m.count : 0.0},
+                    {"median_ms", FoldPercentile(medians[name], 0.5)},
+                    {"p95_ms", FoldPercentile(p95s[name], 0.95)},
+                    {"max_ms", m.max_ms}};
+  }
+  const json timing = {
+      {"frames", merged.frames},
+      {"frames_with_pose", merged.frames_with_pose},
+      {"poses_per_s",
+       pose_seconds > 0 ? merged.frames_with_pose / pose_seconds : 0.0},
+      {"latency_ms",
+       {{"median", FoldPercentile(latency_medians, 0.5)},
+        {"p95", FoldPercentile(latency_p95s, 0.95)}}},
+      {"stages", stages},
+      {"folds", fold_dirs.size()}};
+  WriteFileAtomic(dir / "timing.json", timing.dump(2) + "\n");
+}
+
 class Runner {
  public:
   Runner(const Scenario& scenario, const BenchOptions& options)
@@ -154,19 +251,34 @@ class Runner {
     fs::path manifest;  // Empty if the dataset could not be prepared.
     std::string error;
     std::optional<DatasetManifest> contents;
+    // Leave-one-out datasets: one fold per survey image, each prepared.
+    std::vector<LeaveOneOutFold> folds;
+    std::vector<Prepared> fold_datasets;
   };
   struct Model {
     fs::path file;
     fs::path report;
     std::string hash;
     std::string error;
+    std::vector<Model> folds;  // Leave-one-out: one model per fold.
   };
 
   fs::path Tool(const std::string& name, std::string* error) const;
   Prepared PrepareDataset(const ScenarioDataset& d);
-  Model BuildModel(const ScenarioDataset& d, const Prepared& p,
+  void PrepareFolds(const ScenarioDataset& d, Prepared* p);
+  Model BuildModel(const std::string& name, const Prepared& p,
                    const Compression& c);
+  Model BuildModels(const ScenarioDataset& d, const Prepared& p,
+                    const Compression& c);
   json RunOne(const RunSpec& spec, const Prepared& p, const Model& m);
+  json RunLeaveOneOut(const RunSpec& spec, const Prepared& p, const Model& m);
+  // The peer's result for the run's dataset and query (cached), added to
+  // `result` with the vl / peer ratios.
+  void AddPeer(const RunSpec& spec, const Prepared& p, json* result);
+  // One vl-localize run of `query` into `dir`.
+  ProcessResult Localize(const fs::path& localize, const RunSpec& spec,
+                         const fs::path& manifest, const std::string& query,
+                         const fs::path& model, const fs::path& dir) const;
   json BaseResult(const RunSpec& spec, const Prepared& p, const Model& m) const;
   std::string Relative(const fs::path& p) const {
     return fs::relative(p, out_).string();
@@ -242,14 +354,51 @@ Runner::Prepared Runner::PrepareDataset(const ScenarioDataset& d) {
   }
   try {
     p.contents = ReadDatasetManifest(p.manifest);
+    if (d.leave_one_out) PrepareFolds(d, &p);
   } catch (const Error& e) {
     p.error = e.what();
     p.manifest.clear();
+    p.folds.clear();
+    p.fold_datasets.clear();
   }
   return p;
 }
 
-Runner::Model Runner::BuildModel(const ScenarioDataset& d, const Prepared& p,
+void Runner::PrepareFolds(const ScenarioDataset& d, Prepared* p) {
+  const Sequence& survey = p->contents->survey;
+  // Keyed by the survey's files, so a re-import gets fresh folds.
+  std::ostringstream key;
+  key << p->manifest.string() << "\n" << ReadFile(p->manifest);
+  for (const fs::path& f : {survey.times, survey.ground_truth}) {
+    if (!f.empty()) key << "\n" << ReadFile(f);
+  }
+  const fs::path dir = out_ / "cache" / "datasets" /
+                       (SafeName(d.name) + "-loo-" + ContentHash(key.str()));
+  p->folds = WriteLeaveOneOutFolds(*p->contents, dir);
+  for (const LeaveOneOutFold& f : p->folds) {
+    Prepared fold;
+    fold.manifest = f.manifest;
+    fold.contents = ReadDatasetManifest(f.manifest);
+    p->fold_datasets.push_back(fold);
+  }
+}
+
+Runner::Model Runner::BuildModels(const ScenarioDataset& d, const Prepared& p,
+                                  const Compression& c) {
+  if (!d.leave_one_out || p.manifest.empty()) return BuildModel(d.name, p, c);
+  Model m;
+  std::string hashes;
+  for (std::size_t i = 0; i < p.folds.size(); ++i) {
+    char fold[32];
+    std::snprintf(fold, sizeof(fold), "-fold-%03d", p.folds[i].index);
+    m.folds.push_back(BuildModel(d.name + fold, p.fold_datasets[i], c));
+    hashes += m.folds.back().hash + "\n";
+  }
+  m.hash = ContentHash(hashes);
+  return m;
+}
+
+Runner::Model Runner::BuildModel(const std::string& name, const Prepared& p,
                                  const Compression& c) {
   Model m;
   if (p.manifest.empty()) {
@@ -267,7 +416,7 @@ Runner::Model Runner::BuildModel(const ScenarioDataset& d, const Prepared& p,
   m.hash = ContentHash(key.str());
   const fs::path dir =
       out_ / "cache" / "models" /
-      (SafeName(d.name) + "-" + CompressionName(c) + "-" + m.hash);
+      (SafeName(name) + "-" + CompressionName(c) + "-" + m.hash);
   m.file = dir / "model.vlm";
   m.report = dir / "build.json";
   if (fs::exists(m.file)) return m;
@@ -303,7 +452,7 @@ Runner::Model Runner::BuildModel(const ScenarioDataset& d, const Prepared& p,
   // Every point is seen in >= 1 frame, so min_frames 0 (the scenario's "no
   // filtering") is vl-build's 1.
   po.log_file = tmp / "build.log";
-  spdlog::info("building model for {} {}", d.name, CompressionName(c));
+  spdlog::info("building model for {} {}", name, CompressionName(c));
   const ProcessResult r = RunProcess(po);
   if (!r.ok() || !fs::exists(tmp / "model.vlm")) {
     m.error = "vl-build failed (" + r.Describe() + "), see " +
@@ -329,6 +478,7 @@ json Runner::BaseResult(const RunSpec& spec, const Prepared& p,
                    {"frame_step", scenario_.build.frame_step},
                    {"window", scenario_.build.window},
                    {"align", scenario_.build.align}};
+  if (d.leave_one_out) settings["leave_one_out"] = true;
   json result = {{"version", kResultVersion},
                  {"id", spec.id},
                  {"dataset", d.name},
@@ -341,7 +491,36 @@ json Runner::BaseResult(const RunSpec& spec, const Prepared& p,
   return result;
 }
 
+ProcessResult Runner::Localize(const fs::path& localize, const RunSpec& spec,
+                               const fs::path& manifest,
+                               const std::string& query, const fs::path& model,
+                               const fs::path& dir) const {
+  ProcessOptions po;
+  po.argv = {localize.string(),
+             "--model",
+             model.string(),
+             "--dataset",
+             manifest.string(),
+             "--query",
+             query,
+             "--out",
+             (dir / "trajectory.txt").string(),
+             "--diagnostics",
+             (dir / "frames.csv").string(),
+             "--timing",
+             (dir / "timing.json").string(),
+             "--threads",
+             std::to_string(spec.cores),
+             "--cores",
+             std::to_string(spec.cores)};
+  if (spec.mode == "realtime") po.argv.push_back("--realtime");
+  po.log_file = dir / "localize.log";
+  po.cpus = spec.cores;
+  return RunProcess(po);
+}
+
 json Runner::RunOne(const RunSpec& spec, const Prepared& p, const Model& m) {
+  if (!m.folds.empty()) return RunLeaveOneOut(spec, p, m);
   const fs::path dir = out_ / "runs" / spec.id;
   json result = BaseResult(spec, p, m);
   const auto fail = [&](const std::string& error) {
@@ -363,33 +542,13 @@ json Runner::RunOne(const RunSpec& spec, const Prepared& p, const Model& m) {
   }
   fs::remove_all(dir);
   EnsureWritableDirectory(dir);
-  ProcessOptions po;
-  po.argv = {localize.string(),
-             "--model",
-             m.file.string(),
-             "--dataset",
-             p.manifest.string(),
-             "--query",
-             spec.query,
-             "--out",
-             (dir / "trajectory.txt").string(),
-             "--diagnostics",
-             (dir / "frames.csv").string(),
-             "--timing",
-             (dir / "timing.json").string(),
-             "--threads",
-             std::to_string(spec.cores),
-             "--cores",
-             std::to_string(spec.cores)};
-  if (spec.mode == "realtime") po.argv.push_back("--realtime");
-  po.log_file = dir / "localize.log";
-  po.cpus = spec.cores;
-  const ProcessResult r = RunProcess(po);
+  const ProcessResult r =
+      Localize(localize, spec, p.manifest, spec.query, m.file, dir);
   result["wall_s"] = r.wall_s;
-  result["log"] = Relative(po.log_file);
+  result["log"] = Relative(dir / "localize.log");
   if (!r.ok()) {
     return fail("vl-localize failed (" + r.Describe() + "), see " +
-                po.log_file.string());
+                (dir / "localize.log").string());
   }
   try {
     result.update(EvaluateRun(query->ground_truth, dir, scenario_.max_dt_s));
@@ -414,6 +573,178 @@ json Runner::RunOne(const RunSpec& spec, const Prepared& p, const Model& m) {
   return result;
 }
 
+json Runner::RunLeaveOneOut(const RunSpec& spec, const Prepared& p,
+                            const Model& m) {
+  const fs::path dir = out_ / "runs" / spec.id;
+  json result = BaseResult(spec, p, m);
+  std::string error;
+  const fs::path localize = Tool("vl-localize", &error);
+  if (localize.empty() || p.contents->survey.ground_truth.empty()) {
+    result["status"] = "failed";
+    result["error"] = localize.empty()
+                          ? error
+                          : "leave-one-out needs the survey's ground truth";
+    return result;
+  }
+  fs::remove_all(dir);
+  EnsureWritableDirectory(dir);
+  json folds = json::array();
+  std::vector<fs::path> fold_dirs;
+  double wall_s = 0.0;
+  for (std::size_t i = 0; i < p.folds.size(); ++i) {
+    const LeaveOneOutFold& f = p.folds[i];
+    const Model& fm = m.folds[i];
+    const fs::path fold_dir =
+        dir / "folds" / f.manifest.parent_path().filename();
+    EnsureWritableDirectory(fold_dir);
+    json fold = {{"image", f.image},
+                 {"t", f.t},
+                 {"dir", Relative(fold_dir)},
+                 {"model_hash", fm.hash}};
+    if (!fm.error.empty()) {
+      fold["status"] = "failed";
+      fold["error"] = fm.error;
+    } else {
+      const ProcessResult r = Localize(localize, spec, f.manifest,
+                                       kLeftOutQuery, fm.file, fold_dir);
+      wall_s += r.wall_s;
+      fold["wall_s"] = r.wall_s;
+      fold["log"] = Relative(fold_dir / "localize.log");
+      // vl-localize fails when no frame localized: for one image, that is
+      // a miss, not a broken run.
+      fold["status"] = r.ok() ? "ok" : "no_pose";
+      if (!r.ok()) fold["error"] = "vl-localize: " + r.Describe();
+      fold_dirs.push_back(fold_dir);
+      if (const auto build = TryReadJson(fm.report)) {
+        fold["registered_frames"] = build->value("registered_frames", json());
+        fold["model_bytes"] = build->value("model_bytes", json());
+        fold["alignment_rms_m"] =
+            build->value("alignment", json::object()).value("rms_m", json());
+      }
+    }
+    folds.push_back(fold);
+    if (!fm.error.empty()) {
+      spdlog::warn("leave-one-out {} without {}: {}", spec.id, f.image,
+                   fm.error);
+    }
+  }
+  result["folds"] = folds;
+  result["wall_s"] = wall_s;
+  try {
+    MergeFoldOutputs(fold_dirs, dir);
+    result.update(
+        EvaluateRun(p.contents->survey.ground_truth, dir, scenario_.max_dt_s));
+  } catch (const Error& e) {
+    result["status"] = "failed";
+    result["error"] = e.what();
+    return result;
+  }
+  for (const char* key : {"trajectory", "errors_csv", "raw_errors_csv",
+                          "diagnostics", "timing_file"}) {
+    if (result.contains(key)) {
+      result[key] = Relative(dir / result[key].get<std::string>());
+    }
+  }
+  // The model a user would keep is the full one; the folds' sizes are
+  // alike, so report their median.
+  std::vector<double> bytes;
+  for (const json& f : folds) {
+    if (f.contains("model_bytes") && f["model_bytes"].is_number()) {
+      bytes.push_back(f["model_bytes"].get<double>());
+    }
+  }
+  if (!bytes.empty()) {
+    result["model_bytes"] = static_cast<long>(Percentile(bytes, 0.5));
+  }
+  result["status"] = "ok";
+  return result;
+}
+
+void Runner::AddPeer(const RunSpec& spec, const Prepared& p, json* result) {
+  const ScenarioDataset& d = scenario_.datasets[spec.dataset];
+  if (scenario_.peer != "colmap" || d.leave_one_out || !p.contents) return;
+  const Sequence* query = nullptr;
+  for (const Sequence& q : p.contents->queries) {
+    if (q.name == spec.query) query = &q;
+  }
+  if (!query || query->ground_truth.empty()) return;
+  PeerOptions options;
+  options.frame_step = scenario_.build.frame_step;
+  options.threads = std::max<int>(1, static_cast<int>(AllowedCpus().size()));
+  std::ostringstream key;
+  key << "colmap " << p.manifest.string() << "\n"
+      << ReadFile(p.manifest) << "\nframe_step=" << options.frame_step
+      << " overlap=" << options.overlap
+      << " max_features=" << options.max_features;
+  const fs::path map_dir = out_ / "cache" / "peer" /
+                           (SafeName(d.name) + "-" + ContentHash(key.str()));
+  const fs::path query_dir = map_dir / "queries" / SafeName(spec.query);
+  const fs::path peer_file = query_dir / "peer.json";
+  json peer;
+  if (const auto previous = TryReadJson(peer_file)) {
+    peer = *previous;
+  } else {
+    spdlog::info("COLMAP peer: mapping {} and registering {}", d.name,
+                 spec.query);
+    const PeerMap map = BuildPeerMap(*p.contents, map_dir, options);
+    const PeerQueryResult q =
+        LocalizePeerQuery(*p.contents, *query, map, query_dir, options);
+    peer = {{"peer", "colmap"},
+            {"survey_images", map.survey_images},
+            {"survey_registered", map.registered},
+            {"map_s", map.extract_s + map.match_s + map.mapper_s},
+            {"alignment_rms_m", map.alignment_rms_m},
+            {"frames", q.frames},
+            {"frames_with_pose", q.registered},
+            {"query_s",
+             {{"extract", q.extract_s},
+              {"match", q.match_s},
+              {"register", q.register_s}}},
+            {"time_per_frame_ms", q.ms_per_frame()}};
+    if (!q.ok) {
+      peer["status"] = "failed";
+      peer["error"] = q.error;
+    } else {
+      WriteTum(query_dir / "trajectory.txt", q.trajectory,
+               "COLMAP image_registrator, aligned to the survey ground "
+               "truth: world_from_cam");
+      peer.update(
+          EvaluateRun(query->ground_truth, query_dir, scenario_.max_dt_s));
+      peer["status"] = "ok";
+    }
+    WriteFileAtomic(peer_file, peer.dump(2) + "\n");
+  }
+  for (const char* k : {"trajectory", "errors_csv"}) {
+    if (peer.contains(k) &&
+        !fs::path(peer[k].get<std::string>()).is_absolute()) {
+      peer[k] = Relative(query_dir / peer[k].get<std::string>());
+    }
+  }
+  (*result)["peer"] = peer;
+  const double frames = result->value("frames", 0.0);
+  if (frames > 0 && result->contains("wall_s")) {
+    (*result)["time_per_frame_ms"] =
+        1000.0 * (*result)["wall_s"].get<double>() / frames;
+  }
+  if (peer.value("status", "") != "ok") return;
+  json ratio = json::object();
+  const double peer_median = peer["position_error_m"].value("median", 0.0);
+  if (peer_median > 0 && result->contains("position_error_m")) {
+    ratio["median"] =
+        (*result)["position_error_m"].value("median", 0.0) / peer_median;
+  }
+  const double peer_time = peer.value("time_per_frame_ms", 0.0);
+  if (peer_time > 0 && result->contains("time_per_frame_ms")) {
+    ratio["time_per_frame"] =
+        (*result)["time_per_frame_ms"].get<double>() / peer_time;
+  }
+  if (peer.value("coverage", 0.0) > 0 && result->contains("coverage")) {
+    ratio["coverage"] =
+        (*result)["coverage"].get<double>() / peer["coverage"].get<double>();
+  }
+  (*result)["peer_ratio"] = ratio;
+}
+
 json Runner::Run() {
   EnsureWritableDirectory(out_);
   std::vector<Prepared> prepared;
@@ -425,6 +756,7 @@ json Runner::Run() {
   for (std::size_t di = 0; di < scenario_.datasets.size(); ++di) {
     const ScenarioDataset& d = scenario_.datasets[di];
     std::vector<std::string> queries = d.queries;
+    if (d.leave_one_out) queries = {kLeaveOneOutQuery};
     if (queries.empty() && prepared[di].contents) {
       for (const Sequence& q : prepared[di].contents->queries) {
         queries.push_back(q.name);
@@ -480,7 +812,7 @@ json Runner::Run() {
         std::make_pair(spec.dataset, CompressionName(spec.compression));
     if (!models.count(key)) {
       models[key] =
-          BuildModel(scenario_.datasets[spec.dataset], p, spec.compression);
+          BuildModels(scenario_.datasets[spec.dataset], p, spec.compression);
     }
     const Model& m = models[key];
     if (!options_.rerun && m.error.empty()) {
@@ -488,12 +820,21 @@ json Runner::Run() {
       if (previous && previous->value("status", "") == "ok" &&
           previous->value("version", 0) == kResultVersion &&
           previous->value("model_hash", "") == m.hash) {
-        runs.push_back(*previous);
+        json reused = *previous;
+        if (scenario_.peer == "none") {
+          reused.erase("peer");
+          reused.erase("peer_ratio");
+        } else if (!reused.contains("peer")) {
+          AddPeer(spec, p, &reused);
+          WriteFileAtomic(result_file, reused.dump(2) + "\n");
+        }
+        runs.push_back(reused);
         continue;
       }
     }
     const double before = elapsed();
     json result = RunOne(spec, p, m);
+    if (result["status"] == "ok") AddPeer(spec, p, &result);
     work_s += elapsed() - before;
     ++worked;
     if (result["status"] == "failed") {

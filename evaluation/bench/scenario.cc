@@ -88,7 +88,8 @@ class Reader {
 
 ScenarioDataset ReadDataset(const Reader& r, const YAML::Node& node, int i) {
   const std::string key = "datasets[" + std::to_string(i) + "]";
-  r.CheckMap(node, key, {"name", "synthetic", "manifest", "queries"});
+  r.CheckMap(node, key,
+             {"name", "synthetic", "manifest", "queries", "leave_one_out"});
   ScenarioDataset d;
   if (!node["name"]) r.Fail(node, key + ".name", "is required");
   d.name = r.As<std::string>(node["name"], key + ".name", "a string");
@@ -131,16 +132,23 @@ ScenarioDataset ReadDataset(const Reader& r, const YAML::Node& node, int i) {
     d.queries =
         r.List<std::string>(node["queries"], key + ".queries", "a query name");
   }
+  r.Optional(node, key, "leave_one_out", "true or false", &d.leave_one_out);
+  if (d.leave_one_out && node["queries"]) {
+    r.Fail(node["leave_one_out"], key + ".leave_one_out",
+           "cannot be combined with 'queries' (its one query is "
+           "leave-one-out)");
+  }
   return d;
 }
 
 Expectation ReadExpectation(const Reader& r, const YAML::Node& node, int i) {
   const std::string key = "expect[" + std::to_string(i) + "]";
-  r.CheckMap(node, key,
-             {"dataset", "query", "median_m", "p68_m", "p90_m", "p95_m",
-              "max_m", "rmse_m", "raw_median_m", "raw_p95_m",
-              "rotation_median_deg", "rotation_p95_deg", "coverage",
-              "within_0_25m", "within_0_5m", "within_1m", "within_5m"});
+  r.CheckMap(
+      node, key,
+      {"dataset", "query", "median_m", "p68_m", "p90_m", "p95_m", "max_m",
+       "rmse_m", "raw_median_m", "raw_p95_m", "rotation_median_deg",
+       "rotation_p95_deg", "coverage", "within_0_25m", "within_0_5m",
+       "within_1m", "within_5m", "peer_median_ratio", "peer_time_ratio"});
   Expectation e;
   e.line = node.Mark().line + 1;
   if (!node["dataset"]) r.Fail(node, key + ".dataset", "is required");
@@ -159,6 +167,10 @@ Expectation ReadExpectation(const Reader& r, const YAML::Node& node, int i) {
   r.Optional(node, key, "raw_p95_m", metres, &e.raw_p95_m);
   r.Optional(node, key, "rotation_median_deg", degrees, &e.rotation_median_deg);
   r.Optional(node, key, "rotation_p95_deg", degrees, &e.rotation_p95_deg);
+  r.Optional(node, key, "peer_median_ratio", "a number (vl / peer)",
+             &e.peer_median_ratio);
+  r.Optional(node, key, "peer_time_ratio", "a number (vl / peer)",
+             &e.peer_time_ratio);
   for (const auto& [name, value] :
        std::vector<std::pair<const char*, std::optional<double>*>>{
            {"coverage", &e.coverage},
@@ -195,6 +207,8 @@ void Scenario::Check() const {
                 "sweep.mode must be offline or realtime");
   }
   CheckOption(max_dt_s >= 0.0, "max_dt_s must be >= 0");
+  CheckOption(peer == "colmap" || peer == "none",
+              "peer must be colmap or none");
   std::set<std::string> names;
   for (const ScenarioDataset& d : datasets) {
     CheckOption(names.insert(d.name).second,
@@ -219,8 +233,9 @@ Scenario ParseScenario(const std::string& text,
                       "line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
     }
   }();
-  r.CheckMap(root, "",
-             {"name", "datasets", "build", "sweep", "expect", "max_dt_s"});
+  r.CheckMap(
+      root, "",
+      {"name", "datasets", "build", "sweep", "expect", "max_dt_s", "peer"});
   Scenario s;
   s.file = std::filesystem::absolute(file);
   if (!root["name"]) r.Fail(root, "name", "is required");
@@ -274,6 +289,11 @@ Scenario ParseScenario(const std::string& text,
     }
   }
   r.Optional(root, "", "max_dt_s", "a number (seconds)", &s.max_dt_s);
+  r.Optional(root, "", "peer", "colmap or none", &s.peer);
+  if (s.peer != "colmap" && s.peer != "none") {
+    r.Fail(root["peer"], "peer",
+           "must be colmap or none, not '" + s.peer + "'");
+  }
   try {
     s.Check();
   } catch (const ConfigError& e) {

@@ -21,6 +21,9 @@ struct ScenarioDataset {
   std::optional<SyntheticDataset> synthetic;  // Either this...
   std::filesystem::path manifest;    // ...or a dataset.yaml (absolute).
   std::vector<std::string> queries;  // Empty = all of the dataset's queries.
+  // Localize each survey image against a model built without it (image sets
+  // such as Strecha), as the one query "leave-one-out"; excludes `queries`.
+  bool leave_one_out = false;
 };
 
 // vl-build settings shared by every model of the scenario.
@@ -57,6 +60,9 @@ struct Expectation {
   // Lower bounds, fractions in [0, 1] of ground-truth frames.
   std::optional<double> coverage;
   std::optional<double> within_0_25m, within_0_5m, within_1m, within_5m;
+  // Against the peer (scenario `peer`), upper bounds on vl / peer ratios of
+  // the median position error and of the time per query frame.
+  std::optional<double> peer_median_ratio, peer_time_ratio;
 };
 
 struct Scenario {
@@ -67,6 +73,9 @@ struct Scenario {
   Sweep sweep;
   std::vector<Expectation> expect;
   double max_dt_s = 0.02;  // Seconds: trajectory association tolerance.
+  // Also localize every query with this peer's own tools ("colmap"), or not
+  // ("none"); leave-one-out datasets are left to vl.
+  std::string peer = "none";
 
   void Check() const;
 };

@@ -162,6 +162,7 @@ class Report {
   void ModelStatistics(const std::vector<json>& runs);
   void Storage(const std::vector<json>& runs);
   void Timing(const std::vector<json>& runs);
+  void Peer(const std::vector<json>& runs);
 
   const json& results_;
   fs::path dir_;
@@ -311,57 +312,75 @@ void Report::ErrorCdfs(const std::string& group,
               "median m",          "p90 m",     "p95 m",
               "baseline median m", "Δ median m"};
   int line = 0;
-  for (const json& run : runs) {
-    for (const auto& [key, kind, object] :
-         {std::tuple{"errors_csv", "filtered", ""},
-          std::tuple{"raw_errors_csv", "raw", "raw"}}) {
-      const auto table = TryCsv(RunFile(run, key));
-      if (!table) continue;
-      const json& stats = *object ? run.value(object, json::object()) : run;
-      const int total = stats.value("gt_frames", table->rows);
-      const auto cdf = ErrorCdf(table->Column("position_m"), total);
-      const fs::path data =
-          assets_ / (name + "_" + std::to_string(line) + ".dat");
-      std::ostringstream out;
-      out << "# position_m fraction_of_gt_frames\n0 0\n";
-      for (const auto& [e, f] : cdf) out << e << ' ' << f << '\n';
-      WriteFileAtomic(data, out.str());
-      const std::string label = run.value("setting", "") + " " + kind;
-      plots << (line ? ", \\\n     " : "plot ") << GpQuote(data.string())
-            << " using 1:2 with steps lw 2 dt " << (*object ? 2 : 1) << " lc "
-            << (line / 2 + 1) << " title " << GpQuote(label);
-      const json* base = BaselineRun(run.value("id", ""));
-      std::optional<double> base_median;
-      if (base) {
-        const json& bs = *object ? base->value(object, json::object()) : *base;
-        base_median = Get(bs, {"position_error_m", "median"});
-        if (base_median) {
-          const fs::path bdata =
-              assets_ / (name + "_" + std::to_string(line) + "_baseline.dat");
-          std::ostringstream bout;
-          bout << "# baseline median, p90, p95\n";
-          for (const auto& [q, k] :
-               {std::pair{0.5, "median"}, std::pair{0.9, "p90"},
-                std::pair{0.95, "p95"}}) {
-            if (const auto v = Get(bs, {"position_error_m", k})) {
-              bout << *v << ' ' << q * bs.value("coverage", 1.0) << '\n';
-            }
+  double smallest = 0.01;  // Metres: the x axis starts at 1 cm or below.
+  // One CDF series; `stats` holds its figures, `dash` tells the kinds apart.
+  const auto series = [&](const json& run, const fs::path& csv,
+                          const json& stats, const std::string& kind,
+                          const json* base_stats, int dash) {
+    const auto table = TryCsv(csv);
+    if (!table) return;
+    const int total = stats.value("gt_frames", table->rows);
+    const auto cdf = ErrorCdf(table->Column("position_m"), total);
+    const fs::path data =
+        assets_ / (name + "_" + std::to_string(line) + ".dat");
+    std::ostringstream out;
+    out << "# position_m fraction_of_gt_frames\n0 0\n";
+    for (const auto& [e, f] : cdf) {
+      out << e << ' ' << f << '\n';
+      if (e > 0) smallest = std::min(smallest, e);
+    }
+    WriteFileAtomic(data, out.str());
+    const std::string label = run.value("setting", "") + " " + kind;
+    // Colour per run, dash per kind (filtered, raw, peer).
+    plots << (line ? ", \\\n     " : "plot ") << GpQuote(data.string())
+          << " using 1:2 with steps lw 2 dt " << dash << " lc "
+          << (line / 3 + 1) << " title " << GpQuote(label);
+    std::optional<double> base_median;
+    if (base_stats) {
+      const json& bs = *base_stats;
+      base_median = Get(bs, {"position_error_m", "median"});
+      if (base_median) {
+        const fs::path bdata =
+            assets_ / (name + "_" + std::to_string(line) + "_baseline.dat");
+        std::ostringstream bout;
+        bout << "# baseline median, p90, p95\n";
+        for (const auto& [q, k] :
+             {std::pair{0.5, "median"}, std::pair{0.9, "p90"},
+              std::pair{0.95, "p95"}}) {
+          if (const auto v = Get(bs, {"position_error_m", k})) {
+            bout << *v << ' ' << q * bs.value("coverage", 1.0) << '\n';
           }
-          WriteFileAtomic(bdata, bout.str());
-          plots << ", \\\n     " << GpQuote(bdata.string())
-                << " using 1:2 with points pt 6 ps 1.5 lc " << (line / 2 + 1)
-                << " title " << GpQuote(label + " baseline");
         }
+        WriteFileAtomic(bdata, bout.str());
+        plots << ", \\\n     " << GpQuote(bdata.string())
+              << " using 1:2 with points pt 6 ps 1.5 lc " << (line / 3 + 1)
+              << " title " << GpQuote(label + " baseline");
       }
-      const std::optional<double> median =
-          Get(stats, {"position_error_m", "median"});
-      t.rows.push_back(
-          {run.value("setting", ""), kind, std::to_string(table->rows),
-           median ? Num(*median) : "–",
-           Num(Get(stats, {"position_error_m", "p90"}).value_or(NAN)),
-           Num(Get(stats, {"position_error_m", "p95"}).value_or(NAN)),
-           base_median ? Num(*base_median) : "–", Delta(median, base_median)});
-      ++line;
+    }
+    const std::optional<double> median =
+        Get(stats, {"position_error_m", "median"});
+    t.rows.push_back(
+        {run.value("setting", ""), kind, std::to_string(table->rows),
+         median ? Num(*median) : "–",
+         Num(Get(stats, {"position_error_m", "p90"}).value_or(NAN)),
+         Num(Get(stats, {"position_error_m", "p95"}).value_or(NAN)),
+         base_median ? Num(*base_median) : "–", Delta(median, base_median)});
+    ++line;
+  };
+  for (const json& run : runs) {
+    const json* base = BaselineRun(run.value("id", ""));
+    series(run, RunFile(run, "errors_csv"), run, "filtered", base, 1);
+    const json raw = run.value("raw", json::object());
+    const json base_raw = base ? base->value("raw", json::object()) : json();
+    series(run, RunFile(run, "raw_errors_csv"), raw, "raw",
+           base ? &base_raw : nullptr, 2);
+    if (run.contains("peer") && run["peer"].is_object()) {
+      const json& peer = run["peer"];
+      const json base_peer =
+          base ? base->value("peer", json::object()) : json();
+      series(run, RunFile(peer, "errors_csv"), peer,
+             peer.value("peer", std::string("peer")),
+             base && base->contains("peer") ? &base_peer : nullptr, 4);
     }
   }
   if (line == 0) {
@@ -372,9 +391,9 @@ void Report::ErrorCdfs(const std::string& group,
        "set title " + GpQuote("Position error CDF: " + group) +
            " noenhanced\nset xlabel 'position error (m)'\n"
            "set ylabel 'fraction of ground-truth frames'\nset key bottom "
-           "right noenhanced\nset logscale x\nset xrange [0.01:*]\n"
-           "set yrange [0:1]\nset grid\n" +
-           plots.str() + "\n");
+           "right noenhanced\nset logscale x\nset xrange [" +
+           Num(std::pow(10.0, std::floor(std::log10(smallest))), 6) +
+           ":*]\nset yrange [0:1]\nset grid\n" + plots.str() + "\n");
   AddTable(name, t);
 }
 
@@ -651,6 +670,44 @@ void Report::Storage(const std::vector<json>& runs) {
   AddTable("storage", t);
 }
 
+void Report::Peer(const std::vector<json>& runs) {
+  Table t;
+  t.header = {"run",           "peer",        "vl median m",   "peer median m",
+              "median ratio",  "vl p95 m",    "peer p95 m",    "vl coverage",
+              "peer coverage", "vl ms/frame", "peer ms/frame", "time ratio",
+              "peer status"};
+  for (const json& run : runs) {
+    if (!run.contains("peer") || !run["peer"].is_object()) continue;
+    const json& peer = run["peer"];
+    const auto s = [](std::optional<double> v, int digits = 3) {
+      return v ? Num(*v, digits) : "–";
+    };
+    std::string status = peer.value("status", "");
+    if (status != "ok") status += ": " + peer.value("error", "");
+    t.rows.push_back(
+        {run.value("id", ""), peer.value("peer", ""),
+         s(Get(run, {"position_error_m", "median"})),
+         s(Get(peer, {"position_error_m", "median"})),
+         s(Get(run, {"peer_ratio", "median"}), 2),
+         s(Get(run, {"position_error_m", "p95"})),
+         s(Get(peer, {"position_error_m", "p95"})), s(Get(run, {"coverage"})),
+         s(Get(peer, {"coverage"})), s(Get(run, {"time_per_frame_ms"}), 1),
+         s(Get(peer, {"time_per_frame_ms"}), 1),
+         s(Get(run, {"peer_ratio", "time_per_frame"}), 3), status});
+  }
+  if (t.rows.empty()) return;
+  Heading("Peer baseline");
+  Paragraph(
+      "The same queries localized by the peer's own tools on the same survey "
+      "frames (COLMAP: feature_extractor, sequential or exhaustive matcher "
+      "and mapper for the survey; feature_extractor, matches_importer and "
+      "image_registrator for the queries), aligned to the survey ground "
+      "truth the same way. Time per query frame is wall clock of the whole "
+      "query step (vl: the vl-localize process; COLMAP: extraction, "
+      "matching and registration), mapping excluded. Ratios are vl / peer.");
+  AddTable("peer", t);
+}
+
 void Report::Timing(const std::vector<json>& runs) {
   Heading("Timing per core budget");
   Paragraph(
@@ -769,6 +826,7 @@ ReportOutput Report::Write() {
                        std::to_string(baseline_runs_.size()) + " runs)") +
             ".");
   Summary(runs);
+  Peer(runs);
   std::map<std::string, std::vector<json>> groups;
   std::vector<std::string> order;
   for (const json& run : runs) {
