@@ -173,12 +173,16 @@ void MergeFoldOutputs(const std::vector<fs::path>& fold_dirs,
       if (std::getline(in, line)) {
         if (csv_header.empty()) csv_header = line;
         if (line == csv_header) {
+          // vl-localize numbers frames per run; renumber them across folds.
+          const bool numbered = csv_header.rfind("frame,", 0) == 0;
           while (std::getline(in, line)) {
             if (line.empty()) continue;
             const auto comma = line.find(',');
-            csv_rows += std::to_string(csv_row++) +
-                        (comma == std::string::npos ? "" : line.substr(comma)) +
-                        "\n";
+            if (numbered && comma != std::string::npos) {
+              line = std::to_string(csv_row) + line.substr(comma);
+            }
+            ++csv_row;
+            csv_rows += line + "\n";
           }
         } else {
           spdlog::warn("{}: columns differ from the first fold's; skipped",

@@ -70,6 +70,40 @@ TEST(ScenarioTest, DefaultsAreDocumentedValues) {
   EXPECT_TRUE(s.datasets[0].queries.empty());
   EXPECT_EQ(s.datasets[0].manifest, "/tmp/scenarios/data/dataset.yaml");
   EXPECT_DOUBLE_EQ(s.max_dt_s, 0.02);
+  EXPECT_FALSE(s.datasets[0].leave_one_out);
+  EXPECT_EQ(s.peer, "none");
+}
+
+TEST(ScenarioTest, LeaveOneOutAndPeerKeys) {
+  const Scenario s = ParseScenario(
+      "name: x\ndatasets:\n  - name: d\n    manifest: a.yaml\n"
+      "    leave_one_out: true\npeer: colmap\nexpect:\n"
+      "  - {dataset: d, peer_median_ratio: 1.2, peer_time_ratio: 0.1}\n",
+      kFile);
+  EXPECT_TRUE(s.datasets[0].leave_one_out);
+  EXPECT_EQ(s.peer, "colmap");
+  EXPECT_DOUBLE_EQ(*s.expect[0].peer_median_ratio, 1.2);
+  EXPECT_DOUBLE_EQ(*s.expect[0].peer_time_ratio, 0.1);
+  const std::string base =
+      "name: x\ndatasets:\n  - name: d\n    manifest: a.yaml\n";
+  const std::string flag = ErrorOf(base + "    leave_one_out: often\n");
+  EXPECT_NE(flag.find("line 5"), std::string::npos) << flag;
+  EXPECT_NE(flag.find("datasets[0].leave_one_out"), std::string::npos) << flag;
+  EXPECT_NE(flag.find("true or false"), std::string::npos) << flag;
+  const std::string both =
+      ErrorOf(base + "    queries: [q]\n    leave_one_out: true\n");
+  EXPECT_NE(both.find("line 6"), std::string::npos) << both;
+  EXPECT_NE(both.find("cannot be combined with 'queries'"), std::string::npos)
+      << both;
+  const std::string peer = ErrorOf(base + "peer: orb-slam\n");
+  EXPECT_NE(peer.find("line 5"), std::string::npos) << peer;
+  EXPECT_NE(peer.find("'peer'"), std::string::npos) << peer;
+  EXPECT_NE(peer.find("orb-slam"), std::string::npos) << peer;
+  const std::string ratio =
+      ErrorOf(base + "expect:\n  - {dataset: d, peer_time_ratio: fast}\n");
+  EXPECT_NE(ratio.find("line 6"), std::string::npos) << ratio;
+  EXPECT_NE(ratio.find("expect[0].peer_time_ratio"), std::string::npos)
+      << ratio;
 }
 
 TEST(ScenarioTest, UnknownKeyNamesKeyAndLine) {
