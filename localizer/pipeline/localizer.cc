@@ -98,16 +98,16 @@ void Localizer::WaitForMatchingJobs(int count) const {
   }
 }
 
-Localizer::MatchJob Localizer::Match(int frame_index,
-                                     const Image& image) const {
+Localizer::MatchJob Localizer::Match(int frame_index, const Image& image,
+                                     ThreadPool* pool) const {
   MatchJob job;
   job.frame_index = frame_index;
   auto start = std::chrono::steady_clock::now();
-  const FrameFeatures features = ExtractSift(image, options_.sift, pool_);
+  const FrameFeatures features = ExtractSift(image, options_.sift, pool);
   job.extract_ms = MsSince(start);
   start = std::chrono::steady_clock::now();
   const std::vector<Match2D3D> matches =
-      index_->Match(features.descriptors, options_.match_ratio, pool_);
+      index_->Match(features.descriptors, options_.match_ratio, pool);
   job.match_ms = MsSince(start);
   job.points.reserve(matches.size());
   for (const Match2D3D& m : matches) {
@@ -145,8 +145,8 @@ void Localizer::Merge(std::vector<TrackedPoint> points) {
   set_ = std::move(merged);
 }
 
-int Localizer::Join(MatchJob job, const Image& current, int current_index,
-                    double* track_ms) {
+int Localizer::Join(MatchJob job, const TrackingFrame& current,
+                    int current_index, double* track_ms) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<TrackedPoint> points = std::move(job.points);
   if (job.frame_index != current_index) {
@@ -162,11 +162,11 @@ int Localizer::Join(MatchJob job, const Image& current, int current_index,
     for (auto next = std::next(it); next != buffer_.end() && !points.empty();
          ++next) {
       points =
-          TrackPoints(it->image, next->image, points, options_.tracker).points;
+          TrackPoints(it->frame, next->frame, points, options_.tracker).points;
       it = next;
     }
     if (!points.empty()) {
-      points = TrackPoints(it->image, current, points, options_.tracker).points;
+      points = TrackPoints(it->frame, current, points, options_.tracker).points;
     }
   }
   *track_ms += MsSince(start);
@@ -194,12 +194,13 @@ FrameResult Localizer::Process(const Frame& frame) {
     filter_.Reset();
   }
 
-  // Track the set onto this frame.
+  // Track the set onto this frame (its pyramid is built once, here, and
+  // serves as the previous frame next time).
   auto start = std::chrono::steady_clock::now();
+  const TrackingFrame current(frame.image, options_.tracker);
   if (have_previous_ && !set_.empty()) {
-    set_ =
-        TrackPoints(buffer_.back().image, frame.image, set_, options_.tracker)
-            .points;
+    set_ = TrackPoints(buffer_.back().frame, current, set_, options_.tracker)
+               .points;
   }
   result.ms.track = MsSince(start);
 
@@ -213,12 +214,13 @@ FrameResult Localizer::Process(const Frame& frame) {
       result.ms.match = job.match_ms;
       result.matched_frame = job.frame_index;
       result.matched =
-          Join(std::move(job), frame.image, frame.index, &result.ms.track);
+          Join(std::move(job), current, frame.index, &result.ms.track);
     }
     if (!in_flight_) {
       // The worker sees only the frames it can keep up with.
-      auto job = [this, index = frame.index, image = frame.image] {
-        MatchJob done = Match(index, image);
+      ThreadPool* match_pool = options_.async_match_parallel ? pool_ : nullptr;
+      auto job = [this, index = frame.index, image = frame.image, match_pool] {
+        MatchJob done = Match(index, image, match_pool);
         ++jobs_done_;
         jobs_done_.notify_all();
         return done;
@@ -228,12 +230,12 @@ FrameResult Localizer::Process(const Frame& frame) {
     }
   } else if (options_.stills || frame.index % options_.match_every == 0 ||
              static_cast<int>(set_.size()) < options_.rematch_below) {
-    MatchJob job = Match(frame.index, frame.image);
+    MatchJob job = Match(frame.index, frame.image, pool_);
     result.ms.extract = job.extract_ms;
     result.ms.match = job.match_ms;
     result.matched_frame = frame.index;
     result.matched =
-        Join(std::move(job), frame.image, frame.index, &result.ms.track);
+        Join(std::move(job), current, frame.index, &result.ms.track);
   }
   result.tracked = static_cast<int>(set_.size());
 
@@ -346,7 +348,7 @@ FrameResult Localizer::Process(const Frame& frame) {
     }
   }
 
-  buffer_.push_back({frame.index, frame.image});
+  buffer_.push_back({frame.index, current});
   // Only late (asynchronous) matches need older frames.
   const int keep = options_.asynchronous ? options_.buffer_frames : 1;
   while (static_cast<int>(buffer_.size()) > keep) buffer_.pop_front();

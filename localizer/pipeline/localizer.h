@@ -34,6 +34,10 @@ struct LocalizerOptions {
   // mode; in asynchronous mode the worker matches whenever it is idle).
   int rematch_below = 40;
   bool asynchronous = false;  // Match on a pool worker; results join late.
+  // Whether asynchronous matching also splits its SIFT tiles and searches
+  // over the pool. Off: it keeps to its one worker, leaving the other cores to
+  // tracking and the pose (on 2 cores, splitting starved them).
+  bool async_match_parallel = false;
   int buffer_frames = 30;  // Recent frames kept to carry late matches forward.
   int max_tracked = 600;   // Tracking set cap (best descriptor distance kept).
   // Stills (intermittent queries): every frame matched on its own, no tracking
@@ -115,13 +119,13 @@ class Localizer {
   };
   struct Buffered {
     int index = 0;
-    Image image;
+    TrackingFrame frame;
   };
 
-  MatchJob Match(int frame_index, const Image& image) const;
+  MatchJob Match(int frame_index, const Image& image, ThreadPool* pool) const;
   // Carries a job's points forward through the buffer to `current` and
   // merges them into the set; returns how many joined.
-  int Join(MatchJob job, const Image& current, int current_index,
+  int Join(MatchJob job, const TrackingFrame& current, int current_index,
            double* track_ms);
   void Merge(std::vector<TrackedPoint> points);
 

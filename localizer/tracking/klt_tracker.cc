@@ -41,17 +41,43 @@ bool Inside(const cv::Point2f& p, const cv::Size& size, double border) {
 
 }  // namespace
 
-TrackResult TrackPoints(const Image& previous, const Image& next,
+struct TrackingFrame::Impl {
+  cv::Size size;
+  int levels = 0;                // Pyramid levels above the base image.
+  std::vector<cv::Mat> pyramid;  // cv::buildOpticalFlowPyramid's layout.
+};
+
+TrackingFrame::TrackingFrame(const Image& image,
+                             const TrackerOptions& options) {
+  options.Check();
+  auto impl = std::make_shared<Impl>();
+  const cv::Mat grey = Grey(image);
+  impl->size = grey.size();
+  // Not reusing the input: the pyramid owns its pixels, whoever owns the
+  // image's.
+  impl->levels = cv::buildOpticalFlowPyramid(
+      grey, impl->pyramid, cv::Size(options.window_px, options.window_px),
+      options.pyramid_levels, /*withDerivatives=*/true, cv::BORDER_REFLECT_101,
+      cv::BORDER_CONSTANT, /*tryReuseInputImage=*/false);
+  impl_ = std::move(impl);
+}
+
+int TrackingFrame::width() const { return impl_ ? impl_->size.width : 0; }
+int TrackingFrame::height() const { return impl_ ? impl_->size.height : 0; }
+
+TrackResult TrackPoints(const TrackingFrame& previous,
+                        const TrackingFrame& next,
                         const std::vector<TrackedPoint>& points,
                         const TrackerOptions& options) {
   options.Check();
   TrackResult result;
   if (points.empty()) return result;
+  CheckOption(!previous.empty() && !next.empty(),
+              "TrackPoints: empty tracking frame");
   CheckOption(
       previous.width() == next.width() && previous.height() == next.height(),
       "TrackPoints: images differ in size");
-  const cv::Mat a = Grey(previous);
-  const cv::Mat b = Grey(next);
+  const cv::Size size = next.impl().size;
 
   std::vector<cv::Point2f> start;
   start.reserve(points.size());
@@ -63,12 +89,9 @@ TrackResult TrackPoints(const Image& previous, const Image& next,
   const cv::TermCriteria criteria(
       cv::TermCriteria::COUNT | cv::TermCriteria::EPS, options.max_iterations,
       options.epsilon);
-  // Pyramids are built once and shared by the forward and backward passes.
-  std::vector<cv::Mat> pyramid_a, pyramid_b;
-  const int levels = std::min(
-      cv::buildOpticalFlowPyramid(a, pyramid_a, window, options.pyramid_levels),
-      cv::buildOpticalFlowPyramid(b, pyramid_b, window,
-                                  options.pyramid_levels));
+  const std::vector<cv::Mat>& pyramid_a = previous.impl().pyramid;
+  const std::vector<cv::Mat>& pyramid_b = next.impl().pyramid;
+  const int levels = std::min(previous.impl().levels, next.impl().levels);
 
   std::vector<cv::Point2f> forward, backward;
   std::vector<uchar> status_f, status_b;
@@ -86,8 +109,8 @@ TrackResult TrackPoints(const Image& previous, const Image& next,
     const cv::Point2f d = backward[i] - start[i];
     const bool ok = status_f[i] && status_b[i] && std::isfinite(forward[i].x) &&
                     std::isfinite(forward[i].y) && d.dot(d) <= fb2 &&
-                    Inside(forward[i], b.size(), options.border_px) &&
-                    Inside(start[i], a.size(), 0.0);
+                    Inside(forward[i], size, options.border_px) &&
+                    Inside(start[i], size, 0.0);
     if (!ok) {
       ++result.lost;
       continue;
@@ -97,6 +120,18 @@ TrackResult TrackPoints(const Image& previous, const Image& next,
     result.points.push_back(moved);
   }
   return result;
+}
+
+TrackResult TrackPoints(const Image& previous, const Image& next,
+                        const std::vector<TrackedPoint>& points,
+                        const TrackerOptions& options) {
+  options.Check();
+  if (points.empty()) return {};
+  CheckOption(
+      previous.width() == next.width() && previous.height() == next.height(),
+      "TrackPoints: images differ in size");
+  return TrackPoints(TrackingFrame(previous, options),
+                     TrackingFrame(next, options), points, options);
 }
 
 }  // namespace vl

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -36,10 +37,36 @@ struct TrackResult {
   int lost = 0;                      // Points that failed and left the set.
 };
 
+// A frame prepared for tracking: its grey image pyramid, built once and used
+// as the `next` frame of one track and the `previous` frame of the following
+// ones (a video's frames are each built once instead of twice per track).
+// Copies share the pyramid, which is immutable: safe to read from threads.
+class TrackingFrame {
+ public:
+  TrackingFrame() = default;
+  // Grey or BGR; the pyramid follows options' window and levels.
+  TrackingFrame(const Image& image, const TrackerOptions& options);
+
+  bool empty() const { return impl_ == nullptr; }
+  int width() const;
+  int height() const;
+
+  struct Impl;  // OpenCV's pyramid, kept out of this header.
+  const Impl& impl() const { return *impl_; }
+
+ private:
+  std::shared_ptr<const Impl> impl_;
+};
+
 // Tracks `points` from `previous` to `next` with pyramidal Lucas-Kanade and a
 // forward-backward check: a point whose backward track returns farther than
 // forward_backward_px from its start, or that leaves the image, is dropped.
-// Both images must have the same size (grey or BGR).
+// Both frames must have the same size and be built with the same options.
+TrackResult TrackPoints(const TrackingFrame& previous,
+                        const TrackingFrame& next,
+                        const std::vector<TrackedPoint>& points,
+                        const TrackerOptions& options);
+// The same from images (grey or BGR), building both pyramids.
 TrackResult TrackPoints(const Image& previous, const Image& next,
                         const std::vector<TrackedPoint>& points,
                         const TrackerOptions& options);

@@ -15,6 +15,7 @@
 #include "localizer/base/thread_pool.h"
 #include "localizer/base/tool_main.h"
 #include "localizer/dataset/manifest.h"
+#include "localizer/features/sift.h"
 #include "localizer/geometry/camera.h"
 #include "localizer/geometry/tum.h"
 #include "localizer/model/model.h"
@@ -152,6 +153,10 @@ int main(int argc, char** argv) {
     }
 
     vl::ThreadPool pool(vl::ResolveThreadCount(threads));
+    // Parallelism comes from vl's pool (SIFT tiles, index queries) and the
+    // real-time split (matching worker beside tracking); OpenCV's own threads
+    // on top would only oversubscribe the cores, ignoring --threads.
+    vl::SetOpenCvThreads(1);
     vl::Localizer localizer(model, camera, options, &pool);
     std::optional<vl::OverlayWriter> overlay_writer;
     if (!overlay.empty())

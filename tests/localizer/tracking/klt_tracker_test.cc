@@ -51,6 +51,37 @@ TEST(TrackPoints, FollowsSubPixelShift) {
   }
 }
 
+// A frame's pyramid serves as next frame, then as previous frame, and
+// outlives the image it was built from.
+TEST(TrackingFrame, ReusedPyramidTracksLikeImages) {
+  const cv::Mat a = testing::TexturedImage(320, 240, 3);
+  const cv::Mat b = testing::Shifted(a, 2.0, 1.0);
+  const cv::Mat c = testing::Shifted(a, 4.0, 2.0);
+  const std::vector<TrackedPoint> points = Grid(320, 240, 20);
+  TrackingFrame fa, fb, fc;
+  {
+    Image ia = ToImage(a).Clone(), ib = ToImage(b).Clone();
+    fa = TrackingFrame(ia, {});
+    fb = TrackingFrame(ib, {});
+    fc = TrackingFrame(ToImage(c), {});
+  }  // The images are gone; the pyramids own their pixels.
+  EXPECT_EQ(fb.width(), 320);
+  EXPECT_EQ(fb.height(), 240);
+  const TrackResult ab = TrackPoints(fa, fb, points, {});
+  const TrackResult bc = TrackPoints(fb, fc, ab.points, {});
+  const TrackResult by_images =
+      TrackPoints(ToImage(b), ToImage(c), ab.points, {});
+  ASSERT_GT(bc.points.size(), points.size() * 8 / 10);
+  ASSERT_EQ(bc.points.size(), by_images.points.size());
+  for (std::size_t i = 0; i < bc.points.size(); ++i) {
+    EXPECT_EQ(bc.points[i].xy, by_images.points[i].xy);
+    const TrackedPoint& start = points[bc.points[i].point_id];
+    EXPECT_NEAR(bc.points[i].xy.x(), start.xy.x() + 4.0, 0.2);
+    EXPECT_NEAR(bc.points[i].xy.y(), start.xy.y() + 2.0, 0.2);
+  }
+  EXPECT_THROW(TrackPoints(TrackingFrame(), fb, points, {}), ConfigError);
+}
+
 TEST(TrackPoints, FollowsRotationAndScale) {
   const cv::Mat a = testing::TexturedImage(320, 240, 2);
   const cv::Point2f centre(160, 120);
