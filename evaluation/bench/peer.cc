@@ -28,7 +28,15 @@ constexpr char kSurveyFolder[] = "survey";
 double RunColmap(const PeerOptions& options, std::vector<std::string> args,
                  const fs::path& log, std::string* error) {
   ProcessOptions po;
-  po.argv = {options.colmap};
+  // RunProcess executes a path; a bare name is looked up on PATH.
+  const fs::path program = options.colmap.find('/') == std::string::npos
+                               ? FindTool(options.colmap, "")
+                               : fs::path(options.colmap);
+  if (program.empty()) {
+    if (error->empty()) *error = options.colmap + " not found on PATH";
+    return 0.0;
+  }
+  po.argv = {program.string()};
   po.argv.insert(po.argv.end(), args.begin(), args.end());
   po.log_file = log;
   const ProcessResult r = RunProcess(po);
@@ -246,7 +254,8 @@ PeerMap BuildPeerMap(const DatasetManifest& dataset, const fs::path& dir,
   options.Check();
   if (const fs::path done = dir / "map.json"; fs::exists(done)) {
     try {
-      return MapFromJson(json::parse(ReadFile(done)), dir);
+      PeerMap cached = MapFromJson(json::parse(ReadFile(done)), dir);
+      if (cached.ok) return cached;
     } catch (const std::exception& e) {
       spdlog::warn("remapping {}: {}", done.string(), e.what());
     }

@@ -60,8 +60,9 @@ struct PeerQueryResult {
   }
 };
 
-// Maps the survey with COLMAP into `dir` (reused when dir/map.json exists
-// from the same inputs). Failures are statuses with the reason and log.
+// Maps the survey with COLMAP into `dir` (reused when dir/map.json records a
+// successful map; the caller keys dir by the inputs). Failures are statuses
+// with the reason and log.
 PeerMap BuildPeerMap(const DatasetManifest& dataset,
                      const std::filesystem::path& dir,
                      const PeerOptions& options);

@@ -690,33 +690,42 @@ void Runner::AddPeer(const RunSpec& spec, const Prepared& p, json* result) {
   } else {
     spdlog::info("COLMAP peer: mapping {} and registering {}", d.name,
                  spec.query);
-    const PeerMap map = BuildPeerMap(*p.contents, map_dir, options);
-    const PeerQueryResult q =
-        LocalizePeerQuery(*p.contents, *query, map, query_dir, options);
-    peer = {{"peer", "colmap"},
-            {"survey_images", map.survey_images},
-            {"survey_registered", map.registered},
-            {"map_s", map.extract_s + map.match_s + map.mapper_s},
-            {"alignment_rms_m", map.alignment_rms_m},
-            {"frames", q.frames},
-            {"frames_with_pose", q.registered},
-            {"query_s",
-             {{"extract", q.extract_s},
-              {"match", q.match_s},
-              {"register", q.register_s}}},
-            {"time_per_frame_ms", q.ms_per_frame()}};
-    if (!q.ok) {
-      peer["status"] = "failed";
-      peer["error"] = q.error;
-    } else {
-      WriteTum(query_dir / "trajectory.txt", q.trajectory,
-               "COLMAP image_registrator, aligned to the survey ground "
-               "truth: world_from_cam");
-      peer.update(
-          EvaluateRun(query->ground_truth, query_dir, scenario_.max_dt_s));
-      peer["status"] = "ok";
+    try {
+      const PeerMap map = BuildPeerMap(*p.contents, map_dir, options);
+      const PeerQueryResult q =
+          LocalizePeerQuery(*p.contents, *query, map, query_dir, options);
+      peer = {{"peer", "colmap"},
+              {"survey_images", map.survey_images},
+              {"survey_registered", map.registered},
+              {"map_s", map.extract_s + map.match_s + map.mapper_s},
+              {"alignment_rms_m", map.alignment_rms_m},
+              {"frames", q.frames},
+              {"frames_with_pose", q.registered},
+              {"query_s",
+               {{"extract", q.extract_s},
+                {"match", q.match_s},
+                {"register", q.register_s}}},
+              {"time_per_frame_ms", q.ms_per_frame()}};
+      if (!q.ok) {
+        peer["status"] = "failed";
+        peer["error"] = q.error;
+      } else {
+        WriteTum(query_dir / "trajectory.txt", q.trajectory,
+                 "COLMAP image_registrator, aligned to the survey ground "
+                 "truth: world_from_cam");
+        peer.update(
+            EvaluateRun(query->ground_truth, query_dir, scenario_.max_dt_s));
+        peer["status"] = "ok";
+        // Only successes are kept: a failure is retried on the next run.
+        WriteFileAtomic(peer_file, peer.dump(2) + "\n");
+      }
+    } catch (const Error& e) {
+      peer = {{"peer", "colmap"}, {"status", "failed"}, {"error", e.what()}};
     }
-    WriteFileAtomic(peer_file, peer.dump(2) + "\n");
+    if (peer["status"] != "ok") {
+      spdlog::warn("COLMAP peer for {} failed: {}", spec.id,
+                   peer["error"].get<std::string>());
+    }
   }
   for (const char* k : {"trajectory", "errors_csv"}) {
     if (peer.contains(k) &&

@@ -53,6 +53,30 @@ TEST_F(ReportTest, WritesSelfContainedHtmlAndMarkdown) {
   EXPECT_TRUE(fs::exists(dir_ / "out" / "report" / "storage.csv"));
 }
 
+TEST_F(ReportTest, PeerColumnsAndCdfSeriesBesideVl) {
+  for (auto& run : results_["runs"]) {
+    run["time_per_frame_ms"] = 12.5;
+    run["peer"] = {{"peer", "colmap"},
+                   {"status", "ok"},
+                   {"position_error_m", {{"median", 0.375}, {"p95", 0.5}}},
+                   {"coverage", 0.625},
+                   {"time_per_frame_ms", 1250.0},
+                   {"errors_csv", run["errors_csv"]}};
+    run["peer_ratio"] = {{"median", 0.5}, {"time_per_frame", 0.01}};
+  }
+  const ReportOutput out = Render();
+  const std::string md = ReadFile(out.md);
+  EXPECT_NE(md.find("## Peer baseline"), std::string::npos);
+  EXPECT_NE(md.find("| peer median m |"), std::string::npos);
+  EXPECT_NE(md.find("| 0.375 |"), std::string::npos);
+  EXPECT_NE(md.find("| 1250.0 |"), std::string::npos);
+  EXPECT_NE(md.find("| 0.010 |"), std::string::npos);
+  // Each CDF has a COLMAP series per run beside filtered and raw.
+  const std::string cdf = ReadFile(dir_ / "out" / "report" / "cdf_0.csv");
+  EXPECT_EQ(Count(cdf, ",colmap,"), Count(cdf, ",filtered,")) << cdf;
+  EXPECT_GT(Count(cdf, ",colmap,"), 0) << cdf;
+}
+
 TEST_F(ReportTest, BaselineOfAnotherScenarioIsNotCompared) {
   nlohmann::json other = nlohmann::json::parse(ReadFile(baseline_));
   other["scenario"] = "outdoor";
