@@ -1,19 +1,61 @@
-# Outdoor: the synthetic street, all three query kinds, the compression
-# settings of issue 6 and both core budgets, offline and real-time.
+# Outdoor: the synthetic street, all three query kinds (same-day,
+# different-day, marks), the compression settings of issue 6, both core
+# budgets, offline and real-time.
 #   vl-bench scenarios/outdoor.yaml --out out/bench/outdoor
+#
+# Size: vl-synth's quick preset (640x360, 10 fps) on a 30 m street. The
+# full-size street (60 m, 1280x720, 30 fps) takes over 30 minutes to render
+# its survey alone on the 2-core machine and every localize run is then ~1200
+# frames of 1280x720, so its 36-run sweep would take hours: not a daily
+# command. This keeps the street, the query kinds and the full sweep, and
+# cuts pixels and frames. With 10 fps video, frame_step 4 and window 100
+# select and match about as densely in metres as frame_step 10 / window 300
+# at 30 fps; min_frames 5 of ~45 selected frames plays the role of 10 of ~120.
 name: outdoor
 datasets:
   - name: street
-    synthetic: {world: street, seed: 1}
+    synthetic: {world: street, seed: 1, quick: true, length_m: 30}
     queries: [same-day, different-day, marks]
-build: {frame_step: 10, window: 300, align: survey-gt}
+build: {frame_step: 4, window: 100, align: survey-gt}
 sweep:
   compression:
     - {min_frames: 0, descriptors: all}
-    - {min_frames: 10, descriptors: all}
-    - {min_frames: 10, descriptors: mean}
+    - {min_frames: 5, descriptors: all}
+    - {min_frames: 5, descriptors: mean}
   cores: [2, 1]
   mode: [offline, realtime]
-# The sub-metre target on the same-day query.
+# Thresholds from the measured run in reports/baseline/outdoor/results.json
+# (2026-12-13, 2 shared cores with other builds running, 1390 s end to end
+# including generation and the three models); min..max over the six
+# compression x core settings, offline / realtime:
+#   same-day (207 frames):      median 0.020..0.043 / 0.031..0.066 m,
+#     p95 0.054..0.208 / 0.153..0.208 m, max 0.10..1.20 / 0.52..1.96 m,
+#     raw median 0.016..0.039 / 0.030..0.065 m, raw p95 0.065..0.221 /
+#     0.165..0.195 m, rotation median 0.23..0.26 / 0.19..0.30 deg,
+#     coverage 1.00 / 0.62..0.86
+#   different-day (171 frames): median 0.064..0.190 / 0.084..0.220 m,
+#     p95 0.40..0.75 / 0.19..0.85 m, max 0.60..2.02 / 0.38..2.28 m,
+#     raw median 0.054..0.185 / 0.083..0.209 m, raw p95 0.30..0.57 /
+#     0.26..0.62 m, rotation median 0.29..0.63 / 0.31..0.70 deg,
+#     coverage 1.00 / 0.68..0.88
+#   marks (19 stills):          offline median 0.008..0.012 m, p95
+#     0.015..0.026 m, max 0.02..0.05 m, rotation 0.07 deg, coverage 1.00
+# Bounds are about 2x the worst run, capped at issue 6's targets (same-day
+# median <= 0.15 m, different-day <= 0.30 m, >= 95% of frames with a pose, no
+# filtered error above 5 m). Two known shortfalls make this scenario exit 3
+# today, on purpose (the targets are not loosened to hide them):
+#   - realtime runs keep up with only 62-88% of the 10 fps frames
+#     (6-9 poses/s on the loaded machine), under the 0.95 coverage target;
+#   - vl-localize --realtime on the marks stills localizes none of them and
+#     exits 1 ("no frame ... localized", 62 s for 19 stills), so those six
+#     runs fail; offline, every still gets a pose.
+# An expectation cannot yet be limited to one mode (no `mode:` key).
 expect:
-  - {dataset: street, query: same-day, median_m: 0.5, coverage: 0.9}
+  - {dataset: street, query: same-day, median_m: 0.12, p95_m: 0.45,
+     max_m: 4.0, raw_median_m: 0.12, raw_p95_m: 0.45,
+     rotation_median_deg: 0.6, coverage: 0.95}
+  - {dataset: street, query: different-day, median_m: 0.3, p95_m: 1.5,
+     max_m: 5.0, raw_median_m: 0.4, raw_p95_m: 1.2, rotation_median_deg: 1.4,
+     coverage: 0.95}
+  - {dataset: street, query: marks, median_m: 0.04, p95_m: 0.08, max_m: 0.15,
+     rotation_median_deg: 0.2, coverage: 0.95}
