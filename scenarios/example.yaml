@@ -1,5 +1,8 @@
 # An example vl-bench scenario, every key shown. Run it with
 #   vl-bench scenarios/example.yaml --out out/bench/example
+# The report compares every figure with a baseline: --baseline FILE, else
+# reports/baseline/results.json if it is of this scenario (ci's), else
+# reports/baseline/<name>/results.json (indoor/, outdoor/).
 # Unknown keys and wrong types are errors naming the key and its line.
 
 # Names the scenario in results and reports (one word). Required.
