@@ -54,6 +54,27 @@ TEST(GateTest, ShortfallNamesRunFigureAndAmount) {
   EXPECT_NE(failures[1].Describe().find(">= 0.8"), std::string::npos);
 }
 
+TEST(GateTest, PeerRatiosAreGated) {
+  json results = Results();
+  results["runs"][0]["peer_ratio"] = {{"median", 1.1}, {"time_per_frame", 0.2}};
+  const auto failures = CheckExpectations(
+      WithExpectation("  - {dataset: street, query: same-day, "
+                      "peer_median_ratio: 1.2, peer_time_ratio: 0.1}\n"),
+      results);
+  ASSERT_EQ(failures.size(), 1u);
+  EXPECT_EQ(failures[0].figure, "peer_time_ratio");
+  EXPECT_DOUBLE_EQ(failures[0].achieved, 0.2);
+  // A run without a peer has no ratio to meet.
+  const auto missing =
+      CheckExpectations(WithExpectation("  - {dataset: street, query: marks, "
+                                        "peer_median_ratio: 1.2}\n"),
+                        results);
+  ASSERT_EQ(missing.size(), 1u);
+  EXPECT_NE(missing[0].Describe().find("no figure peer_median_ratio"),
+            std::string::npos)
+      << missing[0].Describe();
+}
+
 TEST(GateTest, RawFiguresAreGated) {
   EXPECT_TRUE(CheckExpectations(
                   WithExpectation("  - {dataset: street, query: same-day, "
