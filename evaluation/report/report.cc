@@ -510,7 +510,8 @@ void Report::ModelStatistics(const std::vector<json>& runs) {
     for (const auto& [setting, b] : by_setting) {
       const auto& [mf, descriptor_mode] = setting;
       const auto points = Get(b, {"points"});
-      // Both descriptor modes keep the same points.
+      // One point per threshold: the descriptor modes are separate builds
+      // of about the same points.
       if (plotted.insert(mf).second) {
         out << mf << ' ' << points.value_or(NAN) << '\n';
       }
