@@ -107,12 +107,13 @@ case "$cmd" in
       -print_final_stats=1 -artifact_prefix=build/fuzz/artifacts/ "$corpus"
     ;;
   tsan)
-    # The tests that run threads: thread pool and queues, the model index
-    # queried from the pool, the tracker, the pipeline in both modes.
-    # TSAN_TESTS=(base_test model_test tracking_test pipeline_realtime_test
-    # pipeline_test): build and run only these. Cold ccache, 2 cores:
-    # TSAN_TIMING_PLACEHOLDER
-    tsan_tests=(base_test model_test tracking_test pipeline_realtime_test pipeline_test)
+    # The tests that run threads (thread pool and queues, the model index
+    # queried from the pool, the tracker, the pipeline in both modes), built
+    # and run alone; VL_TSAN_TESTS="a b" picks binaries, arguments go to each
+    # (e.g. --gtest_filter). Cold ccache, all five, on the shared 2-core
+    # machine (load ~20): the build alone took ~50 min, so CI runs only
+    # base_test and pipeline_realtime_test.
+    read -r -a tsan_tests <<<"${VL_TSAN_TESTS:-base_test model_test tracking_test pipeline_realtime_test pipeline_test}"
     ensure_packages
     configure build/tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVL_SANITIZE=thread \
       -DVL_BUILD_BENCHMARKS=OFF
