@@ -261,10 +261,68 @@ void MapperOptions::Check() const {
   CheckOption(!colmap.empty(), "mapper.colmap must name the COLMAP executable");
   CheckOption(min_num_matches >= 5, "mapper.min_num_matches must be >= 5");
   CheckOption(min_model_size >= 2, "mapper.min_model_size must be >= 2");
+  CheckOption(init_max_forward_motion > 0.0 && init_max_forward_motion <= 1.0,
+              "mapper.init_max_forward_motion must be in (0, 1]");
   CheckOption(init_min_tri_angle > 0.0 && init_min_tri_angle < 90.0,
               "mapper.init_min_tri_angle must be in (0, 90) degrees");
+  CheckOption(init_min_num_inliers >= 8,
+              "mapper.init_min_num_inliers must be >= 8");
+  CheckOption((init_image_id1 == -1 && init_image_id2 == -1) ||
+                  (init_image_id1 >= 1 && init_image_id2 >= 1 &&
+                   init_image_id1 != init_image_id2),
+              "mapper.init_image_id1/2 must both be -1 or two distinct "
+              "ids >= 1");
   CheckOption(ba_global_max_num_iterations >= 1,
               "mapper.ba_global_max_num_iterations must be >= 1");
+}
+
+std::vector<std::string> ColmapMapperArguments(
+    const std::filesystem::path& database,
+    const std::filesystem::path& image_path,
+    const std::filesystem::path& output_path, const MapperOptions& options,
+    int threads) {
+  std::vector<std::string> args = {
+      options.colmap,
+      "mapper",
+      "--database_path",
+      database.string(),
+      "--image_path",
+      image_path.string(),
+      "--output_path",
+      output_path.string(),
+      "--random_seed",
+      std::to_string(options.seed),
+      "--Mapper.ba_refine_focal_length",
+      "0",
+      "--Mapper.ba_refine_principal_point",
+      "0",
+      "--Mapper.ba_refine_extra_params",
+      "0",
+      "--Mapper.extract_colors",
+      "0",
+      "--Mapper.num_threads",
+      std::to_string(threads),
+      "--Mapper.min_num_matches",
+      std::to_string(options.min_num_matches),
+      "--Mapper.min_model_size",
+      std::to_string(options.min_model_size),
+      "--Mapper.multiple_models",
+      options.multiple_models ? "1" : "0",
+      "--Mapper.init_max_forward_motion",
+      std::to_string(options.init_max_forward_motion),
+      "--Mapper.init_min_tri_angle",
+      std::to_string(options.init_min_tri_angle),
+      "--Mapper.init_min_num_inliers",
+      std::to_string(options.init_min_num_inliers),
+      "--Mapper.ba_global_max_num_iterations",
+      std::to_string(options.ba_global_max_num_iterations)};
+  if (options.init_image_id1 > 0) {
+    args.insert(
+        args.end(),
+        {"--Mapper.init_image_id1", std::to_string(options.init_image_id1),
+         "--Mapper.init_image_id2", std::to_string(options.init_image_id2)});
+  }
+  return args;
 }
 
 MapperResult RunColmapMapper(const std::filesystem::path& database,
@@ -288,35 +346,8 @@ MapperResult RunColmapMapper(const std::filesystem::path& database,
   int threads = options.num_threads;
   if (threads <= 0)
     threads = pool != nullptr ? pool->num_threads() : ResolveThreadCount(0);
-  const std::vector<std::string> args = {
-      options.colmap,
-      "mapper",
-      "--database_path",
-      database.string(),
-      "--image_path",
-      images.string(),
-      "--output_path",
-      sparse.string(),
-      "--random_seed",
-      std::to_string(options.seed),
-      "--Mapper.ba_refine_focal_length",
-      "0",
-      "--Mapper.ba_refine_principal_point",
-      "0",
-      "--Mapper.ba_refine_extra_params",
-      "0",
-      "--Mapper.extract_colors",
-      "0",
-      "--Mapper.num_threads",
-      std::to_string(threads),
-      "--Mapper.min_num_matches",
-      std::to_string(options.min_num_matches),
-      "--Mapper.min_model_size",
-      std::to_string(options.min_model_size),
-      "--Mapper.init_min_tri_angle",
-      std::to_string(options.init_min_tri_angle),
-      "--Mapper.ba_global_max_num_iterations",
-      std::to_string(options.ba_global_max_num_iterations)};
+  const std::vector<std::string> args =
+      ColmapMapperArguments(database, images, sparse, options, threads);
   spdlog::info("sfm: running colmap mapper ({} threads), log {}", threads,
                result.log_path.string());
   std::string why;

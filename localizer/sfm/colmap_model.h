@@ -22,12 +22,30 @@ struct MapperOptions {
   int num_threads = 0;            // --Mapper.num_threads; <= 0: the pool's.
   int min_num_matches = 15;       // Verified inliers for a pair to count.
   int min_model_size = 10;        // Registered images for a sub-model (count).
-  double init_min_tri_angle = 8;  // Degrees; lower for short baselines.
+  // Initial pair: largest normalised |t_z| of its baseline (COLMAP's 0.95
+  // turns away pairs whose baseline is within 18 deg of the optical axis; a
+  // survey looks ahead, so 1.0 leaves the choice to the parallax test).
+  double init_max_forward_motion = 0.95;  // Normalised |t_z|, (0, 1].
+  double init_min_tri_angle = 8;          // Degrees; lower for short baselines.
+  int init_min_num_inliers = 100;         // Verified inliers (count).
+  // Database image ids (1-based positions in the frame list) of a forced
+  // initial pair; -1: COLMAP chooses.
+  int init_image_id1 = -1;
+  int init_image_id2 = -1;
+  bool multiple_models = true;  // Keep going after a break (sub-models).
   int ba_global_max_num_iterations = 50;  // Global BA iterations (count).
   unsigned seed = 0;                      // Mapper randomness (--random_seed).
 
   void Check() const;
 };
+
+// The `colmap mapper` command line RunColmapMapper runs (pure; for tests and
+// logs). `threads` is --Mapper.num_threads.
+std::vector<std::string> ColmapMapperArguments(
+    const std::filesystem::path& database,
+    const std::filesystem::path& image_path,
+    const std::filesystem::path& output_path, const MapperOptions& options,
+    int threads);
 
 struct SubModelSummary {
   std::filesystem::path dir;  // output/N.

@@ -2,6 +2,7 @@
 // every Nth survey frame of a synthetic dataset, Sim3-aligns the registered
 // camera centres to the survey ground truth and prints the error.
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -87,6 +88,10 @@ int Main(int argc, char** argv) {
   double target_m = 0.05;
   int max_features = 4096;
   int overlap = 5;
+  bool quadratic_overlap = true;
+  double init_max_forward_motion = 1.0;
+  double init_min_tri_angle = 2.0;
+  bool mapper_only = false;
   app.add_option("--dataset", dataset, "dataset.yaml")->required();
   app.add_option("--step", step, "Use every Nth survey frame")
       ->check(CLI::PositiveNumber);
@@ -100,6 +105,23 @@ int Main(int argc, char** argv) {
   app.add_option("--overlap", overlap,
                  "Sequential matcher: neighbours matched per image")
       ->check(CLI::PositiveNumber);
+  app.add_option("--quadratic-overlap", quadratic_overlap,
+                 "Sequential matcher: also match neighbours 2^k apart")
+      ->capture_default_str();
+  // A walk looks straight ahead: COLMAP's defaults (0.95, 16 degrees)
+  // reject forward-motion initial pairs and need wide baselines.
+  app.add_option("--init-max-forward-motion", init_max_forward_motion,
+                 "Mapper: largest |t_z| of an initial pair's unit baseline")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--init-min-tri-angle", init_min_tri_angle,
+                 "Mapper: smallest median triangulation angle of an initial "
+                 "pair, degrees")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--mapper-only", mapper_only,
+               "Reuse the images and database of an earlier run in --work; "
+               "run only the mapper (to compare mapper options)");
   app.add_option("--target-m", target_m,
                  "Median error to pass, metres; exit 3 above it");
   if (const auto exit_code = vl::ParseCommandLine(app, argc, argv)) {
@@ -112,64 +134,91 @@ int Main(int argc, char** argv) {
   const fs::path dir = work.empty()
                            ? manifest.file.parent_path() / "synth_check"
                            : fs::path(work);
-  fs::remove_all(dir);
-  fs::create_directories(dir / "images");
+  const fs::path log = dir / "colmap.log";
+  if (!mapper_only) {
+    fs::remove_all(dir);
+    fs::create_directories(dir / "images");
+  } else if (!fs::exists(dir / "database.db")) {
+    throw vl::FileError((dir / "database.db").string(),
+                        "--mapper-only needs the database of an earlier run");
+  }
+  fs::remove_all(dir / "sparse");
+  fs::remove_all(dir / "txt");
   fs::create_directories(dir / "sparse");
   fs::create_directories(dir / "txt");
-  const fs::path log = dir / "colmap.log";
 
-  cv::VideoCapture video(manifest.survey.video.string(), cv::CAP_FFMPEG);
-  if (!video.isOpened()) {
-    throw vl::FileError(manifest.survey.video.string(), "cannot open video");
-  }
   std::map<std::string, int> frame_of_name;
-  cv::Mat frame;
-  for (int i = 0; video.read(frame); ++i) {
-    if (i % step != 0) continue;
-    char name[32];
-    std::snprintf(name, sizeof(name), "frame_%06d.png", i);
-    if (!cv::imwrite((dir / "images" / name).string(), frame)) {
-      throw vl::FileError((dir / "images" / name).string(), "cannot write");
+  if (mapper_only) {
+    for (const auto& entry : fs::directory_iterator(dir / "images")) {
+      const std::string name = entry.path().filename().string();
+      int index = -1;
+      if (std::sscanf(name.c_str(), "frame_%d.png", &index) == 1) {
+        frame_of_name[name] = index;
+      }
     }
-    frame_of_name[name] = i;
+    std::printf("reusing %zu frames in %s\n", frame_of_name.size(),
+                dir.string().c_str());
+  } else {
+    cv::VideoCapture video(manifest.survey.video.string(), cv::CAP_FFMPEG);
+    if (!video.isOpened()) {
+      throw vl::FileError(manifest.survey.video.string(), "cannot open video");
+    }
+    cv::Mat frame;
+    for (int i = 0; video.read(frame); ++i) {
+      if (i % step != 0) continue;
+      char name[32];
+      std::snprintf(name, sizeof(name), "frame_%06d.png", i);
+      if (!cv::imwrite((dir / "images" / name).string(), frame)) {
+        throw vl::FileError((dir / "images" / name).string(), "cannot write");
+      }
+      frame_of_name[name] = i;
+    }
+    std::printf("extracted %zu frames (every %d)\n", frame_of_name.size(),
+                step);
   }
-  std::printf("extracted %zu frames (every %d)\n", frame_of_name.size(), step);
 
   const std::string nthreads = std::to_string(vl::ResolveThreadCount(threads));
   char params[256];
   std::snprintf(params, sizeof(params), "%.10g,%.10g,%.10g,%.10g", camera.fx,
                 camera.fy, camera.cx, camera.cy);
   const std::string db = Quote((dir / "database.db").string());
-  RunColmap("feature_extractor --database_path " + db + " --image_path " +
-                Quote((dir / "images").string()) +
-                " --SiftExtraction.use_gpu 0 --SiftExtraction.num_threads " +
-                nthreads + " --SiftExtraction.max_num_features " +
-                std::to_string(max_features) +
-                " --ImageReader.single_camera 1"
-                " --ImageReader.camera_model PINHOLE"
-                " --ImageReader.camera_params " +
-                params,
-            log);
-  RunColmap("sequential_matcher --database_path " + db +
-                " --SiftMatching.use_gpu 0 --SiftMatching.num_threads " +
-                nthreads + " --SequentialMatching.overlap " +
-                std::to_string(overlap),
-            log);
+  if (!mapper_only) {
+    RunColmap("feature_extractor --database_path " + db + " --image_path " +
+                  Quote((dir / "images").string()) +
+                  " --SiftExtraction.use_gpu 0 --SiftExtraction.num_threads " +
+                  nthreads + " --SiftExtraction.max_num_features " +
+                  std::to_string(max_features) +
+                  " --ImageReader.single_camera 1"
+                  " --ImageReader.camera_model PINHOLE"
+                  " --ImageReader.camera_params " +
+                  params,
+              log);
+    RunColmap("sequential_matcher --database_path " + db +
+                  " --SiftMatching.use_gpu 0 --SiftMatching.num_threads " +
+                  nthreads + " --SequentialMatching.overlap " +
+                  std::to_string(overlap) +
+                  " --SequentialMatching.quadratic_overlap " +
+                  (quadratic_overlap ? "1" : "0"),
+              log);
+  }
   RunColmap("mapper --database_path " + db + " --image_path " +
                 Quote((dir / "images").string()) + " --output_path " +
                 Quote((dir / "sparse").string()) +
                 " --Mapper.ba_refine_focal_length 0"
                 " --Mapper.ba_refine_principal_point 0"
                 " --Mapper.ba_refine_extra_params 0"
-                // A walk looks straight ahead: COLMAP's default rejects
-                // forward-motion initial pairs and needs 16 degrees.
-                " --Mapper.init_max_forward_motion 1.0"
-                " --Mapper.init_min_tri_angle 2 --Mapper.num_threads " +
+                " --Mapper.init_max_forward_motion " +
+                std::to_string(init_max_forward_motion) +
+                " --Mapper.init_min_tri_angle " +
+                std::to_string(init_min_tri_angle) + " --Mapper.num_threads " +
                 nthreads,
             log);
 
-  // The mapper may split the sequence; keep the largest sub-model.
-  std::map<std::string, Eigen::Vector3d> best;
+  // The mapper may split the sequence; list every sub-model (frame range,
+  // frames shared with the largest: a merge needs >= 3 shared) and keep the
+  // largest.
+  std::vector<std::pair<std::string, std::map<std::string, Eigen::Vector3d>>>
+      models;
   for (const auto& entry : fs::directory_iterator(dir / "sparse")) {
     if (!entry.is_directory()) continue;
     const fs::path txt = dir / "txt" / entry.path().filename();
@@ -178,8 +227,24 @@ int Main(int argc, char** argv) {
                   " --output_path " + Quote(txt.string()) +
                   " --output_type TXT",
               log);
-    auto centres = ReadCentres(txt / "images.txt");
-    if (centres.size() > best.size()) best = std::move(centres);
+    models.emplace_back(entry.path().filename().string(),
+                        ReadCentres(txt / "images.txt"));
+  }
+  std::sort(models.begin(), models.end(), [](const auto& a, const auto& b) {
+    return a.second.size() > b.second.size();
+  });
+  std::map<std::string, Eigen::Vector3d> best;
+  if (!models.empty()) best = models.front().second;
+  for (const auto& [id, centres] : models) {
+    int shared = 0;
+    for (const auto& entry : centres) shared += best.count(entry.first);
+    std::printf(
+        "sub-model %s: %zu frames (%d..%d), %d shared with the "
+        "largest\n",
+        id.c_str(), centres.size(),
+        centres.empty() ? -1 : frame_of_name.at(centres.begin()->first),
+        centres.empty() ? -1 : frame_of_name.at(centres.rbegin()->first),
+        shared);
   }
   if (best.size() < 3) {
     std::printf("registered %zu/%zu frames: too few to align\n", best.size(),

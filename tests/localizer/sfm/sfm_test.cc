@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -345,6 +346,76 @@ TEST(ColmapMapper, ReconstructsSyntheticSurvey) {
         (scene.features[image].keypoints[e.keypoint_index].xy - e.xy).norm(),
         1e-3);
   }
+  fs::remove_all(dir);
+}
+
+TEST(ColmapMapper, ArgumentsCarryTheOptions) {
+  MapperOptions o;
+  std::vector<std::string> args =
+      ColmapMapperArguments("db.db", "images", "sparse", o, 3);
+  auto value = [&](const std::string& flag) -> std::string {
+    const auto it = std::find(args.begin(), args.end(), flag);
+    return it == args.end() || it + 1 == args.end() ? "<absent>" : *(it + 1);
+  };
+  EXPECT_EQ(args[0], "colmap");
+  EXPECT_EQ(args[1], "mapper");
+  EXPECT_EQ(value("--database_path"), "db.db");
+  EXPECT_EQ(value("--Mapper.num_threads"), "3");
+  EXPECT_DOUBLE_EQ(std::stod(value("--Mapper.init_max_forward_motion")),
+                   o.init_max_forward_motion);
+  EXPECT_DOUBLE_EQ(std::stod(value("--Mapper.init_min_tri_angle")),
+                   o.init_min_tri_angle);
+  EXPECT_EQ(value("--Mapper.multiple_models"), "1");
+  EXPECT_EQ(value("--Mapper.init_image_id1"), "<absent>");
+  o.init_image_id1 = 4;
+  o.init_image_id2 = 9;
+  o.multiple_models = false;
+  args = ColmapMapperArguments("db.db", "images", "sparse", o, 3);
+  EXPECT_EQ(value("--Mapper.init_image_id1"), "4");
+  EXPECT_EQ(value("--Mapper.init_image_id2"), "9");
+  EXPECT_EQ(value("--Mapper.multiple_models"), "0");
+}
+
+TEST(Options, MapperInitChecks) {
+  MapperOptions m;
+  m.init_max_forward_motion = 1.5;
+  EXPECT_THROW(m.Check(), ConfigError);
+  m = MapperOptions();
+  m.init_image_id1 = 3;  // Without its partner.
+  EXPECT_THROW(m.Check(), ConfigError);
+  m.init_image_id2 = 3;
+  EXPECT_THROW(m.Check(), ConfigError);
+  m.init_image_id2 = 5;
+  EXPECT_NO_THROW(m.Check());
+}
+
+// A walk looking ahead: every baseline is along the optical axis and the
+// parallax is low near the focus of expansion. The mapper must still register
+// every frame in one model, with the centres evenly spaced.
+TEST(ColmapMapper, ReconstructsForwardWalk) {
+  if (!ColmapAvailable()) GTEST_SKIP() << "colmap not on PATH";
+  const testing::SyntheticScene scene =
+      testing::MakeForwardScene(12, 3, 1.0, 7);
+  ThreadPool pool(2);
+  const MatchingResult matches =
+      MatchFrames(scene.frame_indices, scene.features, scene.camera,
+                  MatchingOptions(), &pool);
+  const fs::path dir = TempDir("forward");
+  WriteColmapDatabase(dir / "database.db", scene.camera, scene.frame_indices,
+                      scene.features, matches.pairs);
+  const MapperResult r = RunColmapMapper(dir / "database.db", dir / "work",
+                                         MapperOptions(), &pool);
+  ASSERT_TRUE(r.success) << r.failure_reason;
+  EXPECT_EQ(r.stats.registered_frames, 12);
+  EXPECT_EQ(r.models.size(), 1u);
+  // Centre spacing is uniform along the walk (up to the model's scale).
+  const auto centre = [&](int frame) {
+    return r.reconstruction.images.at(frame)
+        .cam_from_world.Inverse()
+        .translation;
+  };
+  const double d1 = (centre(3) - centre(0)).norm();
+  EXPECT_NEAR((centre(33) - centre(0)).norm() / d1, 11.0, 0.3);
   fs::remove_all(dir);
 }
 
