@@ -6,8 +6,10 @@
 #include <unordered_map>
 
 #include <spdlog/spdlog.h>
+#include <opencv2/imgproc.hpp>
 
 #include "localizer/base/error.h"
+#include "localizer/base/opencv_interop.h"
 
 namespace vl {
 
@@ -55,6 +57,8 @@ void LocalizerOptions::Check() const {
   index.Check();
   CheckOption(match_ratio > 0.0 && match_ratio <= 1.0,
               "localizer match_ratio must be in (0, 1]");
+  CheckOption(match_scale > 0.0 && match_scale <= 1.0,
+              "localizer match_scale must be in (0, 1]");
   CheckOption(match_every >= 1, "localizer match_every must be >= 1");
   CheckOption(rematch_below >= 0, "localizer rematch_below must be >= 0");
   CheckOption(buffer_frames >= 1, "localizer buffer_frames must be >= 1");
@@ -102,8 +106,22 @@ Localizer::MatchJob Localizer::Match(int frame_index, const Image& image,
                                      ThreadPool* pool) const {
   MatchJob job;
   job.frame_index = frame_index;
+  job.at_frame = frame_index;
   auto start = std::chrono::steady_clock::now();
-  const FrameFeatures features = ExtractSift(image, options_.sift, pool);
+  FrameFeatures features;
+  if (options_.match_scale < 1.0) {
+    cv::Mat small;
+    cv::resize(AsMat(image), small, cv::Size(), options_.match_scale,
+               options_.match_scale, cv::INTER_AREA);
+    features = ExtractSift(ToImage(small), options_.sift, pool);
+    // Pixel centres: x_full + 0.5 = (x_small + 0.5) / scale.
+    const float inverse = static_cast<float>(1.0 / options_.match_scale);
+    for (Keypoint& k : features.keypoints) {
+      k.xy = (k.xy.array() + 0.5f) * inverse - 0.5f;
+    }
+  } else {
+    features = ExtractSift(image, options_.sift, pool);
+  }
   job.extract_ms = MsSince(start);
   start = std::chrono::steady_clock::now();
   const std::vector<Match2D3D> matches =
@@ -145,28 +163,51 @@ void Localizer::Merge(std::vector<TrackedPoint> points) {
   set_ = std::move(merged);
 }
 
+void Localizer::CarryForward(MatchJob* job) const {
+  // Rounds, as the processing thread buffers more frames meanwhile; bounded,
+  // in case this worker is slower than the video.
+  for (int round = 0; round < 4 && !job->points.empty(); ++round) {
+    std::vector<Buffered> newer;
+    {
+      std::lock_guard lock(buffer_mutex_);
+      for (const Buffered& b : buffer_) {
+        if (b.index > job->at_frame) newer.push_back(b);
+      }
+    }
+    if (newer.empty()) break;
+    for (const Buffered& b : newer) {
+      job->points =
+          TrackPoints(job->at, b.frame, job->points, options_.tracker).points;
+      job->at = b.frame;
+      job->at_frame = b.index;
+      if (job->points.empty()) break;
+    }
+  }
+}
+
 int Localizer::Join(MatchJob job, const TrackingFrame& current,
                     int current_index, double* track_ms) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<TrackedPoint> points = std::move(job.points);
-  if (job.frame_index != current_index) {
+  if (job.at_frame != current_index && !points.empty()) {
+    // Only this thread writes the buffer: reading it needs no lock.
     auto it = std::find_if(
         buffer_.begin(), buffer_.end(),
-        [&](const Buffered& b) { return b.index == job.frame_index; });
+        [&](const Buffered& b) { return b.index == job.at_frame; });
     if (it == buffer_.end()) {
       spdlog::debug("localizer: matches of frame {} arrived too late",
                     job.frame_index);
       return 0;
     }
-    // Track through every buffered frame in between, then onto the current one.
+    // Track through the buffered frames after it, then onto the current one.
+    TrackingFrame at = job.at;
     for (auto next = std::next(it); next != buffer_.end() && !points.empty();
          ++next) {
-      points =
-          TrackPoints(it->frame, next->frame, points, options_.tracker).points;
-      it = next;
+      points = TrackPoints(at, next->frame, points, options_.tracker).points;
+      at = next->frame;
     }
     if (!points.empty()) {
-      points = TrackPoints(it->frame, current, points, options_.tracker).points;
+      points = TrackPoints(at, current, points, options_.tracker).points;
     }
   }
   *track_ms += MsSince(start);
@@ -189,6 +230,7 @@ FrameResult Localizer::Process(const Frame& frame) {
 
   if (options_.stills) {
     set_.clear();
+    std::lock_guard lock(buffer_mutex_);
     buffer_.clear();
     have_previous_ = false;
     filter_.Reset();
@@ -219,8 +261,11 @@ FrameResult Localizer::Process(const Frame& frame) {
     if (!in_flight_) {
       // The worker sees only the frames it can keep up with.
       ThreadPool* match_pool = options_.async_match_parallel ? pool_ : nullptr;
-      auto job = [this, index = frame.index, image = frame.image, match_pool] {
+      auto job = [this, index = frame.index, image = frame.image, current,
+                  match_pool] {
         MatchJob done = Match(index, image, match_pool);
+        done.at = current;
+        CarryForward(&done);
         ++jobs_done_;
         jobs_done_.notify_all();
         return done;
@@ -348,10 +393,13 @@ FrameResult Localizer::Process(const Frame& frame) {
     }
   }
 
-  buffer_.push_back({frame.index, current});
-  // Only late (asynchronous) matches need older frames.
-  const int keep = options_.asynchronous ? options_.buffer_frames : 1;
-  while (static_cast<int>(buffer_.size()) > keep) buffer_.pop_front();
+  {
+    std::lock_guard lock(buffer_mutex_);
+    buffer_.push_back({frame.index, current});
+    // Only late (asynchronous) matches need older frames.
+    const int keep = options_.asynchronous ? options_.buffer_frames : 1;
+    while (static_cast<int>(buffer_.size()) > keep) buffer_.pop_front();
+  }
   have_previous_ = true;
   previous_t_ = frame.timestamp;
   return result;

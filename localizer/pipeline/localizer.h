@@ -5,6 +5,7 @@
 #include <deque>
 #include <future>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,7 +30,10 @@ struct LocalizerOptions {
   SiftOptions sift;  // Query features (tiled by default, see ctor).
   ModelIndexOptions index;
   double match_ratio = 0.8;  // Lowe's ratio test for 2D-3D matches (0, 1].
-  int match_every = 5;       // Match every N-th frame (deterministic mode).
+  // Frames are matched resized by this factor, (0, 1]; SIFT's cost falls with
+  // the area, at the price of the finest-scale features (real-time mode).
+  double match_scale = 1.0;
+  int match_every = 5;  // Match every N-th frame (deterministic mode).
   // Also match a frame when fewer points than this are tracked (deterministic
   // mode; in asynchronous mode the worker matches whenever it is idle).
   int rematch_below = 40;
@@ -112,8 +116,10 @@ class Localizer {
 
  private:
   struct MatchJob {
-    int frame_index = 0;
-    std::vector<TrackedPoint> points;  // At frame_index.
+    int frame_index = 0;               // Frame matched.
+    int at_frame = 0;                  // Frame the points have reached.
+    TrackingFrame at;                  // That frame's pyramid.
+    std::vector<TrackedPoint> points;  // At at_frame.
     double extract_ms = 0.0;
     double match_ms = 0.0;
   };
@@ -123,6 +129,9 @@ class Localizer {
   };
 
   MatchJob Match(int frame_index, const Image& image, ThreadPool* pool) const;
+  // On the worker: tracks a job's points through the frames buffered since,
+  // until it has caught up with the processing thread.
+  void CarryForward(MatchJob* job) const;
   // Carries a job's points forward through the buffer to `current` and
   // merges them into the set; returns how many joined.
   int Join(MatchJob job, const TrackingFrame& current, int current_index,
@@ -139,6 +148,9 @@ class Localizer {
 
   std::vector<TrackedPoint> set_;
   std::vector<int> last_inliers_;
+  // Written by the processing thread only, under the mutex; the matching
+  // worker reads it under the mutex.
+  mutable std::mutex buffer_mutex_;
   std::deque<Buffered> buffer_;
   std::optional<std::future<MatchJob>> in_flight_;
   mutable std::atomic<int> jobs_done_{0};

@@ -108,8 +108,10 @@ RunSummary RunLocalizer(FrameSource& source, Localizer& localizer,
     spdlog::info("localizer: {} of {} frames dropped in real time",
                  dropped.size(), run.frames.size());
   }
-  localizer.Finish();
+  // Until the last frame's pose: matching still in flight can no longer
+  // give one.
   run.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  localizer.Finish();
   return run;
 }
 

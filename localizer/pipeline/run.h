@@ -25,7 +25,8 @@ struct RunOptions {
 
 struct RunSummary {
   std::vector<FrameResult> frames;  // Every frame of the source, in order.
-  double wall_s = 0.0;              // Wall-clock seconds of the run.
+  // Wall-clock seconds from the start to the last frame's result.
+  double wall_s = 0.0;
 };
 
 // Feeds every frame of `source` to `localizer` (deterministically, or by the

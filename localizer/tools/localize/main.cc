@@ -91,6 +91,9 @@ int main(int argc, char** argv) {
     app.add_option("--match-every", options.match_every,
                    "Match every N-th frame (deterministic mode)")
         ->capture_default_str();
+    app.add_option("--match-scale", options.match_scale,
+                   "Resize frames by this for matching, (0, 1] (default 1; "
+                   "0.5 with --realtime, where SIFT must keep up)");
     app.add_option("--seed", options.seed, "RANSAC seed")
         ->capture_default_str();
     app.add_option("--max-features", options.sift.max_features,
@@ -118,6 +121,9 @@ int main(int argc, char** argv) {
     vl::SetLogLevel(log_level);
     if (cores > 0) PinToCores(cores);
     options.asynchronous = run_options.realtime;
+    if (run_options.realtime && app.count("--match-scale") == 0) {
+      options.match_scale = 0.5;
+    }
     run_options.Check();
     for (const std::string& path : {out, diagnostics, timing, overlay})
       EnsureParent(path);

@@ -34,6 +34,11 @@ TEST(LocalizerOptions, RejectsBadValues) {
   options = {};
   options.max_tracked = 10;
   EXPECT_THROW(options.Check(), ConfigError);
+  options = {};
+  options.match_scale = 0.0;
+  EXPECT_THROW(options.Check(), ConfigError);
+  options.match_scale = 1.5;
+  EXPECT_THROW(options.Check(), ConfigError);
   RunOptions run;
   run.clock_scale = 0.0;
   EXPECT_THROW(run.Check(), ConfigError);
@@ -108,6 +113,25 @@ TEST_F(PipelineTest, SameInputAndSeedGiveTheSameTrajectory) {
   EXPECT_EQ(bytes, ReadAll(b));
   std::filesystem::remove(a);
   std::filesystem::remove(b);
+}
+
+// Matching on half-size frames: keypoints come back in full-frame pixels, so
+// the poses stay accurate.
+TEST_F(PipelineTest, HalfScaleMatchingLocalizes) {
+  LocalizerOptions options;
+  options.match_scale = 0.5;
+  options.stills = true;  // Every pose from this frame's matches alone.
+  const RunSummary run = Run(options);
+  int with_pose = 0;
+  for (const FrameResult& r : run.frames) {
+    if (!r.raw_world_from_cam) continue;
+    ++with_pose;
+    EXPECT_LT(
+        PositionError(*r.raw_world_from_cam, scene_->world_from_cam[r.index]),
+        0.05)
+        << r.index;
+  }
+  EXPECT_GE(with_pose, static_cast<int>(run.frames.size()) * 9 / 10);
 }
 
 TEST_F(PipelineTest, StillsLocalizeFromMatchingAlone) {
