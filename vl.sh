@@ -110,9 +110,12 @@ case "$cmd" in
     # The tests that run threads (thread pool and queues, the model index
     # queried from the pool, the tracker, the pipeline in both modes), built
     # and run alone; VL_TSAN_TESTS="a b" picks binaries, arguments go to each
-    # (e.g. --gtest_filter). Cold ccache, all five, on the shared 2-core
-    # machine (load ~20): the build alone took ~50 min, so CI runs only
-    # base_test and pipeline_realtime_test.
+    # (e.g. --gtest_filter). Measured with a cold ccache, all five, on a
+    # shared 2-core machine (load 13-20): 51 min wall, 443 s user + 72 s system
+    # CPU (so ~4-5 min on 2 idle cores); pipeline_realtime_test alone 46 s
+    # wall. Over the 8-minute budget as measured, so CI runs only base_test
+    # and pipeline_realtime_test. OpenCV's TBB threads are not instrumented:
+    # the pipeline tests turn them off (as vl-localize does).
     read -r -a tsan_tests <<<"${VL_TSAN_TESTS:-base_test model_test tracking_test pipeline_realtime_test pipeline_test}"
     ensure_packages
     configure build/tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVL_SANITIZE=thread \

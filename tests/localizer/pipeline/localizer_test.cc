@@ -1,4 +1,5 @@
 #include "localizer/pipeline/localizer.h"
+#include "localizer/features/sift.h"
 
 #include <unistd.h>
 
@@ -17,6 +18,15 @@
 
 namespace vl {
 namespace {
+
+// As in vl-localize: parallelism from vl's pool only. OpenCV's own threads
+// (TBB, not instrumented) would also show up as false races under TSan.
+class SerialOpenCv : public ::testing::Environment {
+ public:
+  void SetUp() override { SetOpenCvThreads(1); }
+};
+const ::testing::Environment* const kSerialOpenCv =
+    ::testing::AddGlobalTestEnvironment(new SerialOpenCv);
 
 double PositionError(const Rigid3d& a, const Rigid3d& b) {
   return (a.translation - b.translation).norm();

@@ -1,11 +1,21 @@
 #include <gtest/gtest.h>
 
+#include "localizer/features/sift.h"
 #include "localizer/pipeline/localizer.h"
 #include "localizer/pipeline/run.h"
 #include "tests/localizer/pipeline/planar_scene.h"
 
 namespace vl {
 namespace {
+
+// As in vl-localize: parallelism from vl's pool only. OpenCV's own threads
+// (TBB, not instrumented) would also show up as false races under TSan.
+class SerialOpenCv : public ::testing::Environment {
+ public:
+  void SetUp() override { SetOpenCvThreads(1); }
+};
+const ::testing::Environment* const kSerialOpenCv =
+    ::testing::AddGlobalTestEnvironment(new SerialOpenCv);
 
 // Real-time mode: a reader thread plays frames by the (sped-up) wall clock
 // into a bounded queue, matching runs asynchronously on the pool and late
