@@ -168,11 +168,21 @@ void Localizer::CarryForward(MatchJob* job) const {
   // in case this worker is slower than the video.
   for (int round = 0; round < 4 && !job->points.empty(); ++round) {
     std::vector<Buffered> newer;
+    bool fell_out = false;
     {
       std::lock_guard lock(buffer_mutex_);
+      // at_frame has left the buffer (a matched frame not buffered yet is
+      // newer than every buffered one): the gap is too long to track across.
+      fell_out = !buffer_.empty() && buffer_.front().index > job->at_frame;
       for (const Buffered& b : buffer_) {
         if (b.index > job->at_frame) newer.push_back(b);
       }
+    }
+    if (fell_out) {
+      spdlog::debug("localizer: matches of frame {} fell behind the buffer",
+                    job->frame_index);
+      job->points.clear();
+      break;
     }
     if (newer.empty()) break;
     for (const Buffered& b : newer) {
