@@ -313,10 +313,12 @@ void Report::ErrorCdfs(const std::string& group,
               "baseline median m", "Δ median m"};
   int line = 0;
   double smallest = 0.01;  // Metres: the x axis starts at 1 cm or below.
-  // One CDF series; `stats` holds its figures, `dash` tells the kinds apart.
-  const auto series = [&](const json& run, const fs::path& csv,
+  // One CDF series; `stats` holds its figures, `colour` (a gnuplot colour
+  // spec) tells the runs apart and `dash` the kinds.
+  const auto series = [&](const std::string& setting, const fs::path& csv,
                           const json& stats, const std::string& kind,
-                          const json* base_stats, int dash) {
+                          const json* base_stats, const std::string& colour,
+                          int dash) {
     const auto table = TryCsv(csv);
     if (!table) return;
     const int total = stats.value("gt_frames", table->rows);
@@ -330,11 +332,10 @@ void Report::ErrorCdfs(const std::string& group,
       if (e > 0) smallest = std::min(smallest, e);
     }
     WriteFileAtomic(data, out.str());
-    const std::string label = run.value("setting", "") + " " + kind;
-    // Colour per run, dash per kind (filtered, raw, peer).
+    const std::string label = setting.empty() ? kind : setting + " " + kind;
     plots << (line ? ", \\\n     " : "plot ") << GpQuote(data.string())
-          << " using 1:2 with steps lw 2 dt " << dash << " lc "
-          << (line / 3 + 1) << " title " << GpQuote(label);
+          << " using 1:2 with steps lw 2 dt " << dash << " lc " << colour
+          << " title " << GpQuote(label);
     std::optional<double> base_median;
     if (base_stats) {
       const json& bs = *base_stats;
@@ -353,34 +354,42 @@ void Report::ErrorCdfs(const std::string& group,
         }
         WriteFileAtomic(bdata, bout.str());
         plots << ", \\\n     " << GpQuote(bdata.string())
-              << " using 1:2 with points pt 6 ps 1.5 lc " << (line / 3 + 1)
-              << " title " << GpQuote(label + " baseline");
+              << " using 1:2 with points pt 6 ps 1.5 lc " << colour << " title "
+              << GpQuote(label + " baseline");
       }
     }
     const std::optional<double> median =
         Get(stats, {"position_error_m", "median"});
     t.rows.push_back(
-        {run.value("setting", ""), kind, std::to_string(table->rows),
+        {setting, kind, std::to_string(table->rows),
          median ? Num(*median) : "–",
          Num(Get(stats, {"position_error_m", "p90"}).value_or(NAN)),
          Num(Get(stats, {"position_error_m", "p95"}).value_or(NAN)),
          base_median ? Num(*base_median) : "–", Delta(median, base_median)});
     ++line;
   };
+  int colour = 0;
+  bool peer_drawn = false;
   for (const json& run : runs) {
     const json* base = BaselineRun(run.value("id", ""));
-    series(run, RunFile(run, "errors_csv"), run, "filtered", base, 1);
+    const std::string setting = run.value("setting", "");
+    const std::string lc = std::to_string(++colour);
+    series(setting, RunFile(run, "errors_csv"), run, "filtered", base, lc, 1);
     const json raw = run.value("raw", json::object());
     const json base_raw = base ? base->value("raw", json::object()) : json();
-    series(run, RunFile(run, "raw_errors_csv"), raw, "raw",
-           base ? &base_raw : nullptr, 2);
-    if (run.contains("peer") && run["peer"].is_object()) {
+    series(setting, RunFile(run, "raw_errors_csv"), raw, "raw",
+           base ? &base_raw : nullptr, lc, 2);
+    // The peer's result depends on the dataset and query only, so the
+    // group's runs share it: drawn once, in black.
+    if (!peer_drawn && run.contains("peer") && run["peer"].is_object()) {
       const json& peer = run["peer"];
       const json base_peer =
           base ? base->value("peer", json::object()) : json();
-      series(run, RunFile(peer, "errors_csv"), peer,
+      series("", RunFile(peer, "errors_csv"), peer,
              peer.value("peer", std::string("peer")),
-             base && base->contains("peer") ? &base_peer : nullptr, 4);
+             base && base->contains("peer") ? &base_peer : nullptr,
+             "rgb 'black'", 1);
+      peer_drawn = peer.contains("errors_csv");
     }
   }
   if (line == 0) {

@@ -71,10 +71,11 @@ TEST_F(ReportTest, PeerColumnsAndCdfSeriesBesideVl) {
   EXPECT_NE(md.find("| 0.375 |"), std::string::npos);
   EXPECT_NE(md.find("| 1250.0 |"), std::string::npos);
   EXPECT_NE(md.find("| 0.010 |"), std::string::npos);
-  // Each CDF has a COLMAP series per run beside filtered and raw.
+  // Each CDF has the COLMAP series once (the runs of a query share it)
+  // beside every run's filtered and raw ones.
   const std::string cdf = ReadFile(dir_ / "out" / "report" / "cdf_0.csv");
-  EXPECT_EQ(Count(cdf, ",colmap,"), Count(cdf, ",filtered,")) << cdf;
-  EXPECT_GT(Count(cdf, ",colmap,"), 0) << cdf;
+  EXPECT_EQ(Count(cdf, ",colmap,"), 1) << cdf;
+  EXPECT_GT(Count(cdf, ",filtered,"), 1) << cdf;
 }
 
 TEST_F(ReportTest, BaselineOfAnotherScenarioIsNotCompared) {
