@@ -274,6 +274,9 @@ void MapperOptions::Check() const {
               "ids >= 1");
   CheckOption(ba_global_max_num_iterations >= 1,
               "mapper.ba_global_max_num_iterations must be >= 1");
+  CheckOption(ba_global_images_ratio > 1.0 && ba_global_points_ratio > 1.0,
+              "mapper.ba_global_images_ratio and ba_global_points_ratio must "
+              "be > 1");
 }
 
 std::vector<std::string> ColmapMapperArguments(
@@ -315,7 +318,11 @@ std::vector<std::string> ColmapMapperArguments(
       "--Mapper.init_min_num_inliers",
       std::to_string(options.init_min_num_inliers),
       "--Mapper.ba_global_max_num_iterations",
-      std::to_string(options.ba_global_max_num_iterations)};
+      std::to_string(options.ba_global_max_num_iterations),
+      "--Mapper.ba_global_images_ratio",
+      std::to_string(options.ba_global_images_ratio),
+      "--Mapper.ba_global_points_ratio",
+      std::to_string(options.ba_global_points_ratio)};
   if (options.init_image_id1 > 0) {
     args.insert(
         args.end(),

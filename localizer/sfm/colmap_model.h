@@ -34,7 +34,15 @@ struct MapperOptions {
   int init_image_id2 = -1;
   bool multiple_models = true;  // Keep going after a break (sub-models).
   int ba_global_max_num_iterations = 50;  // Global BA iterations (count).
-  unsigned seed = 0;                      // Mapper randomness (--random_seed).
+  // Global BA whenever the model has grown by this factor in images or in
+  // points since the last one (COLMAP: 1.1). A survey adds frames in video
+  // order, each refined by local BA with its neighbours, so the whole model
+  // need not be re-solved every 10%: on the default street (121 frames) 1.4
+  // took 9.5 min instead of 39.5 at the same centre error (loaded machine;
+  // localizer/tools/builder/README.md). A final global BA runs regardless.
+  double ba_global_images_ratio = 1.4;  // Growth factor, > 1.
+  double ba_global_points_ratio = 1.4;  // Growth factor, > 1.
+  unsigned seed = 0;                    // Mapper randomness (--random_seed).
 
   void Check() const;
 };
