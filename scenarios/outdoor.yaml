@@ -24,35 +24,37 @@ sweep:
     - {min_frames: 5, descriptors: mean}
   cores: [2, 1]
   mode: [offline, realtime]
-# Thresholds from the measured run in reports/baseline/outdoor/results.json
-# (2026-12-13, 2 shared cores with other builds running, 1390 s end to end
-# including generation and the three models); min..max over the six
-# compression x core settings, offline / realtime:
-#   same-day (207 frames):      median 0.020..0.043 / 0.031..0.066 m,
-#     p95 0.054..0.208 / 0.153..0.208 m, max 0.10..1.20 / 0.52..1.96 m,
-#     raw median 0.016..0.039 / 0.030..0.065 m, raw p95 0.065..0.221 /
-#     0.165..0.195 m, rotation median 0.23..0.26 / 0.19..0.30 deg,
-#     coverage 1.00 / 0.62..0.86
-#   different-day (171 frames): median 0.064..0.190 / 0.084..0.220 m,
-#     p95 0.40..0.75 / 0.19..0.85 m, max 0.60..2.02 / 0.38..2.28 m,
-#     raw median 0.054..0.185 / 0.083..0.209 m, raw p95 0.30..0.57 /
-#     0.26..0.62 m, rotation median 0.29..0.63 / 0.31..0.70 deg,
-#     coverage 1.00 / 0.68..0.88
-#   marks (19 stills):          offline median 0.008..0.012 m, p95
-#     0.015..0.026 m, max 0.02..0.05 m, rotation 0.07 deg, coverage 1.00
+# Thresholds from two measured runs on 2026-12-13 (2 shared cores): A, the
+# first (1390 s end to end including generation and the three models, with
+# other builds running), and B, a fresh clone at f1b06c2 after ./vl.sh build
+# (998 s; B is reports/baseline/outdoor/results.json). Min..max over the six
+# compression x core settings, offline / realtime, A then B:
+#   same-day (207 frames):      median 0.020..0.043 / 0.031..0.066 m (A),
+#     0.019..0.042 / 0.019..0.058 m (B); p95 up to 0.21 / 0.21 m (A),
+#     0.16 / 0.55 m (B); max up to 1.20 / 1.96 m (A), 0.47 / 1.27 m (B);
+#     raw p95 up to 0.22 / 0.20 m (A), 0.19 / 0.41 m (B); rotation median
+#     0.19..0.30 deg; coverage 1.00 / 0.62..0.86 (A), 1.00 / 0.94..0.99 (B)
+#   different-day (171 frames): median 0.064..0.190 / 0.084..0.220 m (A),
+#     0.060..0.146 / 0.067..0.211 m (B); p95 up to 0.75 / 0.85 m (A),
+#     0.58 / 0.74 m (B); max up to 2.02 / 2.28 m (A), 1.40 / 2.38 m (B);
+#     raw median up to 0.21 m, raw p95 up to 0.62 m; rotation median
+#     0.29..0.70 deg; coverage 1.00 / 0.68..0.88 (A), 1.00 / 0.96..0.98 (B)
+#   marks (19 stills):          offline median 0.008..0.013 m, p95
+#     0.014..0.032 m, max 0.02..0.05 m, rotation 0.07..0.10 deg, coverage 1.00
 # Bounds are about 2x the worst run, capped at issue 6's targets (same-day
 # median <= 0.15 m, different-day <= 0.30 m, >= 95% of frames with a pose, no
 # filtered error above 5 m). Two known shortfalls make this scenario exit 3
 # today, on purpose (the targets are not loosened to hide them):
-#   - realtime runs keep up with only 62-88% of the 10 fps frames
-#     (6-9 poses/s on the loaded machine), under the 0.95 coverage target;
+#   - realtime runs do not always keep up with the 10 fps video (9-10
+#     poses/s): coverage 0.94..0.99 in B (one run under 0.95), 0.62..0.88 in
+#     A on a busier machine;
 #   - vl-localize --realtime on the marks stills localizes none of them and
 #     exits 1 ("no frame ... localized", 62 s for 19 stills), so those six
 #     runs fail; offline, every still gets a pose.
 # An expectation cannot yet be limited to one mode (no `mode:` key).
 expect:
-  - {dataset: street, query: same-day, median_m: 0.12, p95_m: 0.45,
-     max_m: 4.0, raw_median_m: 0.12, raw_p95_m: 0.45,
+  - {dataset: street, query: same-day, median_m: 0.12, p95_m: 1.0,
+     max_m: 4.0, raw_median_m: 0.12, raw_p95_m: 0.8,
      rotation_median_deg: 0.6, coverage: 0.95}
   - {dataset: street, query: different-day, median_m: 0.3, p95_m: 1.5,
      max_m: 5.0, raw_median_m: 0.4, raw_p95_m: 1.2, rotation_median_deg: 1.4,
