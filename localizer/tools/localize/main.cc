@@ -139,6 +139,10 @@ int main(int argc, char** argv) {
       source_options.fps = sequence.fps;
       source_options.times = sequence.times;
       options.stills = sequence.kind == "intermittent";
+      // A still has nothing to track between arrivals, so a match that
+      // finishes after the next still arrives is of no use: in real time,
+      // stills are matched as they arrive (those arriving meanwhile drop).
+      if (options.stills) options.asynchronous = false;
     } else {
       camera = vl::ReadCameraYaml(camera_path);
       source_path = video;

@@ -122,6 +122,39 @@ TEST_F(VlLocalizeTool, RealtimeModeRuns) {
   EXPECT_NE(text.str().find("\"realtime\": true"), std::string::npos);
 }
 
+// Stills have nothing to track between arrivals: in real time each is
+// matched as it arrives (an asynchronous match would land after the next
+// still and localize nothing).
+TEST_F(VlLocalizeTool, RealtimeStillsAreMatchedAsTheyArrive) {
+  {
+    std::ofstream times(P("stills_times.txt"));
+    for (std::size_t i = 0; i < scene_->world_from_cam.size(); ++i)
+      times << 0.4 * i << "\n";
+    std::ofstream(P("stills.yaml"))
+        << "name: stills\ncamera: camera.yaml\nsurvey:\n  video: frames\n"
+           "  times: stills_times.txt\nqueries:\n  - name: marks\n"
+           "    video: frames\n    times: stills_times.txt\n"
+           "    kind: intermittent\n";
+  }
+  ASSERT_EQ(
+      Localize("--model " + P("model.vlm") + " --dataset " + P("stills.yaml") +
+               " --query marks --realtime --out " + P("stills_rt.txt")),
+      0);
+  // Stills that arrive while one is being matched are dropped, so how many
+  // get a pose depends on the machine; each pose must be right.
+  const Trajectory trajectory = ReadTum(P("stills_rt.txt"));
+  ASSERT_FALSE(trajectory.empty());
+  for (const StampedPose& pose : trajectory) {
+    const int i = static_cast<int>(std::lround(pose.t / 0.4));
+    ASSERT_LT(i, static_cast<int>(scene_->world_from_cam.size()));
+    EXPECT_LT((pose.world_from_cam.translation -
+               scene_->world_from_cam[i].translation)
+                  .norm(),
+              0.05)
+        << i;
+  }
+}
+
 TEST_F(VlLocalizeTool, UsageErrorsExitTwo) {
   EXPECT_EQ(Localize("--model " + P("model.vlm") + " --video " + P("frames")),
             2);
