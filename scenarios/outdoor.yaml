@@ -4,10 +4,11 @@
 #   vl-bench scenarios/outdoor.yaml --out out/bench/outdoor
 #
 # Size: vl-synth's quick preset (640x360, 10 fps) on a 30 m street. The
-# full-size street (60 m, 1280x720, 30 fps) takes over 30 minutes to render
-# its survey alone on the 2-core machine and every localize run is then ~1200
-# frames of 1280x720, so its 36-run sweep would take hours: not a daily
-# command. This keeps the street, the query kinds and the full sweep, and
+# full-size street (60 m, 1280x720, 30 fps) renders at about 10 frames/s on
+# 2 idle cores (synth_render_benchmark; ~1 frame/s on the loaded machine of
+# 2026-12-13), but every localize run is then ~1200 frames of 1280x720 and
+# its model takes most of an hour (localizer/tools/builder/README.md), so its
+# 36-run sweep would take hours: not a daily command. This keeps the street, the query kinds and the full sweep, and
 # cuts pixels and frames. With 10 fps video, frame_step 4 and window 100
 # select and match about as densely in metres as frame_step 10 / window 300
 # at 30 fps; min_frames 5 of ~45 selected frames plays the role of 10 of ~120.
