@@ -279,8 +279,15 @@ BuildResult BuildModel(const BuildOptions& options, ThreadPool* pool,
   stage_done("features", t);
 
   t = Clock::now();
+  // Still photos have no video order for a temporal window to follow.
+  MatchingOptions matching_options = options.matching;
+  if (manifest.survey.kind == "intermittent" && !matching_options.unordered) {
+    spdlog::info("build: {} is a set of stills: matching all pairs",
+                 manifest.survey.video.string());
+    matching_options.unordered = true;
+  }
   const MatchingResult matching =
-      MatchFrames(result.selected_frames, features, camera, options.matching,
+      MatchFrames(result.selected_frames, features, camera, matching_options,
                   pool, progress);
   result.matched_pairs = static_cast<int>(matching.pairs.size());
   result.verified_pairs = matching.pairs_verified;

@@ -40,6 +40,9 @@ int main(int argc, char** argv) {
     app.add_option("--window", options.matching.schedule.window,
                    "Largest frame gap matched (video frames)")
         ->capture_default_str();
+    app.add_flag("--unordered", options.matching.unordered,
+                 "Match all frame pairs instead of the temporal window (image "
+                 "sets without video order; automatic for a survey of stills)");
     app.add_option("--max-features", options.sift.max_features,
                    "SIFT keypoints per frame")
         ->capture_default_str();
