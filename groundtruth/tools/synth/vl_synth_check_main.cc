@@ -261,6 +261,10 @@ int Main(int argc, char** argv) {
   }
   vl::Sim3Options sim3;
   sim3.robust = false;  // Report the plain least-squares fit.
+  // A straight walk's centres are nearly collinear (ratio ~1e-3 on the 60 m
+  // street): the rotation about their line is then weakly fixed, but the
+  // centre residuals this check reports barely depend on it.
+  sim3.collinear_ratio = 1e-4;
   const vl::Sim3Result fit = vl::EstimateSim3(src, dst, sim3);
   if (!fit.ok()) throw vl::Error("Sim3 alignment failed: " + fit.message);
   const vl::SummaryStats err = vl::Summarize(fit.residuals_m);
