@@ -8,45 +8,13 @@
 
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
+#include "localizer/dataset/frame_source.h"
 #include "localizer/geometry/tum.h"
 
 namespace vl {
 namespace fs = std::filesystem;
 
 namespace {
-
-// The extensions vl's image-folder frame source reads.
-bool IsImageFile(const fs::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) {
-    return static_cast<char>(std::tolower(c));
-  });
-  for (const char* known : {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff",
-                            ".pgm", ".ppm", ".pnm", ".webp"}) {
-    if (ext == known) return true;
-  }
-  return false;
-}
-
-std::vector<double> ReadTimesFile(const fs::path& path) {
-  std::istringstream in(ReadFile(path));
-  std::vector<double> times;
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
-    std::istringstream fields(line);
-    double t = 0.0;
-    if (!(fields >> t) || !std::isfinite(t)) {
-      throw FileError(path.string(), "line " + std::to_string(number) +
-                                         ": expected a time in seconds");
-    }
-    times.push_back(t);
-  }
-  return times;
-}
 
 std::string TimesText(const std::vector<double>& times) {
   std::string text;

@@ -151,43 +151,6 @@ class VideoFileSource : public FrameSource {
   cv::Mat pending_;  // A decoded frame not yet returned.
 };
 
-bool IsImageFile(const fs::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) {
-    return static_cast<char>(std::tolower(c));
-  });
-  static const std::vector<std::string> kExtensions = {
-      ".png",  ".jpg", ".jpeg", ".bmp", ".tif",
-      ".tiff", ".pgm", ".ppm",  ".pnm", ".webp"};
-  return std::find(kExtensions.begin(), kExtensions.end(), ext) !=
-         kExtensions.end();
-}
-
-std::vector<double> ReadTimes(const fs::path& path) {
-  std::istringstream in(ReadFile(path));
-  std::vector<double> times;
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
-    std::istringstream fields(line);
-    double t = 0.0;
-    std::string rest;
-    if (!(fields >> t) || (fields >> rest) || !std::isfinite(t)) {
-      throw FileError(path.string(), "line " + std::to_string(number) +
-                                         ": expected one time in seconds");
-    }
-    if (!times.empty() && t < times.back()) {
-      throw FileError(path.string(), "line " + std::to_string(number) +
-                                         ": times must not decrease");
-    }
-    times.push_back(t);
-  }
-  return times;
-}
-
 class ImageFolderSource : public FrameSource {
  public:
   ImageFolderSource(const fs::path& folder, const FrameSourceOptions& options)
@@ -202,7 +165,7 @@ class ImageFolderSource : public FrameSource {
               });
     if (files_.empty()) throw FileError(name_, "folder holds no images");
     if (!options.times.empty()) {
-      times_ = ReadTimes(options.times);
+      times_ = ReadTimesFile(options.times);
       if (times_.size() != files_.size()) {
         throw FileError(options.times.string(),
                         std::to_string(times_.size()) + " times for " +
@@ -320,6 +283,43 @@ bool IsDeviceNumber(const std::string& s) {
 }
 
 }  // namespace
+
+bool IsImageFile(const fs::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) {
+    return static_cast<char>(std::tolower(c));
+  });
+  static const std::vector<std::string> kExtensions = {
+      ".png",  ".jpg", ".jpeg", ".bmp", ".tif",
+      ".tiff", ".pgm", ".ppm",  ".pnm", ".webp"};
+  return std::find(kExtensions.begin(), kExtensions.end(), ext) !=
+         kExtensions.end();
+}
+
+std::vector<double> ReadTimesFile(const fs::path& path) {
+  std::istringstream in(ReadFile(path));
+  std::vector<double> times;
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::istringstream fields(line);
+    double t = 0.0;
+    std::string rest;
+    if (!(fields >> t) || (fields >> rest) || !std::isfinite(t)) {
+      throw FileError(path.string(), "line " + std::to_string(number) +
+                                         ": expected one time in seconds");
+    }
+    if (!times.empty() && t < times.back()) {
+      throw FileError(path.string(), "line " + std::to_string(number) +
+                                         ": times must not decrease");
+    }
+    times.push_back(t);
+  }
+  return times;
+}
 
 void FrameSourceOptions::Check() const {
   CheckOption(

@@ -49,6 +49,13 @@ struct FrameSourceOptions {
   void Check() const;  // Throws ConfigError for a negative or non-finite fps.
 };
 
+// Whether an image folder's frame source reads this file (by extension).
+bool IsImageFile(const std::filesystem::path& path);
+
+// An image folder's times file: one time in seconds per line, non-decreasing,
+// '#' comments. Throws FileError naming the file and line.
+std::vector<double> ReadTimesFile(const std::filesystem::path& path);
+
 // A video file, an image folder, or "0", "1", ... for a live camera.
 std::unique_ptr<FrameSource> OpenFrameSource(
     const std::string& path_or_device, const FrameSourceOptions& options = {});
