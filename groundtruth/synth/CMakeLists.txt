@@ -11,3 +11,5 @@ target_link_libraries(vl_synth PRIVATE vl_dataset PkgConfig::FFMPEG PkgConfig::L
 if(TARGET vl_geo)
   target_link_libraries(vl_synth PRIVATE vl_geo)
 endif()
+# sqrt without errno, so that the per-pixel light loop vectorises.
+set_source_files_properties(renderer.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)

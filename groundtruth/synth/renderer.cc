@@ -225,23 +225,32 @@ bool Bounds(const Rays& rays, const std::array<Vector3d, 4>& corners_cam,
   return p->x0 <= p->x1 && p->y0 <= p->y1;
 }
 
-// Bilinear fetch at level texel coordinates (texel centres at i + 0.5).
-inline int Wrap(int i, int n) {
-  const int m = i % n;
-  return m < 0 ? m + n : m;
+// Largest integer <= x; std::floor is a library call without SSE4.1.
+inline int FloorToInt(float x) {
+  const int i = static_cast<int>(x);
+  return i - (x < static_cast<float>(i));
 }
 
+// Bilinear fetch at level texel coordinates (texel centres at i + 0.5).
 template <bool kWrap>
 inline void Bilinear(const Texture::Level& l, float tu, float tv, float* out) {
-  const float x = tu - 0.5f, y = tv - 0.5f;
-  const float fx0 = std::floor(x), fy0 = std::floor(y);
-  const float ax = x - fx0, ay = y - fy0;
-  const int xi = static_cast<int>(fx0), yi = static_cast<int>(fy0);
+  float x = tu - 0.5f, y = tv - 0.5f;
+  if (kWrap) {
+    // Into [0, size) in floating point: integer modulo costs more than the
+    // whole fetch.
+    const float w = static_cast<float>(l.width),
+                h = static_cast<float>(l.height);
+    x -= FloorToInt(x * (1.0f / w)) * w;
+    y -= FloorToInt(y * (1.0f / h)) * h;
+  }
+  const int xi = FloorToInt(x), yi = FloorToInt(y);
+  const float ax = x - xi, ay = y - yi;
   int xa, xb, ya, yb;
   if (kWrap) {
-    xa = Wrap(xi, l.width);
+    // Rounding can leave x at -0 or size; both wrap onto the grid.
+    xa = xi < 0 ? xi + l.width : (xi >= l.width ? xi - l.width : xi);
     xb = xa + 1 == l.width ? 0 : xa + 1;
-    ya = Wrap(yi, l.height);
+    ya = yi < 0 ? yi + l.height : (yi >= l.height ? yi - l.height : yi);
     yb = ya + 1 == l.height ? 0 : ya + 1;
   } else {
     xa = std::clamp(xi, 0, l.width - 1);
@@ -285,9 +294,12 @@ void SampleTexture(const Texture& t, float tu, float tv, float dudx, float dvdx,
     major = kMaxFootprint;
     minor = std::min(minor, major);
   }
+  // Taps along the major axis, each one texel of the chosen level apart at
+  // most: a footprint narrower than a texel needs no more taps than its
+  // length in texels, since each bilinear tap already spans one.
   int n = 1;
   if (major > 1.0f) {
-    n = static_cast<int>(std::min(std::ceil(major / std::max(minor, 1e-3f)),
+    n = static_cast<int>(std::min(std::ceil(major / std::max(minor, 1.0f)),
                                   static_cast<float>(kMaxAniso)));
   }
   const float width = std::max(major / n, minor);
@@ -377,6 +389,9 @@ struct FrameContext {
   Vector3d sun;
   bool alternate = false;
   std::vector<const ShadowBox*> boxes;
+  // The point lights as float arrays: the per-pixel loop over them then
+  // vectorises.
+  std::vector<float> light_x, light_y, light_z, light_power;
 };
 
 bool InSunShadow(const FrameContext& f, const Vector3d& p, const Vector3d& n) {
@@ -510,12 +525,22 @@ void RenderBand(const FrameContext& f, const std::vector<Prepared>& prepared,
           irradiance += scene.sun * cos_sun;
       } else {
         irradiance += scene.ambient;
-        for (const PointLight& l : scene.lights) {
-          const Vector3d to = l.position - pw;
-          const double d2 = to.squaredNorm() + 0.3;
-          const double c = n.dot(to);
-          if (c > 0) irradiance += l.power * c / (d2 * std::sqrt(d2));
+        const float px = static_cast<float>(pw.x()),
+                    py = static_cast<float>(pw.y()),
+                    pz = static_cast<float>(pw.z());
+        const float nx = static_cast<float>(n.x()),
+                    ny = static_cast<float>(n.y()),
+                    nz = static_cast<float>(n.z());
+        float lit = 0;
+        const std::size_t n_lights = f.light_x.size();
+        for (std::size_t k = 0; k < n_lights; ++k) {
+          const float tx = f.light_x[k] - px, ty = f.light_y[k] - py,
+                      tz = f.light_z[k] - pz;
+          const float d2 = tx * tx + ty * ty + tz * tz + 0.3f;
+          const float c = std::max(0.0f, nx * tx + ny * ty + nz * tz);
+          lit += f.light_power[k] * c / (d2 * std::sqrt(d2));
         }
+        irradiance += lit;
       }
       const float e = static_cast<float>(irradiance) / (255.0f * 255.0f);
       for (int c = 0; c < 3; ++c) out[c] = albedo[c] * albedo[c] * e;
@@ -559,6 +584,8 @@ Image Renderer::Render(const Camera& camera, const Rigid3d& world_from_cam,
               "> 1000 K");
   const Scene& scene = *world_.scene;
   const int ss = options_.supersample;
+  CheckOption(camera.width >= 2 && camera.height >= 2,
+              "renderer needs an image of at least 2x2 pixels");
   const Rays rays = MakeRays(camera, ss, pool);
   const int w = rays.width, h = rays.height;
 
@@ -571,6 +598,12 @@ Image Renderer::Render(const Camera& camera, const Rigid3d& world_from_cam,
   f.alternate = appearance.alternate_content;
   for (const ShadowBox& b : scene.shadow_boxes) {
     if (Active(b.content, f.alternate)) f.boxes.push_back(&b);
+  }
+  for (const PointLight& l : scene.lights) {
+    f.light_x.push_back(static_cast<float>(l.position.x()));
+    f.light_y.push_back(static_cast<float>(l.position.y()));
+    f.light_z.push_back(static_cast<float>(l.position.z()));
+    f.light_power.push_back(static_cast<float>(l.power));
   }
 
   // Surfaces in camera coordinates with their pixel bounds.
@@ -656,20 +689,22 @@ Image Renderer::Render(const Camera& camera, const Rigid3d& world_from_cam,
   const float shot = static_cast<float>(options_.shot_noise);
   const std::vector<float>& normal = NormalTable();
 
+  // Bilinear in the linear image; w, h >= 2 (checked above), so the 2x2
+  // neighbourhood of a clamped coordinate is always inside.
+  const float max_x = static_cast<float>(w - 1),
+              max_y = static_cast<float>(h - 1);
   auto sample_linear = [&](float x, float y, float* acc) {
-    x = std::clamp(x, 0.0f, static_cast<float>(w - 1));
-    y = std::clamp(y, 0.0f, static_cast<float>(h - 1));
-    const int xi = std::min(static_cast<int>(x), w - 2 < 0 ? 0 : w - 2);
-    const int yi = std::min(static_cast<int>(y), h - 2 < 0 ? 0 : h - 2);
-    const float ax = std::min(x - xi, 1.0f), ay = std::min(y - yi, 1.0f);
-    const int xj = std::min(xi + 1, w - 1), yj = std::min(yi + 1, h - 1);
+    x = std::clamp(x, 0.0f, max_x);
+    y = std::clamp(y, 0.0f, max_y);
+    const int xi = std::min(static_cast<int>(x), w - 2);
+    const int yi = std::min(static_cast<int>(y), h - 2);
+    const float ax = x - xi, ay = y - yi;
     const float* p00 = &linear[3 * (static_cast<std::size_t>(yi) * w + xi)];
-    const float* p10 = &linear[3 * (static_cast<std::size_t>(yi) * w + xj)];
-    const float* p01 = &linear[3 * (static_cast<std::size_t>(yj) * w + xi)];
-    const float* p11 = &linear[3 * (static_cast<std::size_t>(yj) * w + xj)];
+    const float* p01 = p00 + 3 * static_cast<std::size_t>(w);
     for (int c = 0; c < 3; ++c) {
-      acc[c] += (1 - ax) * (1 - ay) * p00[c] + ax * (1 - ay) * p10[c] +
-                (1 - ax) * ay * p01[c] + ax * ay * p11[c];
+      const float top = p00[c] + ax * (p00[c + 3] - p00[c]);
+      const float bottom = p01[c] + ax * (p01[c + 3] - p01[c]);
+      acc[c] += top + ay * (bottom - top);
     }
   };
   auto blurred = [&](int x, int y, float* out) {
@@ -705,8 +740,8 @@ Image Renderer::Render(const Camera& camera, const Rigid3d& world_from_cam,
       for (int c = 0; c < 3; ++c) out[c] = linear[3 * i + c];
       return;
     }
-    const int n =
-        std::clamp(static_cast<int>(std::ceil(std::min(len, 16.0f))), 2, 16);
+    // One tap per pixel of the streak (ceil), 2 to 16.
+    const int n = std::clamp(static_cast<int>(len) + 1, 2, 16);
     out[0] = out[1] = out[2] = 0;
     for (int k = 0; k < n; ++k) {
       const float s = (k + 0.5f) / n;
