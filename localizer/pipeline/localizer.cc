@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <limits>
 #include <unordered_map>
+#include <unordered_set>
 
 #include <spdlog/spdlog.h>
 #include <opencv2/imgproc.hpp>
@@ -85,6 +87,16 @@ Localizer::Localizer(const Model& model, const Camera& camera,
   }
   spdlog::info("localizer: model with {} points, {} descriptors",
                model_.points.size(), index_->size());
+  if (options_.asynchronous) {
+    // SIFT's first call at a size allocates its pyramids (about 4x a warm
+    // call): pay it here, before the clock starts, not on the first frame.
+    const int w = std::max(
+        1, static_cast<int>(std::lround(camera_.width * options_.match_scale)));
+    const int h = std::max(
+        1,
+        static_cast<int>(std::lround(camera_.height * options_.match_scale)));
+    ExtractSift(Image(w, h, 1), options_.sift, nullptr);
+  }
 }
 
 Localizer::~Localizer() { Finish(); }
@@ -137,6 +149,17 @@ Localizer::MatchJob Localizer::Match(int frame_index, const Image& image,
     p.matched_frame = frame_index;
     job.points.push_back(p);
   }
+  // Only the best match of each model point, and only the best max_tracked
+  // of those, can stay in the set: carrying the rest forward through
+  // buffered frames would be wasted tracking.
+  std::sort(job.points.begin(), job.points.end(), ByDistance);
+  std::unordered_set<int64_t> seen;
+  std::vector<TrackedPoint> best;
+  for (const TrackedPoint& p : job.points) {
+    if (static_cast<int>(best.size()) == options_.max_tracked) break;
+    if (seen.insert(p.point_id).second) best.push_back(p);
+  }
+  job.points = std::move(best);
   return job;
 }
 

@@ -43,7 +43,9 @@ struct LocalizerOptions {
   // tracking and the pose (on 2 cores, splitting starved them).
   bool async_match_parallel = false;
   int buffer_frames = 30;  // Recent frames kept to carry late matches forward.
-  int max_tracked = 600;   // Tracking set cap (best descriptor distance kept).
+  // Tracking set cap (best descriptor distance kept); 3x the PnP's top k
+  // leaves room for gating and PnP outliers at half the tracking cost of 600.
+  int max_tracked = 300;
   // Stills (intermittent queries): every frame matched on its own, no tracking
   // or filtering across frames.
   bool stills = false;

@@ -20,7 +20,10 @@ struct TrackedPoint {
 };
 
 struct TrackerOptions {
-  int window_px = 21;                // Side of the LK search window, pixels.
+  // Side of the LK search window, pixels. 15 rather than OpenCV's 21: per
+  // frame 3.8 instead of 5.8 ms for 300 points (klt_tracker_benchmark), and
+  // no less accurate on the synthetic street.
+  int window_px = 15;
   int pyramid_levels = 3;            // Pyramid levels above the base image.
   int max_iterations = 30;           // LK iterations per level.
   double epsilon = 0.01;             // LK convergence threshold, pixels.

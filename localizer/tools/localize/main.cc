@@ -99,6 +99,12 @@ int main(int argc, char** argv) {
     app.add_option("--max-features", options.sift.max_features,
                    "SIFT keypoints per frame")
         ->capture_default_str();
+    app.add_option("--max-tracked", options.max_tracked,
+                   "Most points tracked from frame to frame")
+        ->capture_default_str();
+    app.add_option("--klt-window", options.tracker.window_px,
+                   "Lucas-Kanade window side, pixels (odd)")
+        ->capture_default_str();
     double fps = 0.0;
     app.add_option("--fps", fps,
                    "Frame rate of an image folder without times (0 = source's)")
