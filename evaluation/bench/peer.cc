@@ -14,6 +14,7 @@
 #include "localizer/base/file_util.h"
 #include "localizer/geometry/camera.h"
 #include "localizer/mapping/alignment.h"
+#include "localizer/sfm/colmap_database.h"
 
 namespace vl {
 namespace fs = std::filesystem;
@@ -51,23 +52,13 @@ double RunColmap(const PeerOptions& options, std::vector<std::string> args,
 // vl-build fixes them (COLMAP puts pixel centres at .5).
 std::vector<std::string> ExtractorArgs(const Camera& camera,
                                        const PeerOptions& options) {
-  const bool opencv = camera.model == Camera::Model::kOpenCV;
-  char params[256];
-  if (opencv) {
-    std::snprintf(params, sizeof(params),
-                  "%.6f,%.6f,%.6f,%.6f,%.9f,%.9f,%.9f,%.9f", camera.fx,
-                  camera.fy, camera.cx + 0.5, camera.cy + 0.5, camera.k1,
-                  camera.k2, camera.p1, camera.p2);
-  } else {
-    std::snprintf(params, sizeof(params), "%.6f,%.6f,%.6f,%.6f", camera.fx,
-                  camera.fy, camera.cx + 0.5, camera.cy + 0.5);
-  }
+  const ColmapCamera colmap = ToColmapCamera(camera);
   return {"--ImageReader.single_camera",
           "1",
           "--ImageReader.camera_model",
-          opencv ? "OPENCV" : "PINHOLE",
+          colmap.model_name,
           "--ImageReader.camera_params",
-          params,
+          colmap.ParamsString(),
           "--SiftExtraction.use_gpu",
           "0",
           "--SiftExtraction.num_threads",

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <system_error>
@@ -124,30 +125,49 @@ std::vector<uint32_t> MatchBlob(const std::vector<FeatureMatch>& matches) {
 }
 
 void InsertCamera(Database& db, const Camera& camera) {
-  // COLMAP puts pixel centres at .5; vl at integers.
-  std::vector<double> params = {camera.fx, camera.fy, camera.cx + 0.5,
-                                camera.cy + 0.5};
-  int model = kColmapPinhole;
-  if (camera.model == Camera::Model::kOpenCV) {
-    params.insert(params.end(), {camera.k1, camera.k2, camera.p1, camera.p2});
-    model = kColmapOpenCV;
-    if (camera.k3 != 0.0) {
-      params.insert(params.end(), {camera.k3, 0.0, 0.0, 0.0});
-      model = kColmapFullOpenCV;
-    }
-  }
+  const ColmapCamera colmap = ToColmapCamera(camera);
   Statement s{
       db.Prepare("INSERT INTO cameras(camera_id, model, width, height, params, "
                  "prior_focal_length) "
                  "VALUES(1, ?, ?, ?, ?, 1)")};
-  sqlite3_bind_int(s.stmt, 1, model);
+  sqlite3_bind_int(s.stmt, 1, colmap.model_id);
   sqlite3_bind_int(s.stmt, 2, camera.width);
   sqlite3_bind_int(s.stmt, 3, camera.height);
-  BindBlob(s.stmt, 4, params);
+  BindBlob(s.stmt, 4, colmap.params);
   db.Step(s.stmt);
 }
 
 }  // namespace
+
+ColmapCamera ToColmapCamera(const Camera& camera) {
+  ColmapCamera c;
+  c.model_id = kColmapPinhole;
+  c.params = {camera.fx, camera.fy, camera.cx + 0.5, camera.cy + 0.5};
+  if (camera.model == Camera::Model::kOpenCV) {
+    c.params.insert(c.params.end(),
+                    {camera.k1, camera.k2, camera.p1, camera.p2});
+    c.model_id = kColmapOpenCV;
+    c.model_name = "OPENCV";
+    if (camera.k3 != 0.0) {
+      // FULL_OPENCV: k1 k2 p1 p2 k3 k4 k5 k6 (rational terms unused).
+      c.params.insert(c.params.end(), {camera.k3, 0.0, 0.0, 0.0});
+      c.model_id = kColmapFullOpenCV;
+      c.model_name = "FULL_OPENCV";
+    }
+  }
+  return c;
+}
+
+std::string ColmapCamera::ParamsString() const {
+  std::string out;
+  char buffer[32];
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    std::snprintf(buffer, sizeof(buffer), "%.17g", params[i]);
+    if (i > 0) out += ',';
+    out += buffer;
+  }
+  return out;
+}
 
 long long ColmapPairId(int image_id1, int image_id2) {
   if (image_id1 > image_id2) std::swap(image_id1, image_id2);

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "localizer/features/keypoints.h"
@@ -12,6 +13,19 @@ namespace vl {
 // COLMAP 3.8 pair ids: image_id1 * 2147483647 + image_id2 with id1 < id2.
 constexpr long long kColmapMaxImageId = 2147483647;
 long long ColmapPairId(int image_id1, int image_id2);  // Orders the ids.
+
+// A vl camera in COLMAP's terms: PINHOLE; OPENCV; FULL_OPENCV when k3 is
+// set (COLMAP's OPENCV has no k3). The principal point is shifted by +0.5 px
+// (COLMAP puts pixel centres at .5, vl at integers). The one conversion used
+// for databases and for COLMAP's command lines.
+struct ColmapCamera {
+  int model_id = 1;                    // COLMAP's CameraModelId.
+  std::string model_name = "PINHOLE";  // COLMAP's model name.
+  std::vector<double> params;          // In COLMAP's order for the model.
+  // Comma-separated, round-trip precision: --ImageReader.camera_params.
+  std::string ParamsString() const;
+};
+ColmapCamera ToColmapCamera(const Camera& camera);
 
 // Writes a COLMAP 3.8 database (tables cameras, images, keypoints, descriptors,
 // matches, two_view_geometries, COLMAP's schema and blob layouts) for one

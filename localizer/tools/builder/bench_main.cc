@@ -24,6 +24,7 @@
 #include "localizer/dataset/manifest.h"
 #include "localizer/geometry/tum.h"
 #include "localizer/mapping/build_pipeline.h"
+#include "localizer/sfm/colmap_database.h"
 #include "localizer/sfm/colmap_model.h"
 
 namespace {
@@ -67,28 +68,18 @@ ColmapRun RunColmapPipeline(const vl::BuildResult& built,
     cv::imwrite((images / vl::ImageNameForFrame(frame)).string(),
                 vl::AsMat(image));
   }
-  // COLMAP puts pixel centres at .5; intrinsics fixed, as vl-build does.
-  char params[256];
-  const bool opencv = camera.model == vl::Camera::Model::kOpenCV;
-  if (opencv) {
-    std::snprintf(params, sizeof(params),
-                  "%.6f,%.6f,%.6f,%.6f,%.9f,%.9f,%.9f,%.9f", camera.fx,
-                  camera.fy, camera.cx + 0.5, camera.cy + 0.5, camera.k1,
-                  camera.k2, camera.p1, camera.p2);
-  } else {
-    std::snprintf(params, sizeof(params), "%.6f,%.6f,%.6f,%.6f", camera.fx,
-                  camera.fy, camera.cx + 0.5, camera.cy + 0.5);
-  }
+  // Intrinsics fixed, as vl-build does.
+  const vl::ColmapCamera colmap_camera = vl::ToColmapCamera(camera);
   const std::string t = std::to_string(threads);
   ColmapRun run;
   run.extract_s = Run(
       colmap + " feature_extractor --database_path " + Quote(db.string()) +
           " --image_path " + Quote(images.string()) +
           " --ImageReader.single_camera 1 --ImageReader.camera_model " +
-          (opencv ? "OPENCV" : "PINHOLE") + " --ImageReader.camera_params " +
-          params + " --SiftExtraction.use_gpu 0 --SiftExtraction.num_threads " +
-          t + " --SiftExtraction.max_num_features " +
-          std::to_string(max_features),
+          colmap_camera.model_name + " --ImageReader.camera_params " +
+          colmap_camera.ParamsString() +
+          " --SiftExtraction.use_gpu 0 --SiftExtraction.num_threads " + t +
+          " --SiftExtraction.max_num_features " + std::to_string(max_features),
       log);
   run.match_s =
       Run(colmap + " sequential_matcher --database_path " + Quote(db.string()) +

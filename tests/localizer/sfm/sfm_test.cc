@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
+#include <string>
 
 #include "localizer/base/error.h"
 #include "localizer/sfm/colmap_database.h"
@@ -55,6 +57,44 @@ TEST(Options, DefaultsAreValid) {
 TEST(ColmapDatabase, PairId) {
   EXPECT_EQ(ColmapPairId(1, 2), 2147483647LL + 2);
   EXPECT_EQ(ColmapPairId(5, 3), 3 * 2147483647LL + 5);
+}
+
+TEST(ColmapCamera, ModelsParamsAndPixelCentres) {
+  const Camera pinhole = Camera::Pinhole(640, 480, 500.0, 501.0, 319.5, 239.5);
+  const ColmapCamera p = ToColmapCamera(pinhole);
+  EXPECT_EQ(p.model_id, 1);
+  EXPECT_EQ(p.model_name, "PINHOLE");
+  EXPECT_EQ(p.params, (std::vector<double>{500.0, 501.0, 320.0, 240.0}));
+  EXPECT_EQ(p.ParamsString(), "500,501,320,240");
+
+  Camera opencv = pinhole;
+  opencv.model = Camera::Model::kOpenCV;
+  opencv.k1 = -0.1;
+  opencv.k2 = 0.01;
+  opencv.p1 = 1e-4;
+  opencv.p2 = -2e-4;
+  const ColmapCamera o = ToColmapCamera(opencv);
+  EXPECT_EQ(o.model_id, 4);
+  EXPECT_EQ(o.model_name, "OPENCV");
+  ASSERT_EQ(o.params.size(), 8u);
+  EXPECT_EQ(o.params[4], -0.1);
+  EXPECT_EQ(o.params[7], -2e-4);
+
+  // COLMAP's OPENCV has no k3: a camera with one needs FULL_OPENCV, or the
+  // command line would silently drop it.
+  opencv.k3 = 0.002;
+  const ColmapCamera full = ToColmapCamera(opencv);
+  EXPECT_EQ(full.model_id, 6);
+  EXPECT_EQ(full.model_name, "FULL_OPENCV");
+  ASSERT_EQ(full.params.size(), 12u);
+  EXPECT_EQ(full.params[8], 0.002);
+  // Round-trip precision: parsing the string gives the same doubles.
+  std::vector<double> parsed;
+  std::stringstream in(full.ParamsString());
+  for (std::string field; std::getline(in, field, ',');) {
+    parsed.push_back(std::stod(field));
+  }
+  EXPECT_EQ(parsed, full.params);
 }
 
 // Reads one blob column of the row with key `id`.
