@@ -4,5 +4,5 @@ vl_tool(vl-synth
 # Bench tool for issue 2's acceptance check: COLMAP on the survey frames.
 vl_tool(vl-synth-check
   SOURCES vl_synth_check_main.cc
-  LIBS vl_dataset vl_geometry vl_base CLI11::CLI11 opencv_core opencv_imgcodecs
+  LIBS vl_sfm vl_dataset vl_geometry vl_base CLI11::CLI11 opencv_core opencv_imgcodecs
        opencv_videoio)

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -25,6 +26,7 @@
 #include "localizer/geometry/camera.h"
 #include "localizer/geometry/similarity.h"
 #include "localizer/geometry/tum.h"
+#include "localizer/sfm/colmap_database.h"
 
 namespace {
 
@@ -89,8 +91,8 @@ int Main(int argc, char** argv) {
   int max_features = 4096;
   int overlap = 5;
   bool quadratic_overlap = true;
-  double init_max_forward_motion = 1.0;
-  double init_min_tri_angle = 2.0;
+  std::optional<double> init_max_forward_motion;
+  std::optional<double> init_min_tri_angle;
   bool mapper_only = false;
   app.add_option("--dataset", dataset, "dataset.yaml")->required();
   app.add_option("--step", step, "Use every Nth survey frame")
@@ -108,16 +110,15 @@ int Main(int argc, char** argv) {
   app.add_option("--quadratic-overlap", quadratic_overlap,
                  "Sequential matcher: also match neighbours 2^k apart")
       ->capture_default_str();
-  // A walk looks straight ahead: COLMAP's defaults (0.95, 16 degrees)
-  // reject forward-motion initial pairs and need wide baselines.
+  // Unset: COLMAP's defaults, then the walk settings if those register too
+  // few frames (see kAttempts).
   app.add_option("--init-max-forward-motion", init_max_forward_motion,
-                 "Mapper: largest |t_z| of an initial pair's unit baseline")
-      ->capture_default_str()
+                 "Mapper: largest |t_z| of an initial pair's unit baseline "
+                 "(default: 0.95, then 1.0 on a retry)")
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--init-min-tri-angle", init_min_tri_angle,
                  "Mapper: smallest median triangulation angle of an initial "
-                 "pair, degrees")
-      ->capture_default_str()
+                 "pair, degrees (default: 16, then 2 on a retry)")
       ->check(CLI::PositiveNumber);
   app.add_flag("--mapper-only", mapper_only,
                "Reuse the images and database of an earlier run in --work; "
@@ -142,10 +143,6 @@ int Main(int argc, char** argv) {
     throw vl::FileError((dir / "database.db").string(),
                         "--mapper-only needs the database of an earlier run");
   }
-  fs::remove_all(dir / "sparse");
-  fs::remove_all(dir / "txt");
-  fs::create_directories(dir / "sparse");
-  fs::create_directories(dir / "txt");
 
   std::map<std::string, int> frame_of_name;
   if (mapper_only) {
@@ -178,9 +175,7 @@ int Main(int argc, char** argv) {
   }
 
   const std::string nthreads = std::to_string(vl::ResolveThreadCount(threads));
-  char params[256];
-  std::snprintf(params, sizeof(params), "%.10g,%.10g,%.10g,%.10g", camera.fx,
-                camera.fy, camera.cx, camera.cy);
+  const vl::ColmapCamera colmap_camera = vl::ToColmapCamera(camera);
   const std::string db = Quote((dir / "database.db").string());
   if (!mapper_only) {
     RunColmap("feature_extractor --database_path " + db + " --image_path " +
@@ -188,10 +183,9 @@ int Main(int argc, char** argv) {
                   " --SiftExtraction.use_gpu 0 --SiftExtraction.num_threads " +
                   nthreads + " --SiftExtraction.max_num_features " +
                   std::to_string(max_features) +
-                  " --ImageReader.single_camera 1"
-                  " --ImageReader.camera_model PINHOLE"
-                  " --ImageReader.camera_params " +
-                  params,
+                  " --ImageReader.single_camera 1 --ImageReader.camera_model " +
+                  colmap_camera.model_name + " --ImageReader.camera_params " +
+                  colmap_camera.ParamsString(),
               log);
     RunColmap("sequential_matcher --database_path " + db +
                   " --SiftMatching.use_gpu 0 --SiftMatching.num_threads " +
@@ -201,50 +195,79 @@ int Main(int argc, char** argv) {
                   (quadratic_overlap ? "1" : "0"),
               log);
   }
-  RunColmap("mapper --database_path " + db + " --image_path " +
-                Quote((dir / "images").string()) + " --output_path " +
-                Quote((dir / "sparse").string()) +
-                " --Mapper.ba_refine_focal_length 0"
-                " --Mapper.ba_refine_principal_point 0"
-                " --Mapper.ba_refine_extra_params 0"
-                " --Mapper.init_max_forward_motion " +
-                std::to_string(init_max_forward_motion) +
-                " --Mapper.init_min_tri_angle " +
-                std::to_string(init_min_tri_angle) + " --Mapper.num_threads " +
-                nthreads,
-            log);
-
-  // The mapper may split the sequence; list every sub-model (frame range,
-  // frames shared with the largest: a merge needs >= 3 shared) and keep the
-  // largest.
-  std::vector<std::pair<std::string, std::map<std::string, Eigen::Vector3d>>>
-      models;
-  for (const auto& entry : fs::directory_iterator(dir / "sparse")) {
-    if (!entry.is_directory()) continue;
-    const fs::path txt = dir / "txt" / entry.path().filename();
-    fs::create_directories(txt);
-    RunColmap("model_converter --input_path " + Quote(entry.path().string()) +
-                  " --output_path " + Quote(txt.string()) +
-                  " --output_type TXT",
-              log);
-    models.emplace_back(entry.path().filename().string(),
-                        ReadCentres(txt / "images.txt"));
+  // COLMAP's initial-pair defaults first; when they leave frames out, the
+  // settings for a walk that looks straight ahead (forward-motion pairs
+  // allowed, narrow baselines): on the 60 m street the defaults find no good
+  // initial pair, while on the 15 m quick street the walk settings pick a
+  // poor one (1.0 m median error against 1.6 mm). Explicit flags: one try.
+  struct Attempt {
+    double forward_motion;
+    double tri_angle_deg;
+  };
+  std::vector<Attempt> attempts = {{0.95, 16.0}, {1.0, 2.0}};
+  if (init_max_forward_motion || init_min_tri_angle) {
+    attempts = {{init_max_forward_motion.value_or(0.95),
+                 init_min_tri_angle.value_or(16.0)}};
   }
-  std::sort(models.begin(), models.end(), [](const auto& a, const auto& b) {
-    return a.second.size() > b.second.size();
-  });
+  const std::size_t wanted = (frame_of_name.size() * 98 + 99) / 100;
   std::map<std::string, Eigen::Vector3d> best;
-  if (!models.empty()) best = models.front().second;
-  for (const auto& [id, centres] : models) {
-    int shared = 0;
-    for (const auto& entry : centres) shared += best.count(entry.first);
+  for (const Attempt& attempt : attempts) {
+    fs::remove_all(dir / "sparse");
+    fs::remove_all(dir / "txt");
+    fs::create_directories(dir / "sparse");
+    fs::create_directories(dir / "txt");
     std::printf(
-        "sub-model %s: %zu frames (%d..%d), %d shared with the "
-        "largest\n",
-        id.c_str(), centres.size(),
-        centres.empty() ? -1 : frame_of_name.at(centres.begin()->first),
-        centres.empty() ? -1 : frame_of_name.at(centres.rbegin()->first),
-        shared);
+        "mapper: init_max_forward_motion %.2f, init_min_tri_angle %.1f\n",
+        attempt.forward_motion, attempt.tri_angle_deg);
+    RunColmap("mapper --database_path " + db + " --image_path " +
+                  Quote((dir / "images").string()) + " --output_path " +
+                  Quote((dir / "sparse").string()) +
+                  " --Mapper.ba_refine_focal_length 0"
+                  " --Mapper.ba_refine_principal_point 0"
+                  " --Mapper.ba_refine_extra_params 0"
+                  " --Mapper.init_max_forward_motion " +
+                  std::to_string(attempt.forward_motion) +
+                  " --Mapper.init_min_tri_angle " +
+                  std::to_string(attempt.tri_angle_deg) +
+                  " --Mapper.num_threads " + nthreads,
+              log);
+
+    // The mapper may split the sequence; list every sub-model (frame range,
+    // frames shared with the largest: a merge needs >= 3 shared) and keep
+    // the largest.
+    std::vector<std::pair<std::string, std::map<std::string, Eigen::Vector3d>>>
+        models;
+    for (const auto& entry : fs::directory_iterator(dir / "sparse")) {
+      if (!entry.is_directory()) continue;
+      const fs::path txt = dir / "txt" / entry.path().filename();
+      fs::create_directories(txt);
+      RunColmap("model_converter --input_path " + Quote(entry.path().string()) +
+                    " --output_path " + Quote(txt.string()) +
+                    " --output_type TXT",
+                log);
+      models.emplace_back(entry.path().filename().string(),
+                          ReadCentres(txt / "images.txt"));
+    }
+    std::sort(models.begin(), models.end(), [](const auto& a, const auto& b) {
+      return a.second.size() > b.second.size();
+    });
+    std::map<std::string, Eigen::Vector3d> largest;
+    if (!models.empty()) largest = models.front().second;
+    for (const auto& [id, centres] : models) {
+      int shared = 0;
+      for (const auto& entry : centres) shared += largest.count(entry.first);
+      std::printf(
+          "sub-model %s: %zu frames (%d..%d), %d shared with the "
+          "largest\n",
+          id.c_str(), centres.size(),
+          centres.empty() ? -1 : frame_of_name.at(centres.begin()->first),
+          centres.empty() ? -1 : frame_of_name.at(centres.rbegin()->first),
+          shared);
+    }
+    if (largest.size() > best.size()) best = std::move(largest);
+    if (best.size() >= wanted) break;
+    std::printf("registered %zu/%zu frames (< 98%%)\n", best.size(),
+                frame_of_name.size());
   }
   if (best.size() < 3) {
     std::printf("registered %zu/%zu frames: too few to align\n", best.size(),
