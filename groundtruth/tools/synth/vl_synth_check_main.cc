@@ -79,6 +79,45 @@ std::map<std::string, Eigen::Vector3d> ReadCentres(const fs::path& images_txt) {
   return centres;
 }
 
+// Sim3-aligns a model's camera centres to the ground truth and prints the
+// error; the median, or nothing when the centres cannot be aligned.
+std::optional<double> CentreError(
+    const std::map<std::string, Eigen::Vector3d>& centres,
+    const std::map<std::string, int>& frame_of_name, const vl::Trajectory& gt,
+    std::size_t selected) {
+  if (centres.size() < 3) {
+    std::printf("registered %zu/%zu frames: too few to align\n", centres.size(),
+                selected);
+    return std::nullopt;
+  }
+  std::vector<Eigen::Vector3d> src, dst;
+  for (const auto& [name, centre] : centres) {
+    const int index = frame_of_name.at(name);
+    if (index >= static_cast<int>(gt.size())) continue;
+    src.push_back(centre);
+    dst.push_back(gt[index].world_from_cam.translation);
+  }
+  vl::Sim3Options sim3;
+  sim3.robust = false;  // Report the plain least-squares fit.
+  // A straight walk's centres are nearly collinear (ratio ~1e-3 on the 60 m
+  // street): the rotation about their line is then weakly fixed, but the
+  // centre residuals this check reports barely depend on it.
+  sim3.collinear_ratio = 1e-4;
+  const vl::Sim3Result fit = vl::EstimateSim3(src, dst, sim3);
+  if (!fit.ok()) {
+    std::printf("registered %zu/%zu frames: Sim3 alignment failed: %s\n",
+                centres.size(), selected, fit.message.c_str());
+    return std::nullopt;
+  }
+  const vl::SummaryStats err = vl::Summarize(fit.residuals_m);
+  std::printf(
+      "registered %zu/%zu frames; camera-centre error after Sim3 (scale %.4f): "
+      "median %.4f m, p90 %.4f m, max %.4f m, rms %.4f m\n",
+      centres.size(), selected, fit.dst_from_src.scale, err.median, err.p90,
+      err.max, fit.rms_m);
+  return err.median;
+}
+
 int Main(int argc, char** argv) {
   CLI::App app{
       "Runs COLMAP on every Nth survey frame and reports the "
@@ -195,11 +234,14 @@ int Main(int argc, char** argv) {
                   (quadratic_overlap ? "1" : "0"),
               log);
   }
-  // COLMAP's initial-pair defaults first; when they leave frames out, the
-  // settings for a walk that looks straight ahead (forward-motion pairs
-  // allowed, narrow baselines): on the 60 m street the defaults find no good
-  // initial pair, while on the 15 m quick street the walk settings pick a
-  // poor one (1.0 m median error against 1.6 mm). Explicit flags: one try.
+  // COLMAP's initial-pair defaults first, then the settings for a walk that
+  // looks straight ahead (forward-motion pairs allowed, narrow baselines),
+  // each checked against the ground truth: on the 15 m quick street the walk
+  // settings pick a poor initial pair (1.0 m median), on the 60 m street the
+  // defaults register every frame into a distorted model (6.5 m). The
+  // ground truth is consistent with the images if one of COLMAP's
+  // reconstructions matches it; every attempt's figure is printed. Explicit
+  // flags: that one try.
   struct Attempt {
     double forward_motion;
     double tri_angle_deg;
@@ -209,8 +251,7 @@ int Main(int argc, char** argv) {
     attempts = {{init_max_forward_motion.value_or(0.95),
                  init_min_tri_angle.value_or(16.0)}};
   }
-  const std::size_t wanted = (frame_of_name.size() * 98 + 99) / 100;
-  std::map<std::string, Eigen::Vector3d> best;
+  bool pass = false;
   for (const Attempt& attempt : attempts) {
     fs::remove_all(dir / "sparse");
     fs::remove_all(dir / "txt");
@@ -264,41 +305,15 @@ int Main(int argc, char** argv) {
           centres.empty() ? -1 : frame_of_name.at(centres.rbegin()->first),
           shared);
     }
-    if (largest.size() > best.size()) best = std::move(largest);
-    if (best.size() >= wanted) break;
-    std::printf("registered %zu/%zu frames (< 98%%)\n", best.size(),
-                frame_of_name.size());
+    const std::optional<double> median =
+        CentreError(largest, frame_of_name, gt, frame_of_name.size());
+    pass = median && *median < target_m;
+    if (median) {
+      std::printf("%s: median %.4f m %s target %.3f m\n",
+                  pass ? "PASS" : "FAIL", *median, pass ? "<" : ">=", target_m);
+    }
+    if (pass) break;
   }
-  if (best.size() < 3) {
-    std::printf("registered %zu/%zu frames: too few to align\n", best.size(),
-                frame_of_name.size());
-    return 3;
-  }
-
-  std::vector<Eigen::Vector3d> src, dst;
-  for (const auto& [name, centre] : best) {
-    const int index = frame_of_name.at(name);
-    if (index >= static_cast<int>(gt.size())) continue;
-    src.push_back(centre);
-    dst.push_back(gt[index].world_from_cam.translation);
-  }
-  vl::Sim3Options sim3;
-  sim3.robust = false;  // Report the plain least-squares fit.
-  // A straight walk's centres are nearly collinear (ratio ~1e-3 on the 60 m
-  // street): the rotation about their line is then weakly fixed, but the
-  // centre residuals this check reports barely depend on it.
-  sim3.collinear_ratio = 1e-4;
-  const vl::Sim3Result fit = vl::EstimateSim3(src, dst, sim3);
-  if (!fit.ok()) throw vl::Error("Sim3 alignment failed: " + fit.message);
-  const vl::SummaryStats err = vl::Summarize(fit.residuals_m);
-  std::printf(
-      "registered %zu/%zu frames; camera-centre error after Sim3 (scale %.4f): "
-      "median %.4f m, p90 %.4f m, max %.4f m, rms %.4f m\n",
-      best.size(), frame_of_name.size(), fit.dst_from_src.scale, err.median,
-      err.p90, err.max, fit.rms_m);
-  const bool pass = err.median < target_m;
-  std::printf("%s: median %.4f m %s target %.3f m\n", pass ? "PASS" : "FAIL",
-              err.median, pass ? "<" : ">=", target_m);
   return pass ? 0 : 3;
 }
 

@@ -1,5 +1,6 @@
 // The vl-synth command line: exit codes for bad input (SPEC.md) and an
-// end-to-end --quick run that must produce every output.
+// end-to-end --quick run that must produce every output; vl-synth-check on
+// a quick street.
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -108,6 +109,39 @@ TEST(VlSynthCli, QuickRunWritesEveryOutputAndRefusesToOverwrite) {
             1);
   EXPECT_EQ(vl::ReadFile(out / "survey_gt.txt"), before);
   fs::remove_all(out);
+}
+
+// Issue 2's ground-truth check end to end: COLMAP's own pipeline on the
+// quick street's survey frames agrees with the ground truth to < 5 cm.
+TEST(VlSynthCheck, QuickStreetGroundTruthAgreesWithColmap) {
+  const fs::path out = TempDir("check");
+  ASSERT_EQ(Synth("--world street --quick --survey-only --threads 2 --out " +
+                  out.string()),
+            0);
+  const fs::path log = out / "check.log";
+  const std::string cmd = VL_BINARY_DIR "/bin/vl-synth-check --dataset " +
+                          (out / "dataset.yaml").string() +
+                          " --step 4 --threads 2 >" + log.string() + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  const std::string output = vl::ReadFile(log);
+  ASSERT_TRUE(WIFEXITED(rc)) << output;
+  EXPECT_EQ(WEXITSTATUS(rc), 0) << output;
+  EXPECT_NE(output.find("PASS: median"), std::string::npos) << output;
+  fs::remove_all(out);
+}
+
+TEST(VlSynthCheck, MissingDatasetFailsWithItsName) {
+  const fs::path log = TempDir("check_missing");
+  const std::string cmd =
+      VL_BINARY_DIR
+      "/bin/vl-synth-check --dataset /nonexistent/dataset.yaml >" +
+      log.string() + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(rc));
+  EXPECT_NE(WEXITSTATUS(rc), 0);
+  EXPECT_NE(vl::ReadFile(log).find("/nonexistent/dataset.yaml"),
+            std::string::npos);
+  fs::remove(log);
 }
 
 }  // namespace
