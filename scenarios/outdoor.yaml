@@ -4,9 +4,9 @@
 #   vl-bench scenarios/outdoor.yaml --out out/bench/outdoor
 #
 # Size: vl-synth's quick preset (640x360, 10 fps) on a 30 m street. The
-# full-size street (60 m, 1280x720, 30 fps) renders at about 10 frames/s on
-# 2 idle cores (synth_render_benchmark; ~1 frame/s on the loaded machine of
-# 2026-12-13), but every localize run is then ~1200 frames of 1280x720 and
+# full-size street (60 m, 1280x720, 30 fps) renders at about 10-11 frames/s
+# on 2 idle cores (synth_render_benchmark; ~1 frame/s on the loaded machine
+# of 2026-12-13), but every localize run is then ~1200 frames of 1280x720 and
 # its model takes most of an hour (localizer/tools/builder/README.md), so its
 # 36-run sweep would take hours: not a daily command. This keeps the street, the query kinds and the full sweep, and
 # cuts pixels and frames. With 10 fps video, frame_step 4 and window 100
@@ -28,7 +28,7 @@ sweep:
 # Thresholds from two measured runs on 2026-12-13 (2 shared cores): A, the
 # first (1390 s end to end including generation and the three models, with
 # other builds running), and B, a fresh clone at f1b06c2 after ./vl.sh build
-# (998 s; B is reports/baseline/outdoor/results.json). Min..max over the six
+# (998 s). Min..max over the six
 # compression x core settings, offline / realtime, A then B:
 #   same-day (207 frames):      median 0.020..0.043 / 0.031..0.066 m (A),
 #     0.019..0.042 / 0.019..0.058 m (B); p95 up to 0.21 / 0.21 m (A),
@@ -42,16 +42,19 @@ sweep:
 #     0.29..0.70 deg; coverage 1.00 / 0.68..0.88 (A), 1.00 / 0.96..0.98 (B)
 #   marks (19 stills):          offline median 0.008..0.013 m, p95
 #     0.014..0.032 m, max 0.02..0.05 m, rotation 0.07..0.10 deg, coverage 1.00
+# C, 2026-12-14 00:37-00:50 on the quiet machine (load ~1), commit 27ee4e9
+# (LK window 15, 300 tracked points; marks matched as they arrive in real
+# time), 13 min end to end; C is reports/baseline/outdoor/results.json:
+#   same-day:      median 0.020..0.033 / 0.016..0.039 m, p95 up to 0.18 /
+#     0.54 m, max up to 1.02 / 1.16 m, coverage 1.00 / 0.99..1.00
+#   different-day: median 0.072..0.202 / 0.048..0.236 m, p95 up to 0.69 /
+#     0.76 m, max up to 1.93 / 1.87 m, coverage 1.00 / 0.99
+#   marks:         median 0.006..0.011 / 0.006..0.007 m, coverage 1.00 / 1.00
+#   real-time runs keep up with the 10 fps video (9.9-10.0 poses/s).
 # Bounds are about 2x the worst run, capped at issue 6's targets (same-day
 # median <= 0.15 m, different-day <= 0.30 m, >= 95% of frames with a pose, no
-# filtered error above 5 m). Two known shortfalls make this scenario exit 3
-# today, on purpose (the targets are not loosened to hide them):
-#   - realtime runs do not always keep up with the 10 fps video (9-10
-#     poses/s): coverage 0.94..0.99 in B (one run under 0.95), 0.62..0.88 in
-#     A on a busier machine;
-#   - vl-localize --realtime on the marks stills localizes none of them and
-#     exits 1 ("no frame ... localized", 62 s for 19 stills), so those six
-#     runs fail; offline, every still gets a pose.
+# filtered error above 5 m). A and B exited 3 on real-time coverage (and, in
+# B, on the marks in real time, since fixed); C meets every expectation.
 # An expectation cannot yet be limited to one mode (no `mode:` key).
 expect:
   - {dataset: street, query: same-day, median_m: 0.12, p95_m: 1.0,

@@ -1,6 +1,8 @@
 // Decides whether the .vlm stores the FLANN index or rebuilds it on load:
 // BM_BuildIndex measures the rebuild, BM_LoadModel the file load it is added
-// to, BM_Match one frame's matching (2000 query descriptors).
+// to, BM_Match one frame's matching (300 query descriptors, the reference
+// work's per-frame figure, and 2000). The descriptors are random, the
+// kd-trees' worst case: real SIFT descriptors cluster and search faster.
 #include <unistd.h>
 #include <filesystem>
 
@@ -40,12 +42,15 @@ BENCHMARK(BM_LoadModel)->Arg(20000)->Arg(100000)->Unit(benchmark::kMillisecond);
 void BM_Match(benchmark::State& state) {
   const vl::Model model = vl::testing::MakeRandomModel(state.range(0), 1, 1);
   const vl::ModelIndex index(model);
-  vl::DescriptorMatrix query = model.descriptors.topRows(2000);
+  vl::DescriptorMatrix query = model.descriptors.topRows(state.range(1));
   for (auto _ : state) {
     benchmark::DoNotOptimize(index.Match(query, 0.8).size());
   }
 }
-BENCHMARK(BM_Match)->Arg(20000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Match)
+    ->ArgsProduct({{20000, 100000}, {300, 2000}})
+    ->ArgNames({"model", "query"})
+    ->Unit(benchmark::kMillisecond);
 
 // The alternative: FLANN's own serializer. Saves the 4-tree index of the
 // same descriptors once, then measures loading it (the dataset must be
