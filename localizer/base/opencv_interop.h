@@ -3,6 +3,8 @@
 // Private to .cc files: views between vl::Image and cv::Mat. Never include this
 // from a public header (OpenCV's headers are slow to compile).
 
+#include <cstdint>
+
 #include <opencv2/core.hpp>
 
 #include "localizer/base/image.h"
@@ -28,5 +30,21 @@ inline Image ToImage(const cv::Mat& mat) {
   mat.copyTo(AsMat(image));
   return image;
 }
+
+// Seeds the calling thread's cv::theRNG() for a scope and restores it on
+// exit, so that seeding (e.g. OpenCV's FLANN kd-tree shuffles) leaves no
+// trace on other OpenCV calls of this thread.
+class ScopedOpenCvRng {
+ public:
+  explicit ScopedOpenCvRng(uint64_t seed) : saved_(cv::theRNG()) {
+    cv::theRNG() = cv::RNG(seed);
+  }
+  ~ScopedOpenCvRng() { cv::theRNG() = saved_; }
+  ScopedOpenCvRng(const ScopedOpenCvRng&) = delete;
+  ScopedOpenCvRng& operator=(const ScopedOpenCvRng&) = delete;
+
+ private:
+  cv::RNG saved_;
+};
 
 }  // namespace vl

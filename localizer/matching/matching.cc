@@ -10,11 +10,12 @@
 #include <string>
 
 #include <spdlog/spdlog.h>
-#include <flann/flann.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
+#include <opencv2/flann.hpp>
 
 #include "localizer/base/error.h"
+#include "localizer/base/opencv_interop.h"
 
 namespace vl {
 namespace {
@@ -57,7 +58,7 @@ void DescriptorMatchOptions::Check() const {
 
 struct DescriptorIndex::Impl {
   DescriptorMatrix descriptors;  // FLANN keeps a pointer into this copy.
-  std::unique_ptr<flann::Index<flann::L2<unsigned char>>> index;
+  std::unique_ptr<cvflann::KDTreeIndex<cvflann::L2<unsigned char>>> index;
   int checks = 64;
 };
 
@@ -69,11 +70,15 @@ DescriptorIndex::DescriptorIndex(const DescriptorMatrix& descriptors,
   impl_->checks = options.flann_checks;
   // FLANN's kd-tree needs at least two points to split.
   if (descriptors.rows() >= 2) {
-    flann::Matrix<unsigned char> data(impl_->descriptors.data(),
-                                      static_cast<size_t>(descriptors.rows()),
-                                      kDescriptorDim);
-    impl_->index = std::make_unique<flann::Index<flann::L2<unsigned char>>>(
-        data, flann::KDTreeIndexParams(options.flann_trees));
+    // OpenCV's copy of FLANN, seeded: libflann 1.9 seeds its shuffles from
+    // std::random_device, so two builds of one survey matched differently.
+    ScopedOpenCvRng rng(options.seed);
+    cvflann::Matrix<unsigned char> data(impl_->descriptors.data(),
+                                        static_cast<size_t>(descriptors.rows()),
+                                        kDescriptorDim);
+    impl_->index =
+        std::make_unique<cvflann::KDTreeIndex<cvflann::L2<unsigned char>>>(
+            data, cvflann::KDTreeIndexParams(options.flann_trees));
     impl_->index->buildIndex();
   }
 }
@@ -105,19 +110,19 @@ void DescriptorIndex::Knn2(const DescriptorMatrix& queries,
     }
     return;
   }
-  std::vector<size_t> idx(n * 2);
+  std::vector<int> idx(n * 2);
   std::vector<float> dist(n * 2);
-  flann::Matrix<unsigned char> query_matrix(
+  const cvflann::Matrix<unsigned char> query_matrix(
       const_cast<unsigned char*>(queries.data()), n, kDescriptorDim);
-  flann::Matrix<size_t> idx_matrix(idx.data(), n, 2);
-  flann::Matrix<float> dist_matrix(dist.data(), n, 2);
-  flann::SearchParams params(impl_->checks);
-  params.cores = 1;  // Parallelism comes from vl's pool, across frames.
-  impl_->index->knnSearch(query_matrix, idx_matrix, dist_matrix, 2, params);
+  cvflann::Matrix<int> idx_matrix(idx.data(), n, 2);
+  cvflann::Matrix<float> dist_matrix(dist.data(), n, 2);
+  // Parallelism comes from vl's pool, across frames.
+  impl_->index->knnSearch(query_matrix, idx_matrix, dist_matrix, 2,
+                          cvflann::SearchParams(impl_->checks));
   for (size_t q = 0; q < n; ++q) {
     for (int k = 0; k < 2; ++k) {
       // FLANN's L2 is the squared distance.
-      (*indices)[q][k] = static_cast<int>(idx[q * 2 + k]);
+      (*indices)[q][k] = idx[q * 2 + k];
       (*distances)[q][k] = std::sqrt(dist[q * 2 + k]);
     }
   }

@@ -26,6 +26,9 @@ struct DescriptorMatchOptions {
   // Leaves visited per query (count): 32 recalls ~99.5% of the exact
   // ratio-test matches of SIFT (features_matching_benchmark).
   int flann_checks = 32;
+  // Seeds the kd-trees' shuffles: the same descriptors and seed give the
+  // same index, hence the same matches.
+  uint64_t seed = 0;
 
   void Check() const;
 };

@@ -8,6 +8,7 @@
 #include <opencv2/flann.hpp>
 
 #include "localizer/base/error.h"
+#include "localizer/base/opencv_interop.h"
 
 namespace vl {
 
@@ -23,25 +24,6 @@ struct ModelIndex::Impl {
   std::vector<uint32_t> point_of_row;
   std::unique_ptr<cvflann::KDTreeIndex<cvflann::L2<float>>> index;
 };
-
-namespace {
-
-// Restores the calling thread's OpenCV generator on scope exit, so that
-// seeding the index leaves no trace on other OpenCV calls of this thread.
-class ScopedOpenCvRng {
- public:
-  explicit ScopedOpenCvRng(uint64_t seed) : saved_(cv::theRNG()) {
-    cv::theRNG() = cv::RNG(seed);
-  }
-  ~ScopedOpenCvRng() { cv::theRNG() = saved_; }
-  ScopedOpenCvRng(const ScopedOpenCvRng&) = delete;
-  ScopedOpenCvRng& operator=(const ScopedOpenCvRng&) = delete;
-
- private:
-  cv::RNG saved_;
-};
-
-}  // namespace
 
 ModelIndex::ModelIndex(const Model& model, const ModelIndexOptions& options)
     : impl_(std::make_unique<Impl>()) {

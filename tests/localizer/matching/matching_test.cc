@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 #include <set>
+#include <vector>
 
 #include "localizer/base/error.h"
 
@@ -143,6 +144,30 @@ TEST(DescriptorMatching, RatioTestKeepsDistinctRejectsAmbiguous) {
       EXPECT_LE(matches[i - 1].distance, matches[i].distance);
     }
   }
+}
+
+// Approximate search with few checks makes the result depend on the trees:
+// the same seed must give the same trees, hence identical matches.
+TEST(DescriptorMatching, SameSeedSameMatches) {
+  std::mt19937 rng(11);
+  const DescriptorMatrix train = RandomDescriptors(3000, rng);
+  DescriptorMatrix query(500, kDescriptorDim);
+  for (int i = 0; i < 500; ++i) query.row(i) = Perturb(train.row(i), 20, rng);
+  DescriptorMatchOptions options;
+  options.flann_checks = 4;  // Far from exact: the trees matter.
+  options.ratio = 0.9;
+  auto run = [&](uint64_t seed) {
+    DescriptorMatchOptions o = options;
+    o.seed = seed;
+    const DescriptorIndex index(train, o);
+    std::vector<Eigen::Vector2i> indices;
+    std::vector<Eigen::Vector2f> distances;
+    index.Knn2(query, &indices, &distances);
+    return indices;
+  };
+  const std::vector<Eigen::Vector2i> a = run(1), b = run(1), c = run(2);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);  // Shows that the seed reaches the trees.
 }
 
 TEST(DescriptorMatching, TinyIndexes) {
