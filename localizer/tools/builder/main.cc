@@ -46,6 +46,10 @@ int main(int argc, char** argv) {
     app.add_option("--max-features", options.sift.max_features,
                    "SIFT keypoints per frame")
         ->capture_default_str();
+    app.add_option("--seed", options.matching.descriptor.seed,
+                   "Seeds the matching's kd-trees (same seed, same matches; "
+                   "COLMAP's threaded mapper may still differ between runs)")
+        ->capture_default_str();
     app.add_option("--threads", threads, "Worker threads (0 = all cores)")
         ->capture_default_str();
     app.add_option("--report", report, "Build report (JSON)");
