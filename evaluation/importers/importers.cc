@@ -28,19 +28,6 @@ struct SourceFrame {
   std::optional<Rigid3d> world_from_cam;
 };
 
-// Non-empty, non-comment lines with their 1-based line numbers.
-std::vector<std::pair<int, std::string>> DataLines(const fs::path& path) {
-  std::istringstream in(ReadFile(path));
-  std::vector<std::pair<int, std::string>> lines;
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
-    lines.emplace_back(number, line);
-  }
-  return lines;
-}
-
 std::vector<double> Numbers(const std::string& text, const fs::path& file,
                             int line) {
   std::istringstream in(text);
@@ -271,7 +258,7 @@ ImportResult ImportKitti(const fs::path& root, const std::string& sequence,
   const fs::path poses_file = root / "poses" / (sequence + ".txt");
 
   std::optional<Camera> camera;
-  for (const auto& [number, line] : DataLines(calib)) {
+  for (const auto& [number, line] : DataLines(ReadFile(calib))) {
     if (line.rfind("P0:", 0) != 0) continue;
     const std::vector<double> p = Numbers(line.substr(3), calib, number);
     if (p.size() != 12) {
@@ -283,7 +270,7 @@ ImportResult ImportKitti(const fs::path& root, const std::string& sequence,
   if (!camera) throw FileError(calib.string(), "no P0 line");
 
   std::vector<double> times;
-  for (const auto& [number, line] : DataLines(times_file)) {
+  for (const auto& [number, line] : DataLines(ReadFile(times_file))) {
     const std::vector<double> v = Numbers(line, times_file, number);
     if (v.size() != 1) {
       throw FileError(
@@ -295,7 +282,7 @@ ImportResult ImportKitti(const fs::path& root, const std::string& sequence,
   CheckIncreasing(times, times_file);
 
   std::vector<Rigid3d> poses;
-  for (const auto& [number, line] : DataLines(poses_file)) {
+  for (const auto& [number, line] : DataLines(ReadFile(poses_file))) {
     const std::vector<double> v = Numbers(line, poses_file, number);
     const std::string where = "line " + std::to_string(number);
     if (v.size() != 12)
@@ -341,7 +328,7 @@ ImportResult ImportStrecha(const fs::path& root, const fs::path& out,
   const fs::path k_file = root / "images" / "K.txt";
   const fs::path cameras = root / "gt_dense_cameras";
   std::vector<double> k_values;
-  for (const auto& [number, line] : DataLines(k_file)) {
+  for (const auto& [number, line] : DataLines(ReadFile(k_file))) {
     for (double v : Numbers(line, k_file, number)) k_values.push_back(v);
   }
   if (k_values.size() != 9)
@@ -370,7 +357,7 @@ ImportResult ImportStrecha(const fs::path& root, const fs::path& out,
   for (std::size_t i = 0; i < images.size(); ++i) {
     const fs::path file = cameras / (images[i].filename().string() + ".camera");
     std::vector<double> v;
-    for (const auto& [number, line] : DataLines(file)) {
+    for (const auto& [number, line] : DataLines(ReadFile(file))) {
       for (double x : Numbers(line, file, number)) v.push_back(x);
     }
     if (v.size() != 26) {
@@ -493,7 +480,7 @@ ImportResult ImportTumRgbd(const fs::path& root, const fs::path& out,
 
   std::vector<SourceFrame> frames;
   std::vector<double> times;
-  for (const auto& [number, line] : DataLines(rgb_file)) {
+  for (const auto& [number, line] : DataLines(ReadFile(rgb_file))) {
     std::istringstream in(line);
     in.imbue(std::locale::classic());
     double t = 0.0;
@@ -516,7 +503,7 @@ ImportResult ImportTumRgbd(const fs::path& root, const fs::path& out,
   CheckIncreasing(times, rgb_file);
 
   Trajectory gt;
-  for (const auto& [number, line] : DataLines(gt_file)) {
+  for (const auto& [number, line] : DataLines(ReadFile(gt_file))) {
     std::string why;
     std::optional<StampedPose> pose = ParseTumLine(line, &why);
     if (!pose || !pose->has_rotation) {

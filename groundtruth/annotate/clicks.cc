@@ -255,31 +255,22 @@ std::vector<Click> ReadClicksCsv(const std::filesystem::path& path) {
 }
 
 std::vector<Click> ReadClickTimes(const std::filesystem::path& path) {
-  const std::string contents = ReadFile(path);
-  std::istringstream in(contents);
-  std::string line;
   std::vector<Click> clicks;
   std::vector<int> lines;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
-    const bool numeric =
-        std::isdigit(static_cast<unsigned char>(line[first])) ||
-        line[first] == '.' || line[first] == '-' || line[first] == '+';
+  for (const auto& [number, line] : DataLines(ReadFile(path))) {
+    const char first = line[line.find_first_not_of(" \t\r")];
+    const bool numeric = std::isdigit(static_cast<unsigned char>(first)) ||
+                         first == '.' || first == '-' || first == '+';
     if (!numeric && clicks.empty()) {
       return ReadClicksCsv(path);  // A header line: it is a CSV table.
     }
-    std::istringstream fields(line);
-    double t = 0.0;
-    std::string rest;
-    if (!(fields >> t) || (fields >> rest) || !std::isfinite(t)) {
+    const std::optional<double> t = ParseSingleNumber(line);
+    if (!t) {
       throw FileError(path.string(), "line " + std::to_string(number) +
                                          ": expected one time in seconds");
     }
     Click c;
-    c.t = t;
+    c.t = *t;
     clicks.push_back(c);
     lines.push_back(number);
   }

@@ -4,6 +4,8 @@
 
 #include <atomic>
 #include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cstring>
 #include <sstream>
 
@@ -25,6 +27,39 @@ std::string ReadFile(const fs::path& path) {
   buffer << in.rdbuf();
   if (in.bad()) throw FileError(path.string(), "read error");
   return buffer.str();
+}
+
+std::vector<std::pair<int, std::string>> DataLines(
+    const std::string& contents) {
+  std::istringstream in(contents);
+  std::vector<std::pair<int, std::string>> lines;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    lines.emplace_back(number, line);
+  }
+  return lines;
+}
+
+std::optional<double> ParseSingleNumber(const std::string& line) {
+  const char* begin = line.data();
+  const char* end = begin + line.size();
+  auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
+  while (begin < end && blank(*begin)) ++begin;
+  while (end > begin && blank(end[-1])) --end;
+  // from_chars rejects a leading '+', which hand-written files do use.
+  if (begin < end && *begin == '+') {
+    ++begin;
+    if (begin < end && *begin == '-') return std::nullopt;
+  }
+  double value = 0.0;
+  const auto result = std::from_chars(begin, end, value);
+  if (begin == end || result.ec != std::errc() || result.ptr != end ||
+      !std::isfinite(value)) {
+    return std::nullopt;
+  }
+  return value;
 }
 
 namespace {

@@ -2,12 +2,23 @@
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace vl {
 
 // Reads a whole file; throws FileError naming the file if it cannot.
 std::string ReadFile(const std::filesystem::path& path);
+
+// The lines of a text file's `contents` that hold data: not blank and not a
+// '#' comment, each with its 1-based line number for error messages.
+std::vector<std::pair<int, std::string>> DataLines(const std::string& contents);
+
+// The one finite number on `line` (surrounding blanks allowed), or nullopt if
+// the line holds anything else.
+std::optional<double> ParseSingleNumber(const std::string& line);
 
 // Writes `contents` to `path` atomically: to a temporary file beside it, then
 // renamed over it, so a reader (or a crash) never sees a half-written file and

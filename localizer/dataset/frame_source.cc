@@ -297,26 +297,18 @@ bool IsImageFile(const fs::path& path) {
 }
 
 std::vector<double> ReadTimesFile(const fs::path& path) {
-  std::istringstream in(ReadFile(path));
   std::vector<double> times;
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
-    std::istringstream fields(line);
-    double t = 0.0;
-    std::string rest;
-    if (!(fields >> t) || (fields >> rest) || !std::isfinite(t)) {
+  for (const auto& [number, line] : DataLines(ReadFile(path))) {
+    const std::optional<double> t = ParseSingleNumber(line);
+    if (!t) {
       throw FileError(path.string(), "line " + std::to_string(number) +
                                          ": expected one time in seconds");
     }
-    if (!times.empty() && t < times.back()) {
+    if (!times.empty() && *t < times.back()) {
       throw FileError(path.string(), "line " + std::to_string(number) +
                                          ": times must not decrease");
     }
-    times.push_back(t);
+    times.push_back(*t);
   }
   return times;
 }

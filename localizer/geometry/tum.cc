@@ -72,14 +72,8 @@ std::optional<StampedPose> ParseTumLine(const std::string& line,
 }
 
 Trajectory ReadTum(const std::filesystem::path& path) {
-  std::istringstream in(ReadFile(path));
   Trajectory trajectory;
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
+  for (const auto& [number, line] : DataLines(ReadFile(path))) {
     std::string why;
     std::optional<StampedPose> pose = ParseTumLine(line, &why);
     if (!pose)

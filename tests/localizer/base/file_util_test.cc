@@ -56,5 +56,26 @@ TEST(FileUtil, UnwritableDirectoryThrows) {
   EXPECT_THROW(AtomicFile("/proc/vl_cannot_write_here/x"), FileError);
 }
 
+TEST(FileUtil, DataLinesSkipBlankAndCommentLinesAndKeepLineNumbers) {
+  const auto lines =
+      DataLines("# header\n1.0\n\n  \t\r\n  # indented\n2 x\r\n3");
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0], std::make_pair(2, std::string("1.0")));
+  EXPECT_EQ(lines[1], std::make_pair(6, std::string("2 x\r")));
+  EXPECT_EQ(lines[2], std::make_pair(7, std::string("3")));
+  EXPECT_TRUE(DataLines("").empty());
+}
+
+TEST(FileUtil, ParseSingleNumberAcceptsOneFiniteNumberOnly) {
+  EXPECT_EQ(ParseSingleNumber("1.5"), 1.5);
+  EXPECT_EQ(ParseSingleNumber("  -2e3 \t\r"), -2000.0);
+  EXPECT_EQ(ParseSingleNumber("+0.25"), 0.25);
+  EXPECT_EQ(ParseSingleNumber(".5"), 0.5);
+  for (const char* bad : {"", "  ", "1.5 2", "1.5x", "x", "nan", "inf", "-inf",
+                          "1e999", "+", "+-1", "0x10", "1,5"}) {
+    EXPECT_FALSE(ParseSingleNumber(bad).has_value()) << "'" << bad << "'";
+  }
+}
+
 }  // namespace
 }  // namespace vl
