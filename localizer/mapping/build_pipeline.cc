@@ -4,8 +4,10 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -91,6 +93,113 @@ nlohmann::json RowJson(const StorageRow& row) {
           {"bytes", row.bytes}};
 }
 
+// The mapper with options.mapper's initial-pair settings, then with each of
+// options.mapper_retries while the model fails the two-view check or misses
+// frames (BuildOptions). Records every run in result->mapper_attempts and
+// returns the kept one's; throws when no run produced a model.
+MapperResult MapWithRetries(const BuildOptions& options,
+                            const std::filesystem::path& database,
+                            const std::filesystem::path& scratch,
+                            const std::vector<PairResult>& pairs,
+                            ThreadPool* pool, const ProgressCallback& progress,
+                            BuildResult* result) {
+  std::vector<InitialPairSetting> settings = {
+      {options.mapper.init_max_forward_motion,
+       options.mapper.init_min_tri_angle}};
+  const bool forced_pair = options.mapper.init_image_id1 != -1;
+  if (!forced_pair) {
+    settings.insert(settings.end(), options.mapper_retries.begin(),
+                    options.mapper_retries.end());
+  }
+  const int selected = static_cast<int>(result->selected_frames.size());
+  const int enough_frames = static_cast<int>(
+      std::ceil(options.min_registered_fraction * selected - 1e-9));
+  std::vector<MapperResult> runs;
+  std::string last_failure;
+  for (std::size_t i = 0; i < settings.size(); ++i) {
+    MapperOptions mapper = options.mapper;
+    mapper.init_max_forward_motion = settings[i].max_forward_motion;
+    mapper.init_min_tri_angle = settings[i].min_tri_angle_deg;
+    const std::string label = i == 0 ? std::string("COLMAP mapper")
+                                     : "COLMAP mapper, retry " +
+                                           std::to_string(i) + "/" +
+                                           std::to_string(settings.size() - 1);
+    if (progress) progress(Progress{label, 0, 0, 0.0, 0.0});
+    MapperResult run =
+        RunColmapMapper(database,
+                        scratch / (i == 0 ? std::string("mapper")
+                                          : "mapper-retry" + std::to_string(i)),
+                        mapper, pool);
+    BuildResult::MapperAttempt attempt;
+    attempt.setting = settings[i];
+    attempt.seconds = run.seconds;
+    attempt.sub_models = static_cast<int>(run.models.size());
+    const bool has_model = run.success && !run.reconstruction.images.empty() &&
+                           !run.reconstruction.points.empty();
+    if (has_model) {
+      attempt.registered_frames =
+          static_cast<int>(run.reconstruction.images.size());
+      attempt.consistency =
+          MeasureTwoViewConsistency(run.reconstruction, result->selected_frames,
+                                    pairs, options.consistency);
+      spdlog::info(
+          "build: mapper (init_max_forward_motion {}, init_min_tri_angle {}): "
+          "{}/{} frames, {}",
+          settings[i].max_forward_motion, settings[i].min_tri_angle_deg,
+          attempt.registered_frames, selected, attempt.consistency.Summary());
+    } else {
+      last_failure = run.success
+                         ? "COLMAP reconstructed no model"
+                         : "COLMAP mapper failed: " + run.failure_reason;
+      spdlog::info(
+          "build: mapper (init_max_forward_motion {}, "
+          "init_min_tri_angle {}): {}",
+          settings[i].max_forward_motion, settings[i].min_tri_angle_deg,
+          last_failure);
+    }
+    result->mapper_attempts.push_back(attempt);
+    runs.push_back(std::move(run));
+    if (has_model && attempt.consistency.consistent &&
+        attempt.registered_frames >= enough_frames) {
+      break;
+    }
+  }
+  // The first passing run is last; otherwise the best by (consistent, frames,
+  // fewest disagreeing pairs).
+  auto better = [](const BuildResult::MapperAttempt& a,
+                   const BuildResult::MapperAttempt& b) {
+    if (a.consistency.consistent != b.consistency.consistent)
+      return a.consistency.consistent;
+    if (a.registered_frames != b.registered_frames)
+      return a.registered_frames > b.registered_frames;
+    return a.consistency.DisagreeingFraction() <
+           b.consistency.DisagreeingFraction();
+  };
+  std::vector<BuildResult::MapperAttempt>& attempts = result->mapper_attempts;
+  std::size_t kept = attempts.size() - 1;
+  const bool last_passes = attempts[kept].consistency.consistent &&
+                           attempts[kept].registered_frames >= enough_frames;
+  if (!last_passes) {
+    for (std::size_t i = 0; i < attempts.size(); ++i) {
+      if (attempts[i].registered_frames > 0 &&
+          (attempts[kept].registered_frames == 0 ||
+           better(attempts[i], attempts[kept]))) {
+        kept = i;
+      }
+    }
+  }
+  if (attempts[kept].registered_frames == 0) throw Error(last_failure);
+  attempts[kept].kept = true;
+  result->consistency = attempts[kept].consistency;
+  if (!result->consistency.consistent) {
+    spdlog::warn(
+        "build: no mapper run agrees with the frame pairs' own geometry; "
+        "keeping the most consistent ({}): the model may be bent",
+        result->consistency.Summary());
+  }
+  return std::move(runs[kept]);
+}
+
 }  // namespace
 
 void BuildOptions::Check() const {
@@ -100,9 +209,61 @@ void BuildOptions::Check() const {
   sift.Check();
   matching.Check();
   mapper.Check();
+  for (const InitialPairSetting& r : mapper_retries) {
+    MapperOptions retry = mapper;
+    retry.init_max_forward_motion = r.max_forward_motion;
+    retry.init_min_tri_angle = r.min_tri_angle_deg;
+    retry.Check();
+  }
+  CheckOption(min_registered_fraction >= 0.0 && min_registered_fraction <= 1.0,
+              "build: min_registered_fraction must be in [0, 1]");
+  consistency.Check();
   prior_bundle.Check();
   alignment.Check();
   compression.Check();
+}
+
+void SetMapperInitialPairs(const std::string& text, BuildOptions* options) {
+  const std::string usage =
+      "--mapper-init: expected FORWARD:ANGLE[,...] "
+      "(e.g. 0.95:16,1.0:2), got '" +
+      text + "'";
+  // getline drops an empty last item, which is a typo here.
+  if (text.empty() || text.back() == ',') throw UsageError(usage);
+  std::vector<InitialPairSetting> settings;
+  std::stringstream items(text);
+  std::string item;
+  while (std::getline(items, item, ',')) {
+    const auto colon = item.find(':');
+    if (colon == std::string::npos) throw UsageError(usage);
+    const std::optional<double> forward =
+        ParseSingleNumber(item.substr(0, colon));
+    const std::optional<double> angle =
+        ParseSingleNumber(item.substr(colon + 1));
+    if (!forward || !angle) throw UsageError(usage);
+    settings.push_back(InitialPairSetting{*forward, *angle});
+  }
+  if (settings.empty()) throw UsageError(usage);
+  options->mapper.init_max_forward_motion = settings.front().max_forward_motion;
+  options->mapper.init_min_tri_angle = settings.front().min_tri_angle_deg;
+  options->mapper_retries.assign(settings.begin() + 1, settings.end());
+}
+
+std::string MapperAttemptsSummary(const BuildResult& result) {
+  std::string text;
+  for (const BuildResult::MapperAttempt& a : result.mapper_attempts) {
+    char line[256];
+    std::snprintf(
+        line, sizeof(line),
+        "  mapper (init_max_forward_motion %.2f, init_min_tri_angle "
+        "%.1f): %d frames, %s, %.0f s%s\n",
+        a.setting.max_forward_motion, a.setting.min_tri_angle_deg,
+        a.registered_frames,
+        a.registered_frames > 0 ? a.consistency.Summary().c_str() : "no model",
+        a.seconds, a.kept ? " [kept]" : "");
+    text += line;
+  }
+  return text;
 }
 
 std::vector<NamedLocation> ReadLocations(const std::filesystem::path& path) {
@@ -303,16 +464,10 @@ BuildResult BuildModel(const BuildOptions& options, ThreadPool* pool,
   std::filesystem::remove(database);
   WriteColmapDatabase(database, camera, result.selected_frames, features,
                       matching.pairs);
-  if (progress) progress(Progress{"COLMAP mapper", 0, 0, 0.0, 0.0});
-  MapperResult mapped = RunColmapMapper(database, scratch.path() / "mapper",
-                                        options.mapper, pool);
+  MapperResult mapped = MapWithRetries(options, database, scratch.path(),
+                                       matching.pairs, pool, progress, &result);
   stage_done("mapper", t);
-  if (!mapped.success)
-    throw Error("COLMAP mapper failed: " + mapped.failure_reason);
   Reconstruction reconstruction = std::move(mapped.reconstruction);
-  if (reconstruction.images.empty() || reconstruction.points.empty()) {
-    throw Error("COLMAP reconstructed no model");
-  }
   result.registered_frames = static_cast<int>(reconstruction.images.size());
   result.reconstruction_stats = ComputeStats(reconstruction);
 
@@ -399,7 +554,14 @@ BuildResult BuildModel(const BuildOptions& options, ThreadPool* pool,
   model.provenance.tool_version = "vl-build " VL_VERSION;
   model.provenance.dataset = manifest.file.string();
   model.provenance.created_utc = NowUtc();
-  model.provenance.settings_json = SettingsJson(options).dump();
+  nlohmann::json settings = SettingsJson(options);
+  for (const BuildResult::MapperAttempt& a : result.mapper_attempts) {
+    if (!a.kept) continue;
+    settings["mapper_init_max_forward_motion"] = a.setting.max_forward_motion;
+    settings["mapper_init_min_tri_angle_deg"] = a.setting.min_tri_angle_deg;
+    settings["mapper_runs"] = result.mapper_attempts.size();
+  }
+  model.provenance.settings_json = settings.dump();
   result.total_s = Seconds(start);
   return result;
 }
@@ -450,6 +612,28 @@ std::string BuildReportJson(const BuildResult& r, const BuildOptions& options,
        {RowJson(table.all_all), RowJson(table.min_all),
         RowJson(table.min_mean)}},
       {"compression_ratio", table.CompressionRatio()}};
+  auto consistency_json = [](const TwoViewConsistency& c) {
+    return nlohmann::json{{"pairs", c.pairs},
+                          {"disagreeing_pairs", c.disagreeing_pairs},
+                          {"rotation_median_deg", c.rotation_median_deg},
+                          {"rotation_p90_deg", c.rotation_p90_deg},
+                          {"direction_median_deg", c.direction_median_deg},
+                          {"direction_p90_deg", c.direction_p90_deg},
+                          {"consistent", c.consistent}};
+  };
+  j["two_view_consistency"] = consistency_json(r.consistency);
+  nlohmann::json attempts = nlohmann::json::array();
+  for (const BuildResult::MapperAttempt& a : r.mapper_attempts) {
+    attempts.push_back(
+        {{"init_max_forward_motion", a.setting.max_forward_motion},
+         {"init_min_tri_angle_deg", a.setting.min_tri_angle_deg},
+         {"registered_frames", a.registered_frames},
+         {"sub_models", a.sub_models},
+         {"two_view_consistency", consistency_json(a.consistency)},
+         {"seconds", a.seconds},
+         {"kept", a.kept}});
+  }
+  j["mapper_attempts"] = attempts;
   j["observations_histogram"] = r.compression.observation_histogram;
   nlohmann::json stages = nlohmann::json::object();
   for (const auto& [name, seconds] : r.stages_s) stages[name] = seconds;

@@ -16,8 +16,16 @@
 #include "localizer/sfm/colmap_model.h"
 #include "localizer/sfm/prior_bundle_adjustment.h"
 #include "localizer/sfm/reconstruction.h"
+#include "localizer/sfm/two_view_consistency.h"
 
 namespace vl {
+
+// COLMAP's initial-pair settings (as MapperOptions::init_*), for retries.
+struct InitialPairSetting {
+  double max_forward_motion =
+      0.95;                         // Normalised |t_z| of the baseline, (0, 1].
+  double min_tri_angle_deg = 16.0;  // Degrees, in (0, 90).
+};
 
 // Everything vl-build does, as options. The tool maps its flags onto this.
 struct BuildOptions {
@@ -37,6 +45,16 @@ struct BuildOptions {
   SiftOptions sift;
   MatchingOptions matching;
   MapperOptions mapper;
+  // Which initial pair makes a sound model of a forward walk differs from
+  // survey to survey (localizer/tools/builder/README.md). So a model that
+  // fails the two-view consistency check, or registers fewer than
+  // min_registered_fraction of the selected frames, is mapped again with each
+  // of these settings in turn; the first that passes is kept, else the most
+  // consistent one (then the one with most frames), with a warning. No retries
+  // when `mapper` forces an initial pair.
+  std::vector<InitialPairSetting> mapper_retries = {{0.95, 8.0}, {1.0, 2.0}};
+  double min_registered_fraction = 0.9;  // Of the selected frames, [0, 1].
+  TwoViewConsistencyOptions consistency;
   PriorBundleOptions prior_bundle;
   AlignmentOptions alignment;
   CompressionOptions compression;
@@ -59,6 +77,17 @@ struct BuildResult {
   int matched_pairs = 0;
   int verified_pairs = 0;
   ReconstructionStats reconstruction_stats;  // As mapped (before compression).
+  // Every mapper run, in order; exactly one is `kept`.
+  struct MapperAttempt {
+    InitialPairSetting setting;
+    int registered_frames = 0;
+    int sub_models = 0;
+    TwoViewConsistency consistency;
+    double seconds = 0.0;  // Wall clock.
+    bool kept = false;
+  };
+  std::vector<MapperAttempt> mapper_attempts;
+  TwoViewConsistency consistency;  // Of the kept model.
   bool priors_used = false;
   PriorBundleResult prior_bundle;  // Its reconstruction is cleared.
   AlignmentResult alignment;
@@ -81,6 +110,16 @@ BuildResult BuildModel(const BuildOptions& options, ThreadPool* pool,
 // reprojection error, observation histogram and priors. JSON text.
 std::string BuildReportJson(const BuildResult& result,
                             const BuildOptions& options, long model_bytes);
+
+// "F:A[,F:A...]" (init_max_forward_motion:init_min_tri_angle, degrees) as
+// the settings to try in order: the first goes into `mapper`, the rest into
+// `mapper_retries`. Throws UsageError on anything else.
+void SetMapperInitialPairs(const std::string& text, BuildOptions* options);
+
+// One line per mapper run ("  mapper (init_max_forward_motion 0.95,
+// init_min_tri_angle 16): 121 frames, 3/3165 pairs disagree (...), 95 s
+// [kept]"), for the tools to print.
+std::string MapperAttemptsSummary(const BuildResult& result);
 
 // Named locations: CSV with header `id,name,x,y,z` (world metres). Throws
 // FileError naming the file and line.

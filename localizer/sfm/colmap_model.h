@@ -26,7 +26,7 @@ struct MapperOptions {
   // turns away pairs whose baseline is within 18 deg of the optical axis; a
   // survey looks ahead, so 1.0 leaves the choice to the parallax test).
   double init_max_forward_motion = 0.95;  // Normalised |t_z|, (0, 1].
-  double init_min_tri_angle = 8;          // Degrees; lower for short baselines.
+  double init_min_tri_angle = 16;         // Degrees; lower for short baselines.
   int init_min_num_inliers = 100;         // Verified inliers (count).
   // Database image ids (1-based positions in the frame list) of a forced
   // initial pair; -1: COLMAP chooses.

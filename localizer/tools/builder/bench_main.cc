@@ -35,21 +35,29 @@ std::string Quote(const std::string& s) {
   return q + "'";
 }
 
-double Run(const std::string& command, const std::filesystem::path& log) {
+// Runs one COLMAP stage, saying on stderr when it starts and ends, since each
+// can take many minutes with no other output.
+double Run(const std::string& stage, const std::string& command,
+           const std::filesystem::path& log) {
+  std::cerr << "colmap " << stage << " ... (log " << log.string() << ")\n";
   const auto start = std::chrono::steady_clock::now();
   const int status =
       std::system((command + " >>" + Quote(log.string()) + " 2>&1").c_str());
   if (status != 0) {
     throw vl::Error("command failed (see " + log.string() + "): " + command);
   }
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-      .count();
+  const double s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
+  std::cerr << "colmap " << stage << " done in " << s << " s\n";
+  return s;
 }
 
 struct ColmapRun {
   double extract_s = 0, match_s = 0, mapper_s = 0;
   int registered = 0;
   int points = 0;
+  int sub_models = 0;
   vl::AlignmentResult alignment;
 };
 
@@ -73,6 +81,7 @@ ColmapRun RunColmapPipeline(const vl::BuildResult& built,
   const std::string t = std::to_string(threads);
   ColmapRun run;
   run.extract_s = Run(
+      "feature_extractor",
       colmap + " feature_extractor --database_path " + Quote(db.string()) +
           " --image_path " + Quote(images.string()) +
           " --ImageReader.single_camera 1 --ImageReader.camera_model " +
@@ -82,11 +91,13 @@ ColmapRun RunColmapPipeline(const vl::BuildResult& built,
           " --SiftExtraction.max_num_features " + std::to_string(max_features),
       log);
   run.match_s =
-      Run(colmap + " sequential_matcher --database_path " + Quote(db.string()) +
+      Run("sequential_matcher",
+          colmap + " sequential_matcher --database_path " + Quote(db.string()) +
               " --SiftMatching.use_gpu 0 --SiftMatching.num_threads " + t,
           log);
   run.mapper_s =
-      Run(colmap + " mapper --database_path " + Quote(db.string()) +
+      Run("mapper",
+          colmap + " mapper --database_path " + Quote(db.string()) +
               " --image_path " + Quote(images.string()) + " --output_path " +
               Quote(sparse.string()) + " --Mapper.num_threads " + t +
               " --Mapper.ba_refine_focal_length 0"
@@ -96,6 +107,7 @@ ColmapRun RunColmapPipeline(const vl::BuildResult& built,
   vl::Reconstruction best;
   for (const auto& entry : std::filesystem::directory_iterator(sparse)) {
     if (!entry.is_directory()) continue;
+    ++run.sub_models;
     vl::Reconstruction r = vl::ReadColmapBinaryModel(entry.path());
     if (r.images.size() > best.images.size()) best = std::move(r);
   }
@@ -132,6 +144,17 @@ int main(int argc, char** argv) {
     app.add_option("--window", options.matching.schedule.window,
                    "Largest frame gap matched (video frames)")
         ->capture_default_str();
+    app.add_option("--full-gap-frames",
+                   options.matching.schedule.full_gap_frames,
+                   "Pairs up to this gap keep every match (video frames)")
+        ->capture_default_str();
+    app.add_option("--start-budget", options.matching.schedule.start_budget,
+                   "Matches kept just beyond --full-gap-frames (falls "
+                   "linearly to --min-budget at --window)")
+        ->capture_default_str();
+    app.add_option("--min-budget", options.matching.schedule.min_budget,
+                   "Matches kept at the window's edge")
+        ->capture_default_str();
     app.add_option("--min-frames", options.compression.min_frames,
                    "N of the >=N/mean compression row")
         ->capture_default_str();
@@ -164,10 +187,17 @@ int main(int argc, char** argv) {
 
     const vl::BuildResult built =
         vl::BuildModel(options, &pool, vl::ConsoleProgress());
+    // Every stage from decoding the video to the compressed model counts
+    // against vl, although COLMAP's half is handed the selected frames as
+    // image files and does no alignment or compression.
     double vl_s = 0.0;
+    std::string vl_stages;
+    nlohmann::json vl_stages_json;
     for (const auto& [stage, s] : built.stages_s) {
-      if (stage == "features" || stage == "matching" || stage == "mapper")
-        vl_s += s;
+      vl_s += s;
+      vl_stages += (vl_stages.empty() ? "" : " + ") + stage + " " +
+                   std::to_string(static_cast<int>(s + 0.5)) + " s";
+      vl_stages_json[stage] = s;
     }
     const vl::SummaryStats vl_err = vl::Summarize(built.alignment.residuals_m);
     const vl::StorageTable& table = built.compression.table;
@@ -182,7 +212,11 @@ int main(int argc, char** argv) {
         {"points", built.reconstruction_stats.points},
         {"centre_error_m",
          {{"median", vl_err.median}, {"p90", vl_err.p90}, {"max", vl_err.max}}},
-        {"time_s", vl_s}};
+        {"time_s", vl_s},
+        {"stages_s", vl_stages_json},
+        {"mapper_runs", built.mapper_attempts.size()},
+        {"pairs_disagreeing", built.consistency.disagreeing_pairs},
+        {"pairs_compared", built.consistency.pairs}};
     j["compression"] = {{"all_all_bytes", table.all_all.bytes},
                         {"min_mean_bytes", table.min_mean.bytes},
                         {"min_frames", table.min_frames},
@@ -193,9 +227,8 @@ int main(int argc, char** argv) {
               << "vl:     registered " << built.registered_frames << "/"
               << selected << " (" << 100.0 * built.registered_frames / selected
               << "%), centre error median " << vl_err.median << " m (p90 "
-              << vl_err.p90 << ", max " << vl_err.max
-              << ") after survey-gt, features+matching+mapper " << vl_s
-              << " s\n"
+              << vl_err.p90 << ", max " << vl_err.max << ") after survey-gt, "
+              << vl_stages << " = " << vl_s << " s\n"
               << "storage: " << table.all_all.name << " "
               << table.all_all.points << " pts " << table.all_all.descriptors
               << " desc " << table.all_all.bytes << " B; " << table.min_all.name
@@ -203,7 +236,8 @@ int main(int argc, char** argv) {
               << table.min_all.descriptors << " desc " << table.min_all.bytes
               << " B; " << table.min_mean.name << " " << table.min_mean.points
               << " pts " << table.min_mean.bytes << " B; ratio "
-              << table.CompressionRatio() << "x (target >= 12x)\n";
+              << table.CompressionRatio() << "x (target >= 12x)\n"
+              << vl::MapperAttemptsSummary(built);
     if (!skip_colmap) {
       const vl::DatasetManifest manifest =
           vl::ReadDatasetManifest(options.dataset);
@@ -217,6 +251,7 @@ int main(int argc, char** argv) {
       j["colmap"] = {
           {"registered_frames", c.registered},
           {"points", c.points},
+          {"sub_models", c.sub_models},
           {"centre_error_m", {{"median", c_err.median}, {"p90", c_err.p90}}},
           {"alignment_ok", c.alignment.ok},
           {"time_s", colmap_s},
@@ -225,6 +260,7 @@ int main(int argc, char** argv) {
           {"mapper_s", c.mapper_s}};
       j["time_ratio_vl_over_colmap"] = vl_s / colmap_s;
       std::cout << "colmap: registered " << c.registered << "/" << selected
+                << " (largest of " << c.sub_models << " models)"
                 << ", centre error median " << c_err.median << " m (p90 "
                 << c_err.p90 << ")"
                 << (c.alignment.ok ? "" : " [alignment failed]") << ", extract "

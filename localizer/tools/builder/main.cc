@@ -40,6 +40,17 @@ int main(int argc, char** argv) {
     app.add_option("--window", options.matching.schedule.window,
                    "Largest frame gap matched (video frames)")
         ->capture_default_str();
+    app.add_option("--full-gap-frames",
+                   options.matching.schedule.full_gap_frames,
+                   "Pairs up to this gap keep every match (video frames)")
+        ->capture_default_str();
+    app.add_option("--start-budget", options.matching.schedule.start_budget,
+                   "Matches kept just beyond --full-gap-frames (falls "
+                   "linearly to --min-budget at --window)")
+        ->capture_default_str();
+    app.add_option("--min-budget", options.matching.schedule.min_budget,
+                   "Matches kept at the window's edge")
+        ->capture_default_str();
     app.add_flag("--unordered", options.matching.unordered,
                  "Match all frame pairs instead of the temporal window (image "
                  "sets without video order; automatic for a survey of stills)");
@@ -60,12 +71,25 @@ int main(int argc, char** argv) {
                    "Scratch folder for COLMAP (kept)");
     app.add_option("--colmap", options.mapper.colmap, "COLMAP executable")
         ->capture_default_str();
+    std::string mapper_init = "0.95:16,0.95:8,1.0:2";
+    app.add_option(
+           "--mapper-init", mapper_init,
+           "COLMAP initial-pair settings FORWARD:ANGLE (init_max_forward_"
+           "motion:init_min_tri_angle, degrees), tried in order until a model "
+           "agrees with the frame pairs' own geometry")
+        ->capture_default_str();
+    app.add_option("--max-disagreeing-fraction",
+                   options.consistency.max_disagreeing_fraction,
+                   "A model agrees when at most this fraction of its frame "
+                   "pairs disagree with their two-view poses")
+        ->capture_default_str();
     app.add_option("--log-level", log_level, "warn | info | debug")
         ->capture_default_str();
     if (const auto exit_code = vl::ParseCommandLine(app, argc, argv)) {
       return *exit_code;
     }
     vl::SetLogLevel(log_level);
+    vl::SetMapperInitialPairs(mapper_init, &options);
     options.compression.descriptors = vl::ParseDescriptorMode(descriptors);
     if (!options.work_dir.empty()) options.keep_work_dir = true;
     // A short window keeps every match it reaches.
@@ -96,6 +120,11 @@ int main(int argc, char** argv) {
               << result.model.descriptors.rows() << " descriptors, " << bytes
               << " bytes; alignment " << result.alignment.method << " rms "
               << result.alignment.rms_m << " m; " << result.total_s << " s\n";
+    std::cout << vl::MapperAttemptsSummary(result);
+    if (!result.consistency.consistent) {
+      std::cout << "vl-build: warning: the model disagrees with the frame "
+                   "pairs' own geometry and may be bent\n";
+    }
     return 0;
   });
 }

@@ -20,6 +20,35 @@ TEST(BuildPipelineTest, DefaultOptionsAreValidOnceADatasetIsGiven) {
   EXPECT_THROW(options.Check(), UsageError);
 }
 
+TEST(BuildPipelineTest, MapperRetriesAreCheckedLikeTheMapper) {
+  BuildOptions options;
+  options.dataset = "dataset.yaml";
+  options.mapper_retries.push_back({1.5, 2.0});  // Forward motion > 1.
+  EXPECT_THROW(options.Check(), ConfigError);
+  options.mapper_retries = {{1.0, 0.0}};  // No angle.
+  EXPECT_THROW(options.Check(), ConfigError);
+  options.mapper_retries = {};
+  options.min_registered_fraction = 1.2;
+  EXPECT_THROW(options.Check(), ConfigError);
+}
+
+TEST(BuildPipelineTest, ParsesMapperInitialPairs) {
+  BuildOptions options;
+  SetMapperInitialPairs("1.0:2", &options);
+  EXPECT_DOUBLE_EQ(options.mapper.init_max_forward_motion, 1.0);
+  EXPECT_DOUBLE_EQ(options.mapper.init_min_tri_angle, 2.0);
+  EXPECT_TRUE(options.mapper_retries.empty());
+  SetMapperInitialPairs("0.95:16, 0.9:8 ,1:2.5", &options);
+  EXPECT_DOUBLE_EQ(options.mapper.init_min_tri_angle, 16.0);
+  ASSERT_EQ(options.mapper_retries.size(), 2u);
+  EXPECT_DOUBLE_EQ(options.mapper_retries[0].max_forward_motion, 0.9);
+  EXPECT_DOUBLE_EQ(options.mapper_retries[1].min_tri_angle_deg, 2.5);
+  for (const char* bad : {"", "0.95", "0.95:", ":16", "0.95:16,", "a:b",
+                          "0.95:16:2", "0.95;16"}) {
+    EXPECT_THROW(SetMapperInitialPairs(bad, &options), UsageError) << bad;
+  }
+}
+
 TEST(BuildPipelineTest, ReadsLocations) {
   const auto dir = std::filesystem::temp_directory_path() /
                    ("vl_build_pipeline_test_" + std::to_string(::getpid()));
@@ -80,6 +109,45 @@ TEST(BuildPipelineTest, ReportHasSpecFields) {
   EXPECT_NEAR(j["storage"]["compression_ratio"].get<double>(), 5560.0 / 320.0,
               1e-9);
   EXPECT_EQ(j["priors"]["used"], false);
+}
+
+TEST(BuildPipelineTest, ReportListsEveryMapperRun) {
+  BuildResult r;
+  r.selected_frames = {0, 10};
+  BuildResult::MapperAttempt bent;
+  bent.setting = {0.95, 16.0};
+  bent.registered_frames = 2;
+  bent.consistency.pairs = 10;
+  bent.consistency.disagreeing_pairs = 4;
+  bent.seconds = 3.0;
+  BuildResult::MapperAttempt sound = bent;
+  sound.setting = {1.0, 2.0};
+  sound.consistency.disagreeing_pairs = 0;
+  sound.consistency.consistent = true;
+  sound.kept = true;
+  r.mapper_attempts = {bent, sound};
+  r.consistency = sound.consistency;
+  BuildOptions options;
+  options.dataset = "d.yaml";
+  const nlohmann::json j =
+      nlohmann::json::parse(BuildReportJson(r, options, 1));
+  ASSERT_EQ(j["mapper_attempts"].size(), 2u);
+  EXPECT_EQ(j["mapper_attempts"][0]["kept"], false);
+  EXPECT_EQ(
+      j["mapper_attempts"][0]["two_view_consistency"]["disagreeing_pairs"], 4);
+  EXPECT_DOUBLE_EQ(
+      j["mapper_attempts"][1]["init_min_tri_angle_deg"].get<double>(), 2.0);
+  EXPECT_EQ(j["mapper_attempts"][1]["kept"], true);
+  EXPECT_EQ(j["two_view_consistency"]["consistent"], true);
+  const std::string summary = MapperAttemptsSummary(r);
+  EXPECT_NE(summary.find("init_min_tri_angle 16.0): 2 frames, 4/10 pairs "
+                         "disagree"),
+            std::string::npos)
+      << summary;
+  EXPECT_NE(summary.find("2.0): 2 frames, 0/10 pairs disagree"),
+            std::string::npos)
+      << summary;
+  EXPECT_EQ(summary.find("[kept]"), summary.rfind("[kept]"));
 }
 
 }  // namespace

@@ -167,10 +167,59 @@ TEST_F(BuildToolTest, BuildsKittiModel) {
        {"select", "features", "matching", "mapper", "align", "compress"}) {
     EXPECT_TRUE(report["stages_s"].contains(stage)) << stage;
   }
+  // One mapper run, kept, agreeing with the pairs' own geometry.
+  ASSERT_EQ(report["mapper_attempts"].size(), 1u) << report.dump(2);
+  EXPECT_EQ(report["mapper_attempts"][0]["kept"], true);
+  EXPECT_EQ(report["two_view_consistency"]["consistent"], true);
+  EXPECT_GT(report["two_view_consistency"]["pairs"].get<int>(), 20);
   for (uint32_t n : model.observations) EXPECT_GE(n, 3u);
   ASSERT_EQ(model.locations.size(), 1u);
   EXPECT_EQ(model.locations[0].name, "start");
   EXPECT_TRUE(fs::exists(dir_ / "m.ply"));
+}
+
+TEST_F(BuildToolTest, RetriesTheMapperUntilTheModelAgrees) {
+  if (!MakeKitti(40))
+    GTEST_SKIP() << "KITTI data not found under " << DataDir();
+  if (std::system("colmap -h >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "colmap not installed";
+  // No pair may disagree: 20 frames matched across the whole 40 m give some
+  // pairs with a poor two-view pose, so each setting is tried in turn.
+  const int code = RunBuild(
+      "--dataset " + Quote(dir_ / "dataset.yaml") + " --out " +
+          Quote(dir_ / "m.vlm") + " --report " + Quote(dir_ / "b.json") +
+          " --frame-step 2 --threads 2 --mapper-init 0.95:16,1.0:2"
+          " --max-disagreeing-fraction 0",
+      dir_ / "log");
+  ASSERT_EQ(code, 0) << ReadFile(dir_ / "log");
+  const nlohmann::json report =
+      nlohmann::json::parse(ReadFile(dir_ / "b.json"));
+  const nlohmann::json& attempts = report["mapper_attempts"];
+  ASSERT_GE(attempts.size(), 1u);
+  ASSERT_LE(attempts.size(), 2u);
+  int kept = 0;
+  for (const auto& a : attempts) kept += a["kept"].get<bool>() ? 1 : 0;
+  EXPECT_EQ(kept, 1);
+  EXPECT_DOUBLE_EQ(attempts[0]["init_min_tri_angle_deg"].get<double>(), 16.0);
+  const std::string log = ReadFile(dir_ / "log");
+  if (attempts[0]["two_view_consistency"]["disagreeing_pairs"].get<int>() > 0) {
+    ASSERT_EQ(attempts.size(), 2u) << log;
+    EXPECT_DOUBLE_EQ(attempts[1]["init_min_tri_angle_deg"].get<double>(), 2.0);
+  }
+  if (!report["two_view_consistency"]["consistent"].get<bool>()) {
+    EXPECT_NE(log.find("may be bent"), std::string::npos) << log;
+  }
+  // Each run is listed on the console, the kept one marked.
+  EXPECT_NE(log.find("[kept]"), std::string::npos) << log;
+  EXPECT_NE(log.find("init_min_tri_angle 16.0"), std::string::npos) << log;
+  EXPECT_TRUE(fs::exists(dir_ / "m.vlm"));
+}
+
+TEST_F(BuildToolTest, BadMapperInitIsAUsageError) {
+  EXPECT_EQ(
+      RunBuild("--dataset x.yaml --out m.vlm --mapper-init 16", dir_ / "log"),
+      2);
+  EXPECT_NE(ReadFile(dir_ / "log").find("--mapper-init"), std::string::npos);
 }
 
 }  // namespace
