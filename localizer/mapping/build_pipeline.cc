@@ -249,6 +249,22 @@ void SetMapperInitialPairs(const std::string& text, BuildOptions* options) {
   options->mapper_retries.assign(settings.begin() + 1, settings.end());
 }
 
+std::string MapperInitialPairsText(const BuildOptions& options) {
+  std::vector<InitialPairSetting> settings = {
+      {options.mapper.init_max_forward_motion,
+       options.mapper.init_min_tri_angle}};
+  settings.insert(settings.end(), options.mapper_retries.begin(),
+                  options.mapper_retries.end());
+  std::string text;
+  for (const InitialPairSetting& s : settings) {
+    char item[64];
+    std::snprintf(item, sizeof(item), "%s%g:%g", text.empty() ? "" : ",",
+                  s.max_forward_motion, s.min_tri_angle_deg);
+    text += item;
+  }
+  return text;
+}
+
 std::string MapperAttemptsSummary(const BuildResult& result) {
   std::string text;
   for (const BuildResult::MapperAttempt& a : result.mapper_attempts) {

@@ -115,6 +115,8 @@ std::string BuildReportJson(const BuildResult& result,
 // the settings to try in order: the first goes into `mapper`, the rest into
 // `mapper_retries`. Throws UsageError on anything else.
 void SetMapperInitialPairs(const std::string& text, BuildOptions* options);
+// The reverse: options' settings in that form ("0.95:16,0.95:8,1:2").
+std::string MapperInitialPairsText(const BuildOptions& options);
 
 // One line per mapper run ("  mapper (init_max_forward_motion 0.95,
 // init_min_tri_angle 16): 121 frames, 3/3165 pairs disagree (...), 95 s

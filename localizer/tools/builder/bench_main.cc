@@ -26,6 +26,7 @@
 #include "localizer/mapping/build_pipeline.h"
 #include "localizer/sfm/colmap_database.h"
 #include "localizer/sfm/colmap_model.h"
+#include "localizer/tools/builder/build_flags.h"
 
 namespace {
 
@@ -135,31 +136,13 @@ int main(int argc, char** argv) {
     app.add_option("--dataset", options.dataset,
                    "dataset.yaml (with survey ground truth)")
         ->required();
-    app.add_option("--frame-step", options.selection.frame_step,
-                   "Use every K-th frame")
-        ->capture_default_str();
     // Matched like COLMAP's sequential_matcher (10 neighbours each side) at
     // the default frame step of 2.
     options.matching.schedule.window = 20;
-    app.add_option("--window", options.matching.schedule.window,
-                   "Largest frame gap matched (video frames)")
-        ->capture_default_str();
-    app.add_option("--full-gap-frames",
-                   options.matching.schedule.full_gap_frames,
-                   "Pairs up to this gap keep every match (video frames)")
-        ->capture_default_str();
-    app.add_option("--start-budget", options.matching.schedule.start_budget,
-                   "Matches kept just beyond --full-gap-frames (falls "
-                   "linearly to --min-budget at --window)")
-        ->capture_default_str();
-    app.add_option("--min-budget", options.matching.schedule.min_budget,
-                   "Matches kept at the window's edge")
-        ->capture_default_str();
+    std::string mapper_init;
+    vl::AddBuildFlags(&app, &options, &mapper_init);
     app.add_option("--min-frames", options.compression.min_frames,
                    "N of the >=N/mean compression row")
-        ->capture_default_str();
-    app.add_option("--max-features", options.sift.max_features,
-                   "SIFT keypoints per frame")
         ->capture_default_str();
     app.add_option("--threads", threads, "Worker threads (0 = all cores)");
     app.add_option("--work-dir", work, "Scratch folder (kept)");
@@ -171,6 +154,7 @@ int main(int argc, char** argv) {
       return *exit_code;
     }
     vl::SetLogLevel("warn");
+    vl::SetMapperInitialPairs(mapper_init, &options);
     const std::filesystem::path scratch =
         work.empty() ? std::filesystem::temp_directory_path() / "vl-build-bench"
                      : std::filesystem::path(work);

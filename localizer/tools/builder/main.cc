@@ -14,6 +14,7 @@
 #include "localizer/mapping/build_pipeline.h"
 #include "localizer/model/model.h"
 #include "localizer/model/ply.h"
+#include "localizer/tools/builder/build_flags.h"
 
 int main(int argc, char** argv) {
   return vl::RunTool("vl-build", [&]() -> int {
@@ -34,29 +35,11 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     app.add_option("--descriptors", descriptors, "all | mean")
         ->capture_default_str();
-    app.add_option("--frame-step", options.selection.frame_step,
-                   "Use every K-th frame")
-        ->capture_default_str();
-    app.add_option("--window", options.matching.schedule.window,
-                   "Largest frame gap matched (video frames)")
-        ->capture_default_str();
-    app.add_option("--full-gap-frames",
-                   options.matching.schedule.full_gap_frames,
-                   "Pairs up to this gap keep every match (video frames)")
-        ->capture_default_str();
-    app.add_option("--start-budget", options.matching.schedule.start_budget,
-                   "Matches kept just beyond --full-gap-frames (falls "
-                   "linearly to --min-budget at --window)")
-        ->capture_default_str();
-    app.add_option("--min-budget", options.matching.schedule.min_budget,
-                   "Matches kept at the window's edge")
-        ->capture_default_str();
+    std::string mapper_init;
+    vl::AddBuildFlags(&app, &options, &mapper_init);
     app.add_flag("--unordered", options.matching.unordered,
                  "Match all frame pairs instead of the temporal window (image "
                  "sets without video order; automatic for a survey of stills)");
-    app.add_option("--max-features", options.sift.max_features,
-                   "SIFT keypoints per frame")
-        ->capture_default_str();
     app.add_option("--seed", options.matching.descriptor.seed,
                    "Seeds the matching's kd-trees (same seed, same matches; "
                    "COLMAP's threaded mapper may still differ between runs)")
@@ -70,18 +53,6 @@ int main(int argc, char** argv) {
     app.add_option("--work-dir", options.work_dir,
                    "Scratch folder for COLMAP (kept)");
     app.add_option("--colmap", options.mapper.colmap, "COLMAP executable")
-        ->capture_default_str();
-    std::string mapper_init = "0.95:16,0.95:8,1.0:2";
-    app.add_option(
-           "--mapper-init", mapper_init,
-           "COLMAP initial-pair settings FORWARD:ANGLE (init_max_forward_"
-           "motion:init_min_tri_angle, degrees), tried in order until a model "
-           "agrees with the frame pairs' own geometry")
-        ->capture_default_str();
-    app.add_option("--max-disagreeing-fraction",
-                   options.consistency.max_disagreeing_fraction,
-                   "A model agrees when at most this fraction of its frame "
-                   "pairs disagree with their two-view poses")
         ->capture_default_str();
     app.add_option("--log-level", log_level, "warn | info | debug")
         ->capture_default_str();

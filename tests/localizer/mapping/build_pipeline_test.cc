@@ -43,6 +43,8 @@ TEST(BuildPipelineTest, ParsesMapperInitialPairs) {
   ASSERT_EQ(options.mapper_retries.size(), 2u);
   EXPECT_DOUBLE_EQ(options.mapper_retries[0].max_forward_motion, 0.9);
   EXPECT_DOUBLE_EQ(options.mapper_retries[1].min_tri_angle_deg, 2.5);
+  EXPECT_EQ(MapperInitialPairsText(options), "0.95:16,0.9:8,1:2.5");
+  EXPECT_EQ(MapperInitialPairsText(BuildOptions{}), "0.95:16,0.95:8,1:2");
   for (const char* bad : {"", "0.95", "0.95:", ":16", "0.95:16,", "a:b",
                           "0.95:16:2", "0.95;16"}) {
     EXPECT_THROW(SetMapperInitialPairs(bad, &options), UsageError) << bad;
