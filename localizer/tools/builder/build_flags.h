@@ -11,6 +11,7 @@
 namespace vl {
 
 // --frame-step, --window, the window's budget schedule, --max-features,
+// --sift-contrast,
 // --mapper-init and --max-disagreeing-fraction. --mapper-init's text goes to
 // `mapper_init`, for SetMapperInitialPairs once the command line is parsed.
 inline void AddBuildFlags(CLI::App* app, BuildOptions* options,
@@ -34,6 +35,10 @@ inline void AddBuildFlags(CLI::App* app, BuildOptions* options,
       ->capture_default_str();
   app->add_option("--max-features", options->sift.max_features,
                   "SIFT keypoints per frame")
+      ->capture_default_str();
+  app->add_option("--sift-contrast", options->sift.contrast_threshold,
+                  "SIFT contrast threshold (OpenCV's; COLMAP's default "
+                  "detects as much as 0.02)")
       ->capture_default_str();
   *mapper_init = MapperInitialPairsText(*options);
   app->add_option(
