@@ -149,15 +149,16 @@ int Main(int argc, char** argv) {
   app.add_option("--quadratic-overlap", quadratic_overlap,
                  "Sequential matcher: also match neighbours 2^k apart")
       ->capture_default_str();
-  // Unset: COLMAP's defaults, then the walk settings if those register too
-  // few frames (see kAttempts).
+  // Unset: COLMAP's defaults, then the other settings in turn while the
+  // model misses the target (see `attempts`).
   app.add_option("--init-max-forward-motion", init_max_forward_motion,
                  "Mapper: largest |t_z| of an initial pair's unit baseline "
-                 "(default: 0.95, then 1.0 on a retry)")
+                 "(default: 0.95, then 1.0, 0.95 and 0.95 on retries)")
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--init-min-tri-angle", init_min_tri_angle,
                  "Mapper: smallest median triangulation angle of an initial "
-                 "pair, degrees (default: 16, then 2 on a retry)")
+                 "pair, degrees (default: 16, then 2, 8 and 16 with seed 1 on "
+                 "retries)")
       ->check(CLI::PositiveNumber);
   app.add_flag("--mapper-only", mapper_only,
                "Reuse the images and database of an earlier run in --work; "
@@ -240,16 +241,21 @@ int Main(int argc, char** argv) {
   // settings pick a poor initial pair (1.0 m median), on the 60 m street the
   // defaults register every frame into a distorted model (6.5 m). The
   // ground truth is consistent with the images if one of COLMAP's
-  // reconstructions matches it; every attempt's figure is printed. Explicit
-  // flags: that one try.
+  // reconstructions matches it; every attempt's figure is printed. COLMAP's
+  // threaded runs differ from run to run, and on the quick street the
+  // defaults also gave a bent model once (0.43 m, with the walk settings
+  // at 0.94 m), so vl-build's 8 deg and the defaults with another seed
+  // follow. Explicit flags: that one try.
   struct Attempt {
     double forward_motion;
     double tri_angle_deg;
+    int seed;  // COLMAP's --random_seed.
   };
-  std::vector<Attempt> attempts = {{0.95, 16.0}, {1.0, 2.0}};
+  std::vector<Attempt> attempts = {
+      {0.95, 16.0, 0}, {1.0, 2.0, 0}, {0.95, 8.0, 0}, {0.95, 16.0, 1}};
   if (init_max_forward_motion || init_min_tri_angle) {
     attempts = {{init_max_forward_motion.value_or(0.95),
-                 init_min_tri_angle.value_or(16.0)}};
+                 init_min_tri_angle.value_or(16.0), 0}};
   }
   bool pass = false;
   for (const Attempt& attempt : attempts) {
@@ -258,9 +264,11 @@ int Main(int argc, char** argv) {
     fs::create_directories(dir / "sparse");
     fs::create_directories(dir / "txt");
     std::printf(
-        "mapper: init_max_forward_motion %.2f, init_min_tri_angle %.1f\n",
-        attempt.forward_motion, attempt.tri_angle_deg);
-    RunColmap("mapper --database_path " + db + " --image_path " +
+        "mapper: init_max_forward_motion %.2f, init_min_tri_angle %.1f, "
+        "seed %d\n",
+        attempt.forward_motion, attempt.tri_angle_deg, attempt.seed);
+    RunColmap("mapper --random_seed " + std::to_string(attempt.seed) +
+                  " --database_path " + db + " --image_path " +
                   Quote((dir / "images").string()) + " --output_path " +
                   Quote((dir / "sparse").string()) +
                   " --Mapper.ba_refine_focal_length 0"
