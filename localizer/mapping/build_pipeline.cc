@@ -159,13 +159,14 @@ MapperResult MapWithRetries(const BuildOptions& options,
     }
     result->mapper_attempts.push_back(attempt);
     runs.push_back(std::move(run));
-    if (has_model && attempt.consistency.consistent &&
+    if (attempt.consistency.consistent &&
         attempt.registered_frames >= enough_frames) {
       break;
     }
   }
-  // The first passing run is last; otherwise the best by (consistent, frames,
-  // fewest disagreeing pairs).
+  // Best by (consistent, frames, fewest disagreeing pairs): the passing run
+  // if there is one, since every earlier run was inconsistent or had fewer
+  // frames.
   auto better = [](const BuildResult::MapperAttempt& a,
                    const BuildResult::MapperAttempt& b) {
     if (a.consistency.consistent != b.consistency.consistent)
@@ -176,26 +177,17 @@ MapperResult MapWithRetries(const BuildOptions& options,
            b.consistency.DisagreeingFraction();
   };
   std::vector<BuildResult::MapperAttempt>& attempts = result->mapper_attempts;
-  std::size_t kept = attempts.size() - 1;
-  const bool last_passes = attempts[kept].consistency.consistent &&
-                           attempts[kept].registered_frames >= enough_frames;
-  if (!last_passes) {
-    for (std::size_t i = 0; i < attempts.size(); ++i) {
-      if (attempts[i].registered_frames > 0 &&
-          (attempts[kept].registered_frames == 0 ||
-           better(attempts[i], attempts[kept]))) {
-        kept = i;
-      }
-    }
+  std::size_t kept = 0;
+  for (std::size_t i = 1; i < attempts.size(); ++i) {
+    if (better(attempts[i], attempts[kept])) kept = i;
   }
   if (attempts[kept].registered_frames == 0) throw Error(last_failure);
   attempts[kept].kept = true;
-  result->consistency = attempts[kept].consistency;
-  if (!result->consistency.consistent) {
+  if (!attempts[kept].consistency.consistent) {
     spdlog::warn(
         "build: no mapper run agrees with the frame pairs' own geometry; "
         "keeping the most consistent ({}): the model may be bent",
-        result->consistency.Summary());
+        attempts[kept].consistency.Summary());
   }
   return std::move(runs[kept]);
 }
@@ -247,6 +239,13 @@ void SetMapperInitialPairs(const std::string& text, BuildOptions* options) {
   options->mapper.init_max_forward_motion = settings.front().max_forward_motion;
   options->mapper.init_min_tri_angle = settings.front().min_tri_angle_deg;
   options->mapper_retries.assign(settings.begin() + 1, settings.end());
+}
+
+const BuildResult::MapperAttempt* BuildResult::KeptMapperAttempt() const {
+  for (const MapperAttempt& a : mapper_attempts) {
+    if (a.kept) return &a;
+  }
+  return nullptr;
 }
 
 std::string MapperInitialPairsText(const BuildOptions& options) {
@@ -571,12 +570,10 @@ BuildResult BuildModel(const BuildOptions& options, ThreadPool* pool,
   model.provenance.dataset = manifest.file.string();
   model.provenance.created_utc = NowUtc();
   nlohmann::json settings = SettingsJson(options);
-  for (const BuildResult::MapperAttempt& a : result.mapper_attempts) {
-    if (!a.kept) continue;
-    settings["mapper_init_max_forward_motion"] = a.setting.max_forward_motion;
-    settings["mapper_init_min_tri_angle_deg"] = a.setting.min_tri_angle_deg;
-    settings["mapper_runs"] = result.mapper_attempts.size();
-  }
+  const BuildResult::MapperAttempt& kept = *result.KeptMapperAttempt();
+  settings["mapper_init_max_forward_motion"] = kept.setting.max_forward_motion;
+  settings["mapper_init_min_tri_angle_deg"] = kept.setting.min_tri_angle_deg;
+  settings["mapper_runs"] = result.mapper_attempts.size();
   model.provenance.settings_json = settings.dump();
   result.total_s = Seconds(start);
   return result;
@@ -637,7 +634,9 @@ std::string BuildReportJson(const BuildResult& r, const BuildOptions& options,
                           {"direction_p90_deg", c.direction_p90_deg},
                           {"consistent", c.consistent}};
   };
-  j["two_view_consistency"] = consistency_json(r.consistency);
+  const BuildResult::MapperAttempt* kept = r.KeptMapperAttempt();
+  j["two_view_consistency"] =
+      consistency_json(kept ? kept->consistency : TwoViewConsistency{});
   nlohmann::json attempts = nlohmann::json::array();
   for (const BuildResult::MapperAttempt& a : r.mapper_attempts) {
     attempts.push_back(

@@ -87,7 +87,8 @@ struct BuildResult {
     bool kept = false;
   };
   std::vector<MapperAttempt> mapper_attempts;
-  TwoViewConsistency consistency;  // Of the kept model.
+  // The run whose model was kept; nullptr before mapping.
+  const MapperAttempt* KeptMapperAttempt() const;
   bool priors_used = false;
   PriorBundleResult prior_bundle;  // Its reconstruction is cleared.
   AlignmentResult alignment;

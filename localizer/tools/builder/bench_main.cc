@@ -199,8 +199,9 @@ int main(int argc, char** argv) {
         {"time_s", vl_s},
         {"stages_s", vl_stages_json},
         {"mapper_runs", built.mapper_attempts.size()},
-        {"pairs_disagreeing", built.consistency.disagreeing_pairs},
-        {"pairs_compared", built.consistency.pairs}};
+        {"pairs_disagreeing",
+         built.KeptMapperAttempt()->consistency.disagreeing_pairs},
+        {"pairs_compared", built.KeptMapperAttempt()->consistency.pairs}};
     j["compression"] = {{"all_all_bytes", table.all_all.bytes},
                         {"min_mean_bytes", table.min_mean.bytes},
                         {"min_frames", table.min_frames},

@@ -92,7 +92,7 @@ int main(int argc, char** argv) {
               << " bytes; alignment " << result.alignment.method << " rms "
               << result.alignment.rms_m << " m; " << result.total_s << " s\n";
     std::cout << vl::MapperAttemptsSummary(result);
-    if (!result.consistency.consistent) {
+    if (!result.KeptMapperAttempt()->consistency.consistent) {
       std::cout << "vl-build: warning: the model disagrees with the frame "
                    "pairs' own geometry and may be bent\n";
     }

@@ -128,7 +128,6 @@ TEST(BuildPipelineTest, ReportListsEveryMapperRun) {
   sound.consistency.consistent = true;
   sound.kept = true;
   r.mapper_attempts = {bent, sound};
-  r.consistency = sound.consistency;
   BuildOptions options;
   options.dataset = "d.yaml";
   const nlohmann::json j =
