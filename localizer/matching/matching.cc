@@ -7,9 +7,11 @@
 #include <functional>
 #include <limits>
 #include <mutex>
+#include <numbers>
 #include <string>
 
 #include <spdlog/spdlog.h>
+#include <Eigen/Dense>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 #include <opencv2/flann.hpp>
@@ -21,6 +23,28 @@ namespace vl {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Whether the match (undistorted pixels) triangulates in front of both
+// cameras; true when its rays meet at less than acos(min_cos_angle), where
+// depth is undetermined. Midpoint of the closest points of the two rays.
+bool InFrontOfBoth(const cv::Point2d& x1, const cv::Point2d& x2,
+                   const Camera& camera, const Rigid3d& cam2_from_cam1,
+                   double min_cos_angle) {
+  const Eigen::Vector3d d1((x1.x - camera.cx) / camera.fx,
+                           (x1.y - camera.cy) / camera.fy, 1.0);
+  const Eigen::Vector3d d2_cam2((x2.x - camera.cx) / camera.fx,
+                                (x2.y - camera.cy) / camera.fy, 1.0);
+  const Eigen::Quaterniond cam1_from_cam2 = cam2_from_cam1.rotation.conjugate();
+  const Eigen::Vector3d d2 = cam1_from_cam2 * d2_cam2;
+  if (d1.normalized().dot(d2.normalized()) > min_cos_angle) return true;
+  // Camera 2's centre in camera 1; solve s * d1 - r * d2 = c2 for the depths.
+  const Eigen::Vector3d c2 = -(cam1_from_cam2 * cam2_from_cam1.translation);
+  Eigen::Matrix<double, 3, 2> A;
+  A << d1, -d2;
+  const Eigen::Vector2d depths = A.colPivHouseholderQr().solve(c2);
+  // d1 and d2_cam2 have unit z, so s and r are the depths along each axis.
+  return depths(0) > 0.0 && depths(1) > 0.0;
+}
 
 double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -244,6 +268,8 @@ void VerifyOptions::Check() const {
               "verify.min_inliers must be >= 5 (five-point solver)");
   CheckOption(min_matches >= min_inliers,
               "verify.min_matches must be >= min_inliers");
+  CheckOption(cheirality_min_angle_deg >= 0.0 && cheirality_min_angle_deg < 90,
+              "verify.cheirality_min_angle_deg must be in [0, 90)");
 }
 
 TwoViewGeometry VerifyTwoView(const FrameFeatures& features1,
@@ -286,21 +312,29 @@ TwoViewGeometry VerifyTwoView(const FrameFeatures& features1,
   cv::Mat R, t;
   cv::Mat pose_mask = mask.clone();
   const int in_front = cv::recoverPose(E1, p1, p2, K, R, t, pose_mask);
+  Eigen::Matrix3d R_eigen;
+  Eigen::Vector3d t_eigen;
+  cv::cv2eigen(R, R_eigen);
+  cv::cv2eigen(t, t_eigen);
+  const Rigid3d cam2_from_cam1(R_eigen, t_eigen);
+  const double min_cos_angle =
+      std::cos(options.cheirality_min_angle_deg * std::numbers::pi / 180.0);
   for (size_t i = 0; i < matches.size(); ++i) {
-    if (mask.at<uint8_t>(static_cast<int>(i)))
-      result.inliers.push_back(matches[i]);
+    if (!mask.at<uint8_t>(static_cast<int>(i))) continue;
+    if (options.check_cheirality &&
+        !InFrontOfBoth(p1[i], p2[i], camera, cam2_from_cam1, min_cos_angle)) {
+      ++result.behind_cameras;
+      continue;
+    }
+    result.inliers.push_back(matches[i]);
   }
   if (static_cast<int>(result.inliers.size()) < options.min_inliers ||
       in_front < options.min_inliers) {
     result.inliers.clear();
     return result;
   }
-  Eigen::Matrix3d R_eigen;
-  Eigen::Vector3d t_eigen;
-  cv::cv2eigen(R, R_eigen);
-  cv::cv2eigen(t, t_eigen);
   cv::cv2eigen(E1, result.E);
-  result.cam2_from_cam1 = Rigid3d(R_eigen, t_eigen);
+  result.cam2_from_cam1 = cam2_from_cam1;
   result.verified = true;
   return result;
 }
@@ -375,14 +409,18 @@ MatchingResult MatchFrames(const std::vector<int>& frame_indices,
       meter.Update(n);
     }
   });
-  for (const PairResult& p : result.pairs)
+  for (const PairResult& p : result.pairs) {
     result.pairs_verified += p.geometry.verified;
+    result.behind_cameras += p.geometry.behind_cameras;
+  }
   result.match_s = match_ns.load() * 1e-9;
   result.verify_s = verify_ns.load() * 1e-9;
   result.total_s = SecondsSince(start);
-  spdlog::info("matching: {} frames, {} pairs tried, {} verified in {:.1f} s",
-               features.size(), pairs.size(), result.pairs_verified,
-               result.total_s);
+  spdlog::info(
+      "matching: {} frames, {} pairs tried, {} verified ({} inliers behind a "
+      "camera dropped) in {:.1f} s",
+      features.size(), pairs.size(), result.pairs_verified,
+      result.behind_cameras, result.total_s);
   return result;
 }
 

@@ -73,13 +73,18 @@ std::vector<FeatureMatch> MatchDescriptorsBruteForce(
 //       budget falling linearly from start_budget (just beyond full_gap_frames)
 //       to min_budget (at gap == window);
 //   gap > window:                      not matched.
-// Nearer frames are thus prioritised; distant pairs add loop-closing evidence
-// without dominating the cost of verification and mapping.
+// Nearer frames are thus prioritised; distant pairs keep the model connected
+// where near pairs fail, without steering it. Their matches are less
+// accurate: on the default cafe at 1000 falling to 100 (full gap 30), pairs
+// 100-300 frames apart held most of the wrong matches, and dropping every
+// pair beyond 90 frames halved the mapped centres' error (4.8 to 2.5 mm);
+// the defaults below give 2.2 mm and keep all pairs
+// (localizer/tools/builder/README.md, "distant pairs").
 struct WindowSchedule {
   int window = 300;          // Largest gap matched, video frames.
-  int full_gap_frames = 30;  // Gaps up to this keep every match, video frames.
-  int start_budget = 1000;  // Matches kept just beyond full_gap_frames (count).
-  int min_budget = 100;     // Matches kept at the window edge (count).
+  int full_gap_frames = 90;  // Gaps up to this keep every match, video frames.
+  int start_budget = 100;  // Matches kept just beyond full_gap_frames (count).
+  int min_budget = 20;     // Matches kept at the window edge (count).
 
   void Check() const;
 };
@@ -109,6 +114,15 @@ struct VerifyOptions {
   int max_iterations = 1000;
   int min_inliers = 15;  // Fewer and the pair is rejected (count).
   int min_matches = 15;  // Fewer and the pair is not tried (count).
+  // Under forward motion every epipolar line runs through the focus of
+  // expansion, so a wrong match that slides along its line passes the
+  // epipolar test. Such a match often triangulates behind a camera: on the
+  // default cafe, 9-14% of the inliers of pairs 15-30 selected frames apart
+  // did, against 0-1% of pairs up to 9 apart. Inliers whose rays meet at
+  // least at this angle must triangulate in front of both cameras; nearly
+  // parallel rays (distant points) say nothing about depth and are kept.
+  bool check_cheirality = true;
+  double cheirality_min_angle_deg = 1.0;  // Ray angle, degrees, >= 0.
 
   void Check() const;
 };
@@ -118,11 +132,13 @@ struct TwoViewGeometry {
   Eigen::Matrix3d E = Eigen::Matrix3d::Zero();  // x2^T E x1 = 0, normalised.
   Rigid3d cam2_from_cam1;  // Relative pose (unit translation), if verified.
   std::vector<FeatureMatch> inliers;
+  int behind_cameras = 0;  // RANSAC inliers dropped by the cheirality test.
 };
 
 // Essential-matrix RANSAC (cv::findEssentialMat) with the known intrinsics;
-// distortion is removed first. Pure, reentrant and deterministic (OpenCV's
-// RANSAC seeds its generator with a constant).
+// distortion is removed first; then the cheirality test of VerifyOptions.
+// Pure, reentrant and deterministic (OpenCV's RANSAC seeds its generator
+// with a constant).
 TwoViewGeometry VerifyTwoView(const FrameFeatures& features1,
                               const FrameFeatures& features2,
                               const std::vector<FeatureMatch>& matches,
@@ -148,7 +164,8 @@ struct PairResult {
 struct MatchingResult {
   std::vector<PairResult> pairs;  // Every pair tried, in schedule order.
   int pairs_verified = 0;
-  double index_s = 0.0;   // Building FLANN indices, wall seconds.
+  long behind_cameras = 0;  // Inliers dropped by the cheirality test (count).
+  double index_s = 0.0;     // Building FLANN indices, wall seconds.
   double match_s = 0.0;   // Descriptor matching, summed over threads, seconds.
   double verify_s = 0.0;  // Geometric verification, summed over threads, s.
   double total_s = 0.0;   // Wall seconds.

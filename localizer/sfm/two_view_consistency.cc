@@ -18,6 +18,7 @@ void TwoViewConsistencyOptions::Check() const {
   CheckOption(
       max_disagreeing_fraction >= 0.0 && max_disagreeing_fraction <= 1.0,
       "consistency.max_disagreeing_fraction must be in [0, 1]");
+  CheckOption(min_inliers >= 0, "consistency.min_inliers must be >= 0");
 }
 
 std::string TwoViewConsistency::Summary() const {
@@ -35,10 +36,21 @@ TwoViewConsistency MeasureTwoViewConsistency(
     const TwoViewConsistencyOptions& options) {
   options.Check();
   constexpr double kDeg = 180.0 / std::numbers::pi;
+  // With no pair that large (sparse texture, small tests), all are compared.
+  const bool any_large =
+      std::any_of(pairs.begin(), pairs.end(), [&](const PairResult& pair) {
+        return pair.geometry.verified &&
+               static_cast<int>(pair.geometry.inliers.size()) >=
+                   options.min_inliers;
+      });
+  const int min_inliers = any_large ? options.min_inliers : 0;
   std::vector<double> rotations, directions;
   TwoViewConsistency result;
   for (const PairResult& pair : pairs) {
-    if (!pair.geometry.verified) continue;
+    if (!pair.geometry.verified ||
+        static_cast<int>(pair.geometry.inliers.size()) < min_inliers) {
+      continue;
+    }
     const auto image1 =
         reconstruction.images.find(frame_indices.at(pair.image1));
     const auto image2 =

@@ -24,13 +24,18 @@ struct TwoViewConsistencyOptions {
   // The model is consistent when at most this fraction of the compared pairs
   // disagree, in [0, 1].
   double max_disagreeing_fraction = 0.1;
+  // Only pairs with at least this many verified inliers are compared: the
+  // two-view pose of a distant pair holding its 20-100 budgeted matches is
+  // too noisy to judge the model by (count, >= 0). When no pair has that
+  // many, every verified pair is compared.
+  int min_inliers = 100;
 
   void Check() const;
 };
 
 struct TwoViewConsistency {
-  int pairs = 0;              // Verified pairs with both frames registered.
-  int disagreeing_pairs = 0;  // Of those, beyond either angle limit.
+  int pairs = 0;  // Compared pairs (see min_inliers), both frames registered.
+  int disagreeing_pairs = 0;          // Of those, beyond either angle limit.
   double rotation_median_deg = 0.0;   // Model vs two-view rotation, degrees.
   double rotation_p90_deg = 0.0;      // Degrees.
   double direction_median_deg = 0.0;  // Baseline direction, degrees.

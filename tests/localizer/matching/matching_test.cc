@@ -57,23 +57,26 @@ TEST(MatchingOptions, RejectsBadValues) {
   VerifyOptions v;
   v.min_inliers = 3;
   EXPECT_THROW(v.Check(), ConfigError);
+  v = VerifyOptions();
+  v.cheirality_min_angle_deg = -1;
+  EXPECT_THROW(v.Check(), ConfigError);
 }
 
 TEST(WindowSchedule, BudgetsFallWithGap) {
-  WindowSchedule s;  // window 300, all up to 30, 1000 -> 100.
+  WindowSchedule s;  // window 300, all up to 90, 100 -> 20.
   EXPECT_EQ(MatchBudget(s, 0), -1);
-  EXPECT_EQ(MatchBudget(s, 30), -1);
-  EXPECT_EQ(MatchBudget(s, -30), -1);
-  EXPECT_EQ(MatchBudget(s, 31), 1000);
-  EXPECT_EQ(MatchBudget(s, 300), 100);
+  EXPECT_EQ(MatchBudget(s, 90), -1);
+  EXPECT_EQ(MatchBudget(s, -90), -1);
+  EXPECT_EQ(MatchBudget(s, 91), 100);
+  EXPECT_EQ(MatchBudget(s, 300), 20);
   EXPECT_EQ(MatchBudget(s, 301), 0);
-  const int mid = MatchBudget(s, 165);  // Half-way through the decay.
-  EXPECT_NEAR(mid, 550, 5);
-  int previous = 1000;
-  for (int gap = 31; gap <= 300; ++gap) {
+  const int mid = MatchBudget(s, 195);  // Half-way through the decay.
+  EXPECT_NEAR(mid, 60, 2);
+  int previous = 100;
+  for (int gap = 91; gap <= 300; ++gap) {
     const int b = MatchBudget(s, gap);
     EXPECT_LE(b, previous);
-    EXPECT_GE(b, 100);
+    EXPECT_GE(b, 20);
     previous = b;
   }
 }
@@ -255,6 +258,66 @@ TEST(VerifyTwoView, RandomMatchesAreNotVerified) {
   EXPECT_FALSE(
       VerifyTwoView(few.f1, few.f2, few.matches, few.camera, VerifyOptions())
           .verified);
+}
+
+// Forward motion: wrong matches that slide along their epipolar lines to the
+// far side of the epipole pass the epipolar test but triangulate behind the
+// cameras; the cheirality test drops them and keeps the true matches.
+TEST(VerifyTwoView, DropsEpipolarSlidesBehindTheCameras) {
+  std::mt19937 rng(21);
+  const Camera camera = Camera::Pinhole(800, 600, 700, 700, 399.5, 299.5);
+  const Eigen::Quaterniond rotation(
+      Eigen::AngleAxisd(0.02, Eigen::Vector3d(0.1, 1, 0).normalized()));
+  const Eigen::Vector3d cam2_centre(0.05, 0.02, 1.0);  // In camera 1.
+  const Rigid3d cam2_from_cam1(rotation, -(rotation * cam2_centre));
+  std::uniform_real_distribution<double> u(-1, 1), depth(4, 15);
+  std::normal_distribution<double> noise(0, 0.3);
+  auto project = [&](const Eigen::Vector3d& p) {
+    return Eigen::Vector2f(
+        float(camera.fx * p.x() / p.z() + camera.cx + noise(rng)),
+        float(camera.fy * p.y() / p.z() + camera.cy + noise(rng)));
+  };
+  auto inside = [&](const Eigen::Vector2f& x) {
+    return x.x() >= 0 && x.x() < camera.width && x.y() >= 0 &&
+           x.y() < camera.height;
+  };
+  constexpr int kTrue = 200, kSlides = 40;
+  FrameFeatures f1, f2;
+  std::vector<FeatureMatch> matches;
+  while (static_cast<int>(matches.size()) < kTrue + kSlides) {
+    const bool slide = static_cast<int>(matches.size()) >= kTrue;
+    const double z = depth(rng);
+    const Eigen::Vector3d p(u(rng) * z * 0.5, u(rng) * z * 0.4, z);
+    // A slide pairs p's pixel in view 1 with the pixel of a point on the
+    // same ray behind camera 1: on p's epipolar line, past the epipole.
+    const Eigen::Vector3d q = cam2_from_cam1 * (slide ? -0.3 * p : p);
+    Keypoint a, b;
+    a.xy = project(p);
+    b.xy = project(q);
+    if (!inside(a.xy) || !inside(b.xy)) continue;
+    const int i = static_cast<int>(matches.size());
+    f1.keypoints.push_back(a);
+    f2.keypoints.push_back(b);
+    matches.push_back({i, i, 0.0f});
+  }
+  const TwoViewGeometry g =
+      VerifyTwoView(f1, f2, matches, camera, VerifyOptions());
+  ASSERT_TRUE(g.verified);
+  int true_inliers = 0, slides = 0;
+  for (const FeatureMatch& m : g.inliers)
+    (m.index1 < kTrue ? true_inliers : slides)++;
+  EXPECT_GE(true_inliers, 190);
+  EXPECT_LE(slides, 2);
+  EXPECT_GE(g.behind_cameras, kSlides - 2);
+
+  VerifyOptions epipolar_only;
+  epipolar_only.check_cheirality = false;
+  const TwoViewGeometry e =
+      VerifyTwoView(f1, f2, matches, camera, epipolar_only);
+  ASSERT_TRUE(e.verified);
+  EXPECT_EQ(e.behind_cameras, 0);
+  // Without the test the slides pass: they lie on their epipolar lines.
+  EXPECT_GE(static_cast<int>(e.inliers.size()), true_inliers + kSlides - 4);
 }
 
 TEST(MatchFrames, SyntheticVideoWithSchedule) {

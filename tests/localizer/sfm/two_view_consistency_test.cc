@@ -64,6 +64,9 @@ TEST(TwoViewConsistency, DefaultOptionsAreValid) {
   o = {};
   o.max_disagreeing_fraction = 1.5;
   EXPECT_THROW(o.Check(), ConfigError);
+  o = {};
+  o.min_inliers = -1;
+  EXPECT_THROW(o.Check(), ConfigError);
 }
 
 TEST(TwoViewConsistency, ASoundModelAgreesAtAnyScaleAndFrame) {
@@ -132,6 +135,34 @@ TEST(TwoViewConsistency, ABaselineInTheWrongDirectionDisagrees) {
   EXPECT_EQ(c.disagreeing_pairs, 2);  // 40-50 and 50-60.
   EXPECT_NEAR(c.rotation_p90_deg, 0.0, 1e-9);
   EXPECT_TRUE(c.consistent);
+}
+
+TEST(TwoViewConsistency, PairsWithFewInliersAreNotJudged) {
+  // A sound model whose distant pairs (gap > 3) hold 20 budgeted matches and
+  // two-view rotations 10 degrees off, as noisy small pairs give.
+  const Reconstruction truth = Walk(30);
+  std::vector<PairResult> pairs = TruePairs(truth, 10);
+  int small = 0;
+  for (PairResult& pair : pairs) {
+    const bool near = pair.image2 - pair.image1 <= 3;
+    pair.geometry.inliers.resize(near ? 200 : 20);
+    if (near) continue;
+    ++small;
+    pair.geometry.cam2_from_cam1.rotation = Eigen::Quaterniond(
+        Eigen::AngleAxisd(10 * kDeg, Eigen::Vector3d::UnitX()));
+  }
+  const TwoViewConsistency c =
+      MeasureTwoViewConsistency(truth, FrameIndices(truth), pairs, {});
+  EXPECT_EQ(c.pairs, static_cast<int>(pairs.size()) - small);
+  EXPECT_EQ(c.disagreeing_pairs, 0);
+  EXPECT_TRUE(c.consistent);
+  TwoViewConsistencyOptions all;
+  all.min_inliers = 0;
+  const TwoViewConsistency every =
+      MeasureTwoViewConsistency(truth, FrameIndices(truth), pairs, all);
+  EXPECT_EQ(every.pairs, static_cast<int>(pairs.size()));
+  EXPECT_EQ(every.disagreeing_pairs, small);
+  EXPECT_FALSE(every.consistent);
 }
 
 TEST(TwoViewConsistency, SkipsUnverifiedPairsAndUnregisteredFrames) {
