@@ -74,12 +74,12 @@ std::vector<FeatureMatch> MatchDescriptorsBruteForce(
 //       to min_budget (at gap == window);
 //   gap > window:                      not matched.
 // Nearer frames are thus prioritised; distant pairs keep the model connected
-// where near pairs fail, without steering it. Their matches are less
-// accurate: on the default cafe at 1000 falling to 100 (full gap 30), pairs
-// 100-300 frames apart held most of the wrong matches, and dropping every
-// pair beyond 90 frames halved the mapped centres' error (4.8 to 2.5 mm);
-// the defaults below give 2.2 mm and keep all pairs
-// (localizer/tools/builder/README.md, "distant pairs").
+// where near pairs fail, without steering it. Their matches are the least
+// accurate: with every match kept up to 30 frames and 1000 falling to 100
+// beyond, the default cafe's mapped centres were 4.8 mm off (median), and
+// 2.5 mm with every pair beyond 90 frames left out. These defaults give
+// 2.0 mm there and 2.2 mm on the street (was 3.4), keeping every pair
+// (localizer/tools/builder/README.md, "Distant pairs").
 struct WindowSchedule {
   int window = 300;          // Largest gap matched, video frames.
   int full_gap_frames = 90;  // Gaps up to this keep every match, video frames.
