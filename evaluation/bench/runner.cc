@@ -268,6 +268,9 @@ class Runner {
   };
 
   fs::path Tool(const std::string& name, std::string* error) const;
+  // ContentHash of the tool's executable ("" if not found): cached models
+  // and runs are redone when the tool that made them has changed.
+  std::string ToolHash(const std::string& name) const;
   Prepared PrepareDataset(const ScenarioDataset& d);
   void PrepareFolds(const ScenarioDataset& d, Prepared* p);
   Model BuildModel(const std::string& name, const Prepared& p,
@@ -291,6 +294,7 @@ class Runner {
   const Scenario& scenario_;
   const BenchOptions& options_;
   fs::path out_;
+  mutable std::map<std::string, std::string> tool_hashes_;
 };
 
 fs::path Runner::Tool(const std::string& name, std::string* error) const {
@@ -302,6 +306,15 @@ fs::path Runner::Tool(const std::string& name, std::string* error) const {
                                     : "in " + options_.tools_dir.string());
   }
   return path;
+}
+
+std::string Runner::ToolHash(const std::string& name) const {
+  const auto cached = tool_hashes_.find(name);
+  if (cached != tool_hashes_.end()) return cached->second;
+  const fs::path path = FindTool(name, options_.tools_dir);
+  const std::string hash = path.empty() ? "" : ContentHash(ReadFile(path));
+  tool_hashes_[name] = hash;
+  return hash;
 }
 
 Runner::Prepared Runner::PrepareDataset(const ScenarioDataset& d) {
@@ -416,7 +429,8 @@ Runner::Model Runner::BuildModel(const std::string& name, const Prepared& p,
   key << p.manifest.string() << "\n"
       << ReadFile(p.manifest) << "\nframe_step=" << b.frame_step
       << " window=" << b.window << " align=" << b.align
-      << " min_frames=" << c.min_frames << " descriptors=" << c.descriptors;
+      << " min_frames=" << c.min_frames << " descriptors=" << c.descriptors
+      << " vl-build=" << ToolHash("vl-build");
   m.hash = ContentHash(key.str());
   const fs::path dir =
       out_ / "cache" / "models" /
@@ -491,7 +505,8 @@ json Runner::BaseResult(const RunSpec& spec, const Prepared& p,
                                  std::to_string(spec.cores) + " " + spec.mode},
                  {"settings", settings},
                  {"manifest", p.manifest.string()},
-                 {"model_hash", m.hash}};
+                 {"model_hash", m.hash},
+                 {"localizer_hash", ToolHash("vl-localize")}};
   return result;
 }
 
@@ -832,7 +847,8 @@ json Runner::Run() {
       const auto previous = TryReadJson(result_file);
       if (previous && previous->value("status", "") == "ok" &&
           previous->value("version", 0) == kResultVersion &&
-          previous->value("model_hash", "") == m.hash) {
+          previous->value("model_hash", "") == m.hash &&
+          previous->value("localizer_hash", "") == ToolHash("vl-localize")) {
         json reused = *previous;
         if (scenario_.peer == "none") {
           reused.erase("peer");

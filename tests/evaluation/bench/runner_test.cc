@@ -113,6 +113,33 @@ TEST_F(RunnerTest, ResumesWithoutRedoingFinishedRuns) {
   EXPECT_EQ(CountLines(log_, "vl-localize"), 8);
 }
 
+TEST_F(RunnerTest, ChangedToolRedoesWhatItMade) {
+  // A copy of the fake tools, so one can be changed as a rebuild would.
+  const fs::path tools = dir_ / "tools";
+  fs::copy(testing::FakeToolsDir(), tools, fs::copy_options::recursive);
+  options_.tools_dir = tools;
+  RunScenario(scenario_, options_);
+  const auto change = [&](const std::string& tool) {
+    std::ofstream(tools / tool, std::ios::app) << "# rebuilt\n";
+  };
+  change("vl-localize");
+  fs::remove(log_);
+  RunScenario(scenario_, options_);
+  EXPECT_EQ(CountLines(log_, "vl-build"), 0);
+  EXPECT_EQ(CountLines(log_, "vl-localize"), 8);
+  change("vl-build");
+  fs::remove(log_);
+  RunScenario(scenario_, options_);
+  EXPECT_EQ(CountLines(log_, "vl-synth"), 0);
+  EXPECT_EQ(CountLines(log_, "vl-build"), 2);
+  EXPECT_EQ(CountLines(log_, "vl-localize"), 8);
+  // Unchanged tools: everything is reused.
+  fs::remove(log_);
+  RunScenario(scenario_, options_);
+  EXPECT_EQ(CountLines(log_, "vl-build"), 0);
+  EXPECT_EQ(CountLines(log_, "vl-localize"), 0);
+}
+
 TEST_F(RunnerTest, MissingToolMarksRunsFailed) {
   options_.tools_dir = dir_ / "no-tools";
   const json results = RunScenario(scenario_, options_);
