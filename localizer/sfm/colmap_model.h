@@ -35,13 +35,13 @@ struct MapperOptions {
   bool multiple_models = true;  // Keep going after a break (sub-models).
   int ba_global_max_num_iterations = 50;  // Global BA iterations (count).
   // Global BA whenever the model has grown by this factor in images or in
-  // points since the last one (COLMAP: 1.1). A survey adds frames in video
-  // order, each refined by local BA with its neighbours, so the whole model
-  // need not be re-solved every 10%: on the default street (121 frames) 1.4
-  // took 9.5 min instead of 39.5 at the same centre error (loaded machine;
-  // localizer/tools/builder/README.md). A final global BA runs regardless.
-  double ba_global_images_ratio = 1.4;  // Growth factor, > 1.
-  double ba_global_points_ratio = 1.4;  // Growth factor, > 1.
+  // points since the last one (COLMAP's 1.1). With distant pairs held to
+  // small budgets (WindowSchedule) the mapper costs little more at 1.1 than
+  // at 1.4 and maps closer to the truth: default cafe 131 s and 1.5 mm
+  // median against 110 s and 2.0 mm, street 1.9 against 2.2 mm
+  // (localizer/tools/builder/README.md). A final global BA runs regardless.
+  double ba_global_images_ratio = 1.1;  // Growth factor, > 1.
+  double ba_global_points_ratio = 1.1;  // Growth factor, > 1.
   unsigned seed = 0;                    // Mapper randomness (--random_seed).
 
   void Check() const;

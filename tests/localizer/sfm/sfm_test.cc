@@ -406,8 +406,8 @@ TEST(ColmapMapper, ArgumentsCarryTheOptions) {
   EXPECT_DOUBLE_EQ(std::stod(value("--Mapper.init_min_tri_angle")),
                    o.init_min_tri_angle);
   EXPECT_EQ(value("--Mapper.multiple_models"), "1");
-  EXPECT_DOUBLE_EQ(std::stod(value("--Mapper.ba_global_images_ratio")), 1.4);
-  EXPECT_DOUBLE_EQ(std::stod(value("--Mapper.ba_global_points_ratio")), 1.4);
+  EXPECT_DOUBLE_EQ(std::stod(value("--Mapper.ba_global_images_ratio")), 1.1);
+  EXPECT_DOUBLE_EQ(std::stod(value("--Mapper.ba_global_points_ratio")), 1.1);
   EXPECT_EQ(value("--Mapper.init_image_id1"), "<absent>");
   o.init_image_id1 = 4;
   o.init_image_id2 = 9;
