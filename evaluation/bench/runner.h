@@ -36,9 +36,10 @@ struct BenchOptions {
 // (DIR/cache/, keyed by their settings), built models (keyed by a hash of
 // their inputs, settings and the vl-build executable) and finished runs
 // (DIR/runs/<id>/result.json, reused while their model and the vl-localize
-// executable are unchanged), one run at a time so timings never overlap. Writes DIR/results.json atomically and returns its content.
-// A tool that fails marks its runs "failed" (with the reason and log file);
-// only unusable options or an unwritable DIR throw.
+// executable are unchanged), one run at a time so timings never overlap. Writes
+// DIR/results.json atomically and returns its content. A tool that fails marks
+// its runs "failed" (with the reason and log file); only unusable options or an
+// unwritable DIR throw.
 nlohmann::json RunScenario(const Scenario& scenario,
                            const BenchOptions& options);
 
