@@ -36,21 +36,22 @@ TwoViewConsistency MeasureTwoViewConsistency(
     const TwoViewConsistencyOptions& options) {
   options.Check();
   constexpr double kDeg = 180.0 / std::numbers::pi;
+  const auto has_inliers = [](const PairResult& pair, int min_inliers) {
+    return pair.geometry.verified &&
+           static_cast<int>(pair.geometry.inliers.size()) >= min_inliers;
+  };
   // With no pair that large (sparse texture, small tests), all are compared.
-  const bool any_large =
-      std::any_of(pairs.begin(), pairs.end(), [&](const PairResult& pair) {
-        return pair.geometry.verified &&
-               static_cast<int>(pair.geometry.inliers.size()) >=
-                   options.min_inliers;
-      });
-  const int min_inliers = any_large ? options.min_inliers : 0;
+  const int min_inliers =
+      std::any_of(pairs.begin(), pairs.end(),
+                  [&](const PairResult& pair) {
+                    return has_inliers(pair, options.min_inliers);
+                  })
+          ? options.min_inliers
+          : 0;
   std::vector<double> rotations, directions;
   TwoViewConsistency result;
   for (const PairResult& pair : pairs) {
-    if (!pair.geometry.verified ||
-        static_cast<int>(pair.geometry.inliers.size()) < min_inliers) {
-      continue;
-    }
+    if (!has_inliers(pair, min_inliers)) continue;
     const auto image1 =
         reconstruction.images.find(frame_indices.at(pair.image1));
     const auto image2 =
