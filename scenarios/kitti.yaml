@@ -8,9 +8,9 @@
 # KITTI poses are relative to the first camera, so the model is aligned to
 # the survey ground truth. Every survey frame is used (frame_step 1): the car
 # pulls away from rest, and with every second survey frame (4 m apart at
-# speed) COLMAP's map of the first 20 m came out distorted (alignment rms
-# 12-16 m, query errors up to 50 m). `peer: colmap` also localizes the query
-# with COLMAP's own tools on the same survey frames (see scenarios/README.md).
+# speed) COLMAP's map of the first metres comes out distorted. `peer: colmap`
+# also localizes the query with COLMAP's own tools on the same survey frames
+# (scenarios/README.md), so the bounds compare vl with COLMAP in one run.
 name: kitti
 datasets:
   - name: kitti-07

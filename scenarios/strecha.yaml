@@ -11,7 +11,6 @@
 # file; out/ is ignored by git). Then:
 #   vl-bench scenarios/strecha.yaml --out out/bench/strecha
 # The window (20 frames) exceeds the set sizes, so vl-build matches all pairs.
-# Measured figures: scenarios/README.md.
 name: strecha
 datasets:
   - name: fountain-P11
