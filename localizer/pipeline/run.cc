@@ -217,4 +217,21 @@ void WriteDiagnosticsCsv(const std::filesystem::path& path,
   file.Commit();
 }
 
+int FramesWithRawPose(const RunSummary& run) {
+  int raw = 0;
+  for (const FrameResult& r : run.frames) raw += r.raw_world_from_cam ? 1 : 0;
+  return raw;
+}
+
+void WriteRunOutputs(const RunSummary& run, const RunOutputPaths& paths,
+                     bool realtime, const std::string& comment) {
+  if (!paths.trajectory.empty()) {
+    WriteTum(paths.trajectory, FilteredTrajectory(run), comment);
+  }
+  if (!paths.diagnostics.empty()) WriteDiagnosticsCsv(paths.diagnostics, run);
+  if (!paths.timing.empty()) {
+    WriteFileAtomic(paths.timing, TimingJson(run, realtime));
+  }
+}
+
 }  // namespace vl

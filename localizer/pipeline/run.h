@@ -52,5 +52,17 @@ std::string TimingJson(const RunSummary& run, bool realtime);
 // One CSV line per frame (see the header written), atomically.
 void WriteDiagnosticsCsv(const std::filesystem::path& path,
                          const RunSummary& run);
+// Frames with a PnP (raw) pose.
+int FramesWithRawPose(const RunSummary& run);
+
+// The files a localization run writes; an empty path is not written.
+struct RunOutputPaths {
+  std::filesystem::path trajectory;   // TUM, filtered poses.
+  std::filesystem::path diagnostics;  // Per-frame CSV (WriteDiagnosticsCsv).
+  std::filesystem::path timing;       // TIMING.json (TimingJson).
+};
+// Writes each output atomically; `comment` heads the trajectory.
+void WriteRunOutputs(const RunSummary& run, const RunOutputPaths& paths,
+                     bool realtime, const std::string& comment);
 
 }  // namespace vl

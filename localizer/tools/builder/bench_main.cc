@@ -119,6 +119,152 @@ ColmapRun RunColmapPipeline(const vl::BuildResult& built,
   return run;
 }
 
+// The command line, each flag bound to the option it sets.
+struct Command {
+  vl::BuildOptions options = vl::BuildOptions::ForColmapComparison();
+  std::string work, colmap = "colmap", json_out;
+  std::string mapper_init;  // For ApplyBuildFlags.
+  int threads = 0;
+  bool skip_colmap = false;
+};
+
+void AddFlags(CLI::App* app, Command* c) {
+  app->add_option("--dataset", c->options.dataset,
+                  "dataset.yaml (with survey ground truth)")
+      ->required();
+  vl::AddBuildFlags(app, &c->options, &c->mapper_init);
+  app->add_option("--min-frames", c->options.compression.min_frames,
+                  "N of the >=N/mean compression row")
+      ->capture_default_str();
+  app->add_option("--threads", c->threads, "Worker threads (0 = all cores)");
+  app->add_option("--work-dir", c->work, "Scratch folder (kept)");
+  app->add_option("--colmap", c->colmap, "COLMAP executable")
+      ->capture_default_str();
+  app->add_option("--json", c->json_out, "Also write the figures as JSON");
+  app->add_flag("--skip-colmap", c->skip_colmap, "Only measure vl-build");
+}
+
+// The scratch folder, with the build options completed for it.
+std::filesystem::path ApplyFlags(Command* c) {
+  vl::SetLogLevel("warn");
+  vl::ApplyBuildFlags(c->mapper_init, &c->options);
+  const std::filesystem::path scratch =
+      c->work.empty()
+          ? std::filesystem::temp_directory_path() / "vl-build-bench"
+          : std::filesystem::path(c->work);
+  vl::EnsureWritableDirectory(scratch);
+  c->options.work_dir = scratch / "vl";
+  c->options.keep_work_dir = true;
+  c->options.keep_images = true;
+  c->options.mapper.colmap = c->colmap;
+  return scratch;
+}
+
+// vl's figures into `j`, printed; returns vl's build seconds. Every stage
+// from decoding the video to the compressed model counts against vl,
+// although COLMAP's half is handed the selected frames as image files and
+// does no alignment or compression.
+double ReportVl(const vl::BuildResult& built, const vl::BuildOptions& options,
+                nlohmann::json* j) {
+  double vl_s = 0.0;
+  std::string vl_stages;
+  nlohmann::json vl_stages_json;
+  for (const auto& [stage, s] : built.stages_s) {
+    vl_s += s;
+    vl_stages += (vl_stages.empty() ? "" : " + ") + stage + " " +
+                 std::to_string(static_cast<int>(s + 0.5)) + " s";
+    vl_stages_json[stage] = s;
+  }
+  const vl::SummaryStats vl_err = vl::Summarize(built.alignment.residuals_m);
+  const vl::StorageTable& table = built.compression.table;
+  const double selected = static_cast<double>(built.selected_frames.size());
+  (*j)["dataset"] = options.dataset.string();
+  (*j)["selected_frames"] = built.selected_frames.size();
+  (*j)["vl"] = {
+      {"registered_frames", built.registered_frames},
+      {"registered_ratio", built.registered_frames / selected},
+      {"points", built.reconstruction_stats.points},
+      {"centre_error_m",
+       {{"median", vl_err.median}, {"p90", vl_err.p90}, {"max", vl_err.max}}},
+      {"time_s", vl_s},
+      {"stages_s", vl_stages_json},
+      {"mapper_runs", built.mapper_attempts.size()},
+      {"pairs_disagreeing",
+       built.KeptMapperAttempt()->consistency.disagreeing_pairs},
+      {"pairs_compared", built.KeptMapperAttempt()->consistency.pairs}};
+  (*j)["compression"] = {{"all_all_bytes", table.all_all.bytes},
+                         {"min_mean_bytes", table.min_mean.bytes},
+                         {"min_frames", table.min_frames},
+                         {"ratio", table.CompressionRatio()}};
+  std::cout << "dataset: " << options.dataset.string() << " (every "
+            << options.selection.frame_step << " frames, " << selected
+            << " selected)\n"
+            << "vl:     registered " << built.registered_frames << "/"
+            << selected << " (" << 100.0 * built.registered_frames / selected
+            << "%), centre error median " << vl_err.median << " m (p90 "
+            << vl_err.p90 << ", max " << vl_err.max << ") after survey-gt, "
+            << vl_stages << " = " << vl_s << " s\n"
+            << "storage: " << table.all_all.name << " " << table.all_all.points
+            << " pts " << table.all_all.descriptors << " desc "
+            << table.all_all.bytes << " B; " << table.min_all.name << " "
+            << table.min_all.points << " pts " << table.min_all.descriptors
+            << " desc " << table.min_all.bytes << " B; " << table.min_mean.name
+            << " " << table.min_mean.points << " pts " << table.min_mean.bytes
+            << " B; ratio " << table.CompressionRatio() << "x (target >= 12x)\n"
+            << vl::MapperAttemptsSummary(built);
+  return vl_s;
+}
+
+// COLMAP's own pipeline on the same frames: its figures into `j`, printed.
+void ReportColmap(const vl::BuildResult& built, const Command& c,
+                  const std::filesystem::path& scratch, int threads,
+                  double vl_s, nlohmann::json* j) {
+  const vl::DatasetManifest manifest =
+      vl::ReadDatasetManifest(c.options.dataset);
+  const vl::Camera camera = vl::ReadCameraYaml(manifest.camera);
+  const vl::Trajectory gt = vl::ReadTum(manifest.survey.ground_truth);
+  const ColmapRun run =
+      RunColmapPipeline(built, camera, gt, scratch / "colmap", c.colmap,
+                        threads, c.options.sift.max_features);
+  const double colmap_s = run.extract_s + run.match_s + run.mapper_s;
+  const vl::SummaryStats err = vl::Summarize(run.alignment.residuals_m);
+  (*j)["colmap"] = {
+      {"registered_frames", run.registered},
+      {"points", run.points},
+      {"sub_models", run.sub_models},
+      {"centre_error_m", {{"median", err.median}, {"p90", err.p90}}},
+      {"alignment_ok", run.alignment.ok},
+      {"time_s", colmap_s},
+      {"extract_s", run.extract_s},
+      {"match_s", run.match_s},
+      {"mapper_s", run.mapper_s}};
+  (*j)["time_ratio_vl_over_colmap"] = vl_s / colmap_s;
+  std::cout << "colmap: registered " << run.registered << "/"
+            << built.selected_frames.size() << " (largest of " << run.sub_models
+            << " models)"
+            << ", centre error median " << err.median << " m (p90 " << err.p90
+            << ")" << (run.alignment.ok ? "" : " [alignment failed]")
+            << ", extract " << run.extract_s << " s + match " << run.match_s
+            << " s + mapper " << run.mapper_s << " s = " << colmap_s << " s\n"
+            << "build time ratio vl/colmap: " << vl_s / colmap_s
+            << " (target <= 0.5)\n";
+}
+
+int Bench(Command* c) {
+  const std::filesystem::path scratch = ApplyFlags(c);
+  vl::ThreadPool pool(vl::ResolveThreadCount(c->threads));
+  c->options.mapper.num_threads = pool.num_threads();
+  const vl::BuildResult built =
+      vl::BuildModel(c->options, &pool, vl::ConsoleProgress());
+  nlohmann::json j;
+  const double vl_s = ReportVl(built, c->options, &j);
+  if (!c->skip_colmap) {
+    ReportColmap(built, *c, scratch, pool.num_threads(), vl_s, &j);
+  }
+  if (!c->json_out.empty()) vl::WriteFileAtomic(c->json_out, j.dump(2) + "\n");
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -126,127 +272,11 @@ int main(int argc, char** argv) {
     CLI::App app{
         "Measures vl-build against issue 3's targets and COLMAP's own "
         "pipeline."};
-    vl::BuildOptions options = vl::BuildOptions::ForColmapComparison();
-    std::string work, colmap = "colmap", json_out;
-    int threads = 0;
-    bool skip_colmap = false;
-    app.add_option("--dataset", options.dataset,
-                   "dataset.yaml (with survey ground truth)")
-        ->required();
-    std::string mapper_init;
-    vl::AddBuildFlags(&app, &options, &mapper_init);
-    app.add_option("--min-frames", options.compression.min_frames,
-                   "N of the >=N/mean compression row")
-        ->capture_default_str();
-    app.add_option("--threads", threads, "Worker threads (0 = all cores)");
-    app.add_option("--work-dir", work, "Scratch folder (kept)");
-    app.add_option("--colmap", colmap, "COLMAP executable")
-        ->capture_default_str();
-    app.add_option("--json", json_out, "Also write the figures as JSON");
-    app.add_flag("--skip-colmap", skip_colmap, "Only measure vl-build");
+    Command command;
+    AddFlags(&app, &command);
     if (const auto exit_code = vl::ParseCommandLine(app, argc, argv)) {
       return *exit_code;
     }
-    vl::SetLogLevel("warn");
-    vl::SetMapperInitialPairs(mapper_init, &options);
-    const std::filesystem::path scratch =
-        work.empty() ? std::filesystem::temp_directory_path() / "vl-build-bench"
-                     : std::filesystem::path(work);
-    vl::EnsureWritableDirectory(scratch);
-    options.matching.schedule.FitToWindow();
-    options.work_dir = scratch / "vl";
-    options.keep_work_dir = true;
-    options.keep_images = true;
-    options.mapper.colmap = colmap;
-    vl::ThreadPool pool(vl::ResolveThreadCount(threads));
-    options.mapper.num_threads = pool.num_threads();
-
-    const vl::BuildResult built =
-        vl::BuildModel(options, &pool, vl::ConsoleProgress());
-    // Every stage from decoding the video to the compressed model counts
-    // against vl, although COLMAP's half is handed the selected frames as
-    // image files and does no alignment or compression.
-    double vl_s = 0.0;
-    std::string vl_stages;
-    nlohmann::json vl_stages_json;
-    for (const auto& [stage, s] : built.stages_s) {
-      vl_s += s;
-      vl_stages += (vl_stages.empty() ? "" : " + ") + stage + " " +
-                   std::to_string(static_cast<int>(s + 0.5)) + " s";
-      vl_stages_json[stage] = s;
-    }
-    const vl::SummaryStats vl_err = vl::Summarize(built.alignment.residuals_m);
-    const vl::StorageTable& table = built.compression.table;
-    const double selected = static_cast<double>(built.selected_frames.size());
-
-    nlohmann::json j;
-    j["dataset"] = options.dataset.string();
-    j["selected_frames"] = built.selected_frames.size();
-    j["vl"] = {
-        {"registered_frames", built.registered_frames},
-        {"registered_ratio", built.registered_frames / selected},
-        {"points", built.reconstruction_stats.points},
-        {"centre_error_m",
-         {{"median", vl_err.median}, {"p90", vl_err.p90}, {"max", vl_err.max}}},
-        {"time_s", vl_s},
-        {"stages_s", vl_stages_json},
-        {"mapper_runs", built.mapper_attempts.size()},
-        {"pairs_disagreeing",
-         built.KeptMapperAttempt()->consistency.disagreeing_pairs},
-        {"pairs_compared", built.KeptMapperAttempt()->consistency.pairs}};
-    j["compression"] = {{"all_all_bytes", table.all_all.bytes},
-                        {"min_mean_bytes", table.min_mean.bytes},
-                        {"min_frames", table.min_frames},
-                        {"ratio", table.CompressionRatio()}};
-    std::cout << "dataset: " << options.dataset.string() << " (every "
-              << options.selection.frame_step << " frames, " << selected
-              << " selected)\n"
-              << "vl:     registered " << built.registered_frames << "/"
-              << selected << " (" << 100.0 * built.registered_frames / selected
-              << "%), centre error median " << vl_err.median << " m (p90 "
-              << vl_err.p90 << ", max " << vl_err.max << ") after survey-gt, "
-              << vl_stages << " = " << vl_s << " s\n"
-              << "storage: " << table.all_all.name << " "
-              << table.all_all.points << " pts " << table.all_all.descriptors
-              << " desc " << table.all_all.bytes << " B; " << table.min_all.name
-              << " " << table.min_all.points << " pts "
-              << table.min_all.descriptors << " desc " << table.min_all.bytes
-              << " B; " << table.min_mean.name << " " << table.min_mean.points
-              << " pts " << table.min_mean.bytes << " B; ratio "
-              << table.CompressionRatio() << "x (target >= 12x)\n"
-              << vl::MapperAttemptsSummary(built);
-    if (!skip_colmap) {
-      const vl::DatasetManifest manifest =
-          vl::ReadDatasetManifest(options.dataset);
-      const vl::Camera camera = vl::ReadCameraYaml(manifest.camera);
-      const vl::Trajectory gt = vl::ReadTum(manifest.survey.ground_truth);
-      const ColmapRun c =
-          RunColmapPipeline(built, camera, gt, scratch / "colmap", colmap,
-                            pool.num_threads(), options.sift.max_features);
-      const double colmap_s = c.extract_s + c.match_s + c.mapper_s;
-      const vl::SummaryStats c_err = vl::Summarize(c.alignment.residuals_m);
-      j["colmap"] = {
-          {"registered_frames", c.registered},
-          {"points", c.points},
-          {"sub_models", c.sub_models},
-          {"centre_error_m", {{"median", c_err.median}, {"p90", c_err.p90}}},
-          {"alignment_ok", c.alignment.ok},
-          {"time_s", colmap_s},
-          {"extract_s", c.extract_s},
-          {"match_s", c.match_s},
-          {"mapper_s", c.mapper_s}};
-      j["time_ratio_vl_over_colmap"] = vl_s / colmap_s;
-      std::cout << "colmap: registered " << c.registered << "/" << selected
-                << " (largest of " << c.sub_models << " models)"
-                << ", centre error median " << c_err.median << " m (p90 "
-                << c_err.p90 << ")"
-                << (c.alignment.ok ? "" : " [alignment failed]") << ", extract "
-                << c.extract_s << " s + match " << c.match_s << " s + mapper "
-                << c.mapper_s << " s = " << colmap_s << " s\n"
-                << "build time ratio vl/colmap: " << vl_s / colmap_s
-                << " (target <= 0.5)\n";
-    }
-    if (!json_out.empty()) vl::WriteFileAtomic(json_out, j.dump(2) + "\n");
-    return 0;
+    return Bench(&command);
   });
 }

@@ -54,4 +54,12 @@ inline void AddBuildFlags(CLI::App* app, BuildOptions* options,
       ->capture_default_str();
 }
 
+// What AddBuildFlags leaves for after parsing: --mapper-init's settings into
+// the options, and the matching schedule fitted to --window.
+inline void ApplyBuildFlags(const std::string& mapper_init,
+                            BuildOptions* options) {
+  SetMapperInitialPairs(mapper_init, options);
+  options->matching.schedule.FitToWindow();
+}
+
 }  // namespace vl

@@ -10,3 +10,6 @@ vl_test(pipeline_realtime_test
   SOURCES realtime_test.cc
   LIBS vl_pipeline vl_features vl_model nlohmann_json::nlohmann_json opencv_core
        opencv_imgproc)
+vl_test(pipeline_query_test
+  SOURCES query_test.cc
+  LIBS vl_pipeline vl_dataset vl_geometry opencv_core opencv_imgcodecs)

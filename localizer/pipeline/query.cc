@@ -1,0 +1,43 @@
+#include "localizer/pipeline/query.h"
+
+#include "localizer/base/error.h"
+#include "localizer/dataset/manifest.h"
+
+namespace vl {
+
+Query DatasetQuery(const std::filesystem::path& manifest,
+                   const std::string& name) {
+  const DatasetManifest dataset = ReadDatasetManifest(manifest);
+  const Sequence& sequence = dataset.Query(name);
+  Query query;
+  query.camera = ReadCameraYaml(dataset.camera);
+  query.source = sequence.video.string();
+  query.source_options.fps = sequence.fps;
+  query.source_options.times = sequence.times;
+  query.kind = QueryKindOf(sequence);
+  return query;
+}
+
+Query VideoQuery(const std::filesystem::path& video,
+                 const std::filesystem::path& camera_yaml) {
+  Query query;
+  query.camera = ReadCameraYaml(camera_yaml);
+  query.source = video.string();
+  return query;
+}
+
+std::unique_ptr<FrameSource> OpenQuery(const Query& query) {
+  std::unique_ptr<FrameSource> source =
+      OpenFrameSource(query.source, query.source_options);
+  const Camera& camera = query.camera;
+  if (source->width() != camera.width || source->height() != camera.height) {
+    throw FileError(query.source,
+                    "frames are " + std::to_string(source->width()) + "x" +
+                        std::to_string(source->height()) +
+                        " but the camera is " + std::to_string(camera.width) +
+                        "x" + std::to_string(camera.height));
+  }
+  return source;
+}
+
+}  // namespace vl
