@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <string>
+#include <string_view>
 
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
@@ -230,7 +232,12 @@ std::string SerializeModel(const Model& model) {
   return std::move(file.str());
 }
 
-Model ParseModel(const std::string& bytes, const std::string& name) {
+namespace {
+
+// The payload of a .vlm file's bytes, after checking the magic, version,
+// size and checksum of its header.
+std::string_view CheckedPayload(const std::string& bytes,
+                                const std::string& name) {
   if (bytes.size() < sizeof(kMagic) ||
       std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0) {
     throw FileError(name, "not a vl model (wrong magic)");
@@ -266,60 +273,86 @@ Model ParseModel(const std::string& bytes, const std::string& name) {
   if (Crc32(payload, payload_size) != crc) {
     throw FileError(name, "corrupt (checksum mismatch)");
   }
+  return std::string_view(payload, payload_size);
+}
 
-  Reader r(payload, payload_size, name);
-  Model model;
-  model.camera = GetCamera(r);
-  model.world_from_model.scale = r.GetFinite("scale");
-  if (!(model.world_from_model.scale > 0.0)) r.Fail("non-positive model scale");
-  model.world_from_model.rotation = r.GetQuaternion();
-  model.world_from_model.translation = r.GetVector("translation");
+// The payload's sections, in file order (see SerializeModel).
+void GetAlignment(Reader& r, Model* model) {
+  model->world_from_model.scale = r.GetFinite("scale");
+  if (!(model->world_from_model.scale > 0.0)) {
+    r.Fail("non-positive model scale");
+  }
+  model->world_from_model.rotation = r.GetQuaternion();
+  model->world_from_model.translation = r.GetVector("translation");
   const uint8_t has_origin = r.Get<uint8_t>();
   GeoPoint origin;
   origin.lat = r.GetFinite("latitude");
   origin.lon = r.GetFinite("longitude");
   origin.alt = r.GetFinite("altitude");
   if (has_origin > 1) r.Fail("corrupt payload (geo origin flag)");
-  if (has_origin) model.geo_origin = origin;
+  if (has_origin) model->geo_origin = origin;
+}
 
+void GetPointsAndDescriptors(Reader& r, Model* model) {
   const std::size_t num_points = r.GetCount(kModelBytesPerPoint, "point");
-  model.points.resize(num_points);
-  model.observations.resize(num_points);
+  model->points.resize(num_points);
+  model->observations.resize(num_points);
   for (std::size_t i = 0; i < num_points; ++i) {
-    model.points[i] = r.GetVector("point coordinate");
-    model.observations[i] = r.Get<uint32_t>();
+    model->points[i] = r.GetVector("point coordinate");
+    model->observations[i] = r.Get<uint32_t>();
   }
   const std::size_t num_desc =
       r.GetCount(kModelBytesPerDescriptor, "descriptor");
-  model.descriptors.resize(static_cast<Eigen::Index>(num_desc), kDescriptorDim);
-  model.descriptor_point.resize(num_desc);
+  model->descriptors.resize(static_cast<Eigen::Index>(num_desc),
+                            kDescriptorDim);
+  model->descriptor_point.resize(num_desc);
   for (std::size_t i = 0; i < num_desc; ++i) {
     const uint32_t id = r.Get<uint32_t>();
-    if (id >= num_points)
+    if (id >= num_points) {
       r.Fail("corrupt payload (descriptor names a missing point)");
-    model.descriptor_point[i] = id;
-    r.GetBytes(model.descriptors.row(static_cast<Eigen::Index>(i)).data(),
+    }
+    model->descriptor_point[i] = id;
+    r.GetBytes(model->descriptors.row(static_cast<Eigen::Index>(i)).data(),
                kDescriptorDim);
   }
+}
+
+void GetLocationsAndFrames(Reader& r, Model* model) {
   const std::size_t num_locations = r.GetCount(4 + 8 + 24, "location");
-  model.locations.resize(num_locations);
-  for (NamedLocation& l : model.locations) {
+  model->locations.resize(num_locations);
+  for (NamedLocation& l : model->locations) {
     l.id = r.Get<int32_t>();
     l.name = r.GetString();
     l.position = r.GetVector("location");
   }
   const std::size_t num_frames = r.GetCount(4 + 8 + 32 + 24, "frame");
-  model.frames.resize(num_frames);
-  for (ModelFrame& f : model.frames) {
+  model->frames.resize(num_frames);
+  for (ModelFrame& f : model->frames) {
     f.frame_index = r.Get<int32_t>();
     f.timestamp = r.GetFinite("frame time");
     const Eigen::Quaterniond q = r.GetQuaternion();
     f.cam_from_model = Rigid3d(q, r.GetVector("frame position"));
   }
-  model.provenance.tool_version = r.GetString();
-  model.provenance.dataset = r.GetString();
-  model.provenance.created_utc = r.GetString();
-  model.provenance.settings_json = r.GetString();
+}
+
+void GetProvenance(Reader& r, Model* model) {
+  model->provenance.tool_version = r.GetString();
+  model->provenance.dataset = r.GetString();
+  model->provenance.created_utc = r.GetString();
+  model->provenance.settings_json = r.GetString();
+}
+
+}  // namespace
+
+Model ParseModel(const std::string& bytes, const std::string& name) {
+  const std::string_view payload = CheckedPayload(bytes, name);
+  Reader r(payload.data(), payload.size(), name);
+  Model model;
+  model.camera = GetCamera(r);
+  GetAlignment(r, &model);
+  GetPointsAndDescriptors(r, &model);
+  GetLocationsAndFrames(r, &model);
+  GetProvenance(r, &model);
   if (!r.AtEnd()) r.Fail("corrupt payload (unexpected bytes at the end)");
   return model;
 }

@@ -174,6 +174,107 @@ long long ColmapPairId(int image_id1, int image_id2) {
   return static_cast<long long>(image_id1) * kColmapMaxImageId + image_id2;
 }
 
+namespace {
+
+// COLMAP's 6-column affine keypoints: x, y, a11, a12, a21, a22 with the shape
+// scale * rotation(angle), in COLMAP's pixel convention (centre at 0.5).
+std::vector<float> ColmapKeypoints(const FrameFeatures& f) {
+  std::vector<float> kp;
+  kp.reserve(f.keypoints.size() * 6);
+  for (const Keypoint& k : f.keypoints) {
+    const float angle = k.angle * static_cast<float>(M_PI / 180.0);
+    const float s = k.scale * 0.5f;
+    kp.insert(kp.end(),
+              {k.xy.x() + 0.5f, k.xy.y() + 0.5f, s * std::cos(angle),
+               -s * std::sin(angle), s * std::sin(angle), s * std::cos(angle)});
+  }
+  return kp;
+}
+
+// One image row per frame (image ids from 1, in order), with its keypoints
+// and descriptors.
+void InsertImages(Database& db, const std::vector<int>& frame_indices,
+                  const std::vector<FrameFeatures>& features) {
+  Statement image{db.Prepare(
+      "INSERT INTO images(image_id, name, camera_id) VALUES(?, ?, 1)")};
+  Statement keypoints{
+      db.Prepare("INSERT INTO keypoints(image_id, rows, cols, data) "
+                 "VALUES(?, ?, 6, ?)")};
+  Statement descriptors{
+      db.Prepare("INSERT INTO descriptors(image_id, rows, cols, data) "
+                 "VALUES(?, ?, 128, ?)")};
+  for (size_t i = 0; i < features.size(); ++i) {
+    const int image_id = static_cast<int>(i) + 1;
+    const std::string name = ImageNameForFrame(frame_indices[i]);
+    sqlite3_bind_int(image.stmt, 1, image_id);
+    sqlite3_bind_text(image.stmt, 2, name.c_str(), -1, SQLITE_TRANSIENT);
+    db.Step(image.stmt);
+
+    const FrameFeatures& f = features[i];
+    sqlite3_bind_int(keypoints.stmt, 1, image_id);
+    sqlite3_bind_int(keypoints.stmt, 2, static_cast<int>(f.keypoints.size()));
+    BindBlob(keypoints.stmt, 3, ColmapKeypoints(f));
+    db.Step(keypoints.stmt);
+
+    sqlite3_bind_int(descriptors.stmt, 1, image_id);
+    sqlite3_bind_int(descriptors.stmt, 2,
+                     static_cast<int>(f.descriptors.rows()));
+    sqlite3_bind_blob(descriptors.stmt, 3, f.descriptors.data(),
+                      static_cast<int>(f.descriptors.size()), SQLITE_TRANSIENT);
+    db.Step(descriptors.stmt);
+  }
+}
+
+// A verified pair's two-view geometry row (calibrated: E and the relative
+// pose; F and H zero).
+void InsertGeometry(Database& db, Statement& geometry, long long pair_id,
+                    const TwoViewGeometry& g) {
+  const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> E = g.E;
+  const std::vector<double> e(E.data(), E.data() + 9);
+  const std::vector<double> zero(9, 0.0);
+  const Eigen::Quaterniond& q = g.cam2_from_cam1.rotation;
+  const std::vector<double> qvec = {q.w(), q.x(), q.y(), q.z()};
+  const Eigen::Vector3d& t = g.cam2_from_cam1.translation;
+  const std::vector<double> tvec = {t.x(), t.y(), t.z()};
+  sqlite3_bind_int64(geometry.stmt, 1, pair_id);
+  sqlite3_bind_int(geometry.stmt, 2, static_cast<int>(g.inliers.size()));
+  BindBlob(geometry.stmt, 3, MatchBlob(g.inliers));
+  sqlite3_bind_int(geometry.stmt, 4, kConfigCalibrated);
+  BindBlob(geometry.stmt, 5, zero);
+  BindBlob(geometry.stmt, 6, e);
+  BindBlob(geometry.stmt, 7, zero);
+  BindBlob(geometry.stmt, 8, qvec);
+  BindBlob(geometry.stmt, 9, tvec);
+  db.Step(geometry.stmt);
+}
+
+// The matches of every pair that has some, and the geometry of the verified.
+void InsertPairs(Database& db, const std::vector<PairResult>& pairs,
+                 int num_images) {
+  Statement matches{db.Prepare(
+      "INSERT INTO matches(pair_id, rows, cols, data) VALUES(?, ?, 2, ?)")};
+  Statement geometry{
+      db.Prepare("INSERT INTO two_view_geometries(pair_id, rows, cols, data, "
+                 "config, F, E, H, qvec, "
+                 "tvec) VALUES(?, ?, 2, ?, ?, ?, ?, ?, ?, ?)")};
+  for (const PairResult& pair : pairs) {
+    // COLMAP orders the ids in a pair; index1 belongs to image1 < image2.
+    CheckOption(pair.image1 < pair.image2 && pair.image2 < num_images,
+                "colmap database: pair with bad image positions");
+    if (pair.matches.empty()) continue;
+    const long long pair_id = ColmapPairId(pair.image1 + 1, pair.image2 + 1);
+    sqlite3_bind_int64(matches.stmt, 1, pair_id);
+    sqlite3_bind_int(matches.stmt, 2, static_cast<int>(pair.matches.size()));
+    BindBlob(matches.stmt, 3, MatchBlob(pair.matches));
+    db.Step(matches.stmt);
+    if (pair.geometry.verified) {
+      InsertGeometry(db, geometry, pair_id, pair.geometry);
+    }
+  }
+}
+
+}  // namespace
+
 void WriteColmapDatabase(const std::filesystem::path& path,
                          const Camera& camera,
                          const std::vector<int>& frame_indices,
@@ -189,86 +290,8 @@ void WriteColmapDatabase(const std::filesystem::path& path,
     db.Exec(kSchema);
     db.Exec("BEGIN TRANSACTION");
     InsertCamera(db, camera);
-
-    Statement image{db.Prepare(
-        "INSERT INTO images(image_id, name, camera_id) VALUES(?, ?, 1)")};
-    Statement keypoints{
-        db.Prepare("INSERT INTO keypoints(image_id, rows, cols, data) "
-                   "VALUES(?, ?, 6, ?)")};
-    Statement descriptors{
-        db.Prepare("INSERT INTO descriptors(image_id, rows, cols, data) "
-                   "VALUES(?, ?, 128, ?)")};
-    for (size_t i = 0; i < features.size(); ++i) {
-      const int image_id = static_cast<int>(i) + 1;
-      const std::string name = ImageNameForFrame(frame_indices[i]);
-      sqlite3_bind_int(image.stmt, 1, image_id);
-      sqlite3_bind_text(image.stmt, 2, name.c_str(), -1, SQLITE_TRANSIENT);
-      db.Step(image.stmt);
-
-      // COLMAP's 6-column affine layout: x, y, a11, a12, a21, a22 with the
-      // shape scale * rotation(angle).
-      const FrameFeatures& f = features[i];
-      std::vector<float> kp;
-      kp.reserve(f.keypoints.size() * 6);
-      for (const Keypoint& k : f.keypoints) {
-        const float angle = k.angle * static_cast<float>(M_PI / 180.0);
-        const float s = k.scale * 0.5f;
-        kp.insert(kp.end(), {k.xy.x() + 0.5f, k.xy.y() + 0.5f,
-                             s * std::cos(angle), -s * std::sin(angle),
-                             s * std::sin(angle), s * std::cos(angle)});
-      }
-      sqlite3_bind_int(keypoints.stmt, 1, image_id);
-      sqlite3_bind_int(keypoints.stmt, 2, static_cast<int>(f.keypoints.size()));
-      BindBlob(keypoints.stmt, 3, kp);
-      db.Step(keypoints.stmt);
-
-      sqlite3_bind_int(descriptors.stmt, 1, image_id);
-      sqlite3_bind_int(descriptors.stmt, 2,
-                       static_cast<int>(f.descriptors.rows()));
-      sqlite3_bind_blob(descriptors.stmt, 3, f.descriptors.data(),
-                        static_cast<int>(f.descriptors.size()),
-                        SQLITE_TRANSIENT);
-      db.Step(descriptors.stmt);
-    }
-
-    Statement matches{db.Prepare(
-        "INSERT INTO matches(pair_id, rows, cols, data) VALUES(?, ?, 2, ?)")};
-    Statement geometry{
-        db.Prepare("INSERT INTO two_view_geometries(pair_id, rows, cols, data, "
-                   "config, F, E, H, qvec, "
-                   "tvec) VALUES(?, ?, 2, ?, ?, ?, ?, ?, ?, ?)")};
-    for (const PairResult& pair : pairs) {
-      // COLMAP orders the ids in a pair; index1 belongs to image1 < image2.
-      CheckOption(pair.image1 < pair.image2 &&
-                      pair.image2 < static_cast<int>(features.size()),
-                  "colmap database: pair with bad image positions");
-      if (pair.matches.empty()) continue;
-      const long long pair_id = ColmapPairId(pair.image1 + 1, pair.image2 + 1);
-      sqlite3_bind_int64(matches.stmt, 1, pair_id);
-      sqlite3_bind_int(matches.stmt, 2, static_cast<int>(pair.matches.size()));
-      BindBlob(matches.stmt, 3, MatchBlob(pair.matches));
-      db.Step(matches.stmt);
-      if (!pair.geometry.verified) continue;
-
-      const TwoViewGeometry& g = pair.geometry;
-      const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> E = g.E;
-      const std::vector<double> e(E.data(), E.data() + 9);
-      const std::vector<double> zero(9, 0.0);
-      const Eigen::Quaterniond& q = g.cam2_from_cam1.rotation;
-      const std::vector<double> qvec = {q.w(), q.x(), q.y(), q.z()};
-      const Eigen::Vector3d& t = g.cam2_from_cam1.translation;
-      const std::vector<double> tvec = {t.x(), t.y(), t.z()};
-      sqlite3_bind_int64(geometry.stmt, 1, pair_id);
-      sqlite3_bind_int(geometry.stmt, 2, static_cast<int>(g.inliers.size()));
-      BindBlob(geometry.stmt, 3, MatchBlob(g.inliers));
-      sqlite3_bind_int(geometry.stmt, 4, kConfigCalibrated);
-      BindBlob(geometry.stmt, 5, zero);
-      BindBlob(geometry.stmt, 6, e);
-      BindBlob(geometry.stmt, 7, zero);
-      BindBlob(geometry.stmt, 8, qvec);
-      BindBlob(geometry.stmt, 9, tvec);
-      db.Step(geometry.stmt);
-    }
+    InsertImages(db, frame_indices, features);
+    InsertPairs(db, pairs, static_cast<int>(features.size()));
     db.Exec("COMMIT");
   } catch (...) {
     std::filesystem::remove(temp, ec);

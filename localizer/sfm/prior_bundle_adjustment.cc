@@ -90,6 +90,125 @@ double PriorRms(const Reconstruction& rec,
   return n > 0 ? std::sqrt(sum / n) : 0.0;
 }
 
+// Into the prior frame: a point maps by the Sim3; a camera's centre maps by
+// the Sim3 and its axes rotate (TransformPose).
+void TransformToPriorFrame(const Sim3d& prior_from_model, Reconstruction* rec) {
+  for (auto& [frame, image] : rec->images) {
+    image.cam_from_world =
+        prior_from_model.TransformPose(image.cam_from_world.Inverse())
+            .Inverse();
+  }
+  for (ReconstructedPoint& p : rec->points) p.xyz = prior_from_model * p.xyz;
+}
+
+// Ceres parameter blocks of one image: quaternion (w, x, y, z) and
+// translation of cam_from_world.
+struct PoseBlock {
+  double q[4];
+  double t[3];
+};
+using PoseBlocks = std::map<int, PoseBlock>;
+
+PoseBlocks PoseBlocksOf(const Reconstruction& rec) {
+  PoseBlocks poses;
+  for (const auto& [frame, image] : rec.images) {
+    const Eigen::Quaterniond& r = image.cam_from_world.rotation;
+    const Eigen::Vector3d& t = image.cam_from_world.translation;
+    poses[frame] =
+        PoseBlock{{r.w(), r.x(), r.y(), r.z()}, {t.x(), t.y(), t.z()}};
+  }
+  return poses;
+}
+
+void SetPoses(const PoseBlocks& poses, Reconstruction* rec) {
+  for (auto& [frame, image] : rec->images) {
+    const PoseBlock& pose = poses.at(frame);
+    image.cam_from_world =
+        Rigid3d(Eigen::Quaterniond(pose.q[0], pose.q[1], pose.q[2], pose.q[3]),
+                Eigen::Vector3d(pose.t[0], pose.t[1], pose.t[2]));
+  }
+}
+
+// The problem's residuals: the reprojection of every track element in a posed
+// image (intrinsics fixed), and each registered prior pulling its camera's
+// centre. The losses are the caller's, so that one instance serves every
+// block.
+void AddResiduals(const std::vector<PositionPrior>& priors,
+                  const PriorBundleOptions& options,
+                  ceres::LossFunction* image_loss,
+                  ceres::LossFunction* prior_loss, Reconstruction* rec,
+                  PoseBlocks* poses, ceres::Problem* problem) {
+  for (ReconstructedPoint& point : rec->points) {
+    for (const TrackElement& element : point.track) {
+      auto it = poses->find(element.frame_index);
+      if (it == poses->end()) continue;
+      problem->AddResidualBlock(
+          new ceres::AutoDiffCostFunction<ReprojectionCost, 2, 4, 3, 3>(
+              new ReprojectionCost(rec->camera, element.xy.cast<double>(),
+                                   options.reprojection_sigma_px)),
+          image_loss, it->second.q, it->second.t, point.xyz.data());
+    }
+  }
+  for (const PositionPrior& prior : priors) {
+    auto it = poses->find(prior.frame_index);
+    if (it == poses->end()) continue;
+    problem->AddResidualBlock(
+        new ceres::AutoDiffCostFunction<CentrePriorCost, 3, 4, 3>(
+            new CentrePriorCost(prior.position, options.prior_sigma_m)),
+        prior_loss, it->second.q, it->second.t);
+  }
+  for (auto& [frame, pose] : *poses) {
+    if (problem->HasParameterBlock(pose.q)) {
+      problem->SetManifold(pose.q, new ceres::QuaternionManifold());
+    }
+  }
+}
+
+// Solves the prior problem over `rec`'s points and `poses` in place.
+ceres::Solver::Summary Solve(const std::vector<PositionPrior>& priors,
+                             const PriorBundleOptions& options, int threads,
+                             Reconstruction* rec, PoseBlocks* poses) {
+  ceres::Problem::Options problem_options;
+  // One loss shared by all image residuals; the problem must not delete it
+  // once per block.
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  ceres::CauchyLoss image_loss(options.reprojection_loss_px /
+                               options.reprojection_sigma_px);
+  ceres::HuberLoss prior_loss(options.prior_loss_sigmas);
+  AddResiduals(priors, options, &image_loss, &prior_loss, rec, poses, &problem);
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::SPARSE_SCHUR;
+  solver.max_num_iterations = options.max_iterations;
+  solver.num_threads = threads;
+  solver.minimizer_progress_to_stdout = false;
+  solver.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &problem, &summary);
+  return summary;
+}
+
+// Each point's mean reprojection error under the current poses.
+void RefreshPointErrors(Reconstruction* rec) {
+  for (ReconstructedPoint& point : rec->points) {
+    double sum = 0.0;
+    int n = 0;
+    for (const TrackElement& element : point.track) {
+      auto it = rec->images.find(element.frame_index);
+      if (it == rec->images.end()) continue;
+      ReprojectionCost cost(rec->camera, element.xy.cast<double>(), 1.0);
+      const Eigen::Quaterniond& r = it->second.cam_from_world.rotation;
+      const double q[4] = {r.w(), r.x(), r.y(), r.z()};
+      double residual[2];
+      cost(q, it->second.cam_from_world.translation.data(), point.xyz.data(),
+           residual);
+      sum += std::hypot(residual[0], residual[1]);
+      ++n;
+    }
+    if (n > 0) point.error_px = sum / n;
+  }
+}
+
 }  // namespace
 
 void PriorBundleOptions::Check() const {
@@ -112,96 +231,17 @@ PriorBundleResult BundleAdjustWithPriors(
   PriorBundleResult result;
   Reconstruction& rec = result.reconstruction;
   rec = reconstruction;
-  // Into the prior frame: a point maps by the Sim3; a camera's centre maps by
-  // the Sim3 and its axes rotate (TransformPose).
-  for (auto& [frame, image] : rec.images) {
-    image.cam_from_world =
-        prior_from_model.TransformPose(image.cam_from_world.Inverse())
-            .Inverse();
-  }
-  for (ReconstructedPoint& p : rec.points) p.xyz = prior_from_model * p.xyz;
+  TransformToPriorFrame(prior_from_model, &rec);
   result.prior_rms_before_m = PriorRms(rec, priors, &result.priors_used);
 
-  // Ceres parameter blocks: quaternion (w, x, y, z) and translation per image.
-  struct Pose {
-    double q[4];
-    double t[3];
-  };
-  std::map<int, Pose> poses;
-  for (const auto& [frame, image] : rec.images) {
-    const Eigen::Quaterniond& r = image.cam_from_world.rotation;
-    const Eigen::Vector3d& t = image.cam_from_world.translation;
-    poses[frame] = Pose{{r.w(), r.x(), r.y(), r.z()}, {t.x(), t.y(), t.z()}};
-  }
-
-  ceres::Problem::Options problem_options;
-  // One loss shared by all image residuals; the problem must not delete it
-  // once per block.
-  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(problem_options);
-  ceres::CauchyLoss image_loss(options.reprojection_loss_px /
-                               options.reprojection_sigma_px);
-  ceres::HuberLoss prior_loss(options.prior_loss_sigmas);
-  for (ReconstructedPoint& point : rec.points) {
-    for (const TrackElement& element : point.track) {
-      auto it = poses.find(element.frame_index);
-      if (it == poses.end()) continue;
-      problem.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<ReprojectionCost, 2, 4, 3, 3>(
-              new ReprojectionCost(rec.camera, element.xy.cast<double>(),
-                                   options.reprojection_sigma_px)),
-          &image_loss, it->second.q, it->second.t, point.xyz.data());
-    }
-  }
-  for (const PositionPrior& prior : priors) {
-    auto it = poses.find(prior.frame_index);
-    if (it == poses.end()) continue;
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<CentrePriorCost, 3, 4, 3>(
-            new CentrePriorCost(prior.position, options.prior_sigma_m)),
-        &prior_loss, it->second.q, it->second.t);
-  }
-  for (auto& [frame, pose] : poses) {
-    if (problem.HasParameterBlock(pose.q)) {
-      problem.SetManifold(pose.q, new ceres::QuaternionManifold());
-    }
-  }
-
-  ceres::Solver::Options solver;
-  solver.linear_solver_type = ceres::SPARSE_SCHUR;
-  solver.max_num_iterations = options.max_iterations;
-  solver.num_threads = options.num_threads > 0 ? options.num_threads
-                       : pool != nullptr       ? pool->num_threads()
-                                               : 1;
-  solver.minimizer_progress_to_stdout = false;
-  solver.logging_type = ceres::SILENT;
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver, &problem, &summary);
-
-  for (auto& [frame, image] : rec.images) {
-    const Pose& pose = poses.at(frame);
-    image.cam_from_world =
-        Rigid3d(Eigen::Quaterniond(pose.q[0], pose.q[1], pose.q[2], pose.q[3]),
-                Eigen::Vector3d(pose.t[0], pose.t[1], pose.t[2]));
-  }
-  // Refresh each point's mean reprojection error.
-  for (ReconstructedPoint& point : rec.points) {
-    double sum = 0.0;
-    int n = 0;
-    for (const TrackElement& element : point.track) {
-      auto it = rec.images.find(element.frame_index);
-      if (it == rec.images.end()) continue;
-      ReprojectionCost cost(rec.camera, element.xy.cast<double>(), 1.0);
-      const Eigen::Quaterniond& r = it->second.cam_from_world.rotation;
-      const double q[4] = {r.w(), r.x(), r.y(), r.z()};
-      double residual[2];
-      cost(q, it->second.cam_from_world.translation.data(), point.xyz.data(),
-           residual);
-      sum += std::hypot(residual[0], residual[1]);
-      ++n;
-    }
-    if (n > 0) point.error_px = sum / n;
-  }
+  PoseBlocks poses = PoseBlocksOf(rec);
+  const int threads = options.num_threads > 0 ? options.num_threads
+                      : pool != nullptr       ? pool->num_threads()
+                                              : 1;
+  const ceres::Solver::Summary summary =
+      Solve(priors, options, threads, &rec, &poses);
+  SetPoses(poses, &rec);
+  RefreshPointErrors(&rec);
 
   result.converged = summary.termination_type == ceres::CONVERGENCE;
   result.iterations = static_cast<int>(summary.iterations.size());
