@@ -1,4 +1,7 @@
+# The vl-bench report: a document writer (HTML, Markdown, tables as CSV), a
+# gnuplot plotter, and one function per figure and table over typed results.
 vl_library(vl_report
-  SOURCES report.cc
-  PUBLIC_LIBS vl_base nlohmann_json::nlohmann_json
-  PRIVATE_LIBS vl_bench vl_metrics spdlog::spdlog)
+  SOURCES document.cc plotter.cc canvas.cc baseline.cc tables.cc figures.cc
+    report.cc
+  PUBLIC_LIBS vl_results
+  PRIVATE_LIBS vl_metrics vl_base spdlog::spdlog)

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include "evaluation/results/run_result.h"
 
 namespace vl {
 
@@ -26,14 +26,16 @@ struct ReportOutput {
   std::vector<std::string> warnings;  // Figures left out, and why.
 };
 
-// Renders results.json (as written by RunScenario into `dir`; the run files
-// it names are relative to `dir`) into report.html and report.md: error CDFs
-// per dataset and query (raw and filtered), trajectories, error and tracking
-// over time, model statistics, storage and timing tables, each with the
-// numbers behind it and the change against the baseline. Plots are drawn by
-// gnuplot; a missing gnuplot or run file leaves the figure out with a
-// warning. Throws FileError if `dir` cannot be written.
-ReportOutput WriteReport(const nlohmann::json& results,
+// Renders `results` (as RunScenario writes them into `dir`; the run files
+// they name are relative to `dir`) into report.html and report.md: a table
+// of every run (the metric table's columns), the peer beside vl, per dataset
+// and query the error CDFs (raw and filtered), trajectory and error over
+// time, then model statistics, storage and timing, each with the numbers
+// behind it (DIR/report/*.csv, *.dat) and the change against the baseline.
+// Each figure and table is its own function (figures.h, tables.h). Plots
+// are drawn by gnuplot; a missing gnuplot or run file leaves the figure out
+// with a warning. Throws FileError if `dir` cannot be written.
+ReportOutput WriteReport(const ScenarioResult& results,
                          const std::filesystem::path& dir,
                          const ReportOptions& options);
 

@@ -68,8 +68,7 @@ void WriteReportFor(const vl::Scenario& scenario,
                        "baseline" / "results.json";
     if (fs::exists(guess)) report.baseline = guess;
   }
-  const vl::ReportOutput output =
-      vl::WriteReport(vl::ToJson(results), out, report);
+  const vl::ReportOutput output = vl::WriteReport(results, out, report);
   for (const auto& w : output.warnings) {
     std::fprintf(stderr, "vl-bench: report: %s\n", w.c_str());
   }

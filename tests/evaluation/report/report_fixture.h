@@ -4,7 +4,6 @@
 #include <filesystem>
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "evaluation/bench/runner.h"
 #include "evaluation/bench/scenario.h"
@@ -29,14 +28,11 @@ class ReportFixture : public ::testing::Test {
     BenchOptions options;
     options.out_dir = dir_ / "out";
     options.tools_dir = FakeToolsDir();
-    results_ = ToJson(RunScenario(ReadScenario(dir_ / "fake.yaml"), options));
-    nlohmann::json baseline = results_;
-    for (auto& run : baseline["runs"]) {
-      run["position_error_m"]["median"] =
-          run["position_error_m"]["median"].get<double>() + 0.05;
-    }
+    results_ = RunScenario(ReadScenario(dir_ / "fake.yaml"), options);
+    ScenarioResult baseline = results_;
+    for (RunResult& run : baseline.runs) run.errors->position_m.median += 0.05;
     baseline_ = dir_ / "baseline.json";
-    WriteFileAtomic(baseline_, baseline.dump());
+    WriteScenarioResult(baseline_, baseline);
   }
   void TearDown() override {
     if (!dir_.empty()) std::filesystem::remove_all(dir_);
@@ -49,7 +45,7 @@ class ReportFixture : public ::testing::Test {
   }
 
   std::filesystem::path dir_, baseline_;
-  nlohmann::json results_;
+  ScenarioResult results_;
 };
 
 }  // namespace vl::testing

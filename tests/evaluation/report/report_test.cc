@@ -1,7 +1,11 @@
 #include "evaluation/report/report.h"
 
+#include <algorithm>
 #include <regex>
 
+#include "evaluation/report/tables.h"
+#include "evaluation/results/metric_table.h"
+#include "localizer/base/csv.h"
 #include "tests/evaluation/report/report_fixture.h"
 
 namespace vl {
@@ -54,15 +58,19 @@ TEST_F(ReportTest, WritesSelfContainedHtmlAndMarkdown) {
 }
 
 TEST_F(ReportTest, PeerColumnsAndCdfSeriesBesideVl) {
-  for (auto& run : results_["runs"]) {
-    run["time_per_frame_ms"] = 12.5;
-    run["peer"] = {{"peer", "colmap"},
-                   {"status", "ok"},
-                   {"position_error_m", {{"median", 0.375}, {"p95", 0.5}}},
-                   {"coverage", 0.625},
-                   {"time_per_frame_ms", 1250.0},
-                   {"errors_csv", run["errors_csv"]}};
-    run["peer_ratio"] = {{"median", 0.5}, {"time_per_frame", 0.01}};
+  for (RunResult& run : results_.runs) {
+    run.time_per_frame_ms = 12.5;
+    PeerResult peer;
+    peer.peer = "colmap";
+    peer.status = RunStatus::kOk;
+    peer.errors = ErrorSummary();
+    peer.errors->position_m.median = 0.375;
+    peer.errors->position_m.p95 = 0.5;
+    peer.errors->coverage = 0.625;
+    peer.time_per_frame_ms = 1250.0;
+    peer.files.errors_csv = run.files.errors_csv;
+    run.peer = peer;
+    run.peer_ratio = PeerRatio{0.5, 0.01, std::nullopt};
   }
   const ReportOutput out = Render();
   const std::string md = ReadFile(out.md);
@@ -109,7 +117,7 @@ TEST_F(ReportTest, BaselineOfTheSameScenarioIsFoundBesideAnother) {
 }
 
 TEST_F(ReportTest, MissingRunFilesAndGnuplotAreWarningsNotFailures) {
-  for (auto& run : results_["runs"]) run.erase("errors_csv");
+  for (RunResult& run : results_.runs) run.files.errors_csv.clear();
   ReportOptions options;
   options.gnuplot = "/nonexistent/gnuplot";
   const ReportOutput out = WriteReport(results_, dir_ / "out", options);
@@ -117,6 +125,83 @@ TEST_F(ReportTest, MissingRunFilesAndGnuplotAreWarningsNotFailures) {
   EXPECT_FALSE(out.warnings.empty());
   EXPECT_TRUE(fs::exists(out.html));
   EXPECT_NE(ReadFile(out.html).find("Warnings"), std::string::npos);
+}
+
+// The runs table's columns are the metric table's summary entries (with
+// the thresholds and bins the runs were scored with) and its delta ones.
+TEST_F(ReportTest, RunsTableColumnsComeFromTheMetricTable) {
+  const MetricTable metrics = RunMetricTable(ScoringOptions(results_));
+  const ReportTable table = RunsTable(results_, Baseline(), metrics);
+  std::size_t column = 2;
+  for (const MetricDefinition& m : metrics) {
+    if (!m.summary) continue;
+    SCOPED_TRACE(m.key);
+    ASSERT_LT(column, table.header.size());
+    EXPECT_EQ(table.header[column], m.label);
+    EXPECT_EQ(table.rows[0][column],
+              FormatNumber(m.value(results_.runs[0]), m.digits));
+    ++column;
+  }
+  EXPECT_EQ(table.header[column], "Δ median m");
+  // Runs scored with other thresholds and bins get their columns.
+  for (RunResult& run : results_.runs) {
+    run.errors->within = {{2.5, 0.7}};
+    run.errors->bins = {{{1.0, 3.0}, 0.6}};
+  }
+  const ReportTable custom =
+      RunsTable(results_, Baseline(), RunMetricTable(ScoringOptions(results_)));
+  const auto at = [&](const std::string& label) {
+    const auto it =
+        std::find(custom.header.begin(), custom.header.end(), label);
+    return it == custom.header.end() ? -1 : it - custom.header.begin();
+  };
+  ASSERT_GE(at("within 2.5m"), 0);
+  ASSERT_GE(at("1m/3deg"), 0);
+  EXPECT_LT(at("within 0.25m"), 0);
+  EXPECT_EQ(custom.rows[0][at("within 2.5m")], "0.700");
+  EXPECT_EQ(custom.rows[0][at("1m/3deg")], "0.600");
+}
+
+// The committed baselines are of the unversioned form: read as the
+// baseline, their runs are compared figure by figure.
+TEST_F(ReportTest, BaselineOfTheUnversionedFormIsCompared) {
+  const fs::path old = fs::path(VL_SOURCE_DIR) / "reports" / "baseline";
+  const ScenarioResult ci = ReadScenarioResult(old / "results.json");
+  ReportOptions options;
+  options.baseline = old / "results.json";
+  options.gnuplot = "/nonexistent/gnuplot";
+  WriteReport(ci, dir_ / "out", options);
+  const std::string runs = ReadFile(dir_ / "out" / "report" / "runs.csv");
+  EXPECT_NE(runs.find(ci.runs[0].id), std::string::npos);
+  // Δ median, p95, rmse and coverage of a run against itself.
+  EXPECT_NE(runs.find(",+0.000,+0.000,+0.000,+0.000\n"), std::string::npos)
+      << runs;
+  // A scenario found beside it (reports/baseline/outdoor/results.json).
+  ScenarioResult outdoor = ReadScenarioResult(old / "outdoor" / "results.json");
+  const ReportOutput out = WriteReport(outdoor, dir_ / "out", options);
+  EXPECT_NE(ReadFile(out.md).find((old / "outdoor" / "results.json").string()),
+            std::string::npos);
+  EXPECT_NE(ReadFile(dir_ / "out" / "report" / "runs.csv")
+                .find(",+0.000,+0.000,+0.000,+0.000\n"),
+            std::string::npos);
+}
+
+// A failed run's error text with commas and quotes stays in its cell.
+TEST_F(ReportTest, RunsCsvKeepsAnErrorWithACommaInItsCell) {
+  RunResult& failed = results_.runs[1];
+  failed.status = RunStatus::kFailed;
+  failed.error = "vl-localize failed (exit 1), see \"a,b\".log";
+  failed.errors.reset();
+  Render();
+  const CsvTable runs = ReadCsv(dir_ / "out" / "report" / "runs.csv");
+  ASSERT_EQ(runs.size(), static_cast<int>(results_.runs.size()));
+  const int status = runs.Column("status");
+  const int median = runs.Column("median m");
+  ASSERT_GE(status, 0);
+  EXPECT_EQ(runs.Text(runs.rows()[1], status), "failed: " + failed.error);
+  EXPECT_EQ(runs.Text(runs.rows()[1], median), "");
+  EXPECT_EQ(runs.Text(runs.rows()[0], status), "ok");
+  EXPECT_EQ(runs.Text(runs.rows()[2], runs.Column("run")), results_.runs[2].id);
 }
 
 }  // namespace

@@ -1,0 +1,345 @@
+#include "evaluation/report/figures.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include "evaluation/metrics/metrics.h"
+#include "localizer/base/csv.h"
+#include "localizer/base/error.h"
+
+namespace vl {
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kNextPlot = ", \\\n     ";
+
+// The CSV, or nullopt (a warning when it exists but cannot be read).
+std::optional<CsvTable> TryCsv(ReportCanvas* canvas, const fs::path& path) {
+  if (path.empty() || !fs::exists(path)) return std::nullopt;
+  try {
+    return ReadCsv(path, {.allow_short_rows = true});
+  } catch (const Error& e) {
+    canvas->Warn(e.what());
+    return std::nullopt;
+  }
+}
+
+// One line of an error CDF and its row in the figure's table.
+struct CdfSeries {
+  std::string setting;  // The run's setting; empty for the peer.
+  std::string kind;     // "filtered", "raw" or the peer's name.
+  fs::path errors_csv;  // Per-frame errors (absolute).
+  const ErrorSummary* errors = nullptr;
+  const ErrorSummary* baseline = nullptr;  // The baseline's, if any.
+  std::string colour;                      // A gnuplot colour spec.
+  int dash = 1;
+};
+
+// The series of a group: filtered and raw per run, the peer's once (the
+// group's runs share it; drawn in black).
+std::vector<CdfSeries> CdfSeriesOf(ReportCanvas* canvas,
+                                   const std::vector<const RunResult*>& runs,
+                                   const Baseline& baseline) {
+  std::vector<CdfSeries> series;
+  int colour = 0;
+  bool peer_drawn = false;
+  for (const RunResult* run : runs) {
+    const RunResult* base = baseline.Find(run->id);
+    const std::string setting = SettingLabel(run->settings);
+    const std::string lc = std::to_string(++colour);
+    const auto summary = [](const std::optional<ErrorSummary>& e) {
+      return e ? &*e : nullptr;
+    };
+    series.push_back(
+        {setting, "filtered", canvas->RunFile(run->files.errors_csv),
+         summary(run->errors), base ? summary(base->errors) : nullptr, lc, 1});
+    series.push_back(
+        {setting, "raw", canvas->RunFile(run->files.raw_errors_csv),
+         summary(run->raw), base ? summary(base->raw) : nullptr, lc, 2});
+    if (!peer_drawn && run->peer) {
+      const PeerResult& peer = *run->peer;
+      series.push_back(
+          {"", peer.peer, canvas->RunFile(peer.files.errors_csv),
+           summary(peer.errors),
+           base && base->peer ? summary(base->peer->errors) : nullptr,
+           "rgb 'black'", 1});
+      peer_drawn = !peer.files.errors_csv.empty();
+    }
+  }
+  return series;
+}
+
+// The baseline's median, p90 and p95 as points at their fractions.
+std::string BaselinePoints(const ErrorSummary& base) {
+  std::ostringstream out;
+  out << "# baseline median, p90, p95\n";
+  for (const auto& [q, v] : {std::pair{0.5, base.position_m.median},
+                             {0.9, base.position_m.p90},
+                             {0.95, base.position_m.p95}}) {
+    out << v << ' ' << q * base.coverage << '\n';
+  }
+  return out.str();
+}
+
+}  // namespace
+
+void ErrorCdfFigure(ReportCanvas* canvas, const std::string& name,
+                    const std::string& group,
+                    const std::vector<const RunResult*>& runs,
+                    const Baseline& baseline) {
+  std::ostringstream plots;
+  ReportTable t;
+  t.header = {"setting",           "kind",      "frames",
+              "median m",          "p90 m",     "p95 m",
+              "baseline median m", "Δ median m"};
+  int line = 0;
+  double smallest = 0.01;  // Metres: the x axis starts at 1 cm or below.
+  for (const CdfSeries& s : CdfSeriesOf(canvas, runs, baseline)) {
+    const auto table = TryCsv(canvas, s.errors_csv);
+    if (!table || !s.errors) continue;
+    const std::vector<double>& errors = table->Values("position_m");
+    const int total = std::max<int>(s.errors->gt_frames, table->size());
+    std::ostringstream data;
+    data << "# position_m fraction_of_gt_frames\n0 0\n";
+    for (const auto& [e, f] : ErrorCdf(errors, total)) {
+      data << e << ' ' << f << '\n';
+      if (e > 0) smallest = std::min(smallest, e);
+    }
+    const std::string id = name + "_" + std::to_string(line);
+    const std::string label =
+        s.setting.empty() ? s.kind : s.setting + " " + s.kind;
+    plots << (line ? kNextPlot : "plot ")
+          << GnuplotQuote(canvas->plotter().WriteData(id + ".dat", data.str()))
+          << " using 1:2 with steps lw 2 dt " << s.dash << " lc " << s.colour
+          << " title " << GnuplotQuote(label);
+    std::optional<double> base_median;
+    if (s.baseline) {
+      base_median = s.baseline->position_m.median;
+      plots << kNextPlot
+            << GnuplotQuote(canvas->plotter().WriteData(
+                   id + "_baseline.dat", BaselinePoints(*s.baseline)))
+            << " using 1:2 with points pt 6 ps 1.5 lc " << s.colour << " title "
+            << GnuplotQuote(label + " baseline");
+    }
+    const SummaryStats& p = s.errors->position_m;
+    t.rows.push_back({s.setting, s.kind, std::to_string(table->size()),
+                      FormatNumber(p.median), FormatNumber(p.p90),
+                      FormatNumber(p.p95), FormatNumber(base_median),
+                      FormatDelta(p.median, base_median)});
+    ++line;
+  }
+  if (line == 0) return canvas->Warn("no per-frame errors for " + group);
+  canvas->AddPlot(
+      name, "Position error CDF, " + group,
+      "set title " + GnuplotQuote("Position error CDF: " + group) +
+          " noenhanced\nset xlabel 'position error (m)'\n"
+          "set ylabel 'fraction of ground-truth frames'\nset key bottom "
+          "right noenhanced\nset logscale x\nset xrange [" +
+          FormatNumber(std::pow(10.0, std::floor(std::log10(smallest))), 6) +
+          ":*]\nset yrange [0:1]\nset grid\n" + plots.str() + "\n");
+  canvas->document().Table(name, t);
+}
+
+bool TrajectoryFigure(ReportCanvas* canvas, const std::string& name,
+                      const RunResult& run, const Baseline& baseline) {
+  const fs::path errors = canvas->RunFile(run.files.errors_csv);
+  if (!TryCsv(canvas, errors)) return false;
+  canvas->AddPlot(
+      name, "Top-down trajectory, " + run.id,
+      "set title " +
+          GnuplotQuote("Ground truth vs estimate (top-down): " + run.id) +
+          " noenhanced\nset xlabel 'x east (m)'\nset ylabel 'y north (m)'\n"
+          "set size ratio -1\nset datafile separator ','\nset key noenhanced\n"
+          "set grid\nplot " +
+          GnuplotQuote(errors.string()) +
+          " using 2:3 with lines lw 2 lc rgb 'black' title 'ground truth', "
+          "'' using 5:6 with points pt 7 ps 0.4 lc rgb 'red' title "
+          "'estimate'\n");
+  ReportDocument& doc = canvas->document();
+  doc.Paragraph("Numbers: " + canvas->Shown(errors) +
+                " (t, ground truth and estimated positions, errors).");
+  const RunResult* base = baseline.Find(run.id);
+  if (!base) {
+    doc.Paragraph("No baseline run " + run.id + " to compare with.");
+    return true;
+  }
+  // A figure either run lacks (no errors) shows as "–".
+  const auto delta = [&](auto field, int digits = 3) {
+    const auto of = [&](const RunResult& r) -> std::optional<double> {
+      if (!r.errors) return std::nullopt;
+      return field(*r.errors);
+    };
+    return FormatDelta(of(run), of(*base), digits);
+  };
+  doc.Paragraph(
+      "Change against the baseline run: median " +
+      delta([](const ErrorSummary& e) { return e.position_m.median; }) +
+      " m, max " +
+      delta([](const ErrorSummary& e) { return e.position_m.max; }) +
+      " m, coverage " +
+      delta([](const ErrorSummary& e) { return e.coverage; }) +
+      ", rotation median " +
+      delta([](const ErrorSummary& e) { return e.rotation_deg.median; }, 2) +
+      " deg.");
+  return true;
+}
+
+void ErrorOverTimeFigure(ReportCanvas* canvas, const std::string& name,
+                         const RunResult& run) {
+  const fs::path errors = canvas->RunFile(run.files.errors_csv);
+  if (!TryCsv(canvas, errors)) return;
+  const fs::path diag = canvas->RunFile(run.files.diagnostics);
+  const auto diagnostics = TryCsv(canvas, diag);
+  std::string script =
+      "set title " + GnuplotQuote("Error and tracking over time: " + run.id) +
+      " noenhanced\nset xlabel 't (s)'\nset ylabel 'position error (m)'\n"
+      "set datafile separator ','\nset key noenhanced\nset grid\n";
+  std::string plot =
+      "plot " + GnuplotQuote(errors.string()) +
+      " using 1:8 with linespoints pt 7 ps 0.3 lw 1 title 'position error (m)'";
+  if (diagnostics && diagnostics->Has("t")) {
+    const auto& cols = diagnostics->header();
+    const auto index = [&](const std::string& c) {
+      return std::to_string(std::find(cols.begin(), cols.end(), c) -
+                            cols.begin() + 1);
+    };
+    int axis_uses = 0;
+    for (const char* column : {"tracked", "inliers"}) {
+      if (!diagnostics->Has(column)) continue;
+      plot += ", " + GnuplotQuote(diag.string()) + " using " + index("t") +
+              ":" + index(column) + " axes x1y2 with lines title " +
+              GnuplotQuote(column);
+      ++axis_uses;
+    }
+    if (axis_uses) {
+      script += "set y2label 'points'\nset y2tics\nset ytics nomirror\n";
+    } else {
+      canvas->Warn(run.id + ": diagnostics have no tracked/inliers columns");
+    }
+  }
+  canvas->AddPlot(name,
+                  "Error, tracked points and inliers over time, " + run.id,
+                  script + plot + "\n");
+  if (diagnostics) {
+    canvas->document().Paragraph("Numbers: " + canvas->Shown(diag) +
+                                 " (vl-localize diagnostics).");
+  }
+}
+
+void PointsKeptFigure(ReportCanvas* canvas, const BuildsByDataset& builds) {
+  std::ostringstream plots;
+  int series = 0, hist_series = 0;
+  for (const auto& [dataset, by_setting] : builds) {
+    std::ostringstream out;
+    out << "# min_frames points\n";
+    std::set<int> plotted;
+    for (const auto& [setting, b] : by_setting) {
+      // One point per threshold: the descriptor modes are separate builds
+      // of about the same points.
+      if (plotted.insert(setting.first).second) {
+        out << setting.first << ' ' << b.points.value_or(NAN) << '\n';
+      }
+    }
+    plots << (series ? ", " : "plot ")
+          << GnuplotQuote(canvas->plotter().WriteData(
+                 "points_" + std::to_string(series) + ".dat", out.str()))
+          << " using 1:2 with linespoints lw 2 pt 7 title "
+          << GnuplotQuote(dataset);
+    ++series;
+    // Points a min-frames threshold k would keep: those seen >= k times,
+    // from the uncompressed model's histogram.
+    const std::vector<double>& hist =
+        by_setting.begin()->second.observations_histogram;
+    if (hist.empty()) continue;
+    std::vector<double> kept_by_k(hist.size());
+    double kept = 0;
+    for (std::size_t k = hist.size(); k-- > 0;) kept_by_k[k] = kept += hist[k];
+    std::ostringstream kout;
+    kout << "# min_frames points_kept (from the observations histogram)\n";
+    for (std::size_t k = 0; k < kept_by_k.size(); ++k) {
+      kout << k << ' ' << kept_by_k[k] << '\n';
+    }
+    plots << ", "
+          << GnuplotQuote(canvas->plotter().WriteData(
+                 "points_hist_" + std::to_string(hist_series++) + ".dat",
+                 kout.str()))
+          << " using 1:2 with steps lw 1 dt 2 title "
+          << GnuplotQuote(dataset + " (histogram, before filtering)");
+  }
+  canvas->AddPlot("points_kept", "Points kept per min-frames threshold",
+                  "set title 'Points kept per min-frames threshold'\n"
+                  "set xlabel 'min frames'\nset ylabel 'points'\nset grid\n"
+                  "set key noenhanced\n" +
+                      plots.str() + "\n");
+}
+
+void ObservationsFigure(ReportCanvas* canvas, const BuildsByDataset& builds) {
+  std::ostringstream plots;
+  int series = 0;
+  for (const auto& [dataset, by_setting] : builds) {
+    const std::vector<double>& hist =
+        by_setting.begin()->second.observations_histogram;
+    if (hist.empty()) continue;
+    double total = 0;
+    for (double v : hist) total += v;
+    std::ostringstream out;
+    out << "# observations fraction_of_points_with_at_most_that_many\n";
+    double cumulative = 0;
+    for (std::size_t k = 0; k < hist.size(); ++k) {
+      cumulative += hist[k];
+      out << k << ' ' << (total > 0 ? cumulative / total : 0) << '\n';
+    }
+    plots << (series ? ", " : "plot ")
+          << GnuplotQuote(canvas->plotter().WriteData(
+                 "observations_" + std::to_string(series) + ".dat", out.str()))
+          << " using 1:2 with steps lw 2 title " << GnuplotQuote(dataset);
+    ++series;
+  }
+  if (series == 0) {
+    canvas->document().Paragraph(
+        "The build reports have no observations_histogram, so the "
+        "observations-per-point CDF is left out.");
+    return;
+  }
+  canvas->AddPlot("observations_cdf", "Observations per point (CDF)",
+                  "set title 'Observations per point'\nset xlabel "
+                  "'observations'\nset ylabel 'fraction of points'\n"
+                  "set yrange [0:1]\nset grid\nset key noenhanced bottom "
+                  "right\n" +
+                      plots.str() + "\n");
+}
+
+void StorageFigure(ReportCanvas* canvas,
+                   const std::vector<const RunResult*>& runs) {
+  std::map<std::string, std::ostringstream> series;  // By dataset/query.
+  for (const RunResult* run : runs) {
+    if (!run->model_bytes || !run->errors) continue;
+    series[run->dataset + "/" + run->query]
+        << *run->model_bytes / 1e6 << ' ' << run->errors->position_m.median
+        << ' ' << CompressionName(run->settings.compression) << '\n';
+  }
+  if (series.empty()) return;
+  std::ostringstream plots;
+  int i = 0;
+  for (const auto& [key, data] : series) {
+    plots << (i ? ", " : "plot ")
+          << GnuplotQuote(canvas->plotter().WriteData(
+                 "storage_" + std::to_string(i) + ".dat",
+                 "# model_MB median_m compression\n" + data.str()))
+          << " using 1:2 with points pt 7 ps 1.5 title " << GnuplotQuote(key)
+          << ", '' using 1:2:3 with labels offset 1,1 notitle";
+    ++i;
+  }
+  canvas->AddPlot("storage", "Model size vs accuracy",
+                  "set title 'Model size vs median position error'\n"
+                  "set xlabel 'model size (MB)'\nset ylabel 'median position "
+                  "error (m)'\nset grid\nset key noenhanced\n" +
+                      plots.str() + "\n");
+}
+
+}  // namespace vl
