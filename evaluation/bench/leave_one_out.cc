@@ -45,16 +45,8 @@ std::vector<SequenceImage> ListSequenceImages(const Sequence& sequence) {
   if (!fs::is_directory(sequence.video)) {
     throw FileError(sequence.video.string(), "is not an image folder");
   }
-  std::vector<fs::path> files;
-  for (const auto& entry : fs::directory_iterator(sequence.video)) {
-    if (entry.is_regular_file() && IsImageFile(entry.path())) {
-      files.push_back(fs::absolute(entry.path()));
-    }
-  }
-  std::sort(files.begin(), files.end(),
-            [](const fs::path& a, const fs::path& b) {
-              return a.filename().string() < b.filename().string();
-            });
+  std::vector<fs::path> files = ListImageFiles(sequence.video);
+  for (fs::path& file : files) file = fs::absolute(file);
   std::vector<double> times;
   if (!sequence.times.empty()) {
     times = ReadTimesFile(sequence.times);

@@ -12,6 +12,7 @@
 
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
+#include "localizer/dataset/frame_source.h"
 #include "localizer/dataset/manifest.h"
 #include "localizer/geometry/camera.h"
 #include "localizer/geometry/rigid3.h"
@@ -86,7 +87,10 @@ std::vector<fs::path> ImagesIn(const fs::path& folder,
       images.push_back(entry.path());
     }
   }
-  std::sort(images.begin(), images.end());
+  std::sort(images.begin(), images.end(),
+            [](const fs::path& a, const fs::path& b) {
+              return NaturalLess(a.filename().string(), b.filename().string());
+            });
   if (images.empty()) throw FileError(folder.string(), "holds no images");
   return images;
 }

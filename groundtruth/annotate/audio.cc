@@ -15,6 +15,7 @@ extern "C" {
 #include <spdlog/spdlog.h>
 
 #include "localizer/base/error.h"
+#include "localizer/dataset/video_file.h"
 
 namespace vl::annotate {
 namespace {
@@ -104,9 +105,8 @@ AudioTrack DecodeAudio(const std::filesystem::path& path) {
 
   std::unique_ptr<AVPacket, PacketFreer> packet(av_packet_alloc());
   std::unique_ptr<AVFrame, FrameFreer> frame(av_frame_alloc());
-  const double video_start = video_index >= 0
-                                 ? StreamStart(format->streams[video_index])
-                                 : StreamStart(stream);
+  const double video_start =
+      video_index >= 0 ? ProbeVideoFile(path).first_pts_s : StreamStart(stream);
   bool have_start = false;
 
   auto drain = [&]() {
@@ -160,45 +160,6 @@ AudioTrack DecodeAudio(const std::filesystem::path& path) {
                track.samples.size() / static_cast<double>(track.sample_rate),
                track.start_s);
   return track;
-}
-
-VideoInfo ProbeVideo(const std::filesystem::path& path) {
-  FormatPtr format = OpenInput(path);
-  const int video_index =
-      av_find_best_stream(format.get(), AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
-  if (video_index < 0) throw FileError(path.string(), "has no video stream");
-  VideoInfo info;
-  info.has_audio = av_find_best_stream(format.get(), AVMEDIA_TYPE_AUDIO, -1, -1,
-                                       nullptr, 0) >= 0;
-  const AVStream* stream = format->streams[video_index];
-  AVRational rate = stream->avg_frame_rate;
-  if (rate.num <= 0 || rate.den <= 0) rate = stream->r_frame_rate;
-  if (rate.num <= 0 || rate.den <= 0)
-    throw FileError(path.string(), "unknown frame rate");
-  info.fps = av_q2d(rate);
-  info.width = stream->codecpar->width;
-  info.height = stream->codecpar->height;
-  if (stream->nb_frames > 0) {
-    info.frames = static_cast<long>(stream->nb_frames);
-  } else {
-    double duration = 0.0;
-    if (stream->duration != AV_NOPTS_VALUE) {
-      duration = stream->duration * av_q2d(stream->time_base);
-    } else if (format->duration != AV_NOPTS_VALUE) {
-      duration = format->duration / static_cast<double>(AV_TIME_BASE);
-    }
-    info.frames = static_cast<long>(std::lround(duration * info.fps));
-  }
-  if (info.frames <= 0)
-    throw FileError(path.string(), "cannot tell how many frames it has");
-  return info;
-}
-
-std::vector<double> FrameTimes(const VideoInfo& info) {
-  std::vector<double> times(
-      static_cast<std::size_t>(std::max(info.frames, 0L)));
-  for (std::size_t i = 0; i < times.size(); ++i) times[i] = i / info.fps;
-  return times;
 }
 
 }  // namespace vl::annotate

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <string_view>
 #include <vector>
 
 #include <spdlog/spdlog.h>
@@ -15,12 +16,11 @@
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
 #include "localizer/base/opencv_interop.h"
+#include "localizer/dataset/video_file.h"
 
 namespace vl {
 namespace fs = std::filesystem;
 namespace {
-
-constexpr int kCountSlack = 2;  // Frames.
 
 // Converts a decoded frame to what the caller asked for (8-bit, grey or BGR).
 Image ToFrameImage(const cv::Mat& decoded, bool grey) {
@@ -52,117 +52,130 @@ void CheckSeek(int index, int count, const std::string& name) {
 class VideoFileSource : public FrameSource {
  public:
   VideoFileSource(const fs::path& path, const FrameSourceOptions& options)
-      : name_(path.string()), grey_(options.grey) {
-    Open();
-    fps_ = options.fps > 0 ? options.fps : capture_.get(cv::CAP_PROP_FPS);
-    if (!(fps_ > 0 && std::isfinite(fps_))) {
-      throw FileError(name_, "video has no frame rate; give one (fps)");
+      : path_(path), name_(path.string()), grey_(options.grey) {
+    info_ = ProbeVideoFile(path, options.fps);
+    fps_ = options.fps > 0 ? options.fps : info_.nominal_fps;
+    if (!(fps_ > 0)) {
+      const double span = info_.frame_times.back();
+      fps_ = span > 0 ? (info_.frame_times.size() - 1) / span : 1.0;
     }
-    frame_count_ = static_cast<int>(capture_.get(cv::CAP_PROP_FRAME_COUNT));
+    Open();
     // Decoding the first frame tells a corrupt file from a valid container.
-    cv::Mat first;
-    if (!capture_.read(first) || first.empty()) {
+    if (!DecodeNext(&pending_)) {
       throw FileError(name_,
                       "no frame can be decoded (corrupt or empty video)");
     }
-    width_ = first.cols;
-    height_ = first.rows;
-    pending_ = first;
-    if (frame_count_ <= 0) frame_count_ = CountFrames();
+    has_pending_ = true;
   }
 
   std::optional<Frame> Next() override {
-    cv::Mat mat;
-    if (!pending_.empty()) {
-      mat = pending_;
-      pending_ = cv::Mat();
-    } else if (!capture_.read(mat) || mat.empty()) {
-      // Containers' frame counts (from the duration) can overstate by a
-      // frame or two; only an earlier failure is a broken file.
-      if (next_index_ < frame_count_ - kCountSlack) {
-        throw FileError(name_, "frame " + std::to_string(next_index_) + " of " +
-                                   std::to_string(frame_count_) +
-                                   " cannot be decoded");
-      }
-      frame_count_ = next_index_;
+    Frame frame;
+    if (has_pending_) {
+      frame = std::move(pending_);
+      has_pending_ = false;
+    } else if (!DecodeNext(&frame)) {
       return std::nullopt;
     }
-    Frame frame;
-    frame.index = next_index_++;
-    frame.timestamp = frame.index / fps_;
-    frame.image = ToFrameImage(mat, grey_);
+    if (grey_) frame.image = ToFrameImage(AsMat(frame.image), true);
     return frame;
   }
 
   // Exact: decodes forward from the start or the current frame, since
   // container seeks land on key frames.
   void Seek(int index) override {
-    CheckSeek(index, frame_count_, name_);
-    if (index < next_index_) {
+    CheckSeek(index, frame_count(), name_);
+    if (index < next_index_ - (has_pending_ ? 1 : 0)) {
       Open();
-      pending_ = cv::Mat();
-      next_index_ = 0;
-    }
-    if (!pending_.empty() && index > next_index_) {
-      pending_ = cv::Mat();
-      ++next_index_;
+    } else if (has_pending_ && index > pending_.index) {
+      has_pending_ = false;
+    } else if (has_pending_) {
+      return;
     }
     while (next_index_ < index) {
-      if (!capture_.grab()) {
+      if (!DecodeNext(nullptr)) {
         throw FileError(name_, "frame " + std::to_string(next_index_) +
                                    " cannot be decoded");
       }
-      ++next_index_;
     }
   }
 
-  int frame_count() const override { return frame_count_; }
+  int frame_count() const override {
+    return static_cast<int>(info_.frame_times.size());
+  }
   double fps() const override { return fps_; }
-  int width() const override { return width_; }
-  int height() const override { return height_; }
+  int width() const override { return info_.width; }
+  int height() const override { return info_.height; }
+  int rotation_deg() const override { return info_.rotation_deg; }
   const std::string& name() const override { return name_; }
 
  private:
   void Open() {
-    capture_.release();
-    if (!capture_.open(name_, cv::CAP_FFMPEG) || !capture_.isOpened()) {
-      throw FileError(
-          name_, "cannot be opened as a video (corrupt or unsupported format)");
+    decoder_ = std::make_unique<VideoFileDecoder>(path_, info_.rotation_deg);
+    next_index_ = 0;
+    has_pending_ = false;
+  }
+
+  // Decodes the frame at next_index_ (pixels only if `frame` is not null);
+  // false at the end of the stream.
+  bool DecodeNext(Frame* frame) {
+    std::optional<double> pts_s;
+    Image image;
+    if (!decoder_->Next(&pts_s, frame != nullptr ? &image : nullptr)) {
+      if (next_index_ < frame_count()) {
+        throw FileError(name_, "frame " + std::to_string(next_index_) + " of " +
+                                   std::to_string(frame_count()) +
+                                   " cannot be decoded");
+      }
+      return false;
     }
+    const int index = next_index_++;
+    if (index >= frame_count()) {
+      throw FileError(name_, "decodes to more frames than its container's " +
+                                 std::to_string(frame_count()));
+    }
+    if (info_.has_timestamps) CheckFrameTime(index, pts_s);
+    if (frame != nullptr) {
+      frame->index = index;
+      frame->timestamp = info_.frame_times[index];
+      frame->image = std::move(image);
+    }
+    return true;
   }
 
-  int CountFrames() {
-    int count = 1;  // The pending first frame.
-    while (capture_.grab()) ++count;
-    Open();
-    cv::Mat first;
-    capture_.read(first);
-    pending_ = first;
-    return count;
+  // A decoded frame must carry the container's time for its place in
+  // presentation order: otherwise a frame was lost or the times go back.
+  void CheckFrameTime(int index, const std::optional<double>& pts_s) const {
+    if (!pts_s) return;
+    const double t = *pts_s - info_.first_pts_s;
+    const double expected = info_.frame_times[index];
+    if (std::abs(t - expected) <= kTimeTolerance) return;
+    throw FileError(name_, "frame " + std::to_string(index) + " decodes at " +
+                               std::to_string(t) +
+                               " s where the container's "
+                               "times put it at " +
+                               std::to_string(expected) +
+                               " s: its timestamps go back or a frame is "
+                               "missing");
   }
 
+  static constexpr double kTimeTolerance = 1e-6;  // Seconds.
+
+  fs::path path_;
   std::string name_;
   bool grey_;
-  cv::VideoCapture capture_;
+  VideoFileInfo info_;
+  std::unique_ptr<VideoFileDecoder> decoder_;
   double fps_ = 0.0;
-  int frame_count_ = 0;
-  int width_ = 0, height_ = 0;
-  int next_index_ = 0;
-  cv::Mat pending_;  // A decoded frame not yet returned.
+  int next_index_ = 0;  // Index of the next frame to decode.
+  bool has_pending_ = false;
+  Frame pending_;  // The first decoded frame, not yet returned.
 };
 
 class ImageFolderSource : public FrameSource {
  public:
   ImageFolderSource(const fs::path& folder, const FrameSourceOptions& options)
       : name_(folder.string()), grey_(options.grey) {
-    for (const auto& entry : fs::directory_iterator(folder)) {
-      if (entry.is_regular_file() && IsImageFile(entry.path()))
-        files_.push_back(entry.path());
-    }
-    std::sort(files_.begin(), files_.end(),
-              [](const fs::path& a, const fs::path& b) {
-                return a.filename().string() < b.filename().string();
-              });
+    files_ = ListImageFiles(folder);
     if (files_.empty()) throw FileError(name_, "folder holds no images");
     if (!options.times.empty()) {
       times_ = ReadTimesFile(options.times);
@@ -296,6 +309,46 @@ bool IsImageFile(const fs::path& path) {
          kExtensions.end();
 }
 
+bool NaturalLess(const std::string& a, const std::string& b) {
+  std::size_t i = 0, j = 0;
+  auto digit = [](char c) { return c >= '0' && c <= '9'; };
+  while (i < a.size() && j < b.size()) {
+    if (!digit(a[i]) || !digit(b[j])) {
+      if (a[i] != b[j]) return a[i] < b[j];
+      ++i, ++j;
+      continue;
+    }
+    // Digit runs compare by value: without leading zeros, the shorter run
+    // is the smaller number, and runs of one length compare as text.
+    std::size_t a_end = i, b_end = j;
+    while (a_end < a.size() && digit(a[a_end])) ++a_end;
+    while (b_end < b.size() && digit(b[b_end])) ++b_end;
+    std::size_t a_start = i, b_start = j;
+    while (a_start + 1 < a_end && a[a_start] == '0') ++a_start;
+    while (b_start + 1 < b_end && b[b_start] == '0') ++b_start;
+    const std::string_view a_run(a.data() + a_start, a_end - a_start);
+    const std::string_view b_run(b.data() + b_start, b_end - b_start);
+    if (a_run.size() != b_run.size()) return a_run.size() < b_run.size();
+    if (a_run != b_run) return a_run < b_run;
+    i = a_end, j = b_end;
+  }
+  if (i < a.size() || j < b.size()) return j < b.size();
+  return a < b;  // Equal but for leading zeros: a strict order all the same.
+}
+
+std::vector<fs::path> ListImageFiles(const fs::path& folder) {
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    if (entry.is_regular_file() && IsImageFile(entry.path()))
+      files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end(),
+            [](const fs::path& a, const fs::path& b) {
+              return NaturalLess(a.filename().string(), b.filename().string());
+            });
+  return files;
+}
+
 std::vector<double> ReadTimesFile(const fs::path& path) {
   std::vector<double> times;
   for (const auto& [number, line] : DataLines(ReadFile(path))) {
@@ -304,9 +357,13 @@ std::vector<double> ReadTimesFile(const fs::path& path) {
       throw FileError(path.string(), "line " + std::to_string(number) +
                                          ": expected one time in seconds");
     }
-    if (!times.empty() && *t < times.back()) {
-      throw FileError(path.string(), "line " + std::to_string(number) +
-                                         ": times must not decrease");
+    if (!times.empty() && !(*t > times.back())) {
+      throw FileError(
+          path.string(),
+          "line " + std::to_string(number) + ": time " +
+              std::string(*t == times.back() ? "repeats" : "goes back") + " (" +
+              std::to_string(*t) + " s after " + std::to_string(times.back()) +
+              " s)");
     }
     times.push_back(*t);
   }
@@ -334,6 +391,31 @@ std::unique_ptr<FrameSource> OpenFrameSource(
   if (fs::file_size(path, ec) == 0)
     throw FileError(path_or_device, "video file is empty");
   return std::make_unique<VideoFileSource>(path, options);
+}
+
+Camera CameraForFrames(const Camera& camera, const std::string& camera_file,
+                       const FrameSource& source) {
+  if (camera.width == source.width() && camera.height == source.height())
+    return camera;
+  const int rotation = source.rotation_deg();
+  if (rotation % 180 != 0 && camera.width == source.height() &&
+      camera.height == source.width()) {
+    spdlog::info(
+        "{}: camera turned {} degrees clockwise for {}'s upright frames",
+        camera_file, rotation, source.name());
+    return camera.RotatedClockwise(rotation);
+  }
+  const auto size = [](int w, int h) {
+    return std::to_string(w) + "x" + std::to_string(h);
+  };
+  throw FileError(
+      camera_file,
+      "camera is " + size(camera.width, camera.height) + " but " +
+          source.name() + " delivers " + size(source.width(), source.height()) +
+          " frames upright" +
+          (rotation != 0 ? " (its rotation tag turns them " +
+                               std::to_string(rotation) + " degrees)"
+                         : std::string()));
 }
 
 }  // namespace vl

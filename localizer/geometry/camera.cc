@@ -157,6 +157,27 @@ Camera Camera::Scaled(double factor) const {
   return c;
 }
 
+Camera Camera::RotatedClockwise(int degrees) const {
+  CheckOption(degrees % 90 == 0, "camera: rotation of " +
+                                     std::to_string(degrees) +
+                                     " degrees is not a multiple of 90");
+  Camera c = *this;
+  for (int turn = 0; turn < ((degrees / 90) % 4 + 4) % 4; ++turn) {
+    // Upright pixel (u', v') = (h - 1 - v, u): x' = -y and y' = x in camera
+    // axes, which maps the tangential terms as p1' = p2, p2' = -p1.
+    const Camera s = c;
+    c.width = s.height;
+    c.height = s.width;
+    c.fx = s.fy;
+    c.fy = s.fx;
+    c.cx = s.height - 1 - s.cy;
+    c.cy = s.cx;
+    c.p1 = s.p2;
+    c.p2 = -s.p1;
+  }
+  return c;
+}
+
 std::string Camera::ModelName() const {
   return model == Model::kOpenCV ? "OPENCV" : "PINHOLE";
 }

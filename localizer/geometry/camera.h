@@ -49,6 +49,10 @@ struct Camera {
   // pixel-centre convention: c' = (c + 0.5) * factor - 0.5).
   Camera Scaled(double factor) const;
 
+  // A copy for the image turned clockwise by `degrees` (a multiple of 90):
+  // the camera of a video's upright frames from that of its stored ones.
+  Camera RotatedClockwise(int degrees) const;
+
   std::string ModelName() const;  // "PINHOLE" or "OPENCV".
 };
 

@@ -22,6 +22,7 @@
 #include "localizer/base/error.h"
 #include "localizer/base/thread_pool.h"
 #include "localizer/base/tool_main.h"
+#include "localizer/dataset/video_file.h"
 #include "localizer/geometry/tum.h"
 #include "localizer/model/model.h"
 
@@ -78,12 +79,12 @@ int RunClicks(const ClicksArgs& a) {
     std::optional<Polyline> path;
     if (!a.path.empty()) path = ReadPathCsv(a.path);
     const Landmarks landmarks = ReadLandmarks(a.landmarks, path);
-    const VideoInfo info = ProbeVideo(a.video);
     std::vector<double> times;
     for (const Click& c : clicks) times.push_back(c.t);
     PaceOptions pace;
     pace.first_landmark = a.first_landmark;
-    gt = InterpolateConstantPace(times, landmarks, FrameTimes(info), pace);
+    gt = InterpolateConstantPace(times, landmarks,
+                                 vl::ProbeVideoFile(a.video).frame_times, pace);
     if (!gt->ok)
       throw Error(a.landmarks +
                   ": clicks do not match the landmarks: " + gt->error);

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -15,13 +16,14 @@
 
 #include <CLI/CLI.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "localizer/base/command_line.h"
 #include "localizer/base/error.h"
+#include "localizer/base/opencv_interop.h"
 #include "localizer/base/stats.h"
 #include "localizer/base/thread_pool.h"
 #include "localizer/base/tool_main.h"
+#include "localizer/dataset/frame_source.h"
 #include "localizer/dataset/manifest.h"
 #include "localizer/geometry/camera.h"
 #include "localizer/geometry/similarity.h"
@@ -196,16 +198,18 @@ int Main(int argc, char** argv) {
     std::printf("reusing %zu frames in %s\n", frame_of_name.size(),
                 dir.string().c_str());
   } else {
-    cv::VideoCapture video(manifest.survey.video.string(), cv::CAP_FFMPEG);
-    if (!video.isOpened()) {
-      throw vl::FileError(manifest.survey.video.string(), "cannot open video");
-    }
-    cv::Mat frame;
-    for (int i = 0; video.read(frame); ++i) {
+    vl::FrameSourceOptions source_options;
+    source_options.times = manifest.survey.times;
+    source_options.fps = manifest.survey.fps;
+    const std::unique_ptr<vl::FrameSource> video =
+        vl::OpenFrameSource(manifest.survey.video.string(), source_options);
+    while (std::optional<vl::Frame> frame = video->Next()) {
+      const int i = frame->index;
       if (i % step != 0) continue;
       char name[32];
       std::snprintf(name, sizeof(name), "frame_%06d.png", i);
-      if (!cv::imwrite((dir / "images" / name).string(), frame)) {
+      if (!cv::imwrite((dir / "images" / name).string(),
+                       vl::AsMat(frame->image))) {
         throw vl::FileError((dir / "images" / name).string(), "cannot write");
       }
       frame_of_name[name] = i;

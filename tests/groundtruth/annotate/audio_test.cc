@@ -11,6 +11,7 @@
 
 #include "groundtruth/annotate/clicks.h"
 #include "localizer/base/error.h"
+#include "localizer/dataset/video_file.h"
 
 namespace vl::annotate {
 namespace {
@@ -89,11 +90,11 @@ TEST_F(AudioTest, DecodesAVideosAacTrackAndItsFrames) {
       "-ac 1 -i " +
       raw.string() + " -c:v mpeg4 -c:a aac -b:a 128k -shortest " +
       mp4.string());
-  const VideoInfo info = ProbeVideo(mp4);
-  EXPECT_NEAR(info.fps, 10.0, 1e-6);
-  EXPECT_NEAR(static_cast<double>(info.frames), 40.0, 1.0);
+  const VideoFileInfo info = ProbeVideoFile(mp4);
+  EXPECT_NEAR(info.nominal_fps, 10.0, 1e-6);
+  EXPECT_NEAR(static_cast<double>(info.frame_times.size()), 40.0, 1.0);
+  EXPECT_NEAR(info.frame_times[10], 1.0, 1e-9);
   EXPECT_TRUE(info.has_audio);
-  EXPECT_EQ(FrameTimes(info).size(), static_cast<std::size_t>(info.frames));
   const AudioTrack audio = DecodeAudio(mp4);
   const ClickDetection d = DetectClicks(audio, {});
   ASSERT_EQ(d.clicks.size(), 2u);
@@ -106,7 +107,7 @@ TEST_F(AudioTest, VideoWithoutAudioOrNotMediaIsAFileError) {
   const fs::path mp4 = dir_ / "silent_film.mp4";
   Run("ffmpeg -y -f lavfi -i color=c=gray:s=64x48:r=10:d=1 -c:v mpeg4 " +
       mp4.string());
-  EXPECT_FALSE(ProbeVideo(mp4).has_audio);
+  EXPECT_FALSE(ProbeVideoFile(mp4).has_audio);
   try {
     DecodeAudio(mp4);
     FAIL() << "no error";
@@ -117,7 +118,7 @@ TEST_F(AudioTest, VideoWithoutAudioOrNotMediaIsAFileError) {
   }
   std::ofstream(dir_ / "junk.mp4") << "junk";
   EXPECT_THROW(DecodeAudio(dir_ / "junk.mp4"), FileError);
-  EXPECT_THROW(ProbeVideo(dir_ / "missing.mp4"), FileError);
+  EXPECT_THROW(ProbeVideoFile(dir_ / "missing.mp4"), FileError);
 }
 
 TEST_F(AudioTest, SilentTrackIsReportedAsSilent) {

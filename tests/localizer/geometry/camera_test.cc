@@ -94,6 +94,29 @@ TEST(Camera, ScaledFollowsPixelCentres) {
             1e-9);
 }
 
+TEST(Camera, RotatedClockwiseSeesTheTurnedImage) {
+  const Camera stored = OpenCvCamera();
+  const Camera turned = stored.RotatedClockwise(90);
+  EXPECT_EQ(turned.width, 480);
+  EXPECT_EQ(turned.height, 640);
+  for (const Eigen::Vector3d& p :
+       {Eigen::Vector3d(0.3, -0.2, 1.0), Eigen::Vector3d(-0.4, 0.35, 1.2)}) {
+    const auto uv = stored.Project(p);
+    // The same point in the turned camera's axes: x' = -y, y' = x.
+    const auto turned_uv = turned.Project({-p.y(), p.x(), p.z()});
+    ASSERT_TRUE(uv && turned_uv);
+    EXPECT_NEAR(turned_uv->x(), stored.height - 1 - uv->y(), 1e-9);
+    EXPECT_NEAR(turned_uv->y(), uv->x(), 1e-9);
+  }
+  const Camera round = stored.RotatedClockwise(360 + 90).RotatedClockwise(270);
+  EXPECT_DOUBLE_EQ(round.cx, stored.cx);
+  EXPECT_DOUBLE_EQ(round.p1, stored.p1);
+  EXPECT_DOUBLE_EQ(round.p2, stored.p2);
+  EXPECT_EQ(stored.RotatedClockwise(180).width, 640);
+  EXPECT_DOUBLE_EQ(stored.RotatedClockwise(180).cx, 640 - 1 - stored.cx);
+  EXPECT_THROW(stored.RotatedClockwise(45), ConfigError);
+}
+
 TEST(Camera, IsValid) {
   std::string why;
   EXPECT_TRUE(OpenCvCamera().IsValid(&why)) << why;
