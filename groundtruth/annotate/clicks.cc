@@ -12,6 +12,7 @@
 #include "groundtruth/annotate/csv.h"
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
+#include "localizer/base/stats.h"
 
 namespace vl::annotate {
 namespace {
@@ -34,13 +35,6 @@ void HighPassInPlace(std::vector<float>& x, double rate, double corner_hz) {
     y1 = y0;
     v = static_cast<float>(y0);
   }
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const auto mid = v.begin() + static_cast<long>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
 }
 
 }  // namespace
@@ -75,31 +69,20 @@ std::vector<Click> MergeDoublePresses(const std::vector<Click>& clicks,
   return out;
 }
 
-ClickDetection DetectClicks(const AudioTrack& audio,
-                            const ClickDetectorOptions& options) {
-  options.Check();
-  ClickDetection result;
-  const double rate = audio.sample_rate;
-  if (audio.samples.empty() || rate <= 0) {
-    result.status = ClickStatus::kSilent;
-    return result;
-  }
+namespace {
+
+bool IsSilent(const AudioTrack& audio, const ClickDetectorOptions& options) {
+  if (audio.samples.empty() || audio.sample_rate <= 0) return true;
   double energy = 0.0;
   for (float v : audio.samples) energy += static_cast<double>(v) * v;
-  if (std::sqrt(energy / audio.samples.size()) < options.silence_rms) {
-    result.status = ClickStatus::kSilent;
-    return result;
-  }
-  std::vector<float> hp = audio.samples;
-  const double corner = std::min(options.highpass_hz, 0.45 * rate);
-  HighPassInPlace(hp, rate, corner);
-  HighPassInPlace(hp, rate, corner);
+  return std::sqrt(energy / audio.samples.size()) < options.silence_rms;
+}
 
-  // RMS envelope, one value per hop, over a centred window.
+// RMS envelope of `hp`, one value per hop, over a centred window of
+// 2 * half + 1 samples.
+std::vector<double> RmsEnvelope(const std::vector<float>& hp, long hop,
+                                long half) {
   const long n = static_cast<long>(hp.size());
-  const long hop = std::max(1L, std::lround(options.hop_ms * 1e-3 * rate));
-  const long half =
-      std::max(1L, std::lround(options.envelope_ms * 1e-3 * rate / 2));
   std::vector<double> prefix(static_cast<std::size_t>(n) + 1, 0.0);
   for (long i = 0; i < n; ++i)
     prefix[i + 1] = prefix[i] + static_cast<double>(hp[i]) * hp[i];
@@ -110,58 +93,111 @@ ClickDetection DetectClicks(const AudioTrack& audio,
     const long a = std::max(0L, c - half), b = std::min(n, c + half + 1);
     env[k] = std::sqrt((prefix[b] - prefix[a]) / std::max(1L, b - a));
   }
+  return env;
+}
 
-  // Running median and MAD on a coarse grid, interpolated: clicks are rare, so
-  // they barely move either statistic.
-  const long window = std::max(
-      10L, std::lround(options.background_s * 1000.0 / options.hop_ms));
-  const long stride = std::max(1L, window / 10);
-  std::vector<double> grid_med, grid_mad;
-  for (long g = 0; g * stride < frames + stride; ++g) {
-    const long c = std::min(g * stride, frames - 1);
-    const long a = std::max(0L, c - window / 2),
-               b = std::min(frames, c + window / 2 + 1);
-    std::vector<double> w(env.begin() + a, env.begin() + b);
-    const double med = Median(w);
-    for (double& v : w) v = std::abs(v - med);
-    grid_med.push_back(med);
-    grid_mad.push_back(1.4826 * Median(std::move(w)));
-    if (c == frames - 1) break;
+// Running median and MAD of the envelope on a coarse grid, interpolated:
+// clicks are rare, so they barely move either statistic.
+class Background {
+ public:
+  Background(const std::vector<double>& env,
+             const ClickDetectorOptions& options) {
+    const long frames = static_cast<long>(env.size());
+    const long window = std::max(
+        10L, std::lround(options.background_s * 1000.0 / options.hop_ms));
+    stride_ = std::max(1L, window / 10);
+    for (long g = 0; g * stride_ < frames + stride_; ++g) {
+      const long c = std::min(g * stride_, frames - 1);
+      const long a = std::max(0L, c - window / 2),
+                 b = std::min(frames, c + window / 2 + 1);
+      std::vector<double> w(env.begin() + a, env.begin() + b);
+      const double med = MiddleValue(w);
+      for (double& v : w) v = std::abs(v - med);
+      med_.push_back(med);
+      mad_.push_back(1.4826 * MiddleValue(std::move(w)));
+      if (c == frames - 1) break;
+    }
   }
-  auto background = [&](long k, double* med, double* mad) {
-    const double g = static_cast<double>(k) / stride;
-    const long g0 =
-        std::min(static_cast<long>(g), static_cast<long>(grid_med.size()) - 1);
-    const long g1 = std::min(g0 + 1, static_cast<long>(grid_med.size()) - 1);
-    const double f = std::clamp(g - g0, 0.0, 1.0);
-    *med = grid_med[g0] * (1 - f) + grid_med[g1] * f;
-    *mad = grid_mad[g0] * (1 - f) + grid_mad[g1] * f;
-  };
-  result.noise_rms = Median(env);
 
-  // Events: runs of frames above threshold, joined across gaps shorter than
-  // min_separation_s.
+  // Median and MAD at envelope frame k.
+  void At(long k, double* med, double* mad) const {
+    const double g = static_cast<double>(k) / stride_;
+    const long last = static_cast<long>(med_.size()) - 1;
+    const long g0 = std::min(static_cast<long>(g), last);
+    const long g1 = std::min(g0 + 1, last);
+    const double f = std::clamp(g - g0, 0.0, 1.0);
+    *med = med_[g0] * (1 - f) + med_[g1] * f;
+    *mad = mad_[g0] * (1 - f) + mad_[g1] * f;
+  }
+
+ private:
+  long stride_ = 1;
+  std::vector<double> med_, mad_;
+};
+
+std::vector<double> Thresholds(long frames, const Background& background,
+                               const ClickDetectorOptions& options) {
   const double floor = 1e-9;
   std::vector<double> threshold(static_cast<std::size_t>(frames));
   for (long k = 0; k < frames; ++k) {
     double med = 0, mad = 0;
-    background(k, &med, &mad);
+    background.At(k, &med, &mad);
     threshold[k] = std::max(
         {med + options.threshold_mads * mad, options.min_ratio * med, floor});
   }
+  return threshold;
+}
+
+// The filtered signal with its envelope, thresholds and background: what
+// the event search reads.
+struct ClickSignal {
+  std::vector<float> hp;  // High-passed samples.
+  std::vector<double> env, threshold;
+  long hop = 1, half = 1;  // Samples per envelope frame; half window.
+  double rate = 0.0;       // Samples per second.
+};
+
+// Onset to the sample: the first sample, from a little before the event,
+// whose filtered amplitude rises clearly above the background.
+long OnsetSample(const ClickSignal& sig, const Background& background,
+                 long start, long peak) {
+  const long n = static_cast<long>(sig.hp.size());
+  const long peak_sample = peak * sig.hop;
+  const long search_from = std::max(0L, start * sig.hop - 2 * sig.half);
+  const long search_to = std::min(n - 1, peak_sample + sig.half);
+  double peak_abs = 0.0;
+  for (long i = search_from; i <= search_to; ++i) {
+    peak_abs = std::max(peak_abs, static_cast<double>(std::abs(sig.hp[i])));
+  }
+  double med = 0, mad = 0;
+  background.At(start, &med, &mad);
+  const double level = std::max(0.25 * peak_abs, 4.0 * med);
+  for (long i = search_from; i <= search_to; ++i) {
+    if (std::abs(sig.hp[i]) >= level) return i;
+  }
+  return peak_sample;
+}
+
+// Events: runs of frames above threshold, joined across gaps shorter than
+// min_separation_s; events longer than max_event_s are not clicks.
+std::vector<Click> FindPresses(const ClickSignal& sig,
+                               const Background& background, double start_s,
+                               const ClickDetectorOptions& options) {
+  const std::vector<double>& env = sig.env;
+  const long frames = static_cast<long>(env.size());
   const long join = std::max(
       1L, std::lround(options.min_separation_s * 1000.0 / options.hop_ms));
   std::vector<Click> presses;
   long k = 0;
   while (k < frames) {
-    if (env[k] <= threshold[k]) {
+    if (env[k] <= sig.threshold[k]) {
       ++k;
       continue;
     }
     const long start = k;
     long last = k, peak = k;
     for (long j = k; j < frames && j - last <= join; ++j) {
-      if (env[j] > threshold[j]) {
+      if (env[j] > sig.threshold[j]) {
         last = j;
         if (env[j] > env[peak]) peak = j;
       }
@@ -170,32 +206,44 @@ ClickDetection DetectClicks(const AudioTrack& audio,
     const double duration_s = (last - start + 1) * options.hop_ms * 1e-3;
     if (duration_s > options.max_event_s) {
       spdlog::debug("clicks: ignoring a {:.0f} ms event at {:.3f} s (too long)",
-                    duration_s * 1e3, audio.start_s + start * hop / rate);
+                    duration_s * 1e3, start_s + start * sig.hop / sig.rate);
       continue;
     }
-    // Onset to the sample: the first sample, from a little before the event,
-    // whose filtered amplitude rises clearly above the background.
-    const long peak_sample = peak * hop;
-    const long search_from = std::max(0L, start * hop - 2 * half);
-    double peak_abs = 0.0;
-    for (long i = search_from; i <= std::min(n - 1, peak_sample + half); ++i) {
-      peak_abs = std::max(peak_abs, static_cast<double>(std::abs(hp[i])));
-    }
-    double med = 0, mad = 0;
-    background(start, &med, &mad);
-    const double level = std::max(0.25 * peak_abs, 4.0 * med);
-    long onset = peak_sample;
-    for (long i = search_from; i <= std::min(n - 1, peak_sample + half); ++i) {
-      if (std::abs(hp[i]) >= level) {
-        onset = i;
-        break;
-      }
-    }
     Click click;
-    click.t = audio.start_s + onset / rate;
-    click.confidence = std::clamp(1.0 - threshold[peak] / env[peak], 0.0, 1.0);
+    click.t = start_s + OnsetSample(sig, background, start, peak) / sig.rate;
+    click.confidence =
+        std::clamp(1.0 - sig.threshold[peak] / env[peak], 0.0, 1.0);
     presses.push_back(click);
   }
+  return presses;
+}
+
+}  // namespace
+
+ClickDetection DetectClicks(const AudioTrack& audio,
+                            const ClickDetectorOptions& options) {
+  options.Check();
+  ClickDetection result;
+  if (IsSilent(audio, options)) {
+    result.status = ClickStatus::kSilent;
+    return result;
+  }
+  ClickSignal sig;
+  sig.rate = audio.sample_rate;
+  sig.hp = audio.samples;
+  const double corner = std::min(options.highpass_hz, 0.45 * sig.rate);
+  HighPassInPlace(sig.hp, sig.rate, corner);
+  HighPassInPlace(sig.hp, sig.rate, corner);
+  sig.hop = std::max(1L, std::lround(options.hop_ms * 1e-3 * sig.rate));
+  sig.half =
+      std::max(1L, std::lround(options.envelope_ms * 1e-3 * sig.rate / 2));
+  sig.env = RmsEnvelope(sig.hp, sig.hop, sig.half);
+  const Background background(sig.env, options);
+  result.noise_rms = MiddleValue(sig.env);
+  sig.threshold =
+      Thresholds(static_cast<long>(sig.env.size()), background, options);
+  const std::vector<Click> presses =
+      FindPresses(sig, background, audio.start_s, options);
   result.clicks =
       MergeDoublePresses(presses, options.merge_s, &result.merged_presses);
   if (result.clicks.empty()) result.status = ClickStatus::kNoClicks;

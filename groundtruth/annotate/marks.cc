@@ -16,6 +16,7 @@
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
 #include "localizer/base/opencv_interop.h"
+#include "localizer/base/stats.h"
 
 namespace vl::annotate {
 namespace fs = std::filesystem;
@@ -31,13 +32,6 @@ std::string EntryText(ExifData* data, ExifTag tag) {
   char buffer[64] = {0};
   exif_entry_get_value(entry, buffer, sizeof(buffer));
   return buffer;
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const auto mid = v.begin() + static_cast<long>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
 }
 
 bool IsPhoto(const fs::path& p) {
@@ -157,89 +151,115 @@ std::vector<Photo> LoadPhotos(const fs::path& dir, const MarksOptions& options,
   return photos;
 }
 
-MarksResult AssignMarks(const std::vector<Photo>& photos, const Polyline& path,
-                        const MarksOptions& options) {
-  options.Check();
-  MarksResult result;
-  const std::set<int> skip(options.skip.begin(), options.skip.end());
+namespace {
+
+// What tells a duplicate photo (the same mark taken twice) from a step to the
+// next mark: the typical time between photos and how alike two views of one
+// mark are.
+struct StepStatistics {
+  double median_gap = 0.0;  // Seconds; duplicates and skips are rarer than
+                            // normal steps, so the median gap is a step.
+  std::vector<double> differences;  // Entry i: photo i against photo i - 1.
+  double similar = 0.0;  // Below this difference two photos show one view.
+};
+
+StepStatistics MeasureSteps(const std::vector<Photo>& photos,
+                            const MarksOptions& options) {
+  StepStatistics st;
   std::vector<double> gaps;
   for (std::size_t i = 1; i < photos.size(); ++i) {
     if (photos[i].time_s && photos[i - 1].time_s) {
       gaps.push_back(*photos[i].time_s - *photos[i - 1].time_s);
     }
   }
-  // Duplicates and skips are rarer than normal steps, so the median gap is a
-  // step.
-  const double median_gap = Median(gaps);
-  std::vector<double> differences(photos.size(), 0.0);
+  st.median_gap = MiddleValue(gaps);
+  st.differences.assign(photos.size(), 0.0);
   for (std::size_t i = 1; i < photos.size(); ++i) {
-    differences[i] =
+    st.differences[i] =
         ThumbnailDifference(photos[i].thumbnail, photos[i - 1].thumbnail);
   }
   // Too few pairs for a median to mean anything: the absolute test only.
-  const double similar =
-      photos.size() >= 4
-          ? std::max(options.duplicate_difference,
-                     options.duplicate_relative *
-                         Median({differences.begin() + 1, differences.end()}))
-          : options.duplicate_difference;
+  st.similar = photos.size() >= 4
+                   ? std::max(options.duplicate_difference,
+                              options.duplicate_relative *
+                                  MiddleValue({st.differences.begin() + 1,
+                                               st.differences.end()}))
+                   : options.duplicate_difference;
+  return st;
+}
 
-  int mark = options.start_mark;
+// Moves `mark` past the marks listed in --skip, recording them; returns how
+// many it passed.
+int PassListedSkips(const std::set<int>& skip, int& mark, MarksResult& result,
+                    MarkAssignment* row) {
+  int listed = 0;
   while (skip.count(mark)) {
     result.skipped_marks.push_back(mark);
+    if (row != nullptr) ++row->skipped_before;
+    ++listed;
     ++mark;
   }
+  return listed;
+}
+
+// Photo i (i > 0) against photo i - 1: the same mark again (a duplicate), or
+// the next mark, with marks skipped before it when the gap is long.
+void StepToPhoto(const std::vector<Photo>& photos, std::size_t i,
+                 const StepStatistics& st, const std::set<int>& skip,
+                 const MarksOptions& options, int& mark, MarkAssignment& row,
+                 MarksResult& result) {
+  const bool timed = photos[i].time_s && photos[i - 1].time_s;
+  const double gap = timed ? *photos[i].time_s - *photos[i - 1].time_s : 0.0;
+  const double difference = st.differences[i];
+  const bool duplicate = timed &&
+                         gap < options.duplicate_gap_ratio * st.median_gap &&
+                         difference < st.similar;
+  spdlog::debug("marks: {} gap {:.2f} s, image difference {:.3f}",
+                photos[i].name, gap, difference);
+  if (duplicate) {
+    row.duplicate = true;
+    ++result.duplicates;
+    spdlog::warn(
+        "marks: {} duplicates {} ({:.1f} s later, same view): same mark {}",
+        photos[i].name, photos[i - 1].name, gap, mark);
+    return;
+  }
+  ++mark;
+  // Marks listed in --skip are passed over silently; a long gap skips marks
+  // only if the list did not already account for them.
+  const int listed = PassListedSkips(skip, mark, result, &row);
+  if (!(timed && st.median_gap > 0 &&
+        gap > options.skip_gap_ratio * st.median_gap)) {
+    return;
+  }
+  const int steps = static_cast<int>(std::lround(gap / st.median_gap));
+  const int extra = std::max(0, steps - 1 - listed);
+  for (int k = 0; k < extra; ++k) {
+    spdlog::warn(
+        "marks: no photo for mark {} ({:.1f} s gap before {}, median "
+        "{:.1f} s)",
+        mark, gap, photos[i].name, st.median_gap);
+    result.skipped_marks.push_back(mark);
+    ++row.skipped_before;
+    ++mark;
+    PassListedSkips(skip, mark, result, &row);
+  }
+}
+
+}  // namespace
+
+MarksResult AssignMarks(const std::vector<Photo>& photos, const Polyline& path,
+                        const MarksOptions& options) {
+  options.Check();
+  MarksResult result;
+  const std::set<int> skip(options.skip.begin(), options.skip.end());
+  const StepStatistics st = MeasureSteps(photos, options);
+  int mark = options.start_mark;
+  PassListedSkips(skip, mark, result, nullptr);
   for (std::size_t i = 0; i < photos.size(); ++i) {
     MarkAssignment row;
     row.photo = photos[i].name;
-    if (i > 0) {
-      const bool timed = photos[i].time_s && photos[i - 1].time_s;
-      const double gap =
-          timed ? *photos[i].time_s - *photos[i - 1].time_s : 0.0;
-      const double difference = differences[i];
-      const bool duplicate = timed &&
-                             gap < options.duplicate_gap_ratio * median_gap &&
-                             difference < similar;
-      spdlog::debug("marks: {} gap {:.2f} s, image difference {:.3f}",
-                    photos[i].name, gap, difference);
-      if (duplicate) {
-        row.duplicate = true;
-        ++result.duplicates;
-        spdlog::warn(
-            "marks: {} duplicates {} ({:.1f} s later, same view): same mark {}",
-            photos[i].name, photos[i - 1].name, gap, mark);
-      } else {
-        ++mark;
-        // Marks listed in --skip are passed over silently; a long gap skips
-        // marks only if the list did not already account for them.
-        int listed = 0;
-        while (skip.count(mark)) {
-          result.skipped_marks.push_back(mark);
-          ++row.skipped_before;
-          ++listed;
-          ++mark;
-        }
-        if (timed && median_gap > 0 &&
-            gap > options.skip_gap_ratio * median_gap) {
-          const int steps = static_cast<int>(std::lround(gap / median_gap));
-          const int extra = std::max(0, steps - 1 - listed);
-          for (int k = 0; k < extra; ++k) {
-            spdlog::warn(
-                "marks: no photo for mark {} ({:.1f} s gap before {}, median "
-                "{:.1f} s)",
-                mark, gap, photos[i].name, median_gap);
-            result.skipped_marks.push_back(mark);
-            ++row.skipped_before;
-            ++mark;
-            while (skip.count(mark)) {
-              result.skipped_marks.push_back(mark);
-              ++row.skipped_before;
-              ++mark;
-            }
-          }
-        }
-      }
-    }
+    if (i > 0) StepToPhoto(photos, i, st, skip, options, mark, row, result);
     row.mark = mark;
     row.distance_m = mark * options.spacing_m;
     if (row.distance_m > path.length() + 1e-6) ++result.beyond_path;

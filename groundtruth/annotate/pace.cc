@@ -8,17 +8,9 @@
 
 #include "groundtruth/annotate/csv.h"
 #include "localizer/base/error.h"
+#include "localizer/base/stats.h"
 
 namespace vl::annotate {
-namespace {
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const auto mid = v.begin() + static_cast<long>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-}  // namespace
-
 Landmarks ReadLandmarks(const std::filesystem::path& file,
                         const std::optional<Polyline>& path) {
   const CsvTable table = ReadCsv(file);
@@ -77,67 +69,84 @@ void PaceOptions::Check() const {
   CheckOption(first_landmark >= 0, "pace: first_landmark must be >= 0");
 }
 
-PaceGroundTruth InterpolateConstantPace(const std::vector<double>& click_times,
-                                        const Landmarks& landmarks,
-                                        const std::vector<double>& frame_times,
-                                        const PaceOptions& options) {
-  options.Check();
-  PaceGroundTruth result;
-  const int n = static_cast<int>(landmarks.distance_m.size());
-  const int m = static_cast<int>(click_times.size());
-  const auto& s = landmarks.distance_m;
-  const int available = n - options.first_landmark;
-  if (m < 2 || m > available) {
-    std::ostringstream why;
-    why << m << " clicks for " << available << " landmarks";
-    if (options.first_landmark > 0)
-      why << " (from landmark " << options.first_landmark << ")";
-    why << (m < 2 ? ": need at least two clicks"
-                  : ": more clicks than landmarks; remove extra clicks (e.g. "
-                    "with --times)");
-    result.error = why.str();
-    return result;
-  }
-  // Median pace from medians of spacing and interval: both robust to a few
-  // missed clicks.
-  std::vector<double> spacing, intervals;
-  for (int i = 1; i < n; ++i) spacing.push_back(s[i] - s[i - 1]);
-  for (int k = 1; k < m; ++k)
-    intervals.push_back(click_times[k] - click_times[k - 1]);
-  const double pace = Median(spacing) / Median(intervals);  // m/s.
+namespace {
 
+// Why `m` clicks cannot be matched to the landmarks available, or "".
+std::string ClickCountProblem(int m, int available,
+                              const PaceOptions& options) {
+  if (m >= 2 && m <= available) return "";
+  std::ostringstream why;
+  why << m << " clicks for " << available << " landmarks";
+  if (options.first_landmark > 0)
+    why << " (from landmark " << options.first_landmark << ")";
+  why << (m < 2 ? ": need at least two clicks"
+                : ": more clicks than landmarks; remove extra clicks (e.g. "
+                  "with --times)");
+  return why.str();
+}
+
+// Walking pace, m/s: the median spacing over the median interval, both
+// robust to a few missed clicks.
+double MedianPace(const std::vector<double>& click_times,
+                  const std::vector<double>& s) {
+  std::vector<double> spacing, intervals;
+  for (std::size_t i = 1; i < s.size(); ++i) spacing.push_back(s[i] - s[i - 1]);
+  for (std::size_t k = 1; k < click_times.size(); ++k)
+    intervals.push_back(click_times[k] - click_times[k - 1]);
+  return MiddleValue(spacing) / MiddleValue(intervals);
+}
+
+// The landmark step (1 = the next landmark) whose distance best fits `pace`
+// over interval `dt`, at most `max_step`; warns when two steps fit about
+// equally well.
+int BestStep(const std::vector<double>& s, int landmark, int max_step,
+             double pace, double dt, int k, const PaceOptions& options) {
+  int best = 1;
+  double best_err = 1e300, second_err = 1e300;
+  for (int j = 1; j <= max_step; ++j) {
+    const double err = std::abs((s[landmark + j] - s[landmark]) - pace * dt);
+    if (err < best_err) {
+      second_err = best_err;
+      best_err = err;
+      best = j;
+    } else {
+      second_err = std::min(second_err, err);
+    }
+  }
+  const double step_m = (s[landmark + best] - s[landmark]) / best;
+  if (second_err - best_err < 2 * options.ambiguity * step_m) {
+    spdlog::warn(
+        "pace: interval {} ({:.2f} s) is ambiguous between landmark steps", k,
+        dt);
+  }
+  return best;
+}
+
+// Assigns each click a landmark in walking order (result.landmark_of_click),
+// recording the landmarks skipped between clicks as missed clicks. Returns
+// false with result.error set when the clicks cannot be placed.
+bool AssignClicks(const std::vector<double>& click_times,
+                  const Landmarks& landmarks, const PaceOptions& options,
+                  PaceGroundTruth& result) {
+  const auto& s = landmarks.distance_m;
+  const int n = static_cast<int>(s.size());
+  const int m = static_cast<int>(click_times.size());
+  const int available = n - options.first_landmark;
+  const double pace = MedianPace(click_times, s);
   int landmark = options.first_landmark;
   result.landmark_of_click.push_back(landmark);
   for (int k = 1; k < m; ++k) {
     const double dt = click_times[k] - click_times[k - 1];
-    const int clicks_left = m - k - 1;
     // Steps that leave room for the remaining clicks.
-    const int max_step = n - 1 - landmark - clicks_left;
+    const int max_step = n - 1 - landmark - (m - k - 1);
     if (max_step < 1) {
       std::ostringstream why;
       why << m << " clicks for " << available << " landmarks: click " << k
           << " at t=" << click_times[k] << " s has no landmark left";
       result.error = why.str();
-      return result;
+      return false;
     }
-    int best = 1;
-    double best_err = 1e300, second_err = 1e300;
-    for (int j = 1; j <= max_step; ++j) {
-      const double err = std::abs((s[landmark + j] - s[landmark]) - pace * dt);
-      if (err < best_err) {
-        second_err = best_err;
-        best_err = err;
-        best = j;
-      } else {
-        second_err = std::min(second_err, err);
-      }
-    }
-    const double step_m = (s[landmark + best] - s[landmark]) / best;
-    if (second_err - best_err < 2 * options.ambiguity * step_m) {
-      spdlog::warn(
-          "pace: interval {} ({:.2f} s) is ambiguous between landmark steps", k,
-          dt);
-    }
+    const int best = BestStep(s, landmark, max_step, pace, dt, k, options);
     for (int j = 1; j < best; ++j) {
       const int skipped = landmark + j;
       MissedClick missed;
@@ -147,25 +156,39 @@ PaceGroundTruth InterpolateConstantPace(const std::vector<double>& click_times,
                                           (s[landmark + best] - s[landmark]);
       spdlog::warn(
           "pace: missed click at landmark '{}' (about t={:.2f} s): "
-          "interpolating "
-          "across it",
+          "interpolating across it",
           missed.id, missed.t);
       result.missed.push_back(missed);
     }
     landmark += best;
     result.landmark_of_click.push_back(landmark);
   }
-  if (landmark != n - 1) {
-    std::ostringstream why;
-    why << m << " clicks (+" << result.missed.size() << " missed) for "
-        << available << " landmarks: the last click matches landmark '"
-        << landmarks.ids[landmark] << "', not the last one '"
-        << landmarks.ids[n - 1] << "'";
-    result.error = why.str();
-    result.landmark_of_click.clear();
-    return result;
-  }
+  if (landmark == n - 1) return true;
+  std::ostringstream why;
+  why << m << " clicks (+" << result.missed.size() << " missed) for "
+      << available << " landmarks: the last click matches landmark '"
+      << landmarks.ids[landmark] << "', not the last one '"
+      << landmarks.ids[n - 1] << "'";
+  result.error = why.str();
+  result.landmark_of_click.clear();
+  return false;
+}
 
+}  // namespace
+
+PaceGroundTruth InterpolateConstantPace(const std::vector<double>& click_times,
+                                        const Landmarks& landmarks,
+                                        const std::vector<double>& frame_times,
+                                        const PaceOptions& options) {
+  options.Check();
+  PaceGroundTruth result;
+  const int n = static_cast<int>(landmarks.distance_m.size());
+  result.error = ClickCountProblem(static_cast<int>(click_times.size()),
+                                   n - options.first_landmark, options);
+  if (!result.error.empty()) return result;
+  if (!AssignClicks(click_times, landmarks, options, result)) return result;
+
+  const auto& s = landmarks.distance_m;
   std::size_t k = 0;
   for (double t : frame_times) {
     if (t < click_times.front() || t > click_times.back()) continue;

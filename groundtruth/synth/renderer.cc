@@ -439,9 +439,10 @@ bool InSunShadow(const FrameContext& f, const Vector3d& p, const Vector3d& n) {
   return false;
 }
 
-// Rasterises and shades rows [y0, y1) into linear BGR and depth.
-void RenderBand(const FrameContext& f, const std::vector<Prepared>& prepared,
-                int y0, int y1, float* linear, float* depth, int* ids) {
+// Rasterises rows [y0, y1): the nearest surface of each pixel (ids, -1 for
+// none) and its depth.
+void RasterizeBand(const FrameContext& f, const std::vector<Prepared>& prepared,
+                   int y0, int y1, float* depth, int* ids) {
   const Rays& r = *f.rays;
   const int w = r.width;
   for (const Prepared& p : prepared) {
@@ -467,83 +468,310 @@ void RenderBand(const FrameContext& f, const std::vector<Prepared>& prepared,
       }
     }
   }
+}
+
+// The sky (outdoors) or the dark beyond the room, along a pixel's ray.
+void SkyColour(const FrameContext& f, float xn, float yn, float* out) {
   const Scene& scene = *f.scene;
-  const Matrix3d& R = f.world_from_cam_r;
+  const Vector3d dir = f.world_from_cam_r * Vector3d(xn, yn, 1.0);
+  const float e =
+      static_cast<float>(std::clamp(dir.z() / dir.norm() * 2.5, 0.0, 1.0));
+  const Vector3f sky =
+      scene.outdoor ? Vector3f(scene.sky_horizon * (1 - e) + scene.sky_top * e)
+                    : Vector3f(0.02f, 0.02f, 0.02f);
+  out[0] = sky.x();
+  out[1] = sky.y();
+  out[2] = sky.z();
+}
+
+// Light arriving at world point `pw` with normal `n` (facing the camera):
+// emission, ambient, and the sun (outdoors, unless shadowed) or the point
+// lights (indoors).
+double Irradiance(const FrameContext& f, const Surface& s, const Vector3d& pw,
+                  const Vector3d& n) {
+  const Scene& scene = *f.scene;
+  double irradiance = s.emission;
+  if (scene.outdoor) {
+    irradiance += scene.ambient * (0.75 + 0.25 * n.z());
+    const double cos_sun = n.dot(f.sun);
+    if (cos_sun > 0 && !InSunShadow(f, pw, n))
+      irradiance += scene.sun * cos_sun;
+    return irradiance;
+  }
+  irradiance += scene.ambient;
+  const float px = static_cast<float>(pw.x()), py = static_cast<float>(pw.y()),
+              pz = static_cast<float>(pw.z());
+  const float nx = static_cast<float>(n.x()), ny = static_cast<float>(n.y()),
+              nz = static_cast<float>(n.z());
+  float lit = 0;
+  const std::size_t n_lights = f.light_x.size();
+  for (std::size_t k = 0; k < n_lights; ++k) {
+    const float tx = f.light_x[k] - px, ty = f.light_y[k] - py,
+                tz = f.light_z[k] - pz;
+    const float d2 = tx * tx + ty * ty + tz * tz + 0.3f;
+    const float c = std::max(0.0f, nx * tx + ny * ty + nz * tz);
+    lit += f.light_power[k] * c / (d2 * std::sqrt(d2));
+  }
+  return irradiance + lit;
+}
+
+// Shades one pixel's surface hit at depth t: texture filtered over the
+// pixel's footprint, times the light arriving there.
+void ShadeHit(const FrameContext& f, const Prepared& p, float xn, float yn,
+              float t, float* out) {
+  const Rays& r = *f.rays;
+  const Scene& scene = *f.scene;
+  const Surface& s = scene.surfaces[p.index];
+  const Texture& tex = *scene.textures[s.texture];
+  const float den = p.n.x() * xn + p.n.y() * yn + p.n.z();
+  // Footprint: derivative of the hit point per pixel step.
+  const Vector3f d(xn, yn, 1.0f);
+  const Vector3f dpx = (t / static_cast<float>(r.fx)) *
+                       (Vector3f::UnitX() - d * (p.n.x() / den));
+  const Vector3f dpy = (t / static_cast<float>(r.fy)) *
+                       (Vector3f::UnitY() - d * (p.n.y() / den));
+  const float u = t * p.U.dot(d) - p.u0, v = t * p.V.dot(d) - p.v0;
+  const bool tiled = p.tile_u > 0;
+  const float su = tex.levels[0].width / (tiled ? p.tile_u : p.size_u);
+  const float sv = tex.levels[0].height / (tiled ? p.tile_v : p.size_v);
+  float albedo[3];
+  if (tiled) {
+    SampleTexture<true>(tex, u * su, v * sv, p.U.dot(dpx) * su,
+                        p.V.dot(dpx) * sv, p.U.dot(dpy) * su, p.V.dot(dpy) * sv,
+                        albedo);
+  } else {
+    SampleTexture<false>(tex, u * su, v * sv, p.U.dot(dpx) * su,
+                         p.V.dot(dpx) * sv, p.U.dot(dpy) * su,
+                         p.V.dot(dpy) * sv, albedo);
+  }
+  // Normal facing the camera, in the world.
+  Vector3d n = p.normal_world;
+  if (den > 0) n = -n;
+  const Vector3d pw =
+      f.center + f.world_from_cam_r * (Vector3d(xn, yn, 1.0) * t);
+  const double irradiance = Irradiance(f, s, pw, n);
+  const float e = static_cast<float>(irradiance) / (255.0f * 255.0f);
+  for (int c = 0; c < 3; ++c) out[c] = albedo[c] * albedo[c] * e;
+}
+
+// Rasterises and shades rows [y0, y1) into linear BGR and depth.
+void RenderBand(const FrameContext& f, const std::vector<Prepared>& prepared,
+                int y0, int y1, float* linear, float* depth, int* ids) {
+  RasterizeBand(f, prepared, y0, y1, depth, ids);
+  const Rays& r = *f.rays;
+  const int w = r.width;
   for (int y = y0; y < y1; ++y) {
     for (int x = 0; x < w; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * w + x;
-      float* out = linear + 3 * i;
       float xn, yn;
       r.At(x, y, &xn, &yn);
       if (ids[i] < 0) {
-        const Vector3d dir = R * Vector3d(xn, yn, 1.0);
-        const float e = static_cast<float>(
-            std::clamp(dir.z() / dir.norm() * 2.5, 0.0, 1.0));
-        const Vector3f sky =
-            scene.outdoor
-                ? Vector3f(scene.sky_horizon * (1 - e) + scene.sky_top * e)
-                : Vector3f(0.02f, 0.02f, 0.02f);
-        out[0] = sky.x();
-        out[1] = sky.y();
-        out[2] = sky.z();
-        continue;
-      }
-      const Prepared& p = prepared[ids[i]];
-      const Surface& s = scene.surfaces[p.index];
-      const Texture& tex = *scene.textures[s.texture];
-      const float t = depth[i];
-      const float den = p.n.x() * xn + p.n.y() * yn + p.n.z();
-      // Footprint: derivative of the hit point per pixel step.
-      const Vector3f d(xn, yn, 1.0f);
-      const Vector3f dpx = (t / static_cast<float>(r.fx)) *
-                           (Vector3f::UnitX() - d * (p.n.x() / den));
-      const Vector3f dpy = (t / static_cast<float>(r.fy)) *
-                           (Vector3f::UnitY() - d * (p.n.y() / den));
-      const float u = t * p.U.dot(d) - p.u0, v = t * p.V.dot(d) - p.v0;
-      const bool tiled = p.tile_u > 0;
-      const float su = tex.levels[0].width / (tiled ? p.tile_u : p.size_u);
-      const float sv = tex.levels[0].height / (tiled ? p.tile_v : p.size_v);
-      float albedo[3];
-      if (tiled) {
-        SampleTexture<true>(tex, u * su, v * sv, p.U.dot(dpx) * su,
-                            p.V.dot(dpx) * sv, p.U.dot(dpy) * su,
-                            p.V.dot(dpy) * sv, albedo);
+        SkyColour(f, xn, yn, linear + 3 * i);
       } else {
-        SampleTexture<false>(tex, u * su, v * sv, p.U.dot(dpx) * su,
-                             p.V.dot(dpx) * sv, p.U.dot(dpy) * su,
-                             p.V.dot(dpy) * sv, albedo);
+        ShadeHit(f, prepared[ids[i]], xn, yn, depth[i], linear + 3 * i);
       }
-      // Normal facing the camera, in the world.
-      Vector3d n = p.normal_world;
-      if (den > 0) n = -n;
-      const Vector3d pw = f.center + R * (Vector3d(xn, yn, 1.0) * t);
-      double irradiance = s.emission;
-      if (scene.outdoor) {
-        irradiance += scene.ambient * (0.75 + 0.25 * n.z());
-        const double cos_sun = n.dot(f.sun);
-        if (cos_sun > 0 && !InSunShadow(f, pw, n))
-          irradiance += scene.sun * cos_sun;
-      } else {
-        irradiance += scene.ambient;
-        const float px = static_cast<float>(pw.x()),
-                    py = static_cast<float>(pw.y()),
-                    pz = static_cast<float>(pw.z());
-        const float nx = static_cast<float>(n.x()),
-                    ny = static_cast<float>(n.y()),
-                    nz = static_cast<float>(n.z());
-        float lit = 0;
-        const std::size_t n_lights = f.light_x.size();
-        for (std::size_t k = 0; k < n_lights; ++k) {
-          const float tx = f.light_x[k] - px, ty = f.light_y[k] - py,
-                      tz = f.light_z[k] - pz;
-          const float d2 = tx * tx + ty * ty + tz * tz + 0.3f;
-          const float c = std::max(0.0f, nx * tx + ny * ty + nz * tz);
-          lit += f.light_power[k] * c / (d2 * std::sqrt(d2));
+    }
+  }
+}
+
+FrameContext MakeFrameContext(const Scene& scene, const Rays& rays,
+                              const Rigid3d& world_from_cam,
+                              const Appearance& appearance) {
+  FrameContext f;
+  f.scene = &scene;
+  f.rays = &rays;
+  f.world_from_cam_r = world_from_cam.RotationMatrix();
+  f.center = world_from_cam.translation;
+  f.sun = appearance.sun_direction.normalized();
+  f.alternate = appearance.alternate_content;
+  for (const ShadowBox& b : scene.shadow_boxes) {
+    if (Active(b.content, f.alternate)) f.boxes.push_back(&b);
+  }
+  for (const PointLight& l : scene.lights) {
+    f.light_x.push_back(static_cast<float>(l.position.x()));
+    f.light_y.push_back(static_cast<float>(l.position.y()));
+    f.light_z.push_back(static_cast<float>(l.position.z()));
+    f.light_power.push_back(static_cast<float>(l.power));
+  }
+  return f;
+}
+
+// The active surfaces in camera coordinates with their pixel bounds.
+std::vector<Prepared> PrepareSurfaces(const FrameContext& f) {
+  const Scene& scene = *f.scene;
+  const Matrix3d cam_r = f.world_from_cam_r.transpose();
+  const Vector3d cam_t = -(cam_r * f.center);
+  std::vector<Prepared> prepared;
+  prepared.reserve(scene.surfaces.size());
+  for (std::size_t k = 0; k < scene.surfaces.size(); ++k) {
+    const Surface& s = scene.surfaces[k];
+    if (!Active(s.content, f.alternate)) continue;
+    const Vector3d o = cam_r * s.origin + cam_t;
+    const Vector3d u = cam_r * s.axis_u, v = cam_r * s.axis_v;
+    const std::array<Vector3d, 4> corners = {
+        o, o + u * s.size_u, o + u * s.size_u + v * s.size_v, o + v * s.size_v};
+    Prepared p;
+    if (!Bounds(*f.rays, corners, &p)) continue;
+    const Vector3d n = u.cross(v);
+    p.index = static_cast<int>(k);
+    p.n = n.cast<float>();
+    p.c = static_cast<float>(n.dot(o));
+    p.U = u.cast<float>();
+    p.V = v.cast<float>();
+    p.u0 = static_cast<float>(u.dot(o));
+    p.v0 = static_cast<float>(v.dot(o));
+    p.size_u = static_cast<float>(s.size_u);
+    p.size_v = static_cast<float>(s.size_v);
+    p.normal_world = s.Normal();
+    p.tile_u = static_cast<float>(s.tile_u);
+    p.tile_v = static_cast<float>(s.tile_v);
+    prepared.push_back(std::move(p));
+  }
+  return prepared;
+}
+
+// Motion blur: each pixel averages the linear image along the path its scene
+// point travels between the shutter poses (from its depth).
+class MotionBlur {
+ public:
+  MotionBlur(const Rays& rays, const float* linear, const float* depth,
+             const Rigid3d& world_from_cam, const Rigid3d& shutter_open,
+             const Rigid3d& shutter_close, double blur)
+      : rays_(rays), linear_(linear), depth_(depth), blur_(blur) {
+    const Rigid3d open_from_mid = shutter_open.Inverse() * world_from_cam;
+    const Rigid3d close_from_mid = shutter_close.Inverse() * world_from_cam;
+    open_from_mid_r_ = open_from_mid.RotationMatrix().cast<float>();
+    close_from_mid_r_ = close_from_mid.RotationMatrix().cast<float>();
+    open_from_mid_t_ = open_from_mid.translation.cast<float>();
+    close_from_mid_t_ = close_from_mid.translation.cast<float>();
+    moving_ =
+        blur > 0 &&
+        ((shutter_open.translation - shutter_close.translation).norm() > 1e-9 ||
+         shutter_open.rotation.angularDistance(shutter_close.rotation) > 1e-9);
+  }
+
+  // The blurred linear colour of pixel (x, y) of the supersampled image.
+  void Pixel(int x, int y, float* out) const {
+    const int w = rays_.width;
+    const std::size_t i = static_cast<std::size_t>(y) * w + x;
+    if (!moving_) {
+      for (int c = 0; c < 3; ++c) out[c] = linear_[3 * i + c];
+      return;
+    }
+    float xn, yn;
+    rays_.At(x, y, &xn, &yn);
+    const Vector3f d(xn, yn, 1.0f);
+    const bool far = !std::isfinite(depth_[i]);
+    // The pixel's scene point in the shutter cameras' coordinates.
+    const Vector3f qa =
+        far ? Vector3f(open_from_mid_r_ * d)
+            : Vector3f(open_from_mid_r_ * (d * depth_[i]) + open_from_mid_t_);
+    const Vector3f qb =
+        far ? Vector3f(close_from_mid_r_ * d)
+            : Vector3f(close_from_mid_r_ * (d * depth_[i]) + close_from_mid_t_);
+    if (qa.z() < kNear || qb.z() < kNear) {
+      for (int c = 0; c < 3; ++c) out[c] = linear_[3 * i + c];
+      return;
+    }
+    const float fx = static_cast<float>(rays_.fx),
+                fy = static_cast<float>(rays_.fy);
+    const float bf = static_cast<float>(blur_);
+    const float ax = (fx * (qa.x() / qa.z() - xn)) * bf,
+                ay = (fy * (qa.y() / qa.z() - yn)) * bf;
+    const float bx = (fx * (qb.x() / qb.z() - xn)) * bf,
+                by = (fy * (qb.y() / qb.z() - yn)) * bf;
+    const float len = std::sqrt((bx - ax) * (bx - ax) + (by - ay) * (by - ay));
+    if (len < 0.3f) {
+      for (int c = 0; c < 3; ++c) out[c] = linear_[3 * i + c];
+      return;
+    }
+    // One tap per pixel of the streak (ceil), 2 to 16.
+    const int n = std::clamp(static_cast<int>(len) + 1, 2, 16);
+    out[0] = out[1] = out[2] = 0;
+    for (int k = 0; k < n; ++k) {
+      const float s = (k + 0.5f) / n;
+      SampleLinear(x + ax + (bx - ax) * s, y + ay + (by - ay) * s, out);
+    }
+    const float inv = 1.0f / n;
+    for (int c = 0; c < 3; ++c) out[c] *= inv;
+  }
+
+ private:
+  // Bilinear in the linear image, added to acc; width and height >= 2
+  // (checked by Render), so the 2x2 neighbourhood of a clamped coordinate is
+  // always inside.
+  void SampleLinear(float x, float y, float* acc) const {
+    const int w = rays_.width, h = rays_.height;
+    x = std::clamp(x, 0.0f, static_cast<float>(w - 1));
+    y = std::clamp(y, 0.0f, static_cast<float>(h - 1));
+    const int xi = std::min(static_cast<int>(x), w - 2);
+    const int yi = std::min(static_cast<int>(y), h - 2);
+    const float ax = x - xi, ay = y - yi;
+    const float* p00 = &linear_[3 * (static_cast<std::size_t>(yi) * w + xi)];
+    const float* p01 = p00 + 3 * static_cast<std::size_t>(w);
+    for (int c = 0; c < 3; ++c) {
+      const float top = p00[c] + ax * (p00[c + 3] - p00[c]);
+      const float bottom = p01[c] + ax * (p01[c + 3] - p01[c]);
+      acc[c] += top + ay * (bottom - top);
+    }
+  }
+
+  const Rays& rays_;
+  const float* linear_;
+  const float* depth_;
+  double blur_;
+  bool moving_ = false;
+  Eigen::Matrix3f open_from_mid_r_, close_from_mid_r_;
+  Vector3f open_from_mid_t_, close_from_mid_t_;
+};
+
+// From linear light to 8-bit display values: white balance and gain, gamma
+// 2 (the inverse of the texture decoding) then the appearance's extra gamma,
+// and sensor noise (read noise plus shot noise, from a per-pixel hash of the
+// frame's noise seed).
+struct DisplayEncoding {
+  Vector3f wb;
+  bool extra_gamma = false;
+  float inv_extra_gamma = 1.0f;
+  float read2 = 0.0f;  // Read-noise variance, DN^2.
+  float shot = 0.0f;   // Shot-noise variance per DN.
+  uint64_t noise_seed = 0;
+  const std::vector<float>* normal = nullptr;  // NormalTable().
+};
+
+// Output rows [y0, y1): each pixel the mean of its ss x ss blurred samples,
+// encoded for display.
+void EncodeBand(const MotionBlur& blur, const DisplayEncoding& enc, int ss,
+                int y0, int y1, Image& image) {
+  const int out_w = image.width();
+  const float inv_ss2 = 1.0f / (ss * ss);
+  const std::vector<float>& normal = *enc.normal;
+  for (int y = y0; y < y1; ++y) {
+    uint8_t* row = image.row(y);
+    for (int x = 0; x < out_w; ++x) {
+      float acc[3] = {0, 0, 0};
+      for (int sy = 0; sy < ss; ++sy) {
+        for (int sx = 0; sx < ss; ++sx) {
+          float v[3];
+          blur.Pixel(x * ss + sx, y * ss + sy, v);
+          for (int c = 0; c < 3; ++c) acc[c] += v[c];
         }
-        irradiance += lit;
       }
-      const float e = static_cast<float>(irradiance) / (255.0f * 255.0f);
-      for (int c = 0; c < 3; ++c) out[c] = albedo[c] * albedo[c] * e;
+      const uint64_t key =
+          Hash(enc.noise_seed) + static_cast<uint64_t>(y) * out_w + x;
+      const uint64_t hk = Hash(key);
+      const float g[3] = {normal[hk & 0xffff], normal[(hk >> 16) & 0xffff],
+                          normal[(hk >> 32) & 0xffff]};
+      for (int c = 0; c < 3; ++c) {
+        const float lin = std::max(0.0f, acc[c] * inv_ss2 * enc.wb[c]);
+        float display = std::sqrt(lin);
+        if (enc.extra_gamma) display = std::pow(display, enc.inv_extra_gamma);
+        const float dn = 255.0f * std::min(1.0f, display);
+        const float sigma = std::sqrt(enc.read2 + enc.shot * dn);
+        const float value = dn + sigma * g[c];
+        row[3 * x + c] =
+            static_cast<uint8_t>(std::clamp(value + 0.5f, 0.0f, 255.0f));
+      }
     }
   }
 }
@@ -588,53 +816,9 @@ Image Renderer::Render(const Camera& camera, const Rigid3d& world_from_cam,
               "renderer needs an image of at least 2x2 pixels");
   const Rays rays = MakeRays(camera, ss, pool);
   const int w = rays.width, h = rays.height;
-
-  FrameContext f;
-  f.scene = &scene;
-  f.rays = &rays;
-  f.world_from_cam_r = world_from_cam.RotationMatrix();
-  f.center = world_from_cam.translation;
-  f.sun = appearance.sun_direction.normalized();
-  f.alternate = appearance.alternate_content;
-  for (const ShadowBox& b : scene.shadow_boxes) {
-    if (Active(b.content, f.alternate)) f.boxes.push_back(&b);
-  }
-  for (const PointLight& l : scene.lights) {
-    f.light_x.push_back(static_cast<float>(l.position.x()));
-    f.light_y.push_back(static_cast<float>(l.position.y()));
-    f.light_z.push_back(static_cast<float>(l.position.z()));
-    f.light_power.push_back(static_cast<float>(l.power));
-  }
-
-  // Surfaces in camera coordinates with their pixel bounds.
-  const Matrix3d cam_r = f.world_from_cam_r.transpose();
-  const Vector3d cam_t = -(cam_r * f.center);
-  std::vector<Prepared> prepared;
-  prepared.reserve(scene.surfaces.size());
-  for (std::size_t k = 0; k < scene.surfaces.size(); ++k) {
-    const Surface& s = scene.surfaces[k];
-    if (!Active(s.content, f.alternate)) continue;
-    const Vector3d o = cam_r * s.origin + cam_t;
-    const Vector3d u = cam_r * s.axis_u, v = cam_r * s.axis_v;
-    const std::array<Vector3d, 4> corners = {
-        o, o + u * s.size_u, o + u * s.size_u + v * s.size_v, o + v * s.size_v};
-    Prepared p;
-    if (!Bounds(rays, corners, &p)) continue;
-    const Vector3d n = u.cross(v);
-    p.index = static_cast<int>(k);
-    p.n = n.cast<float>();
-    p.c = static_cast<float>(n.dot(o));
-    p.U = u.cast<float>();
-    p.V = v.cast<float>();
-    p.u0 = static_cast<float>(u.dot(o));
-    p.v0 = static_cast<float>(v.dot(o));
-    p.size_u = static_cast<float>(s.size_u);
-    p.size_v = static_cast<float>(s.size_v);
-    p.normal_world = s.Normal();
-    p.tile_u = static_cast<float>(s.tile_u);
-    p.tile_v = static_cast<float>(s.tile_v);
-    prepared.push_back(std::move(p));
-  }
+  const FrameContext f =
+      MakeFrameContext(scene, rays, world_from_cam, appearance);
+  const std::vector<Prepared> prepared = PrepareSurfaces(f);
 
   const std::size_t n_px = static_cast<std::size_t>(w) * h;
   // Per calling thread, reused across frames: page faults on fresh buffers
@@ -656,134 +840,24 @@ Image Renderer::Render(const Camera& camera, const Rigid3d& world_from_cam,
                depth.data(), ids.data());
   });
 
-  // Motion blur: each pixel averages the image along the path its scene
-  // point travels between the shutter poses (from its depth).
-  const double blur = options_.motion_blur;
-  const Rigid3d open_from_mid =
-      world_from_cam_shutter_open.Inverse() * world_from_cam;
-  const Rigid3d close_from_mid =
-      world_from_cam_shutter_close.Inverse() * world_from_cam;
-  const Eigen::Matrix3f open_from_mid_r =
-      open_from_mid.RotationMatrix().cast<float>();
-  const Eigen::Matrix3f close_from_mid_r =
-      close_from_mid.RotationMatrix().cast<float>();
-  const Vector3f open_from_mid_t = open_from_mid.translation.cast<float>();
-  const Vector3f close_from_mid_t = close_from_mid.translation.cast<float>();
-  const Vector3d open_c = world_from_cam_shutter_open.translation;
-  const Vector3d close_c = world_from_cam_shutter_close.translation;
-  const bool moving =
-      blur > 0 && ((open_c - close_c).norm() > 1e-9 ||
-                   world_from_cam_shutter_open.rotation.angularDistance(
-                       world_from_cam_shutter_close.rotation) > 1e-9);
-
-  const Vector3f wb = WhiteBalance(appearance.color_temperature_k) *
-                      static_cast<float>(appearance.gain);
-  // Display encoding: gamma 2 (the inverse of the texture decoding), then
-  // the appearance's extra gamma.
-  const bool extra_gamma = appearance.gamma != 1.0;
-  const float inv_extra_gamma = static_cast<float>(1.0 / appearance.gamma);
-  const int out_w = camera.width, out_h = camera.height;
-  Image image(out_w, out_h, 3);
-  const float read2 =
-      static_cast<float>(options_.noise_sigma * options_.noise_sigma);
-  const float shot = static_cast<float>(options_.shot_noise);
-  const std::vector<float>& normal = NormalTable();
-
-  // Bilinear in the linear image; w, h >= 2 (checked above), so the 2x2
-  // neighbourhood of a clamped coordinate is always inside.
-  const float max_x = static_cast<float>(w - 1),
-              max_y = static_cast<float>(h - 1);
-  auto sample_linear = [&](float x, float y, float* acc) {
-    x = std::clamp(x, 0.0f, max_x);
-    y = std::clamp(y, 0.0f, max_y);
-    const int xi = std::min(static_cast<int>(x), w - 2);
-    const int yi = std::min(static_cast<int>(y), h - 2);
-    const float ax = x - xi, ay = y - yi;
-    const float* p00 = &linear[3 * (static_cast<std::size_t>(yi) * w + xi)];
-    const float* p01 = p00 + 3 * static_cast<std::size_t>(w);
-    for (int c = 0; c < 3; ++c) {
-      const float top = p00[c] + ax * (p00[c + 3] - p00[c]);
-      const float bottom = p01[c] + ax * (p01[c + 3] - p01[c]);
-      acc[c] += top + ay * (bottom - top);
-    }
-  };
-  auto blurred = [&](int x, int y, float* out) {
-    const std::size_t i = static_cast<std::size_t>(y) * w + x;
-    if (!moving) {
-      for (int c = 0; c < 3; ++c) out[c] = linear[3 * i + c];
-      return;
-    }
-    float xn, yn;
-    rays.At(x, y, &xn, &yn);
-    const Vector3f d(xn, yn, 1.0f);
-    const bool far = !std::isfinite(depth[i]);
-    // The pixel's scene point in the shutter cameras' coordinates.
-    const Vector3f qa =
-        far ? Vector3f(open_from_mid_r * d)
-            : Vector3f(open_from_mid_r * (d * depth[i]) + open_from_mid_t);
-    const Vector3f qb =
-        far ? Vector3f(close_from_mid_r * d)
-            : Vector3f(close_from_mid_r * (d * depth[i]) + close_from_mid_t);
-    if (qa.z() < kNear || qb.z() < kNear) {
-      for (int c = 0; c < 3; ++c) out[c] = linear[3 * i + c];
-      return;
-    }
-    const float fx = static_cast<float>(rays.fx),
-                fy = static_cast<float>(rays.fy);
-    const float bf = static_cast<float>(blur);
-    const float ax = (fx * (qa.x() / qa.z() - xn)) * bf,
-                ay = (fy * (qa.y() / qa.z() - yn)) * bf;
-    const float bx = (fx * (qb.x() / qb.z() - xn)) * bf,
-                by = (fy * (qb.y() / qb.z() - yn)) * bf;
-    const float len = std::sqrt((bx - ax) * (bx - ax) + (by - ay) * (by - ay));
-    if (len < 0.3f) {
-      for (int c = 0; c < 3; ++c) out[c] = linear[3 * i + c];
-      return;
-    }
-    // One tap per pixel of the streak (ceil), 2 to 16.
-    const int n = std::clamp(static_cast<int>(len) + 1, 2, 16);
-    out[0] = out[1] = out[2] = 0;
-    for (int k = 0; k < n; ++k) {
-      const float s = (k + 0.5f) / n;
-      sample_linear(x + ax + (bx - ax) * s, y + ay + (by - ay) * s, out);
-    }
-    const float inv = 1.0f / n;
-    for (int c = 0; c < 3; ++c) out[c] *= inv;
-  };
-
+  const MotionBlur blur(rays, linear.data(), depth.data(), world_from_cam,
+                        world_from_cam_shutter_open,
+                        world_from_cam_shutter_close, options_.motion_blur);
+  DisplayEncoding enc;
+  enc.wb = WhiteBalance(appearance.color_temperature_k) *
+           static_cast<float>(appearance.gain);
+  enc.extra_gamma = appearance.gamma != 1.0;
+  enc.inv_extra_gamma = static_cast<float>(1.0 / appearance.gamma);
+  enc.read2 = static_cast<float>(options_.noise_sigma * options_.noise_sigma);
+  enc.shot = static_cast<float>(options_.shot_noise);
+  enc.noise_seed = noise_seed;
+  enc.normal = &NormalTable();
+  const int out_h = camera.height;
+  Image image(camera.width, out_h, 3);
   const int out_bands = (out_h + kBandRows - 1) / kBandRows;
-  const float inv_ss2 = 1.0f / (ss * ss);
   ForRange(pool, out_bands, [&](std::size_t band) {
-    const int y0 = static_cast<int>(band) * kBandRows,
-              y1 = std::min(out_h, y0 + kBandRows);
-    for (int y = y0; y < y1; ++y) {
-      uint8_t* row = image.row(y);
-      for (int x = 0; x < out_w; ++x) {
-        float acc[3] = {0, 0, 0};
-        for (int sy = 0; sy < ss; ++sy) {
-          for (int sx = 0; sx < ss; ++sx) {
-            float v[3];
-            blurred(x * ss + sx, y * ss + sy, v);
-            for (int c = 0; c < 3; ++c) acc[c] += v[c];
-          }
-        }
-        const uint64_t key =
-            Hash(noise_seed) + static_cast<uint64_t>(y) * out_w + x;
-        const uint64_t hk = Hash(key);
-        const float g[3] = {normal[hk & 0xffff], normal[(hk >> 16) & 0xffff],
-                            normal[(hk >> 32) & 0xffff]};
-        for (int c = 0; c < 3; ++c) {
-          const float lin = std::max(0.0f, acc[c] * inv_ss2 * wb[c]);
-          float display = std::sqrt(lin);
-          if (extra_gamma) display = std::pow(display, inv_extra_gamma);
-          const float dn = 255.0f * std::min(1.0f, display);
-          const float sigma = std::sqrt(read2 + shot * dn);
-          const float value = dn + sigma * g[c];
-          row[3 * x + c] =
-              static_cast<uint8_t>(std::clamp(value + 0.5f, 0.0f, 255.0f));
-        }
-      }
-    }
+    const int y0 = static_cast<int>(band) * kBandRows;
+    EncodeBand(blur, enc, ss, y0, std::min(out_h, y0 + kBandRows), image);
   });
   return image;
 }

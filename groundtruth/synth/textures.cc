@@ -648,9 +648,11 @@ cv::Mat Marker(int size) {
   return img;
 }
 
-cv::Mat Facade(int w, int h, double tpm, bool brick, const cv::Rect& door_rect,
-               Rng& rng) {
-  const cv::Rect* door = &door_rect;
+namespace {
+
+// A facade's wall colour, and its brickwork when `brick`.
+cv::Mat FacadeWall(int w, int h, double tpm, bool brick, Rng& rng,
+                   cv::Scalar* base_out) {
   const cv::Scalar base =
       brick
           ? cv::Scalar(60, 75, 150)
@@ -676,12 +678,39 @@ cv::Mat Facade(int w, int h, double tpm, bool brick, const cv::Rect& door_rect,
       }
     }
   }
-  const double floor_m = Uniform(rng, 3.0, 3.6);
-  const double ground_m = Uniform(rng, 3.8, 4.5);
-  const double win_w = Uniform(rng, 1.0, 1.6), win_h = Uniform(rng, 1.4, 1.9);
-  const double bay = Uniform(rng, 2.4, 3.4);
-  const int bays = std::max(1, static_cast<int>((w / tpm - 0.8) / bay));
-  const double margin = (w / tpm - bays * bay) / 2.0;
+  *base_out = base;
+  return img;
+}
+
+// Where a facade's floors and window bays are, metres.
+struct FacadeLayout {
+  double floor_m = 0.0;   // Floor height.
+  double ground_m = 0.0;  // Ground floor height.
+  double win_w = 0.0, win_h = 0.0;
+  double bay = 0.0;  // Window bay width.
+  int bays = 1;
+  double margin = 0.0;  // Either side of the bays.
+};
+
+FacadeLayout RandomFacadeLayout(int w, double tpm, Rng& rng) {
+  FacadeLayout l;
+  l.floor_m = Uniform(rng, 3.0, 3.6);
+  l.ground_m = Uniform(rng, 3.8, 4.5);
+  l.win_w = Uniform(rng, 1.0, 1.6);
+  l.win_h = Uniform(rng, 1.4, 1.9);
+  l.bay = Uniform(rng, 2.4, 3.4);
+  l.bays = std::max(1, static_cast<int>((w / tpm - 0.8) / l.bay));
+  l.margin = (w / tpm - l.bays * l.bay) / 2.0;
+  return l;
+}
+
+// Cornices between floors and at the top, and the upper-floor windows.
+void DrawUpperFloors(cv::Mat& img, const FacadeLayout& l,
+                     const cv::Scalar& base, double tpm, bool brick, Rng& rng) {
+  const int w = img.cols, h = img.rows;
+  const double floor_m = l.floor_m, ground_m = l.ground_m, win_w = l.win_w,
+               win_h = l.win_h, bay = l.bay, margin = l.margin;
+  const int bays = l.bays;
   // Cornices between floors and at the top.
   const cv::Scalar trim = brick ? cv::Scalar(190, 195, 200) : base * 1.15;
   for (double z = ground_m; z < h / tpm - 1.0; z += floor_m) {
@@ -710,41 +739,58 @@ cv::Mat Facade(int w, int h, double tpm, bool brick, const cv::Rect& door_rect,
       }
     }
   }
-  // Ground floor: door, display windows, a sign with text.
-  if (!brick) {
-    const cv::Rect sign(Px(0.3, tpm), h - Px(ground_m - 0.2, tpm),
-                        w - Px(0.6, tpm), Px(Uniform(rng, 0.6, 0.9), tpm));
-    cv::rectangle(img, sign, RandomColor(rng), cv::FILLED);
-    cv::rectangle(img, sign, RandomColor(rng), std::max(2, Px(0.04, tpm)));
-    const std::string name = RandomText(rng, UniformInt(rng, 5, 12));
-    DrawText(img, name,
-             {sign.x + Px(Uniform(rng, 0.3, 2.0), tpm),
-              sign.y + sign.height * 3 / 4},
-             sign.height * 0.55, RandomColor(rng, 0, 255), rng);
-    DrawShapes(img,
-               cv::Rect(sign.x + sign.width - sign.height * 2, sign.y,
-                        sign.height * 2, sign.height),
-               4, rng);
-    for (double x = 0.4; x + 1.2 < w / tpm - 0.4; x += Uniform(rng, 2.0, 3.5)) {
-      const cv::Rect r(Px(x, tpm), h - Px(2.9, tpm),
-                       Px(Uniform(rng, 1.2, 2.2), tpm), Px(2.2, tpm));
-      if ((r & *door).area() > 0) continue;
-      DrawWindow(img, r, tpm, rng);
-      DrawShapes(img, cv::Rect(r.x, r.y + r.height / 2, r.width, r.height / 2),
-                 6, rng);
-      DrawText(img, RandomText(rng, 6), {r.x + r.width / 8, r.y + r.height / 3},
-               Px(0.08, tpm), cv::Scalar(240, 240, 240), rng);
-    }
-  } else {
-    for (int b = 0; b < bays; ++b) {  // Small barred ground-floor windows.
-      const double x = margin + b * bay + (bay - win_w) / 2;
-      const cv::Rect r(Px(x, tpm), h - Px(2.6, tpm), Px(win_w, tpm),
-                       Px(1.2, tpm));
-      if ((r & *door).area() > 0) continue;
-      DrawWindow(img, r, tpm, rng);
-    }
+}
+
+// A shop's ground floor: a sign with text and display windows beside the
+// door.
+void DrawShopfront(cv::Mat& img, const FacadeLayout& l, const cv::Rect* door,
+                   double tpm, Rng& rng) {
+  const int w = img.cols, h = img.rows;
+  const double ground_m = l.ground_m;
+  const cv::Rect sign(Px(0.3, tpm), h - Px(ground_m - 0.2, tpm),
+                      w - Px(0.6, tpm), Px(Uniform(rng, 0.6, 0.9), tpm));
+  cv::rectangle(img, sign, RandomColor(rng), cv::FILLED);
+  cv::rectangle(img, sign, RandomColor(rng), std::max(2, Px(0.04, tpm)));
+  const std::string name = RandomText(rng, UniformInt(rng, 5, 12));
+  DrawText(
+      img, name,
+      {sign.x + Px(Uniform(rng, 0.3, 2.0), tpm), sign.y + sign.height * 3 / 4},
+      sign.height * 0.55, RandomColor(rng, 0, 255), rng);
+  DrawShapes(img,
+             cv::Rect(sign.x + sign.width - sign.height * 2, sign.y,
+                      sign.height * 2, sign.height),
+             4, rng);
+  for (double x = 0.4; x + 1.2 < w / tpm - 0.4; x += Uniform(rng, 2.0, 3.5)) {
+    const cv::Rect r(Px(x, tpm), h - Px(2.9, tpm),
+                     Px(Uniform(rng, 1.2, 2.2), tpm), Px(2.2, tpm));
+    if ((r & *door).area() > 0) continue;
+    DrawWindow(img, r, tpm, rng);
+    DrawShapes(img, cv::Rect(r.x, r.y + r.height / 2, r.width, r.height / 2), 6,
+               rng);
+    DrawText(img, RandomText(rng, 6), {r.x + r.width / 8, r.y + r.height / 3},
+             Px(0.08, tpm), cv::Scalar(240, 240, 240), rng);
   }
-  DrawDoor(img, *door, tpm, rng);
+}
+
+// Small barred ground-floor windows of the brick block.
+void DrawBarredWindows(cv::Mat& img, const FacadeLayout& l,
+                       const cv::Rect* door, double tpm, Rng& rng) {
+  const int h = img.rows;
+  const double win_w = l.win_w, bay = l.bay, margin = l.margin;
+  const int bays = l.bays;
+  for (int b = 0; b < bays; ++b) {  // Small barred ground-floor windows.
+    const double x = margin + b * bay + (bay - win_w) / 2;
+    const cv::Rect r(Px(x, tpm), h - Px(2.6, tpm), Px(win_w, tpm),
+                     Px(1.2, tpm));
+    if ((r & *door).area() > 0) continue;
+    DrawWindow(img, r, tpm, rng);
+  }
+}
+
+// Near the ground: a darker plinth with graffiti tags, clutter and a drain
+// pipe.
+void DrawStreetLevel(cv::Mat& img, double tpm, bool brick, Rng& rng) {
+  const int w = img.cols, h = img.rows;
   // A darker plinth with dirt and graffiti tags near the ground.
   cv::Mat plinth = img(cv::Rect(0, h - Px(0.5, tpm), w, Px(0.5, tpm)));
   plinth *= 0.75;
@@ -767,6 +813,24 @@ cv::Mat Facade(int w, int h, double tpm, bool brick, const cv::Rect& door_rect,
           cv::Scalar::all(40), cv::FILLED);
     }
   }
+}
+
+}  // namespace
+
+cv::Mat Facade(int w, int h, double tpm, bool brick, const cv::Rect& door_rect,
+               Rng& rng) {
+  const cv::Rect* door = &door_rect;
+  cv::Scalar base;
+  cv::Mat img = FacadeWall(w, h, tpm, brick, rng, &base);
+  const FacadeLayout layout = RandomFacadeLayout(w, tpm, rng);
+  DrawUpperFloors(img, layout, base, tpm, brick, rng);
+  if (!brick) {
+    DrawShopfront(img, layout, door, tpm, rng);
+  } else {
+    DrawBarredWindows(img, layout, door, tpm, rng);
+  }
+  DrawDoor(img, *door, tpm, rng);
+  DrawStreetLevel(img, tpm, brick, rng);
   Weather(img, tpm, brick ? 0.6 : 1.3, rng);
   return img;
 }

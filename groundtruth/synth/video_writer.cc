@@ -108,6 +108,77 @@ struct VideoWriter::Impl {
       Encode(audio, audio_stream, audio_frame);
     }
   }
+
+  // The H.264 stream, its encoder, the YUV frame and the colour conversion.
+  void OpenVideo() {
+    const AVCodec* h264 = avcodec_find_encoder_by_name("libx264");
+    if (!h264) throw FileError(path.string(), "FFmpeg has no libx264 encoder");
+    video_stream = avformat_new_stream(format, nullptr);
+    video = avcodec_alloc_context3(h264);
+    const AVRational rate = av_d2q(options.fps, 100000);
+    video->width = options.width;
+    video->height = options.height;
+    video->pix_fmt = AV_PIX_FMT_YUV420P;
+    video->framerate = rate;
+    video->time_base = av_inv_q(rate);
+    video->gop_size = options.gop_frames;
+    video->max_b_frames = 0;  // Phones stream without B-frames.
+    video->thread_count = 1;  // Deterministic output.
+    video->rc_max_rate = static_cast<int64_t>(options.max_bitrate_kbps) * 1000;
+    video->rc_buffer_size = static_cast<int>(video->rc_max_rate * 2);
+    video->flags |= AV_CODEC_FLAG_BITEXACT;
+    if (format->oformat->flags & AVFMT_GLOBALHEADER) {
+      video->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+    }
+    av_opt_set(video->priv_data, "preset", options.preset.c_str(), 0);
+    av_opt_set(video->priv_data, "crf", std::to_string(options.crf).c_str(), 0);
+    int rc = avcodec_open2(video, h264, nullptr);
+    if (rc < 0) Fail("opening libx264", rc);
+    avcodec_parameters_from_context(video_stream->codecpar, video);
+    video_stream->time_base = video->time_base;
+    video_stream->avg_frame_rate = rate;
+
+    yuv = av_frame_alloc();
+    yuv->format = AV_PIX_FMT_YUV420P;
+    yuv->width = options.width;
+    yuv->height = options.height;
+    rc = av_frame_get_buffer(yuv, 0);
+    if (rc < 0) Fail("frame buffer", rc);
+    sws = sws_getContext(options.width, options.height, AV_PIX_FMT_BGR24,
+                         options.width, options.height, AV_PIX_FMT_YUV420P,
+                         SWS_BICUBIC | SWS_ACCURATE_RND | SWS_BITEXACT, nullptr,
+                         nullptr, nullptr);
+    if (!sws) throw FileError(path.string(), "cannot set up colour conversion");
+  }
+
+  // The AAC mono stream, its encoder and frame.
+  void OpenAudio() {
+    const AVCodec* aac = avcodec_find_encoder(AV_CODEC_ID_AAC);
+    if (!aac) throw FileError(path.string(), "FFmpeg has no AAC encoder");
+    audio_stream = avformat_new_stream(format, nullptr);
+    audio = avcodec_alloc_context3(aac);
+    audio->sample_fmt = AV_SAMPLE_FMT_FLTP;
+    audio->sample_rate = options.audio_sample_rate;
+    av_channel_layout_default(&audio->ch_layout, 1);
+    audio->bit_rate = static_cast<int64_t>(options.audio_bitrate_kbps) * 1000;
+    audio->time_base = AVRational{1, options.audio_sample_rate};
+    audio->thread_count = 1;
+    audio->flags |= AV_CODEC_FLAG_BITEXACT;
+    if (format->oformat->flags & AVFMT_GLOBALHEADER) {
+      audio->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+    }
+    int rc = avcodec_open2(audio, aac, nullptr);
+    if (rc < 0) Fail("opening the AAC encoder", rc);
+    avcodec_parameters_from_context(audio_stream->codecpar, audio);
+    audio_stream->time_base = audio->time_base;
+    audio_frame = av_frame_alloc();
+    audio_frame->format = audio->sample_fmt;
+    audio_frame->sample_rate = audio->sample_rate;
+    audio_frame->nb_samples = audio->frame_size;
+    av_channel_layout_copy(&audio_frame->ch_layout, &audio->ch_layout);
+    rc = av_frame_get_buffer(audio_frame, 0);
+    if (rc < 0) Fail("audio buffer", rc);
+  }
 };
 
 VideoWriter::VideoWriter(const std::filesystem::path& path,
@@ -129,72 +200,8 @@ VideoWriter::VideoWriter(const std::filesystem::path& path,
   m.format->flags |= AVFMT_FLAG_BITEXACT;
   m.packet = av_packet_alloc();
 
-  const AVCodec* h264 = avcodec_find_encoder_by_name("libx264");
-  if (!h264) throw FileError(path.string(), "FFmpeg has no libx264 encoder");
-  m.video_stream = avformat_new_stream(m.format, nullptr);
-  m.video = avcodec_alloc_context3(h264);
-  const AVRational rate = av_d2q(options.fps, 100000);
-  m.video->width = options.width;
-  m.video->height = options.height;
-  m.video->pix_fmt = AV_PIX_FMT_YUV420P;
-  m.video->framerate = rate;
-  m.video->time_base = av_inv_q(rate);
-  m.video->gop_size = options.gop_frames;
-  m.video->max_b_frames = 0;  // Phones stream without B-frames.
-  m.video->thread_count = 1;  // Deterministic output.
-  m.video->rc_max_rate = static_cast<int64_t>(options.max_bitrate_kbps) * 1000;
-  m.video->rc_buffer_size = static_cast<int>(m.video->rc_max_rate * 2);
-  m.video->flags |= AV_CODEC_FLAG_BITEXACT;
-  if (m.format->oformat->flags & AVFMT_GLOBALHEADER) {
-    m.video->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
-  }
-  av_opt_set(m.video->priv_data, "preset", options.preset.c_str(), 0);
-  av_opt_set(m.video->priv_data, "crf", std::to_string(options.crf).c_str(), 0);
-  rc = avcodec_open2(m.video, h264, nullptr);
-  if (rc < 0) m.Fail("opening libx264", rc);
-  avcodec_parameters_from_context(m.video_stream->codecpar, m.video);
-  m.video_stream->time_base = m.video->time_base;
-  m.video_stream->avg_frame_rate = rate;
-
-  m.yuv = av_frame_alloc();
-  m.yuv->format = AV_PIX_FMT_YUV420P;
-  m.yuv->width = options.width;
-  m.yuv->height = options.height;
-  rc = av_frame_get_buffer(m.yuv, 0);
-  if (rc < 0) m.Fail("frame buffer", rc);
-  m.sws = sws_getContext(options.width, options.height, AV_PIX_FMT_BGR24,
-                         options.width, options.height, AV_PIX_FMT_YUV420P,
-                         SWS_BICUBIC | SWS_ACCURATE_RND | SWS_BITEXACT, nullptr,
-                         nullptr, nullptr);
-  if (!m.sws) throw FileError(path.string(), "cannot set up colour conversion");
-
-  if (options.audio_sample_rate > 0) {
-    const AVCodec* aac = avcodec_find_encoder(AV_CODEC_ID_AAC);
-    if (!aac) throw FileError(path.string(), "FFmpeg has no AAC encoder");
-    m.audio_stream = avformat_new_stream(m.format, nullptr);
-    m.audio = avcodec_alloc_context3(aac);
-    m.audio->sample_fmt = AV_SAMPLE_FMT_FLTP;
-    m.audio->sample_rate = options.audio_sample_rate;
-    av_channel_layout_default(&m.audio->ch_layout, 1);
-    m.audio->bit_rate = static_cast<int64_t>(options.audio_bitrate_kbps) * 1000;
-    m.audio->time_base = AVRational{1, options.audio_sample_rate};
-    m.audio->thread_count = 1;
-    m.audio->flags |= AV_CODEC_FLAG_BITEXACT;
-    if (m.format->oformat->flags & AVFMT_GLOBALHEADER) {
-      m.audio->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
-    }
-    rc = avcodec_open2(m.audio, aac, nullptr);
-    if (rc < 0) m.Fail("opening the AAC encoder", rc);
-    avcodec_parameters_from_context(m.audio_stream->codecpar, m.audio);
-    m.audio_stream->time_base = m.audio->time_base;
-    m.audio_frame = av_frame_alloc();
-    m.audio_frame->format = m.audio->sample_fmt;
-    m.audio_frame->sample_rate = m.audio->sample_rate;
-    m.audio_frame->nb_samples = m.audio->frame_size;
-    av_channel_layout_copy(&m.audio_frame->ch_layout, &m.audio->ch_layout);
-    rc = av_frame_get_buffer(m.audio_frame, 0);
-    if (rc < 0) m.Fail("audio buffer", rc);
-  }
+  m.OpenVideo();
+  if (options.audio_sample_rate > 0) m.OpenAudio();
 
   rc = avio_open(&m.format->pb, temp.c_str(), AVIO_FLAG_WRITE);
   if (rc < 0) m.Fail("opening " + temp, rc);

@@ -148,103 +148,116 @@ constexpr double kBlockDepth = 12;  // Depth of the building blocks, metres.
 constexpr double kRouteY = -5.0;    // The route on the south sidewalk.
 constexpr double kPoleY = -3.85;    // Light poles at the south curb.
 
-void BuildStreet(const WorldOptions& options, World* world, Builder* b) {
-  Rng rng(Mix(options.seed, 1));
-  const double length = options.length_m;
-  const double x_begin = -8.0, x_end = length + 8.0;
+void AddStreetGround(double x_begin, double x_end, Builder* b) {
   const double tpm = b->tpm();
-  Scene& scene = b->scene();
-  scene.outdoor = true;
-  scene.ambient = 0.45;
-  scene.sun = 1.0;
-
-  // Ground: road and two sidewalks.
-  {
-    const int w = b->Texels(x_end - x_begin);
-    const int road =
-        b->AddTexture([w, h = b->Texels(2 * kRoadHalf), tpm](Rng& r) {
-          return tex::Asphalt(w, h, tpm, r);
-        });
-    b->AddQuad({x_begin, kRoadHalf, 0}, kX, -kY, x_end - x_begin, 2 * kRoadHalf,
-               road);
-    const double walk = kFacadeY - kRoadHalf;
-    for (int side : {1, -1}) {
-      const int t = b->AddTexture([w, h = b->Texels(walk), tpm, side](Rng& r) {
-        return tex::Sidewalk(w, h, tpm, side < 0, r);
+  const int w = b->Texels(x_end - x_begin);
+  const int road =
+      b->AddTexture([w, h = b->Texels(2 * kRoadHalf), tpm](Rng& r) {
+        return tex::Asphalt(w, h, tpm, r);
       });
-      b->AddQuad({x_begin, side > 0 ? kFacadeY : -kRoadHalf, 0}, kX, -kY,
-                 x_end - x_begin, walk, t);
-    }
+  b->AddQuad({x_begin, kRoadHalf, 0}, kX, -kY, x_end - x_begin, 2 * kRoadHalf,
+             road);
+  const double walk = kFacadeY - kRoadHalf;
+  for (int side : {1, -1}) {
+    const int t = b->AddTexture([w, h = b->Texels(walk), tpm, side](Rng& r) {
+      return tex::Sidewalk(w, h, tpm, side < 0, r);
+    });
+    b->AddQuad({x_begin, side > 0 ? kFacadeY : -kRoadHalf, 0}, kX, -kY,
+               x_end - x_begin, walk, t);
   }
+}
 
-  // Building fronts on both sides; one repetitive brick block on the north
-  // side mid-street.
+// One building front of a street side: its facade, the four corners of its
+// door as control points (the first twelve along the route), posters beside
+// the door and the exposed side wall where the roof height steps.
+struct StreetBuilding {
+  int side = 1;  // +1 north, -1 south.
+  double x = 0.0, w = 0.0, h = 0.0, previous_h = 0.0;
+  bool brick = false;
+  bool first = false;  // The first building of its side.
+};
+
+void AddStreetBuilding(const StreetBuilding& bldg, double length, Rng& rng,
+                       int* door_count, World* world, Builder* b) {
+  const double tpm = b->tpm();
+  const int side = bldg.side;
+  const double x = bldg.x, w = bldg.w, h = bldg.h;
+  const double door_w = Uniform(rng, 1.0, 1.4), door_h = Uniform(rng, 2.2, 2.6);
+  const double door_a = Uniform(rng, 0.6, std::max(0.7, w - door_w - 0.6));
+  const int tw = b->Texels(w), th = b->Texels(h);
+  const cv::Rect door(b->Texels(door_a), th - b->Texels(door_h),
+                      b->Texels(door_w), b->Texels(door_h));
+  const int t = b->AddTexture([tw, th, tpm, brick = bldg.brick, door](Rng& r) {
+    return tex::Facade(tw, th, tpm, brick, door, r);
+  });
+  const Vector3d u = side > 0 ? kX : -kX;
+  const Vector3d origin(side > 0 ? x : x + w, side * kFacadeY, h);
+  b->AddQuad(origin, u, -kZ, w, h, t);
+  if (x + w > 0 && x < length && *door_count < 12) {
+    const std::string id = "door" + std::to_string(*door_count / 4 + 1);
+    auto at = [&](double a, double z) {
+      return Vector3d(origin + a * u + Vector3d(0, 0, z - h));
+    };
+    world->control_points.push_back({id + "_bl", at(door_a, 0.0)});
+    world->control_points.push_back({id + "_br", at(door_a + door_w, 0.0)});
+    world->control_points.push_back({id + "_tl", at(door_a, door_h)});
+    world->control_points.push_back({id + "_tr", at(door_a + door_w, door_h)});
+    *door_count += 4;
+  }
+  // Posters beside the door on the ground floor.
+  const Vector3d toward_street(0, -side * 0.015, 0);
+  for (double a = 0.4; a + 1.0 < w - 0.3; a += Uniform(rng, 2.5, 5.0)) {
+    if (a + 1.0 > door_a - 0.2 && a < door_a + door_w + 0.2) continue;
+    if (bldg.brick && UniformInt(rng, 0, 2) != 0) continue;
+    const double pw = Uniform(rng, 0.5, 0.9), ph = pw * Uniform(rng, 1.3, 1.5);
+    const double z_top = Uniform(rng, 1.9, 2.5);
+    b->AddPoster(origin + a * u + Vector3d(0, 0, z_top - h) + toward_street, u,
+                 -kZ, pw, ph, UniformInt(rng, 0, 1) == 0);
+  }
+  // The exposed side of the taller neighbour where heights step.
+  if (!bldg.first && std::abs(h - bldg.previous_h) > 0.05) {
+    const double top = std::max(h, bldg.previous_h),
+                 bottom = std::min(h, bldg.previous_h);
+    const int st = b->AddTexture([tw = b->Texels(kBlockDepth),
+                                  th = b->Texels(top - bottom), tpm](Rng& r) {
+      return tex::Plaster(tw, th, tpm, tex::RandomColor(r, 120, 200), r);
+    });
+    b->AddQuad({x, side * kFacadeY, top}, side * kY, -kZ, kBlockDepth,
+               top - bottom, st);
+  }
+}
+
+// Building fronts on both sides; one repetitive brick block on the north
+// side mid-street.
+void AddStreetFacades(double x_begin, double x_end, double length, Rng& rng,
+                      World* world, Builder* b) {
   int door_count = 0;
   for (int side : {1, -1}) {
     CanyonSide canyon;
     canyon.y = side * kFacadeY;
     canyon.outward = side;
-    double x = x_begin, previous_h = 0.0;
-    while (x < x_end - 1e-6) {
-      double w = std::min(Uniform(rng, 8.0, 15.0), x_end - x);
-      if (x_end - x - w < 5.0) w = x_end - x;
-      const double h = Uniform(rng, 8.0, 15.0);
-      const bool brick = side > 0 && x <= 0.5 * length && x + w > 0.5 * length;
-      const double door_w = Uniform(rng, 1.0, 1.4),
-                   door_h = Uniform(rng, 2.2, 2.6);
-      const double door_a = Uniform(rng, 0.6, std::max(0.7, w - door_w - 0.6));
-      const int tw = b->Texels(w), th = b->Texels(h);
-      const cv::Rect door(b->Texels(door_a), th - b->Texels(door_h),
-                          b->Texels(door_w), b->Texels(door_h));
-      const int t = b->AddTexture([tw, th, tpm, brick, door](Rng& r) {
-        return tex::Facade(tw, th, tpm, brick, door, r);
-      });
-      const Vector3d u = side > 0 ? kX : -kX;
-      const Vector3d origin(side > 0 ? x : x + w, side * kFacadeY, h);
-      b->AddQuad(origin, u, -kZ, w, h, t);
-      if (x + w > 0 && x < length && door_count < 12) {
-        const int k = door_count / 4 + 1;
-        const std::string id = "door" + std::to_string(k);
-        auto at = [&](double a, double z) {
-          return Vector3d(origin + a * u + Vector3d(0, 0, z - h));
-        };
-        world->control_points.push_back({id + "_bl", at(door_a, 0.0)});
-        world->control_points.push_back({id + "_br", at(door_a + door_w, 0.0)});
-        world->control_points.push_back({id + "_tl", at(door_a, door_h)});
-        world->control_points.push_back(
-            {id + "_tr", at(door_a + door_w, door_h)});
-        door_count += 4;
-      }
-      // Posters beside the door on the ground floor.
-      const Vector3d toward_street(0, -side * 0.015, 0);
-      for (double a = 0.4; a + 1.0 < w - 0.3; a += Uniform(rng, 2.5, 5.0)) {
-        if (a + 1.0 > door_a - 0.2 && a < door_a + door_w + 0.2) continue;
-        if (brick && UniformInt(rng, 0, 2) != 0) continue;
-        const double pw = Uniform(rng, 0.5, 0.9),
-                     ph = pw * Uniform(rng, 1.3, 1.5);
-        const double z_top = Uniform(rng, 1.9, 2.5);
-        b->AddPoster(origin + a * u + Vector3d(0, 0, z_top - h) + toward_street,
-                     u, -kZ, pw, ph, UniformInt(rng, 0, 1) == 0);
-      }
-      // The exposed side of the taller neighbour where heights step.
-      if (x > x_begin && std::abs(h - previous_h) > 0.05) {
-        const double top = std::max(h, previous_h),
-                     bottom = std::min(h, previous_h);
-        const int st = b->AddTexture([tw = b->Texels(kBlockDepth),
-                                      th = b->Texels(top - bottom),
-                                      tpm](Rng& r) {
-          return tex::Plaster(tw, th, tpm, tex::RandomColor(r, 120, 200), r);
-        });
-        b->AddQuad({x, side * kFacadeY, top}, side * kY, -kZ, kBlockDepth,
-                   top - bottom, st);
-      }
-      canyon.spans.emplace_back(x, x + w, h);
-      previous_h = h;
-      x += w;
+    StreetBuilding bldg;
+    bldg.side = side;
+    bldg.x = x_begin;
+    while (bldg.x < x_end - 1e-6) {
+      const double x = bldg.x;
+      bldg.w = std::min(Uniform(rng, 8.0, 15.0), x_end - x);
+      if (x_end - x - bldg.w < 5.0) bldg.w = x_end - x;
+      bldg.h = Uniform(rng, 8.0, 15.0);
+      bldg.brick = side > 0 && x <= 0.5 * length && x + bldg.w > 0.5 * length;
+      bldg.first = !(x > x_begin);
+      AddStreetBuilding(bldg, length, rng, &door_count, world, b);
+      canyon.spans.emplace_back(x, x + bldg.w, bldg.h);
+      bldg.previous_h = bldg.h;
+      bldg.x = x + bldg.w;
     }
-    scene.canyon.push_back(canyon);
+    b->scene().canyon.push_back(canyon);
   }
-  // End walls closing the canyon.
+}
+
+// End walls closing the canyon.
+void AddStreetEndWalls(double x_begin, double x_end, Builder* b) {
+  const double tpm = b->tpm();
   for (int end : {0, 1}) {
     const double h = 13.0, w = 2 * kFacadeY;
     const int tw = b->Texels(w), th = b->Texels(h);
@@ -259,8 +272,12 @@ void BuildStreet(const WorldOptions& options, World* world, Builder* b) {
       b->AddQuad({x_end, kFacadeY, h}, -kY, -kZ, w, h, t);
     }
   }
+}
 
-  // Light poles every 20 m at the south curb, with an arm over the road.
+// Light poles every 20 m at the south curb, with an arm over the road; they
+// are the street's landmarks.
+void AddLightPoles(double length, World* world, Builder* b) {
+  const double tpm = b->tpm();
   int pole = 0;
   for (double px = 10.0; px < length; px += 20.0) {
     const int metal =
@@ -280,27 +297,44 @@ void BuildStreet(const WorldOptions& options, World* world, Builder* b) {
     world->landmarks.push_back(
         {"pole" + std::to_string(++pole), {px, kPoleY, 0.0}});
   }
+}
 
-  // Alternate content: a parked van and a sandwich board.
-  {
-    const double vx = 0.45 * length;
-    const int side_t =
-        b->AddTexture([tw = b->Texels(5.0), th = b->Texels(2.15), tpm](Rng& r) {
-          return tex::VanSide(tw, th, tpm, r);
-        });
-    const int body =
-        b->AddTexture([tw = b->Texels(2.0), th = b->Texels(2.0), tpm](Rng& r) {
-          return tex::Plaster(tw, th, tpm, cv::Scalar(225, 225, 225), r);
-        });
-    b->AddBox({vx, -3.2, 0.35}, {vx + 5.0, -1.2, 2.5}, body,
-              Content::kAlternateOnly, side_t, true);
-    const int board =
-        b->AddTexture([tw = b->Texels(0.6), th = b->Texels(1.0)](Rng& r) {
-          return tex::Poster(tw, th, r);
-        });
-    b->AddQuad({0.3 * length, -5.7, 1.05}, -kY, -kZ, 0.6, 1.0, board,
-               Content::kAlternateOnly);
-  }
+// Alternate content: a parked van and a sandwich board.
+void AddStreetAlternates(double length, Builder* b) {
+  const double tpm = b->tpm();
+  const double vx = 0.45 * length;
+  const int side_t =
+      b->AddTexture([tw = b->Texels(5.0), th = b->Texels(2.15), tpm](Rng& r) {
+        return tex::VanSide(tw, th, tpm, r);
+      });
+  const int body =
+      b->AddTexture([tw = b->Texels(2.0), th = b->Texels(2.0), tpm](Rng& r) {
+        return tex::Plaster(tw, th, tpm, cv::Scalar(225, 225, 225), r);
+      });
+  b->AddBox({vx, -3.2, 0.35}, {vx + 5.0, -1.2, 2.5}, body,
+            Content::kAlternateOnly, side_t, true);
+  const int board =
+      b->AddTexture([tw = b->Texels(0.6), th = b->Texels(1.0)](Rng& r) {
+        return tex::Poster(tw, th, r);
+      });
+  b->AddQuad({0.3 * length, -5.7, 1.05}, -kY, -kZ, 0.6, 1.0, board,
+             Content::kAlternateOnly);
+}
+
+void BuildStreet(const WorldOptions& options, World* world, Builder* b) {
+  Rng rng(Mix(options.seed, 1));
+  const double length = options.length_m;
+  const double x_begin = -8.0, x_end = length + 8.0;
+  Scene& scene = b->scene();
+  scene.outdoor = true;
+  scene.ambient = 0.45;
+  scene.sun = 1.0;
+
+  AddStreetGround(x_begin, x_end, b);
+  AddStreetFacades(x_begin, x_end, length, rng, world, b);
+  AddStreetEndWalls(x_begin, x_end, b);
+  AddLightPoles(length, world, b);
+  AddStreetAlternates(length, b);
 
   for (double x = 1.0; x < length - 1.0 + 1e-9; x += 5.0) {
     world->route.emplace_back(std::min(x, length - 1.0), kRouteY, 0.0);
@@ -311,15 +345,20 @@ void BuildStreet(const WorldOptions& options, World* world, Builder* b) {
   world->geo_origin = {41.8708, -87.6505, 181.0};
 }
 
-void BuildCafe(const WorldOptions& options, World* world, Builder* b) {
-  Rng rng(Mix(options.seed, 2));
-  const double length = options.length_m, half_w = 4.0, height = 3.0;
-  const double tpm = b->tpm();
-  Scene& scene = b->scene();
-  scene.outdoor = false;
-  scene.ambient = 0.12;
-  scene.sun = 0.0;
+// The cafe's room: its size, and the counter along the north wall.
+struct CafeRoom {
+  double length = 0.0;          // Metres, along x.
+  double half_w = 4.0;          // Metres, half the width along y.
+  double height = 3.0;          // Metres.
+  double cx0 = 0.0, cx1 = 0.0;  // The counter's extent along x, metres.
+  int wood = -1;                // The furniture's wood texture.
+};
 
+// Floor, ceiling and walls; the entrance door in the west wall, its corners
+// control points.
+void AddCafeShell(const CafeRoom& room, World* world, Builder* b) {
+  const double length = room.length, half_w = room.half_w, height = room.height;
+  const double tpm = b->tpm();
   const int floor_t = b->AddTexture(
       [w = b->Texels(length), h = b->Texels(2 * half_w), tpm](Rng& r) {
         return tex::WoodPlanks(w, h, tpm, 0.14, true, r);
@@ -357,9 +396,14 @@ void BuildCafe(const WorldOptions& options, World* world, Builder* b) {
       {"door_tl", door_origin + Vector3d(0, 0, door_h)});
   world->control_points.push_back(
       {"door_tr", door_origin + Vector3d(0, door_w, door_h)});
+}
 
-  // Counter and the shelf of bottles and books behind it.
-  const double cx0 = std::max(1.0, length - 6.5), cx1 = length - 1.5;
+// Counter and the shelf of bottles and books behind it; the menu board's
+// corners are control points. Returns the furniture's wood texture.
+int AddCafeCounter(const CafeRoom& room, World* world, Builder* b) {
+  const double length = room.length, half_w = room.half_w;
+  const double cx0 = room.cx0, cx1 = room.cx1;
+  const double tpm = b->tpm();
   const int wood = b->AddTexture([w = b->Texels(1.0), tpm](Rng& r) {
     return tex::WoodPlanks(w, w, tpm, 0.1, true, r);
   });
@@ -387,7 +431,15 @@ void BuildCafe(const WorldOptions& options, World* world, Builder* b) {
   world->control_points.push_back(
       {"menu_br", menu_origin + Vector3d(0, -2.0, -1.1)});
 
-  // Bookshelves on the south wall; posters and frames on both long walls.
+  return wood;
+}
+
+// Bookshelves on the south wall; posters and frames on both long walls.
+void AddCafeShelvesAndPosters(const CafeRoom& room, Rng& rng, Builder* b) {
+  const double length = room.length, half_w = room.half_w;
+  const double cx0 = room.cx0, cx1 = room.cx1;
+  const int wood = room.wood;
+  const double tpm = b->tpm();
   for (double x = 1.0; x + 2.0 < length - 1.0; x += Uniform(rng, 5.0, 8.0)) {
     const int books =
         b->AddTexture([w = b->Texels(1.8), h = b->Texels(2.0), tpm](Rng& r) {
@@ -411,8 +463,14 @@ void BuildCafe(const WorldOptions& options, World* world, Builder* b) {
     b->AddPoster({length - x, -half_w + 0.01, top}, -kX, -kZ, pw, ph,
                  UniformInt(rng, 0, 2) == 0);
   }
+}
 
-  // Tables with chairs in two rows; the south row are the landmarks.
+// Tables with chairs in two rows; the south row are the landmarks.
+void AddCafeTables(const CafeRoom& room, World* world, Builder* b) {
+  const double length = room.length;
+  const double cx0 = room.cx0;
+  const int wood = room.wood;
+  const double tpm = b->tpm();
   int table = 0;
   for (int row : {-1, 1}) {
     const double ty = row < 0 ? -2.0 : 1.9;
@@ -444,8 +502,12 @@ void BuildCafe(const WorldOptions& options, World* world, Builder* b) {
             {"table" + std::to_string(++table), {tx, ty, 0.0}});
     }
   }
+}
 
-  // Ceiling lamps.
+// Ceiling lamps, each a bright quad with a point light below it.
+void AddCafeLamps(const CafeRoom& room, Builder* b) {
+  const double length = room.length, height = room.height;
+  Scene& scene = b->scene();
   const int lamp = b->AddTexture(
       [](Rng&) { return cv::Mat(8, 8, CV_8UC3, cv::Scalar(230, 245, 255)); });
   for (double lx = 1.5; lx < length; lx += 3.0) {
@@ -455,6 +517,25 @@ void BuildCafe(const WorldOptions& options, World* world, Builder* b) {
       scene.lights.push_back({{lx, ly, height - 0.05}, 1.6});
     }
   }
+}
+
+void BuildCafe(const WorldOptions& options, World* world, Builder* b) {
+  Rng rng(Mix(options.seed, 2));
+  CafeRoom room;
+  room.length = options.length_m;
+  room.cx0 = std::max(1.0, room.length - 6.5);
+  room.cx1 = room.length - 1.5;
+  const double length = room.length, tpm = b->tpm();
+  Scene& scene = b->scene();
+  scene.outdoor = false;
+  scene.ambient = 0.12;
+  scene.sun = 0.0;
+
+  AddCafeShell(room, world, b);
+  room.wood = AddCafeCounter(room, world, b);
+  AddCafeShelvesAndPosters(room, rng, b);
+  AddCafeTables(room, world, b);
+  AddCafeLamps(room, b);
 
   // Alternate content: a standing board in the aisle.
   const int board =

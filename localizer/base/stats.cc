@@ -20,6 +20,13 @@ double Percentile(std::vector<double> values, double q) {
   return SortedPercentile(values, q);
 }
 
+double MiddleValue(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  const auto mid = values.begin() + static_cast<long>(values.size() / 2);
+  std::nth_element(values.begin(), mid, values.end());
+  return *mid;
+}
+
 SummaryStats Summarize(const std::vector<double>& values) {
   SummaryStats s;
   if (values.empty()) return s;

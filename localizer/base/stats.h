@@ -22,4 +22,9 @@ double Percentile(std::vector<double> values, double q);
 
 SummaryStats Summarize(const std::vector<double>& values);
 
+// The middle order statistic, without interpolation (of an even count, the
+// upper of the two middle values): always one of the sample's own values,
+// which robust estimates such as a median spacing want. Empty input gives 0.
+double MiddleValue(std::vector<double> values);
+
 }  // namespace vl

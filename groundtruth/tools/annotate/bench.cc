@@ -76,6 +76,80 @@ void PrintPositionErrors(const char* what, const Trajectory& estimate,
       h.median, h.p90);
 }
 
+// Matches each landmark's first press to the nearest detected click and
+// prints the timing errors, misses and inventions.
+void PrintClickTiming(const std::map<int, double>& truth,
+                      const ClickDetection& detection) {
+  std::vector<double> errors_ms;
+  std::set<std::size_t> used;
+  int missed = 0;
+  for (const auto& [index, t] : truth) {
+    std::size_t best = 0;
+    double best_d = 1e9;
+    for (std::size_t i = 0; i < detection.clicks.size(); ++i) {
+      const double d = std::abs(detection.clicks[i].t - t);
+      if (d < best_d) {
+        best_d = d;
+        best = i;
+      }
+    }
+    if (best_d <= 0.15) {
+      errors_ms.push_back(best_d * 1e3);
+      used.insert(best);
+    } else {
+      ++missed;
+    }
+  }
+  const int invented = static_cast<int>(detection.clicks.size() - used.size());
+  const SummaryStats e = Summarize(errors_ms);
+  std::printf(
+      "  clicks: %zu landmarks passed, %zu detected (%d double presses "
+      "merged), "
+      "%d missed, %d invented; timing error median %.2f ms, max %.2f ms\n",
+      truth.size(), detection.clicks.size(), detection.merged_presses, missed,
+      invented, e.median, e.max);
+}
+
+// Ground truth interpolated at constant pace between the landmarks passed,
+// from the detected clicks and from the true click times, against the exact
+// trajectory.
+void PrintPaceGroundTruth(const DatasetManifest& manifest,
+                          const Sequence& query,
+                          const std::optional<Polyline>& path,
+                          const std::map<int, double>& truth,
+                          const ClickDetection& detection) {
+  // The walked stretch passes landmarks first..last of the file.
+  const Landmarks all = ReadLandmarks(manifest.landmarks, path);
+  const int first = truth.begin()->first, last = truth.rbegin()->first;
+  Landmarks passed;
+  passed.route = all.route;
+  for (int i = first; i <= last && i < static_cast<int>(all.ids.size()); ++i) {
+    passed.ids.push_back(all.ids[i]);
+    passed.distance_m.push_back(all.distance_m[i]);
+  }
+  const Trajectory exact = ReadTum(query.ground_truth);
+  std::vector<double> frame_times;
+  for (const auto& p : exact) frame_times.push_back(p.t);
+  std::vector<double> detected, oracle;
+  for (const Click& c : detection.clicks) detected.push_back(c.t);
+  for (const auto& [index, t] : truth) oracle.push_back(t);
+  const PaceGroundTruth gt =
+      InterpolateConstantPace(detected, passed, frame_times, {});
+  if (!gt.ok) {
+    std::printf("  ground truth from detected clicks: FAILED: %s\n",
+                gt.error.c_str());
+  } else {
+    PrintPositionErrors("ground truth from detected clicks", gt.positions,
+                        exact, passed.route);
+  }
+  const PaceGroundTruth ideal =
+      InterpolateConstantPace(oracle, passed, frame_times, {});
+  if (ideal.ok) {
+    PrintPositionErrors("ground truth from true click times", ideal.positions,
+                        exact, passed.route);
+  }
+}
+
 void BenchClicks(const DatasetManifest& manifest) {
   std::optional<Polyline> path;
   if (manifest.marks && !manifest.marks->path.empty())
@@ -94,77 +168,18 @@ void BenchClicks(const DatasetManifest& manifest) {
     const AudioTrack audio = DecodeAudio(query.video);
     const ClickDetection detection = DetectClicks(audio, {});
     const double elapsed = Seconds(start);
-    // Match each landmark's first press to the nearest detected click.
-    std::vector<double> errors_ms;
-    std::set<std::size_t> used;
-    int missed = 0;
-    for (const auto& [index, t] : truth) {
-      std::size_t best = 0;
-      double best_d = 1e9;
-      for (std::size_t i = 0; i < detection.clicks.size(); ++i) {
-        const double d = std::abs(detection.clicks[i].t - t);
-        if (d < best_d) {
-          best_d = d;
-          best = i;
-        }
-      }
-      if (best_d <= 0.15) {
-        errors_ms.push_back(best_d * 1e3);
-        used.insert(best);
-      } else {
-        ++missed;
-      }
-    }
-    const int invented =
-        static_cast<int>(detection.clicks.size() - used.size());
-    const SummaryStats e = Summarize(errors_ms);
     std::printf("query %s: %.1f s of audio decoded and searched in %.2f s\n",
                 query.name.c_str(),
                 audio.samples.size() / static_cast<double>(audio.sample_rate),
                 elapsed);
-    std::printf(
-        "  clicks: %zu landmarks passed, %zu detected (%d double presses "
-        "merged), "
-        "%d missed, %d invented; timing error median %.2f ms, max %.2f ms\n",
-        truth.size(), detection.clicks.size(), detection.merged_presses, missed,
-        invented, e.median, e.max);
+    PrintClickTiming(truth, detection);
     if (manifest.landmarks.empty() || query.ground_truth.empty() ||
         truth.size() < 2) {
       std::printf(
           "  ground truth: not enough landmarks passed to interpolate\n");
       continue;
     }
-    // The walked stretch passes landmarks first..last of the file.
-    const Landmarks all = ReadLandmarks(manifest.landmarks, path);
-    const int first = truth.begin()->first, last = truth.rbegin()->first;
-    Landmarks passed;
-    passed.route = all.route;
-    for (int i = first; i <= last && i < static_cast<int>(all.ids.size());
-         ++i) {
-      passed.ids.push_back(all.ids[i]);
-      passed.distance_m.push_back(all.distance_m[i]);
-    }
-    const Trajectory exact = ReadTum(query.ground_truth);
-    std::vector<double> frame_times;
-    for (const auto& p : exact) frame_times.push_back(p.t);
-    std::vector<double> detected, oracle;
-    for (const Click& c : detection.clicks) detected.push_back(c.t);
-    for (const auto& [index, t] : truth) oracle.push_back(t);
-    const PaceGroundTruth gt =
-        InterpolateConstantPace(detected, passed, frame_times, {});
-    if (!gt.ok) {
-      std::printf("  ground truth from detected clicks: FAILED: %s\n",
-                  gt.error.c_str());
-    } else {
-      PrintPositionErrors("ground truth from detected clicks", gt.positions,
-                          exact, passed.route);
-    }
-    const PaceGroundTruth ideal =
-        InterpolateConstantPace(oracle, passed, frame_times, {});
-    if (ideal.ok) {
-      PrintPositionErrors("ground truth from true click times", ideal.positions,
-                          exact, passed.route);
-    }
+    PrintPaceGroundTruth(manifest, query, path, truth, detection);
   }
 }
 

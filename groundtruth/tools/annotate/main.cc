@@ -37,7 +37,7 @@ struct ClicksArgs {
   bool interactive = false;
 };
 
-int RunClicks(const ClicksArgs& a) {
+void CheckClicksArgs(const ClicksArgs& a) {
   if (!a.landmarks.empty() && a.gt_out.empty()) {
     throw UsageError("--landmarks needs --gt-out GT.txt");
   }
@@ -47,17 +47,20 @@ int RunClicks(const ClicksArgs& a) {
   if (!a.times.empty() && a.interactive) {
     throw UsageError("--times and --interactive exclude each other");
   }
+}
+
+// The clicks from --times, the interactive player or the audio track, with
+// double presses merged (their count in `merged`).
+std::vector<Click> CollectClicks(const ClicksArgs& a, int* merged) {
   ClickDetectorOptions detector;
   detector.merge_s = a.merge_s;
   detector.Check();
-
   std::vector<Click> clicks;
-  int merged = 0;
   if (!a.times.empty()) {
-    clicks = MergeDoublePresses(ReadClickTimes(a.times), a.merge_s, &merged);
+    clicks = MergeDoublePresses(ReadClickTimes(a.times), a.merge_s, merged);
   } else if (a.interactive) {
     clicks = MergeDoublePresses(RecordClicksInteractively(a.video), a.merge_s,
-                                &merged);
+                                merged);
   } else {
     const AudioTrack audio = DecodeAudio(a.video);
     const ClickDetection detection = DetectClicks(audio, detector);
@@ -68,29 +71,59 @@ int RunClicks(const ClicksArgs& a) {
       throw FileError(a.video, "no clicks found in the audio track");
     }
     clicks = detection.clicks;
-    merged = detection.merged_presses;
+    *merged = detection.merged_presses;
   }
   if (clicks.empty()) throw Error("no clicks recorded");
+  return clicks;
+}
 
+// Constant-pace ground truth between the landmarks the clicks mark, raised
+// by --height-m.
+PaceGroundTruth PaceGroundTruthOf(const ClicksArgs& a,
+                                  const std::vector<Click>& clicks) {
+  std::optional<Polyline> path;
+  if (!a.path.empty()) path = ReadPathCsv(a.path);
+  const Landmarks landmarks = ReadLandmarks(a.landmarks, path);
+  std::vector<double> times;
+  for (const Click& c : clicks) times.push_back(c.t);
+  PaceOptions pace;
+  pace.first_landmark = a.first_landmark;
+  PaceGroundTruth gt = InterpolateConstantPace(
+      times, landmarks, vl::ProbeVideoFile(a.video).frame_times, pace);
+  if (!gt.ok) {
+    throw Error(a.landmarks +
+                ": clicks do not match the landmarks: " + gt.error);
+  }
+  for (auto& p : gt.positions) p.world_from_cam.translation.z() += a.height_m;
+  return gt;
+}
+
+// The ground-truth file's comment: what it is, and each missed click.
+std::string GroundTruthHeader(const std::string& video,
+                              const PaceGroundTruth& gt) {
+  std::string header =
+      "vl-annotate clicks: position-only ground truth at constant pace "
+      "between clicks (" +
+      video + ")";
+  for (const MissedClick& m : gt.missed) {
+    char note[160];
+    std::snprintf(
+        note, sizeof(note),
+        "\nmissed click: landmark %s (about t=%.2f s), interpolated across",
+        m.id.c_str(), m.t);
+    header += note;
+  }
+  return header;
+}
+
+int RunClicks(const ClicksArgs& a) {
+  CheckClicksArgs(a);
+  int merged = 0;
+  const std::vector<Click> clicks = CollectClicks(a, &merged);
   // Everything is computed before anything is written: a failure leaves no
   // partial outputs.
   std::optional<PaceGroundTruth> gt;
-  if (!a.landmarks.empty()) {
-    std::optional<Polyline> path;
-    if (!a.path.empty()) path = ReadPathCsv(a.path);
-    const Landmarks landmarks = ReadLandmarks(a.landmarks, path);
-    std::vector<double> times;
-    for (const Click& c : clicks) times.push_back(c.t);
-    PaceOptions pace;
-    pace.first_landmark = a.first_landmark;
-    gt = InterpolateConstantPace(times, landmarks,
-                                 vl::ProbeVideoFile(a.video).frame_times, pace);
-    if (!gt->ok)
-      throw Error(a.landmarks +
-                  ": clicks do not match the landmarks: " + gt->error);
-    for (auto& p : gt->positions)
-      p.world_from_cam.translation.z() += a.height_m;
-  }
+  if (!a.landmarks.empty()) gt = PaceGroundTruthOf(a, clicks);
 
   if (!a.out.empty()) {
     WriteClicksCsv(a.out, clicks);
@@ -100,21 +133,7 @@ int RunClicks(const ClicksArgs& a) {
       std::printf("%zu,%.6f,%.3f\n", i, clicks[i].t, clicks[i].confidence);
     }
   }
-  if (gt) {
-    std::string header =
-        "vl-annotate clicks: position-only ground truth at constant pace "
-        "between clicks (" +
-        a.video + ")";
-    for (const MissedClick& m : gt->missed) {
-      char note[160];
-      std::snprintf(
-          note, sizeof(note),
-          "\nmissed click: landmark %s (about t=%.2f s), interpolated across",
-          m.id.c_str(), m.t);
-      header += note;
-    }
-    WriteTum(a.gt_out, gt->positions, header);
-  }
+  if (gt) WriteTum(a.gt_out, gt->positions, GroundTruthHeader(a.video, *gt));
   std::fprintf(stderr, "%zu clicks (%d double presses merged)", clicks.size(),
                merged);
   if (gt) {
@@ -215,6 +234,98 @@ int RunExport(const ExportArgs& a) {
   return 0;
 }
 
+CLI::App* AddClicksCommand(CLI::App* app, ClicksArgs* clicks) {
+  CLI::App* cmd = app->add_subcommand(
+      "clicks", "Detect clicker presses in a video's audio track");
+  cmd->add_option("VIDEO", clicks->video, "Video with an audio track")
+      ->required();
+  cmd->add_option("--out", clicks->out, "CLICKS.csv to write (default: print)");
+  cmd->add_option("--landmarks", clicks->landmarks,
+                  "Landmarks passed, in order (id,x,y,z or id,distance_m)");
+  cmd->add_option("--gt-out", clicks->gt_out,
+                  "Position-only TUM ground truth to write");
+  cmd->add_option("--path", clicks->path,
+                  "Walked path (x,y,z CSV) the landmarks are along");
+  cmd->add_option("--times", clicks->times,
+                  "Hand-made click times instead of the audio");
+  cmd->add_option("--merge-s", clicks->merge_s,
+                  "Merge presses closer than this (s)");
+  cmd->add_option("--first-landmark", clicks->first_landmark,
+                  "Landmark index of the first click");
+  cmd->add_option("--height-m", clicks->height_m,
+                  "Camera height above the path (m)");
+  cmd->add_flag("--interactive", clicks->interactive,
+                "Play the video; a key press per landmark");
+  return cmd;
+}
+
+CLI::App* AddMarksCommand(CLI::App* app, MarksArgs* marks) {
+  CLI::App* cmd = app->add_subcommand(
+      "marks", "Assign chalk-mark photos to marks along a path");
+  cmd->add_option("PHOTO_DIR", marks->photos, "Folder of photos")->required();
+  cmd->add_option("--path", marks->path, "Path polyline CSV (x,y,z)")
+      ->required();
+  cmd->add_option("--spacing-m", marks->options.spacing_m, "Mark spacing (m)");
+  cmd->add_option("--start-mark", marks->options.start_mark,
+                  "Mark of the first photo");
+  cmd->add_option("--skip", marks->options.skip,
+                  "Marks without a photo, e.g. 3,7")
+      ->delimiter(',');
+  cmd->add_option("--out", marks->out, "MARKS.csv to write")->required();
+  cmd->add_option("--contact-sheet", marks->contact_sheet,
+                  "Labelled thumbnail sheet (PNG)");
+  cmd->add_option("--threads", marks->threads,
+                  "Worker threads (0 = all cores)");
+  return cmd;
+}
+
+CLI::App* AddAlignCommand(CLI::App* app, AlignArgs* align) {
+  CLI::App* cmd =
+      app->add_subcommand("align", "Fit model -> ENU from control points");
+  cmd->add_option("--points", align->points,
+                  "CONTROL.csv (id,x,y,z,lat,lon,alt)")
+      ->required();
+  cmd->add_option("--origin", align->origin,
+                  "ENU origin LAT,LON,ALT (default: points' mean)");
+  cmd->add_option("--json", align->json, "Alignment JSON to write");
+  cmd->add_option("--model", align->model, "Model to re-align (.vlm)");
+  cmd->add_option("--out", align->out, "Re-aligned model to write (.vlm)");
+  cmd->add_option(
+      "--points-frame", align->points_frame,
+      "x,y,z are in the model's own frame (model) or its current world frame");
+  cmd->add_option("--warn-residual-m", align->options.warn_residual_m,
+                  "Warn above this residual (m)");
+  cmd->add_option("--huber-m", align->options.sim3.huber_m,
+                  "Huber scale of the robust fit (m)");
+  return cmd;
+}
+
+CLI::App* AddExportCommand(CLI::App* app, ExportArgs* exp) {
+  CLI::App* cmd = app->add_subcommand(
+      "export", "Write a TUM trajectory as GPX, GeoJSON or KML");
+  cmd->add_option("TRAJ", exp->trajectory, "TUM trajectory (ENU metres)")
+      ->required();
+  cmd->add_option("--origin", exp->origin, "ENU origin LAT,LON,ALT")
+      ->required();
+  cmd->add_option("--gpx", exp->gpx, "GPX file to write");
+  cmd->add_option("--geojson", exp->geojson, "GeoJSON file to write");
+  cmd->add_option("--kml", exp->kml, "KML file to write");
+  cmd->add_option("--epoch", exp->options.epoch_s,
+                  "Unix time of t = 0 (GPX times)");
+  cmd->add_option("--name", exp->options.name, "Track name");
+  return cmd;
+}
+
+CLI::App* AddBenchCommand(CLI::App* app, BenchArgs* bench) {
+  CLI::App* cmd = app->add_subcommand(
+      "bench", "Score the annotation tools on a vl-synth dataset");
+  cmd->add_option("--dataset", bench->dataset, "DIR/dataset.yaml from vl-synth")
+      ->required();
+  cmd->add_option("--threads", bench->threads,
+                  "Worker threads (0 = all cores)");
+  return cmd;
+}
+
 int Main(int argc, char** argv) {
   CLI::App app{
       "Ground-truth annotation: clicks, chalk marks, control-point alignment, "
@@ -222,82 +333,16 @@ int Main(int argc, char** argv) {
   app.require_subcommand(1);
   std::string log_level = "info";
   app.add_option("--log-level", log_level, "info, warn or debug");
-
   ClicksArgs clicks;
-  auto* c = app.add_subcommand(
-      "clicks", "Detect clicker presses in a video's audio track");
-  c->add_option("VIDEO", clicks.video, "Video with an audio track")->required();
-  c->add_option("--out", clicks.out, "CLICKS.csv to write (default: print)");
-  c->add_option("--landmarks", clicks.landmarks,
-                "Landmarks passed, in order (id,x,y,z or id,distance_m)");
-  c->add_option("--gt-out", clicks.gt_out,
-                "Position-only TUM ground truth to write");
-  c->add_option("--path", clicks.path,
-                "Walked path (x,y,z CSV) the landmarks are along");
-  c->add_option("--times", clicks.times,
-                "Hand-made click times instead of the audio");
-  c->add_option("--merge-s", clicks.merge_s,
-                "Merge presses closer than this (s)");
-  c->add_option("--first-landmark", clicks.first_landmark,
-                "Landmark index of the first click");
-  c->add_option("--height-m", clicks.height_m,
-                "Camera height above the path (m)");
-  c->add_flag("--interactive", clicks.interactive,
-              "Play the video; a key press per landmark");
-
   MarksArgs marks;
-  auto* m = app.add_subcommand(
-      "marks", "Assign chalk-mark photos to marks along a path");
-  m->add_option("PHOTO_DIR", marks.photos, "Folder of photos")->required();
-  m->add_option("--path", marks.path, "Path polyline CSV (x,y,z)")->required();
-  m->add_option("--spacing-m", marks.options.spacing_m, "Mark spacing (m)");
-  m->add_option("--start-mark", marks.options.start_mark,
-                "Mark of the first photo");
-  m->add_option("--skip", marks.options.skip, "Marks without a photo, e.g. 3,7")
-      ->delimiter(',');
-  m->add_option("--out", marks.out, "MARKS.csv to write")->required();
-  m->add_option("--contact-sheet", marks.contact_sheet,
-                "Labelled thumbnail sheet (PNG)");
-  m->add_option("--threads", marks.threads, "Worker threads (0 = all cores)");
-
   AlignArgs align;
-  auto* al =
-      app.add_subcommand("align", "Fit model -> ENU from control points");
-  al->add_option("--points", align.points, "CONTROL.csv (id,x,y,z,lat,lon,alt)")
-      ->required();
-  al->add_option("--origin", align.origin,
-                 "ENU origin LAT,LON,ALT (default: points' mean)");
-  al->add_option("--json", align.json, "Alignment JSON to write");
-  al->add_option("--model", align.model, "Model to re-align (.vlm)");
-  al->add_option("--out", align.out, "Re-aligned model to write (.vlm)");
-  al->add_option(
-      "--points-frame", align.points_frame,
-      "x,y,z are in the model's own frame (model) or its current world frame");
-  al->add_option("--warn-residual-m", align.options.warn_residual_m,
-                 "Warn above this residual (m)");
-  al->add_option("--huber-m", align.options.sim3.huber_m,
-                 "Huber scale of the robust fit (m)");
-
   ExportArgs exp;
-  auto* e = app.add_subcommand("export",
-                               "Write a TUM trajectory as GPX, GeoJSON or KML");
-  e->add_option("TRAJ", exp.trajectory, "TUM trajectory (ENU metres)")
-      ->required();
-  e->add_option("--origin", exp.origin, "ENU origin LAT,LON,ALT")->required();
-  e->add_option("--gpx", exp.gpx, "GPX file to write");
-  e->add_option("--geojson", exp.geojson, "GeoJSON file to write");
-  e->add_option("--kml", exp.kml, "KML file to write");
-  e->add_option("--epoch", exp.options.epoch_s,
-                "Unix time of t = 0 (GPX times)");
-  e->add_option("--name", exp.options.name, "Track name");
-
   BenchArgs bench;
-  auto* b = app.add_subcommand(
-      "bench", "Score the annotation tools on a vl-synth dataset");
-  b->add_option("--dataset", bench.dataset, "DIR/dataset.yaml from vl-synth")
-      ->required();
-  b->add_option("--threads", bench.threads, "Worker threads (0 = all cores)");
-
+  const CLI::App* c = AddClicksCommand(&app, &clicks);
+  const CLI::App* m = AddMarksCommand(&app, &marks);
+  const CLI::App* al = AddAlignCommand(&app, &align);
+  const CLI::App* e = AddExportCommand(&app, &exp);
+  AddBenchCommand(&app, &bench);
   if (const auto exit_code = vl::ParseCommandLine(app, argc, argv)) {
     return *exit_code;
   }
