@@ -332,6 +332,55 @@ std::vector<std::string> ColmapMapperArguments(
   return args;
 }
 
+namespace {
+
+// The sub-models the mapper wrote under `sparse` into `result->models`,
+// largest first (most registered frames, then most points), and the largest
+// into `result->reconstruction`. False, with the failure reason, when one is
+// unreadable or there is none.
+bool ReadLargestSubModel(const std::filesystem::path& sparse,
+                         MapperResult* result) {
+  std::vector<Reconstruction> models;
+  for (const auto& entry : std::filesystem::directory_iterator(sparse)) {
+    if (!entry.is_directory() ||
+        !std::filesystem::exists(entry.path() / "images.bin")) {
+      continue;
+    }
+    try {
+      Reconstruction rec = ReadColmapBinaryModel(entry.path());
+      result->models.push_back({entry.path(),
+                                static_cast<int>(rec.images.size()),
+                                static_cast<int>(rec.points.size())});
+      models.push_back(std::move(rec));
+    } catch (const FileError& e) {
+      result->failure_reason = e.what();
+      return false;
+    }
+  }
+  if (models.empty()) {
+    result->failure_reason =
+        "colmap mapper produced no model; last log lines: " +
+        LastLines(result->log_path, 5);
+    return false;
+  }
+  std::vector<int> order(models.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return result->models[a].registered_frames >
+               result->models[b].registered_frames ||
+           (result->models[a].registered_frames ==
+                result->models[b].registered_frames &&
+            result->models[a].points > result->models[b].points);
+  });
+  std::vector<SubModelSummary> sorted;
+  for (int i : order) sorted.push_back(result->models[i]);
+  result->models = sorted;
+  result->reconstruction = std::move(models[order.front()]);
+  return true;
+}
+
+}  // namespace
+
 MapperResult RunColmapMapper(const std::filesystem::path& database,
                              const std::filesystem::path& work_dir,
                              const MapperOptions& options,
@@ -371,42 +420,7 @@ MapperResult RunColmapMapper(const std::filesystem::path& database,
     return result;
   }
 
-  std::vector<Reconstruction> models;
-  for (const auto& entry : std::filesystem::directory_iterator(sparse)) {
-    if (!entry.is_directory() ||
-        !std::filesystem::exists(entry.path() / "images.bin")) {
-      continue;
-    }
-    try {
-      Reconstruction rec = ReadColmapBinaryModel(entry.path());
-      result.models.push_back({entry.path(),
-                               static_cast<int>(rec.images.size()),
-                               static_cast<int>(rec.points.size())});
-      models.push_back(std::move(rec));
-    } catch (const FileError& e) {
-      result.failure_reason = e.what();
-      return result;
-    }
-  }
-  if (models.empty()) {
-    result.failure_reason =
-        "colmap mapper produced no model; last log lines: " +
-        LastLines(result.log_path, 5);
-    return result;
-  }
-  std::vector<int> order(models.size());
-  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return result.models[a].registered_frames >
-               result.models[b].registered_frames ||
-           (result.models[a].registered_frames ==
-                result.models[b].registered_frames &&
-            result.models[a].points > result.models[b].points);
-  });
-  std::vector<SubModelSummary> sorted;
-  for (int i : order) sorted.push_back(result.models[i]);
-  result.models = sorted;
-  result.reconstruction = std::move(models[order.front()]);
+  if (!ReadLargestSubModel(sparse, &result)) return result;
   result.stats = ComputeStats(result.reconstruction);
   result.success = true;
   for (size_t i = 1; i < result.models.size(); ++i) {
