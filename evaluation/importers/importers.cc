@@ -326,22 +326,31 @@ ImportResult ImportKitti(const fs::path& root, const std::string& sequence,
   return Finish(out, "kitti-" + sequence, *camera, s, {q}, std::move(result));
 }
 
-ImportResult ImportStrecha(const fs::path& root, const fs::path& out,
-                           const ImportOptions& options) {
-  options.Check();
-  const fs::path k_file = root / "images" / "K.txt";
-  const fs::path cameras = root / "gt_dense_cameras";
-  std::vector<double> k_values;
-  for (const auto& [number, line] : DataLines(ReadFile(k_file))) {
-    for (double v : Numbers(line, k_file, number)) k_values.push_back(v);
+namespace {
+
+// Every number of a whitespace-separated text file, comments skipped.
+std::vector<double> NumbersIn(const fs::path& file) {
+  std::vector<double> values;
+  for (const auto& [number, line] : DataLines(ReadFile(file))) {
+    for (double v : Numbers(line, file, number)) values.push_back(v);
   }
+  return values;
+}
+
+using RowMajor3d =
+    Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>;
+
+// images/K.txt: the set's 3x3 intrinsics matrix.
+Eigen::Matrix3d ReadStrechaK(const fs::path& k_file) {
+  const std::vector<double> k_values = NumbersIn(k_file);
   if (k_values.size() != 9)
     throw FileError(k_file.string(), "expected a 3x3 matrix");
-  const Eigen::Matrix3d k =
-      Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(k_values.data());
+  return RowMajor3d(k_values.data());
+}
 
-  const std::vector<fs::path> images =
-      ImagesIn(root / "images", {".jpg", ".jpeg", ".png"});
+// One camera file per image, or a FileError on the cameras folder.
+void CheckStrechaCameraCount(const fs::path& cameras, const fs::path& folder,
+                             std::size_t images) {
   std::error_code ec;
   int camera_files = 0;
   if (fs::is_directory(cameras, ec)) {
@@ -349,89 +358,119 @@ ImportResult ImportStrecha(const fs::path& root, const fs::path& out,
       camera_files += entry.path().extension() == ".camera";
     }
   }
-  if (camera_files != static_cast<int>(images.size())) {
-    throw FileError(cameras.string(),
-                    std::to_string(camera_files) + " camera files for " +
-                        std::to_string(images.size()) + " images in " +
-                        (root / "images").string());
+  if (camera_files != static_cast<int>(images)) {
+    throw FileError(cameras.string(), std::to_string(camera_files) +
+                                          " camera files for " +
+                                          std::to_string(images) +
+                                          " images in " + folder.string());
   }
+}
+
+// A gt_dense_cameras/<image>.camera file: K (which must be the set's),
+// distortion (which must be zero), R, the centre C and the image size.
+struct StrechaCamera {
+  Rigid3d world_from_cam;
+  int width = 0, height = 0;  // Pixels.
+};
+
+StrechaCamera ReadStrechaCamera(const fs::path& file, const Eigen::Matrix3d& k,
+                                const fs::path& k_file) {
+  const std::vector<double> v = NumbersIn(file);
+  if (v.size() != 26) {
+    throw FileError(file.string(),
+                    "expected 26 values (K, distortion, R, C, size), got " +
+                        std::to_string(v.size()));
+  }
+  const Eigen::Matrix3d ki = RowMajor3d(v.data());
+  if ((ki - k).cwiseAbs().maxCoeff() > 1e-6 * k.cwiseAbs().maxCoeff()) {
+    throw FileError(file.string(), "K differs from " + k_file.string());
+  }
+  if (v[9] != 0.0 || v[10] != 0.0 || v[11] != 0.0) {
+    throw FileError(file.string(), "non-zero distortion is not supported");
+  }
+  const Eigen::Matrix3d r = RowMajor3d(v.data() + 12);
+  const Eigen::Vector3d c(v[21], v[22], v[23]);
+  return {Rigid3d(CheckedRotation(r, file, "R"), c), static_cast<int>(v[24]),
+          static_cast<int>(v[25])};
+}
+
+// The camera as downscaled to `max_size` pixels on its longest side (as is
+// when it is not larger, or max_size is 0).
+Camera ScaledToMaxSize(const Camera& camera, int max_size) {
+  const int longest = std::max(camera.width, camera.height);
+  if (max_size <= 0 || longest <= max_size) return camera;
+  Camera out = camera.Scaled(static_cast<double>(max_size) / longest);
+  // Sizes are rounded to whole pixels, so each axis has its own exact factor.
+  const double sx = static_cast<double>(out.width) / camera.width;
+  const double sy = static_cast<double>(out.height) / camera.height;
+  out.fx = camera.fx * sx;
+  out.cx = (camera.cx + 0.5) * sx - 0.5;
+  out.fy = camera.fy * sy;
+  out.cy = (camera.cy + 0.5) * sy - 0.5;
+  return out;
+}
+
+// Decodes the image to check it is `camera`'s size; writes it as `scaled`
+// (a JPEG) when that is smaller, else links or copies it.
+void WriteScaledImage(const SourceFrame& f, const fs::path& target,
+                      const Camera& camera, const Camera& scaled, bool copy) {
+  const cv::Mat mat = cv::imread(f.image.string(), cv::IMREAD_COLOR);
+  if (mat.empty())
+    throw FileError(f.image.string(), "cannot be decoded as an image");
+  if (mat.cols != camera.width || mat.rows != camera.height) {
+    throw FileError(f.image.string(), "is " + std::to_string(mat.cols) + "x" +
+                                          std::to_string(mat.rows) +
+                                          " but its camera file says " +
+                                          std::to_string(camera.width) + "x" +
+                                          std::to_string(camera.height));
+  }
+  if (scaled.width == camera.width && scaled.height == camera.height) {
+    LinkOrCopy(f.image, target, copy);
+    return;
+  }
+  cv::Mat small;
+  cv::resize(mat, small, cv::Size(scaled.width, scaled.height), 0, 0,
+             cv::INTER_AREA);
+  std::vector<uchar> bytes;
+  if (!cv::imencode(".jpg", small, bytes, {cv::IMWRITE_JPEG_QUALITY, 95})) {
+    throw FileError(target.string(), "cannot encode JPEG");
+  }
+  WriteFileAtomic(target, std::string(bytes.begin(), bytes.end()));
+}
+
+}  // namespace
+
+ImportResult ImportStrecha(const fs::path& root, const fs::path& out,
+                           const ImportOptions& options) {
+  options.Check();
+  const fs::path k_file = root / "images" / "K.txt";
+  const fs::path cameras = root / "gt_dense_cameras";
+  const Eigen::Matrix3d k = ReadStrechaK(k_file);
+  const std::vector<fs::path> images =
+      ImagesIn(root / "images", {".jpg", ".jpeg", ".png"});
+  CheckStrechaCameraCount(cameras, root / "images", images.size());
 
   std::optional<Camera> camera;
   std::vector<SourceFrame> frames;
   for (std::size_t i = 0; i < images.size(); ++i) {
     const fs::path file = cameras / (images[i].filename().string() + ".camera");
-    std::vector<double> v;
-    for (const auto& [number, line] : DataLines(ReadFile(file))) {
-      for (double x : Numbers(line, file, number)) v.push_back(x);
-    }
-    if (v.size() != 26) {
-      throw FileError(file.string(),
-                      "expected 26 values (K, distortion, R, C, size), got " +
-                          std::to_string(v.size()));
-    }
-    const Eigen::Matrix3d ki =
-        Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(v.data());
-    if ((ki - k).cwiseAbs().maxCoeff() > 1e-6 * k.cwiseAbs().maxCoeff()) {
-      throw FileError(file.string(), "K differs from " + k_file.string());
-    }
-    if (v[9] != 0.0 || v[10] != 0.0 || v[11] != 0.0) {
-      throw FileError(file.string(), "non-zero distortion is not supported");
-    }
-    const Eigen::Matrix3d r =
-        Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(v.data() + 12);
-    const Eigen::Vector3d c(v[21], v[22], v[23]);
-    const int width = static_cast<int>(v[24]), height = static_cast<int>(v[25]);
+    const StrechaCamera c = ReadStrechaCamera(file, k, k_file);
     if (!camera) {
-      camera =
-          Camera::Pinhole(width, height, k(0, 0), k(1, 1), k(0, 2), k(1, 2));
+      camera = Camera::Pinhole(c.width, c.height, k(0, 0), k(1, 1), k(0, 2),
+                               k(1, 2));
       std::string why;
       if (!camera->IsValid(&why)) throw FileError(file.string(), why);
-    } else if (width != camera->width || height != camera->height) {
+    } else if (c.width != camera->width || c.height != camera->height) {
       throw FileError(file.string(),
                       "image size differs from the other cameras'");
     }
-    frames.push_back(SourceFrame{images[i], static_cast<double>(i),
-                                 Rigid3d(CheckedRotation(r, file, "R"), c)});
+    frames.push_back(
+        SourceFrame{images[i], static_cast<double>(i), c.world_from_cam});
   }
 
-  const int longest = std::max(camera->width, camera->height);
-  const double factor = options.max_size > 0 && longest > options.max_size
-                            ? static_cast<double>(options.max_size) / longest
-                            : 1.0;
-  Camera out_camera = factor < 1.0 ? camera->Scaled(factor) : *camera;
-  if (factor < 1.0) {
-    // Sizes are rounded to whole pixels, so each axis has its own exact factor.
-    const double sx = static_cast<double>(out_camera.width) / camera->width;
-    const double sy = static_cast<double>(out_camera.height) / camera->height;
-    out_camera.fx = camera->fx * sx;
-    out_camera.cx = (camera->cx + 0.5) * sx - 0.5;
-    out_camera.fy = camera->fy * sy;
-    out_camera.cy = (camera->cy + 0.5) * sy - 0.5;
-  }
-  // Decodes each image to check its size; writes it downscaled, or links it.
-  auto write_image = [&](const SourceFrame& f, const fs::path& target) {
-    const cv::Mat mat = cv::imread(f.image.string(), cv::IMREAD_COLOR);
-    if (mat.empty())
-      throw FileError(f.image.string(), "cannot be decoded as an image");
-    if (mat.cols != camera->width || mat.rows != camera->height) {
-      throw FileError(
-          f.image.string(),
-          "is " + std::to_string(mat.cols) + "x" + std::to_string(mat.rows) +
-              " but its camera file says " + std::to_string(camera->width) +
-              "x" + std::to_string(camera->height));
-    }
-    if (factor == 1.0) {
-      LinkOrCopy(f.image, target, options.copy);
-      return;
-    }
-    cv::Mat small;
-    cv::resize(mat, small, cv::Size(out_camera.width, out_camera.height), 0, 0,
-               cv::INTER_AREA);
-    std::vector<uchar> bytes;
-    if (!cv::imencode(".jpg", small, bytes, {cv::IMWRITE_JPEG_QUALITY, 95})) {
-      throw FileError(target.string(), "cannot encode JPEG");
-    }
-    WriteFileAtomic(target, std::string(bytes.begin(), bytes.end()));
+  const Camera out_camera = ScaledToMaxSize(*camera, options.max_size);
+  const auto write_image = [&](const SourceFrame& f, const fs::path& target) {
+    WriteScaledImage(f, target, *camera, out_camera, options.copy);
   };
   EnsureWritableDirectory(out);
   ImportResult result;
@@ -474,14 +513,9 @@ std::optional<Camera> KnownTumCamera(const std::string& folder) {
   return std::nullopt;
 }
 
-}  // namespace
-
-ImportResult ImportTumRgbd(const fs::path& root, const fs::path& out,
-                           const ImportOptions& options) {
-  options.Check();
-  const fs::path rgb_file = root / "rgb.txt";
-  const fs::path gt_file = root / "groundtruth.txt";
-
+// rgb.txt: "timestamp filename" per image, times increasing.
+std::vector<SourceFrame> ReadTumImageList(const fs::path& root,
+                                          const fs::path& rgb_file) {
   std::vector<SourceFrame> frames;
   std::vector<double> times;
   for (const auto& [number, line] : DataLines(ReadFile(rgb_file))) {
@@ -505,8 +539,13 @@ ImportResult ImportTumRgbd(const fs::path& root, const fs::path& out,
   }
   if (frames.empty()) throw FileError(rgb_file.string(), "lists no images");
   CheckIncreasing(times, rgb_file);
+  return frames;
+}
 
+// groundtruth.txt: TUM poses with rotation, times increasing, at least one.
+Trajectory ReadTumGroundTruth(const fs::path& gt_file) {
   Trajectory gt;
+  std::vector<double> gt_times;
   for (const auto& [number, line] : DataLines(ReadFile(gt_file))) {
     std::string why;
     std::optional<StampedPose> pose = ParseTumLine(line, &why);
@@ -516,37 +555,43 @@ ImportResult ImportTumRgbd(const fs::path& root, const fs::path& out,
                                             (pose ? "expected 8 values" : why));
     }
     gt.push_back(*pose);
+    gt_times.push_back(pose->t);
   }
-  std::vector<double> gt_times;
-  for (const auto& p : gt) gt_times.push_back(p.t);
   CheckIncreasing(gt_times, gt_file);
   if (gt.empty()) throw FileError(gt_file.string(), "holds no poses");
+  return gt;
+}
 
-  // Nearest ground truth within the tolerance, as TUM's associate.py does.
-  const double t0 = frames.front().t;
+// Gives each frame the nearest ground truth within `tolerance_s`, as TUM's
+// associate.py does, and makes times relative to the first frame; returns
+// the frames with ground truth.
+int AssociateGroundTruth(const Trajectory& gt, double tolerance_s,
+                         std::vector<SourceFrame>* frames) {
+  std::vector<double> gt_times;
+  for (const auto& p : gt) gt_times.push_back(p.t);
+  const double t0 = frames->front().t;
   int with_gt = 0;
-  for (SourceFrame& f : frames) {
+  for (SourceFrame& f : *frames) {
     const auto it = std::lower_bound(gt_times.begin(), gt_times.end(), f.t);
     std::size_t best = static_cast<std::size_t>(it - gt_times.begin());
     if (best == gt.size() || (best > 0 && std::abs(gt_times[best - 1] - f.t) <
                                               std::abs(gt_times[best] - f.t))) {
       --best;
     }
-    if (std::abs(gt_times[best] - f.t) <= options.association_tolerance_s) {
+    if (std::abs(gt_times[best] - f.t) <= tolerance_s) {
       f.world_from_cam = gt[best].world_from_cam;
       ++with_gt;
     }
     f.t -= t0;
   }
-  if (with_gt == 0) {
-    throw FileError(gt_file.string(),
-                    "no image of " + rgb_file.string() +
-                        " has ground truth within " +
-                        std::to_string(options.association_tolerance_s) +
-                        " s (do the timestamps line up?)");
-  }
+  return with_gt;
+}
 
-  const cv::Size size = ImageSize(frames.front().image);
+// The camera of --camera, else the one known for the freiburg sequence; it
+// must be `first_image`'s size.
+Camera TumCamera(const fs::path& root, const ImportOptions& options,
+                 const fs::path& first_image) {
+  const cv::Size size = ImageSize(first_image);
   Camera camera;
   if (!options.camera.empty()) {
     camera = ReadCameraYaml(options.camera);
@@ -558,9 +603,28 @@ ImportResult ImportTumRgbd(const fs::path& root, const fs::path& out,
         "not a freiburg1/2/3 sequence: give the intrinsics with --camera FILE");
   }
   if (camera.width != size.width || camera.height != size.height) {
-    throw FileError(frames.front().image.string(),
-                    "size differs from the camera's");
+    throw FileError(first_image.string(), "size differs from the camera's");
   }
+  return camera;
+}
+
+}  // namespace
+
+ImportResult ImportTumRgbd(const fs::path& root, const fs::path& out,
+                           const ImportOptions& options) {
+  options.Check();
+  const fs::path rgb_file = root / "rgb.txt";
+  const fs::path gt_file = root / "groundtruth.txt";
+  std::vector<SourceFrame> frames = ReadTumImageList(root, rgb_file);
+  const Trajectory gt = ReadTumGroundTruth(gt_file);
+  if (AssociateGroundTruth(gt, options.association_tolerance_s, &frames) == 0) {
+    throw FileError(gt_file.string(),
+                    "no image of " + rgb_file.string() +
+                        " has ground truth within " +
+                        std::to_string(options.association_tolerance_s) +
+                        " s (do the timestamps line up?)");
+  }
+  const Camera camera = TumCamera(root, options, frames.front().image);
 
   std::vector<SourceFrame> survey, query;
   Split(frames, options, &survey, &query);
@@ -573,6 +637,27 @@ ImportResult ImportTumRgbd(const fs::path& root, const fs::path& out,
   if (name.empty())
     name = root.lexically_normal().parent_path().filename().string();
   return Finish(out, "tum-" + name, camera, s, {q}, std::move(result));
+}
+
+ImportResult ImportDataset(const std::string& kind, const fs::path& root,
+                           const std::string& sequence, const fs::path& out,
+                           const ImportOptions& options) {
+  if (kind == "kitti") {
+    return ImportKitti(root, sequence.empty() ? "07" : sequence, out, options);
+  }
+  if (kind != "strecha" && kind != "tum") {
+    throw UsageError("unknown dataset kind '" + kind +
+                     "' (kitti, strecha or tum)");
+  }
+  if (kind == "strecha" && options.survey) {
+    throw UsageError("strecha imports every image as the survey");
+  }
+  const fs::path folder = sequence.empty() ? root : root / sequence;
+  if (!fs::is_directory(folder)) {
+    throw UsageError(folder.string() + " is not a folder");
+  }
+  return kind == "strecha" ? ImportStrecha(folder, out, options)
+                           : ImportTumRgbd(folder, out, options);
 }
 
 }  // namespace vl

@@ -75,4 +75,15 @@ ImportResult ImportTumRgbd(const std::filesystem::path& root,
                            const std::filesystem::path& out,
                            const ImportOptions& options);
 
+// The importer named `kind` ("kitti", "strecha" or "tum") on ROOT: kitti
+// reads sequence `sequence` (default "07"); strecha and tum read the folder
+// ROOT/SEQUENCE, or ROOT itself when `sequence` is empty. Throws UsageError
+// for another kind, a folder that is not one, or frame ranges for strecha
+// (every image is its survey).
+ImportResult ImportDataset(const std::string& kind,
+                           const std::filesystem::path& root,
+                           const std::string& sequence,
+                           const std::filesystem::path& out,
+                           const ImportOptions& options);
+
 }  // namespace vl

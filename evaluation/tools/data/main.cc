@@ -2,7 +2,6 @@
 // dataset with ground truth into vl's layout (dataset.yaml, camera.yaml,
 // image-folder sequences, TUM ground truth).
 #include <cstdio>
-#include <filesystem>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -14,83 +13,85 @@
 
 namespace {
 
-int Main(int argc, char** argv) {
-  CLI::App app{"Dataset utilities."};
-  app.require_subcommand(1);
-  CLI::App* import =
-      app.add_subcommand("import",
-                         "Imports a real dataset: kitti ROOT [SEQUENCE] (KITTI "
-                         "odometry, default sequence 07), "
-                         "strecha ROOT [SET] (a Strecha multi-view set, "
-                         "ROOT/SET or ROOT itself), tum ROOT "
-                         "[SEQUENCE] (a TUM RGB-D sequence folder, "
-                         "ROOT/SEQUENCE or ROOT itself).");
-  std::string kind, root, sequence, out, survey_range, query_range, camera;
+struct Flags {
+  std::string kind, root, sequence, out;
+  std::string survey_range, query_range;  // "A:B"; both or neither.
+  std::string camera;
   std::string log_level = "warn";
-  vl::ImportOptions options;
-  import->add_option("kind", kind, "kitti, strecha or tum")
+  vl::ImportOptions options;  // The options set by flags directly.
+};
+
+void AddFlags(CLI::App* app, Flags* f) {
+  CLI::App* import =
+      app->add_subcommand("import",
+                          "Imports a real dataset: kitti ROOT [SEQUENCE] "
+                          "(KITTI odometry, default sequence 07), "
+                          "strecha ROOT [SET] (a Strecha multi-view set, "
+                          "ROOT/SET or ROOT itself), tum ROOT "
+                          "[SEQUENCE] (a TUM RGB-D sequence folder, "
+                          "ROOT/SEQUENCE or ROOT itself).");
+  import->add_option("kind", f->kind, "kitti, strecha or tum")
       ->required()
       ->check(CLI::IsMember({"kitti", "strecha", "tum"}));
-  import->add_option("root", root, "Dataset root folder")
+  import->add_option("root", f->root, "Dataset root folder")
       ->required()
       ->check(CLI::ExistingDirectory);
-  import->add_option("sequence", sequence, "Sequence or set inside ROOT");
-  import->add_option("--out", out, "Output folder")->required();
+  import->add_option("sequence", f->sequence, "Sequence or set inside ROOT");
+  import->add_option("--out", f->out, "Output folder")->required();
   import->add_option(
-      "--survey", survey_range,
+      "--survey", f->survey_range,
       "Survey frames A:B (frames A to B-1); with --query. Default: even frames "
       "(kitti, tum)");
   import->add_option(
-      "--query", query_range,
+      "--query", f->query_range,
       "Query frames C:D; with --survey. Default: odd frames (kitti, tum)");
   import
-      ->add_option("--max-size", options.max_size,
+      ->add_option("--max-size", f->options.max_size,
                    "strecha: downscale so the longest side is at most N pixels "
                    "(0: keep)")
       ->check(CLI::NonNegativeNumber);
   import
-      ->add_option("--tolerance", options.association_tolerance_s,
+      ->add_option("--tolerance", f->options.association_tolerance_s,
                    "tum: largest image/ground-truth time gap, seconds")
       ->check(CLI::PositiveNumber);
   import
-      ->add_option("--camera", camera,
+      ->add_option("--camera", f->camera,
                    "tum: camera.yaml to use instead of known intrinsics")
       ->check(CLI::ExistingFile);
-  import->add_flag("--copy", options.copy,
+  import->add_flag("--copy", f->options.copy,
                    "Copy images instead of symlinking them");
-  import->add_flag("--force", options.force,
+  import->add_flag("--force", f->options.force,
                    "Replace the image folders of an earlier import");
-  app.add_option("--log-level", log_level, "warn, info or debug");
+  app->add_option("--log-level", f->log_level, "warn, info or debug");
+}
+
+// The import options the flags give.
+vl::ImportOptions ImportOptionsOf(const Flags& f) {
+  if (f.survey_range.empty() != f.query_range.empty()) {
+    throw vl::UsageError("give --survey and --query together");
+  }
+  vl::ImportOptions options = f.options;
+  if (!f.survey_range.empty()) {
+    options.survey = vl::ParseFrameRange(f.survey_range);
+    options.query = vl::ParseFrameRange(f.query_range);
+  }
+  options.camera = f.camera;
+  options.progress = vl::ConsoleProgress();
+  return options;
+}
+
+int Main(int argc, char** argv) {
+  CLI::App app{"Dataset utilities."};
+  app.require_subcommand(1);
+  Flags flags;
+  AddFlags(&app, &flags);
   if (const auto exit_code = vl::ParseCommandLine(app, argc, argv)) {
     return *exit_code;
   }
-  vl::SetLogLevel(log_level);
-  if (survey_range.empty() != query_range.empty()) {
-    throw vl::UsageError("give --survey and --query together");
-  }
-  if (!survey_range.empty()) {
-    if (kind == "strecha")
-      throw vl::UsageError("strecha imports every image as the survey");
-    options.survey = vl::ParseFrameRange(survey_range);
-    options.query = vl::ParseFrameRange(query_range);
-  }
-  options.camera = camera;
-  options.progress = vl::ConsoleProgress();
-
-  vl::ImportResult result;
-  if (kind == "kitti") {
-    result =
-        vl::ImportKitti(root, sequence.empty() ? "07" : sequence, out, options);
-  } else {
-    const std::filesystem::path folder =
-        sequence.empty() ? std::filesystem::path(root)
-                         : std::filesystem::path(root) / sequence;
-    if (!std::filesystem::is_directory(folder)) {
-      throw vl::UsageError(folder.string() + " is not a folder");
-    }
-    result = kind == "strecha" ? vl::ImportStrecha(folder, out, options)
-                               : vl::ImportTumRgbd(folder, out, options);
-  }
+  vl::SetLogLevel(flags.log_level);
+  const vl::ImportResult result =
+      vl::ImportDataset(flags.kind, flags.root, flags.sequence, flags.out,
+                        ImportOptionsOf(flags));
   for (const vl::ImportedSequence& s : result.sequences) {
     std::printf("%s: %d frames, %d with ground truth\n", s.name.c_str(),
                 s.frames, s.frames_with_ground_truth);

@@ -378,5 +378,35 @@ TEST(TumRgbd, KnownIntrinsicsAndRefusals) {
   EXPECT_NE(e.find("--camera"), std::string::npos) << e;
 }
 
+// ImportDataset picks the importer by kind and the folder by sequence, and
+// refuses what no importer takes.
+TEST(ImportDataset, DispatchesByKindAndFolder) {
+  const fs::path dir = testing_util::TempDir("vl_import");
+  MakeStrecha(dir / "sets" / "fountain-P3", 3);
+  ImportOptions options;
+  ImportResult result =
+      ImportDataset("strecha", dir / "sets", "fountain-P3", dir / "a", options);
+  EXPECT_EQ(ReadDatasetManifest(result.manifest).name, "strecha-fountain-P3");
+  result = ImportDataset("strecha", dir / "sets" / "fountain-P3", "", dir / "b",
+                         options);
+  EXPECT_EQ(result.sequences.at(0).frames, 3);
+
+  EXPECT_THROW(
+      ImportDataset("strecha", dir / "sets", "none", dir / "c", options),
+      UsageError);
+  EXPECT_THROW(ImportDataset("nuscenes", dir / "sets", "", dir / "c", options),
+               UsageError);
+  options.survey = FrameRange{0, 1};
+  options.query = FrameRange{1, 2};
+  const std::string e = ErrorOf([&] {
+    ImportDataset("strecha", dir / "sets", "fountain-P3", dir / "c", options);
+  });
+  EXPECT_NE(e.find("every image"), std::string::npos) << e;
+  // KITTI's default sequence is 07.
+  const std::string kitti = ErrorOf(
+      [&] { ImportDataset("kitti", dir / "sets", "", dir / "c", options); });
+  EXPECT_NE(kitti.find("07"), std::string::npos) << kitti;
+}
+
 }  // namespace
 }  // namespace vl
