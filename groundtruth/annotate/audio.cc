@@ -15,33 +15,15 @@ extern "C" {
 #include <spdlog/spdlog.h>
 
 #include "localizer/base/error.h"
+#include "localizer/dataset/ffmpeg_handles.h"
 #include "localizer/dataset/video_file.h"
 
 namespace vl::annotate {
 namespace {
 
-std::string AvError(int code) {
-  char buffer[AV_ERROR_MAX_STRING_SIZE] = {0};
-  av_strerror(code, buffer, sizeof(buffer));
-  return buffer;
-}
+using ffmpeg::FormatPtr;
 
-struct FormatCloser {
-  void operator()(AVFormatContext* c) const { avformat_close_input(&c); }
-};
-struct CodecFreer {
-  void operator()(AVCodecContext* c) const { avcodec_free_context(&c); }
-};
-struct SwrFreer {
-  void operator()(SwrContext* c) const { swr_free(&c); }
-};
-struct PacketFreer {
-  void operator()(AVPacket* p) const { av_packet_free(&p); }
-};
-struct FrameFreer {
-  void operator()(AVFrame* f) const { av_frame_free(&f); }
-};
-using FormatPtr = std::unique_ptr<AVFormatContext, FormatCloser>;
+std::string AvError(int code) { return ffmpeg::ErrorText(code); }
 
 FormatPtr OpenInput(const std::filesystem::path& path) {
   AVFormatContext* raw = nullptr;
@@ -73,8 +55,7 @@ AudioTrack DecodeAudio(const std::filesystem::path& path) {
   const AVCodec* codec = avcodec_find_decoder(stream->codecpar->codec_id);
   if (codec == nullptr)
     throw FileError(path.string(), "no decoder for its audio codec");
-  std::unique_ptr<AVCodecContext, CodecFreer> decoder(
-      avcodec_alloc_context3(codec));
+  ffmpeg::CodecPtr decoder(avcodec_alloc_context3(codec));
   if (!decoder)
     throw FileError(path.string(), "out of memory for the audio decoder");
   int rc = avcodec_parameters_to_context(decoder.get(), stream->codecpar);
@@ -98,13 +79,13 @@ AudioTrack DecodeAudio(const std::filesystem::path& path) {
       swr_alloc_set_opts2(&swr_raw, &mono, AV_SAMPLE_FMT_FLT, track.sample_rate,
                           &decoder->ch_layout, decoder->sample_fmt,
                           decoder->sample_rate, 0, nullptr);
-  std::unique_ptr<SwrContext, SwrFreer> swr(swr_raw);
+  ffmpeg::SwrPtr swr(swr_raw);
   if (rc >= 0) rc = swr_init(swr.get());
   if (rc < 0)
     throw FileError(path.string(), "cannot set up resampling: " + AvError(rc));
 
-  std::unique_ptr<AVPacket, PacketFreer> packet(av_packet_alloc());
-  std::unique_ptr<AVFrame, FrameFreer> frame(av_frame_alloc());
+  ffmpeg::PacketPtr packet(av_packet_alloc());
+  ffmpeg::FramePtr frame(av_frame_alloc());
   const double video_start =
       video_index >= 0 ? ProbeVideoFile(path).first_pts_s : StreamStart(stream);
   bool have_start = false;

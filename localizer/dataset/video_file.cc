@@ -19,34 +19,16 @@ extern "C" {
 
 #include "localizer/base/error.h"
 #include "localizer/base/opencv_interop.h"
+#include "localizer/dataset/ffmpeg_handles.h"
 
 namespace vl {
 namespace fs = std::filesystem;
 namespace {
 
-std::string AvError(int code) {
-  char buffer[AV_ERROR_MAX_STRING_SIZE] = {0};
-  av_strerror(code, buffer, sizeof(buffer));
-  return buffer;
-}
+using ffmpeg::FormatPtr;
+using ffmpeg::PacketPtr;
 
-struct FormatCloser {
-  void operator()(AVFormatContext* c) const { avformat_close_input(&c); }
-};
-struct CodecFreer {
-  void operator()(AVCodecContext* c) const { avcodec_free_context(&c); }
-};
-struct PacketFreer {
-  void operator()(AVPacket* p) const { av_packet_free(&p); }
-};
-struct FrameFreer {
-  void operator()(AVFrame* f) const { av_frame_free(&f); }
-};
-struct SwsFreer {
-  void operator()(SwsContext* c) const { sws_freeContext(c); }
-};
-using FormatPtr = std::unique_ptr<AVFormatContext, FormatCloser>;
-using PacketPtr = std::unique_ptr<AVPacket, PacketFreer>;
+std::string AvError(int code) { return ffmpeg::ErrorText(code); }
 
 // The demuxer and decoder report damaged streams through their own log; vl
 // reports them as errors naming the file instead.
@@ -256,10 +238,10 @@ struct VideoFileDecoder::Impl {
   FormatPtr format;
   int stream = -1;
   AVRational time_base{1, 1};
-  std::unique_ptr<AVCodecContext, CodecFreer> codec;
+  ffmpeg::CodecPtr codec;
   PacketPtr packet;
-  std::unique_ptr<AVFrame, FrameFreer> frame;
-  std::unique_ptr<SwsContext, SwsFreer> sws;
+  ffmpeg::FramePtr frame;
+  ffmpeg::SwsPtr sws;
   bool flushed = false;
 
   // The next decoded frame into `frame`; false at the end.
