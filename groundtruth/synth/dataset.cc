@@ -462,14 +462,18 @@ DatasetResult Generator::Run() {
     }
   }
 
-  if (o_.survey_only) {
-    manifest.marks.reset();
+  // Last, so that a dataset.yaml always describes a complete dataset.
+  const auto finish = [&] {
     result_.manifest = out_ / "dataset.yaml";
     WriteDatasetManifest(result_.manifest, manifest);
     result_.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
             .count();
     return result_;
+  };
+  if (o_.survey_only) {
+    manifest.marks.reset();
+    return finish();
   }
   std::vector<int> skipped;
   const std::vector<Photo> photos = PlanMarks(&skipped);
@@ -482,14 +486,7 @@ DatasetResult Generator::Run() {
   marks.ground_truth = out_ / "marks_gt.txt";
   marks.kind = "intermittent";
   manifest.queries.push_back(marks);
-
-  result_.manifest = out_ / "dataset.yaml";
-  // Last, so that a dataset.yaml always describes a complete dataset.
-  WriteDatasetManifest(result_.manifest, manifest);
-  result_.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-          .count();
-  return result_;
+  return finish();
 }
 
 }  // namespace
