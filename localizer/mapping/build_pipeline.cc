@@ -57,6 +57,21 @@ class ScratchDir {
   bool owned_ = false;
 };
 
+// The window's limits; an unused one is null.
+nlohmann::json WindowJson(const WindowSchedule& s,
+                          const std::string& travel_source = "") {
+  auto limit = [](double window, double full) {
+    return window > 0.0 ? nlohmann::json{{"window", window}, {"full_gap", full}}
+                        : nlohmann::json(nullptr);
+  };
+  return {{"frames", limit(s.window, s.full_gap_frames)},
+          {"seconds", limit(s.window_s, s.full_gap_s)},
+          {"metres", limit(s.window_m, s.full_gap_m)},
+          {"start_budget", s.start_budget},
+          {"min_budget", s.min_budget},
+          {"travel_source", travel_source}};
+}
+
 nlohmann::json SettingsJson(const BuildOptions& o) {
   return {{"dataset", o.dataset.string()},
           {"align", o.align},
@@ -67,7 +82,7 @@ nlohmann::json SettingsJson(const BuildOptions& o) {
           {"static_diff", o.selection.static_diff},
           {"sift_max_features", o.sift.max_features},
           {"sift_tile_size_px", o.sift.tile_size_px},
-          {"window", o.matching.schedule.window},
+          {"window", WindowJson(o.matching.schedule)},
           {"ratio", o.matching.descriptor.ratio},
           {"min_frames", o.compression.min_frames},
           {"descriptors", DescriptorModeName(o.compression.descriptors)}};
@@ -99,6 +114,8 @@ BuildOptions BuildOptions::ForColmapComparison() {
   BuildOptions options;
   options.selection.frame_step = 2;
   options.matching.schedule.window = 20;
+  options.matching.schedule.UseOnly(true, false, false);
+  options.matching.schedule.FitToWindow();
   options.compression.min_frames = 10;
   options.compression.descriptors = DescriptorMode::kMean;
   return options;
@@ -110,6 +127,7 @@ void BuildOptions::Check() const {
   selection.Check();
   sift.Check();
   matching.Check();
+  travel.Check();
   mapper.Check();
   for (const InitialPairSetting& r : mapper_retries) {
     MapperOptions retry = mapper;
@@ -123,6 +141,7 @@ void BuildOptions::Check() const {
   prior_bundle.Check();
   alignment.Check();
   compression.Check();
+  checks.Check();
 }
 
 void SetMapperInitialPairs(const std::string& text, BuildOptions* options) {
@@ -256,6 +275,41 @@ std::string BuildSettingsJson(const BuildOptions& options) {
   return SettingsJson(options).dump();
 }
 
+namespace {
+
+// The survey's frames matched within the window as it can be used on them
+// (result->schedule, ->travel_source).
+MatchingResult MatchInWindow(const BuildOptions& options,
+                             const BuildInputs& inputs,
+                             const std::vector<FrameFeatures>& features,
+                             ThreadPool* pool, const ProgressCallback& progress,
+                             BuildResult* result) {
+  const std::vector<SurveyPlace> places =
+      SurveyPlaces(result->selected_frames, result->frame_times, inputs.travel,
+                   options.travel);
+  MatchingOptions matching_options = options.matching;
+  matching_options.schedule =
+      ScheduleForPlaces(options.matching.schedule, places);
+  result->schedule = matching_options.schedule;
+  result->travel_source = inputs.travel.source;
+  return MatchSurveyFrames(inputs.manifest, places, features, inputs.camera,
+                           matching_options, pool, progress);
+}
+
+// The model's checks into result->judgement, logged when one fails.
+void JudgeBuiltModel(const BuildOptions& options, BuildResult* result) {
+  result->judgement = JudgeModel(
+      result->KeptMapperAttempt()->consistency, options.consistency,
+      result->alignment, static_cast<long>(result->model.points.size()),
+      static_cast<long>(result->model.descriptors.rows()), options.checks);
+  if (!result->judgement.passed()) {
+    spdlog::warn("build: the model fails its checks: {}",
+                 result->judgement.Failures());
+  }
+}
+
+}  // namespace
+
 BuildResult BuildModel(const BuildOptions& options, ThreadPool* pool,
                        const ProgressCallback& progress) {
   options.Check();
@@ -284,8 +338,7 @@ BuildResult BuildModel(const BuildOptions& options, ThreadPool* pool,
   stage_done("features");
 
   const MatchingResult matching =
-      MatchSurveyFrames(inputs.manifest, result.selected_frames, features,
-                        inputs.camera, options.matching, pool, progress);
+      MatchInWindow(options, inputs, features, pool, progress, &result);
   result.matched_pairs = static_cast<int>(matching.pairs.size());
   result.verified_pairs = matching.pairs_verified;
   stage_done("matching");
@@ -326,9 +379,46 @@ BuildResult BuildModel(const BuildOptions& options, ThreadPool* pool,
                                result.alignment, &result.compression);
   result.model.provenance =
       BuildProvenance(options, inputs.manifest, result.mapper_attempts);
+  JudgeBuiltModel(options, &result);
   result.total_s = Seconds(start);
   return result;
 }
+
+std::string BuildRefusal(const BuildResult& result,
+                         const BuildOptions& options) {
+  const ModelJudgement& judgement = result.judgement;
+  if (judgement.passed()) return "";
+  if (!judgement.forceable()) {
+    return "the model fails its checks, so it is not written (not even with "
+           "--force): " +
+           judgement.Failures();
+  }
+  if (options.force) return "";
+  return "the model fails its checks, so it is not written: " +
+         judgement.Failures() + " (--force writes it anyway)";
+}
+
+namespace {
+
+// The report's "checks": each check, whether all passed, whether the model
+// was written.
+nlohmann::json ChecksJson(const ModelJudgement& judgement, bool force,
+                          bool written) {
+  nlohmann::json checks = nlohmann::json::array();
+  for (const ModelCheck& c : judgement.checks) {
+    checks.push_back({{"name", c.name},
+                      {"passed", c.passed},
+                      {"value", c.value},
+                      {"limit", c.limit},
+                      {"detail", c.detail}});
+  }
+  return {{"passed", judgement.passed()},
+          {"forced", force && written && !judgement.passed()},
+          {"model_written", written},
+          {"checks", checks}};
+}
+
+}  // namespace
 
 std::string BuildReportJson(const BuildResult& r, const BuildOptions& options,
                             long model_bytes) {
@@ -346,6 +436,7 @@ std::string BuildReportJson(const BuildResult& r, const BuildOptions& options,
       r.selected_frames.empty()
           ? 0.0
           : static_cast<double>(r.registered_frames) / r.selected_frames.size();
+  j["matching_window"] = WindowJson(r.schedule, r.travel_source);
   j["matched_pairs"] = r.matched_pairs;
   j["verified_pairs"] = r.verified_pairs;
   j["reconstructed_points"] = r.reconstruction_stats.points;
@@ -401,6 +492,7 @@ std::string BuildReportJson(const BuildResult& r, const BuildOptions& options,
   }
   j["mapper_attempts"] = attempts;
   j["observations_histogram"] = r.compression.observation_histogram;
+  j["checks"] = ChecksJson(r.judgement, options.force, model_bytes > 0);
   nlohmann::json stages = nlohmann::json::object();
   for (const auto& [name, seconds] : r.stages_s) stages[name] = seconds;
   j["stages_s"] = stages;

@@ -10,6 +10,8 @@
 #include "localizer/features/sift.h"
 #include "localizer/mapping/alignment.h"
 #include "localizer/mapping/frame_selection.h"
+#include "localizer/mapping/model_checks.h"
+#include "localizer/mapping/travel.h"
 #include "localizer/matching/matching.h"
 #include "localizer/model/compression.h"
 #include "localizer/model/model.h"
@@ -44,6 +46,7 @@ struct BuildOptions {
   FrameSelectionOptions selection;
   SiftOptions sift;
   MatchingOptions matching;
+  TravelOptions travel;  // How the window's metres of travel are measured.
   MapperOptions mapper;
   // Which initial pair makes a sound model of a forward walk differs from
   // survey to survey (localizer/tools/builder/README.md). So a model that
@@ -58,6 +61,11 @@ struct BuildOptions {
   PriorBundleOptions prior_bundle;
   AlignmentOptions alignment;
   CompressionOptions compression;
+  // The built model is judged (two-view consistency, alignment residuals,
+  // what compression left) before it is written; one that fails is not
+  // written unless `force`, and an empty one never (BuildRefusal).
+  ModelCheckOptions checks;
+  bool force = false;  // Write a model that fails its checks anyway.
 
   // vl-build-bench's settings, for comparing vl's build with COLMAP's own
   // pipeline: every 2nd frame matched like COLMAP's sequential_matcher (10
@@ -79,6 +87,10 @@ struct BuildResult {
   std::map<int, Image> images;        // Only with keep_images.
   int frames_read = 0;
   int registered_frames = 0;
+  // The matching window as used (its metres left out without a travel
+  // track), and what its metres were measured on ("" if nothing).
+  WindowSchedule schedule;
+  std::string travel_source;
   int matched_pairs = 0;
   int verified_pairs = 0;
   ReconstructionStats reconstruction_stats;  // As mapped (before compression).
@@ -98,6 +110,7 @@ struct BuildResult {
   PriorBundleResult prior_bundle;  // Its reconstruction is cleared.
   AlignmentResult alignment;
   CompressionResult compression;  // Its point/descriptor arrays are moved out.
+  ModelJudgement judgement;       // The model's checks.
   BuildStageSeconds stages_s;
   double total_s = 0.0;
 };
@@ -117,6 +130,13 @@ BuildResult BuildModel(const BuildOptions& options, ThreadPool* pool,
 // reprojection error, observation histogram and priors. JSON text.
 std::string BuildReportJson(const BuildResult& result,
                             const BuildOptions& options, long model_bytes);
+
+// Why the built model must not be written ("the model fails its checks, so
+// it is not written: alignment_residuals: ... (--force writes it anyway)"),
+// or "" when it passed its checks or options.force and every failing check
+// is forceable (an empty model never is).
+std::string BuildRefusal(const BuildResult& result,
+                         const BuildOptions& options);
 
 // The build's settings (dataset, alignment, selection, features, matching
 // and compression options) as JSON text: the report's "settings", and the

@@ -114,6 +114,30 @@ MapperRun RunMapperAttempt(const BuildOptions& options,
   return run;
 }
 
+// The survey ground truth (read here if the alignment did not), else the
+// priors, else the GPS track, in ENU about the geo origin (or the first fix).
+TravelTrack ChooseTravelTrack(const BuildInputs& inputs) {
+  const Sequence& survey = inputs.manifest.survey;
+  TravelTrack travel;
+  if (!inputs.survey_gt.empty()) {
+    travel = {inputs.survey_gt, "survey ground truth", false};
+  } else if (!survey.ground_truth.empty()) {
+    travel = {ReadTum(survey.ground_truth), "survey ground truth", false};
+  } else if (!inputs.priors.empty()) {
+    travel = {inputs.priors, "priors", false};
+  } else {
+    const GpxTrack gpx = !inputs.gpx.points.empty() ? inputs.gpx
+                         : !survey.gps.empty()      ? ReadGpx(survey.gps)
+                                                    : GpxTrack{};
+    if (!gpx.points.empty()) {
+      const GeoPoint origin =
+          inputs.manifest.geo_origin.value_or(gpx.points.front().position);
+      travel = {GpsTrajectory(gpx, origin), "gps", true};
+    }
+  }
+  return travel;
+}
+
 }  // namespace
 
 BuildInputs ReadBuildInputs(const BuildOptions& options) {
@@ -146,6 +170,7 @@ BuildInputs ReadBuildInputs(const BuildOptions& options) {
   if (!options.locations.empty()) {
     inputs.locations = ReadLocations(options.locations);
   }
+  inputs.travel = ChooseTravelTrack(inputs);
   return inputs;
 }
 
@@ -195,8 +220,27 @@ std::vector<FrameFeatures> ExtractSurveyFeatures(
   return features;
 }
 
+WindowSchedule ScheduleForPlaces(const WindowSchedule& schedule,
+                                 const std::vector<SurveyPlace>& places) {
+  const bool travel_known = std::any_of(
+      places.begin(), places.end(),
+      [](const SurveyPlace& p) { return std::isfinite(p.travelled_m); });
+  if (schedule.window_m <= 0.0 || travel_known) return schedule;
+  if (schedule.window <= 0 && schedule.window_s <= 0.0) {
+    throw ConfigError(
+        "a matching window in metres needs the survey's travel: survey "
+        "ground truth, priors or GPS");
+  }
+  spdlog::warn(
+      "build: the survey's travel is unknown (no ground truth, priors or "
+      "GPS): the matching window has no limit in metres");
+  WindowSchedule used = schedule;
+  used.window_m = 0.0;
+  return used;
+}
+
 MatchingResult MatchSurveyFrames(const DatasetManifest& manifest,
-                                 const std::vector<int>& selected_frames,
+                                 const std::vector<SurveyPlace>& places,
                                  const std::vector<FrameFeatures>& features,
                                  const Camera& camera,
                                  const MatchingOptions& options,
@@ -208,8 +252,8 @@ MatchingResult MatchSurveyFrames(const DatasetManifest& manifest,
                  manifest.survey.video.string());
     matching_options.unordered = true;
   }
-  MatchingResult matching = MatchFrames(selected_frames, features, camera,
-                                        matching_options, pool, progress);
+  MatchingResult matching =
+      MatchFrames(places, features, camera, matching_options, pool, progress);
   if (matching.pairs_verified == 0) {
     throw Error("no frame pair passed geometric verification (" +
                 std::to_string(matching.pairs.size()) + " pairs tried)");

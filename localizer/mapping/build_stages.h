@@ -25,6 +25,7 @@
 #include "localizer/mapping/alignment.h"
 #include "localizer/mapping/build_pipeline.h"
 #include "localizer/mapping/frame_selection.h"
+#include "localizer/mapping/travel.h"
 #include "localizer/matching/matching.h"
 #include "localizer/model/compression.h"
 #include "localizer/model/model.h"
@@ -44,6 +45,9 @@ struct BuildInputs {
   GpxTrack gpx;                          // With gps: alignment.
   Trajectory priors;                     // BuildOptions::priors; empty: none.
   std::vector<NamedLocation> locations;  // BuildOptions::locations.
+  // What the matching window's metres are measured on: the survey's ground
+  // truth, else the priors, else its GPS (the alignment's or the manifest's).
+  TravelTrack travel;
 };
 BuildInputs ReadBuildInputs(const BuildOptions& options);
 
@@ -66,11 +70,17 @@ std::vector<FrameFeatures> ExtractSurveyFeatures(
     const std::vector<Image>& images, const SiftOptions& options,
     ThreadPool* pool, const ProgressCallback& progress);
 
+// The schedule as it can be used on `places`: its metres limit is left out,
+// with a warning, when no frame's travel is known; when that is its only
+// limit, that is an error.
+WindowSchedule ScheduleForPlaces(const WindowSchedule& schedule,
+                                 const std::vector<SurveyPlace>& places);
+
 // Matching: frame pairs matched and verified (all pairs for a survey of
 // stills, which has no video order for a window to follow); no verified pair
 // is an error.
 MatchingResult MatchSurveyFrames(const DatasetManifest& manifest,
-                                 const std::vector<int>& selected_frames,
+                                 const std::vector<SurveyPlace>& places,
                                  const std::vector<FrameFeatures>& features,
                                  const Camera& camera,
                                  const MatchingOptions& options,

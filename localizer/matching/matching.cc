@@ -200,57 +200,144 @@ std::vector<FeatureMatch> MatchDescriptorsBruteForce(
   return OneToOne(std::move(matches), static_cast<int>(t.rows()));
 }
 
+std::vector<SurveyPlace> PlacesAtFrameRate(
+    const std::vector<int>& frame_indices, double fps) {
+  CheckOption(fps > 0.0, "matching: the frame rate must be > 0");
+  std::vector<SurveyPlace> places;
+  places.reserve(frame_indices.size());
+  for (int frame : frame_indices) places.push_back({frame, frame / fps});
+  return places;
+}
+
+void WindowSchedule::UseOnly(bool frames, bool seconds, bool metres) {
+  if (!frames) window = 0;
+  if (!seconds) window_s = 0.0;
+  if (!metres) window_m = 0.0;
+}
+
 void WindowSchedule::FitToWindow() {
-  full_gap_frames = std::min(full_gap_frames, window);
+  if (window > 0) full_gap_frames = std::min(full_gap_frames, window);
+  if (window_s > 0.0) full_gap_s = std::min(full_gap_s, window_s);
+  if (window_m > 0.0) full_gap_m = std::min(full_gap_m, window_m);
 }
 
 void WindowSchedule::Check() const {
-  CheckOption(window >= 1, "matching.window must be >= 1 video frame");
-  CheckOption(full_gap_frames >= 0 && full_gap_frames <= window,
-              "matching.full_gap_frames must be in [0, window]");
+  CheckOption(window >= 0 && window_s >= 0.0 && window_m >= 0.0,
+              "matching: window limits must be >= 0 (0: unused)");
+  CheckOption(window > 0 || window_s > 0.0 || window_m > 0.0,
+              "matching: the window needs a limit in video frames, seconds "
+              "or metres");
+  CheckOption(
+      window == 0 || (full_gap_frames >= 0 && full_gap_frames <= window),
+      "matching.full_gap_frames must be in [0, window]");
+  CheckOption(window_s == 0.0 || (full_gap_s >= 0.0 && full_gap_s <= window_s),
+              "matching.full_gap_s must be in [0, window_s]");
+  CheckOption(window_m == 0.0 || (full_gap_m >= 0.0 && full_gap_m <= window_m),
+              "matching.full_gap_m must be in [0, window_m]");
   CheckOption(min_budget >= 1, "matching.min_budget must be >= 1");
   CheckOption(start_budget >= min_budget,
               "matching.start_budget must be >= min_budget");
 }
 
-int MatchBudget(const WindowSchedule& schedule, int gap) {
-  gap = std::abs(gap);
-  if (gap > schedule.window) return 0;
-  if (gap <= schedule.full_gap_frames) return -1;
-  const int span = schedule.window - schedule.full_gap_frames;
-  // Linear from start_budget at full_gap_frames + 1 to min_budget at window.
-  const double t =
-      span <= 1 ? 1.0
-                : static_cast<double>(gap - schedule.full_gap_frames - 1) /
-                      (span - 1);
-  return static_cast<int>(
-      std::lround(schedule.start_budget +
-                  t * (schedule.min_budget - schedule.start_budget)));
+namespace {
+
+// One limit's verdict on a gap: unused (no window, or the gap unknown),
+// beyond its window, within its full gap, or `fraction` of the way from the
+// full gap to the window's edge.
+struct GapVerdict {
+  bool used = false;
+  bool beyond = false;
+  bool full = false;
+  double fraction = 0.0;  // 0 just beyond the full gap, 1 at the edge.
+  double reach = 0.0;     // gap / window, for ordering pairs.
+};
+
+GapVerdict JudgeGap(double gap, double window, double full, bool whole_frames) {
+  GapVerdict v;
+  if (window <= 0.0 || !std::isfinite(gap)) return v;
+  v.used = true;
+  v.reach = gap / window;
+  if (gap > window) {
+    v.beyond = true;
+  } else if (gap <= full) {
+    v.full = true;
+  } else if (whole_frames) {
+    // The first whole frame past the full gap gets start_budget.
+    const double span = window - full;
+    v.fraction = span <= 1.0 ? 1.0 : (gap - full - 1.0) / (span - 1.0);
+  } else {
+    v.fraction = (gap - full) / (window - full);
+  }
+  return v;
 }
 
-std::vector<FramePair> SchedulePairs(const std::vector<int>& frame_indices,
+// The pair's verdict under every limit, and the budget they give.
+struct PairVerdict {
+  int budget = 0;
+  double reach = 0.0;  // The largest gap / window of the used limits.
+};
+
+PairVerdict JudgePair(const WindowSchedule& schedule, const SurveyPlace& a,
+                      const SurveyPlace& b) {
+  const GapVerdict verdicts[] = {
+      JudgeGap(std::abs(b.frame - a.frame), schedule.window,
+               schedule.full_gap_frames, true),
+      JudgeGap(std::abs(b.t_s - a.t_s), schedule.window_s, schedule.full_gap_s,
+               false),
+      JudgeGap(std::abs(b.travelled_m - a.travelled_m), schedule.window_m,
+               schedule.full_gap_m, false)};
+  PairVerdict pair;
+  bool used = false, full = true;
+  double fraction = 0.0;
+  for (const GapVerdict& v : verdicts) {
+    if (!v.used) continue;
+    if (v.beyond) return pair;
+    used = true;
+    full = full && v.full;
+    if (!v.full) fraction = std::max(fraction, v.fraction);
+    pair.reach = std::max(pair.reach, v.reach);
+  }
+  // No limit that can judge the pair (travel unknown, metres only): not
+  // matched, rather than matched without limit.
+  if (!used) return pair;
+  pair.budget =
+      full ? -1
+           : static_cast<int>(std::lround(
+                 schedule.start_budget +
+                 fraction * (schedule.min_budget - schedule.start_budget)));
+  return pair;
+}
+
+}  // namespace
+
+int MatchBudget(const WindowSchedule& schedule, const SurveyPlace& a,
+                const SurveyPlace& b) {
+  return JudgePair(schedule, a, b).budget;
+}
+
+std::vector<FramePair> SchedulePairs(const std::vector<SurveyPlace>& places,
                                      const WindowSchedule& schedule) {
   schedule.Check();
-  for (size_t i = 1; i < frame_indices.size(); ++i) {
+  for (size_t i = 1; i < places.size(); ++i) {
     CheckOption(
-        frame_indices[i] > frame_indices[i - 1],
+        places[i].frame > places[i - 1].frame,
         "matching: frame indices must be strictly ascending in video mode");
   }
-  std::vector<std::pair<int, FramePair>> by_gap;
-  const int n = static_cast<int>(frame_indices.size());
+  std::vector<std::pair<double, FramePair>> by_reach;
+  const int n = static_cast<int>(places.size());
   for (int i = 0; i < n; ++i) {
     for (int j = i + 1; j < n; ++j) {
-      const int gap = frame_indices[j] - frame_indices[i];
-      if (gap > schedule.window) break;
-      by_gap.push_back({gap, FramePair{i, j, MatchBudget(schedule, gap)}});
+      const PairVerdict verdict = JudgePair(schedule, places[i], places[j]);
+      if (verdict.budget == 0) continue;
+      by_reach.push_back({verdict.reach, FramePair{i, j, verdict.budget}});
     }
   }
   std::stable_sort(
-      by_gap.begin(), by_gap.end(),
+      by_reach.begin(), by_reach.end(),
       [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<FramePair> pairs;
-  pairs.reserve(by_gap.size());
-  for (const auto& [gap, pair] : by_gap) pairs.push_back(pair);
+  pairs.reserve(by_reach.size());
+  for (const auto& [reach, pair] : by_reach) pairs.push_back(pair);
   return pairs;
 }
 
@@ -349,18 +436,18 @@ void MatchingOptions::Check() const {
   verify.Check();
 }
 
-MatchingResult MatchFrames(const std::vector<int>& frame_indices,
+MatchingResult MatchFrames(const std::vector<SurveyPlace>& places,
                            const std::vector<FrameFeatures>& features,
                            const Camera& camera, const MatchingOptions& options,
                            ThreadPool* pool, const ProgressCallback& progress) {
   options.Check();
-  CheckOption(frame_indices.size() == features.size(),
-              "matching: one FrameFeatures per frame index is required");
+  CheckOption(places.size() == features.size(),
+              "matching: one FrameFeatures per frame is required");
   const Clock::time_point start = Clock::now();
   MatchingResult result;
   const std::vector<FramePair> pairs =
       options.unordered ? AllPairs(static_cast<int>(features.size()))
-                        : SchedulePairs(frame_indices, options.schedule);
+                        : SchedulePairs(places, options.schedule);
   auto parallel_for = [pool](size_t n,
                              const std::function<void(size_t)>& body) {
     if (pool != nullptr) {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -66,36 +67,64 @@ std::vector<FeatureMatch> MatchDescriptors(
 std::vector<FeatureMatch> MatchDescriptorsBruteForce(
     const DescriptorMatrix& query, const DescriptorMatrix& train, double ratio);
 
+// Where a selected frame lies along the survey: how far apart two frames are
+// is measured in video frames, seconds of video or metres of travel.
+struct SurveyPlace {
+  int frame = 0;     // Video frame index.
+  double t_s = 0.0;  // Seconds from the video start.
+  // Metres travelled along the route from the survey's start; NaN: unknown.
+  double travelled_m = std::numeric_limits<double>::quiet_NaN();
+};
+
+// Frames `frame_indices` of a video at `fps`, travel unknown (tests, tools
+// without the survey's times).
+std::vector<SurveyPlace> PlacesAtFrameRate(
+    const std::vector<int>& frame_indices, double fps);
+
 // Which frame pairs of a video are matched, and how many matches each keeps.
-// For two selected frames `gap` video frames apart:
-//   gap <= full_gap_frames:            all ratio-test matches are kept;
-//   full_gap_frames < gap <= window:   the best `budget` by L2 distance, the
-//       budget falling linearly from start_budget (just beyond full_gap_frames)
-//       to min_budget (at gap == window);
-//   gap > window:                      not matched.
+// The window has up to three limits (a limit <= 0 is not used), each with its
+// full-match gap: video frames, seconds, metres of travel. For two selected
+// frames:
+//   within every used full gap:        all ratio-test matches are kept;
+//   within every used window:          the best `budget` by L2 distance, the
+//       budget falling linearly from start_budget (just beyond the full gap)
+//       to min_budget (at the window's edge), by the limit nearest its edge;
+//   beyond some used window:           not matched.
 // Nearer frames are thus prioritised; distant pairs keep the model connected
 // where near pairs fail, without steering it. Their matches are the least
 // accurate: with every match kept up to 30 frames and 1000 falling to 100
 // beyond, the default cafe's mapped centres were 4.8 mm off (median), and
-// 2.5 mm with every pair beyond 90 frames left out. These defaults give
-// 2.0 mm there and 2.2 mm on the street (was 3.4), keeping every pair
-// (localizer/tools/builder/README.md, "Distant pairs").
+// 2.5 mm with every pair beyond 90 frames left out. The reference work's
+// window is 300 frames of a walk at 30 fps, so the defaults are its 10 s and
+// the 14 m a walker covers in them (90 frames: 3 s, 4.2 m): on a walk both
+// agree with 300 frames, and on a drive the metres keep the window to frames
+// that still see the same street, where the seconds alone would match frames
+// 100 m apart (localizer/tools/builder/README.md, "Distant pairs").
 struct WindowSchedule {
-  int window = 300;          // Largest gap matched, video frames.
+  int window = 0;            // Largest gap matched, video frames; 0: unused.
   int full_gap_frames = 90;  // Gaps up to this keep every match, video frames.
-  int start_budget = 100;  // Matches kept just beyond full_gap_frames (count).
-  int min_budget = 20;     // Matches kept at the window edge (count).
+  double window_s = 10.0;    // Largest gap matched, seconds; 0: unused.
+  double full_gap_s = 3.0;   // Gaps up to this keep every match, seconds.
+  // Largest gap matched, metres of travel; 0: unused. Pairs whose travel is
+  // unknown are judged by the other limits.
+  double window_m = 14.0;
+  double full_gap_m = 4.2;  // Gaps up to this keep every match, metres.
+  int start_budget = 100;   // Matches kept just beyond the full gap (count).
+  int min_budget = 20;      // Matches kept at the window edge (count).
 
-  // A window shorter than full_gap_frames keeps every match it reaches:
-  // clamps full_gap_frames to the window. For tools, once the flags that set
-  // either are applied.
+  // Keeps only the given limits' windows (the others set to 0), for tools
+  // where giving any window flag replaces the default window.
+  void UseOnly(bool frames, bool seconds, bool metres);
+  // A window shorter than its full gap keeps every match it reaches: clamps
+  // each full gap to its window. For tools, once the flags are applied.
   void FitToWindow();
-  void Check() const;
+  void Check() const;  // At least one limit must be used.
 };
 
-// Matches to keep for a pair `gap` video frames apart: -1 = all, 0 = pair not
-// matched, else the count.
-int MatchBudget(const WindowSchedule& schedule, int gap);
+// Matches to keep for a pair of frames: -1 = all, 0 = pair not matched, else
+// the count.
+int MatchBudget(const WindowSchedule& schedule, const SurveyPlace& a,
+                const SurveyPlace& b);
 
 struct FramePair {
   int image1 = 0;  // Positions in the frame list, image1 < image2.
@@ -103,9 +132,9 @@ struct FramePair {
   int budget = -1;  // As MatchBudget.
 };
 
-// Pairs of a video-ordered list of frame indices (ascending) under the
-// schedule, nearest gaps first for each frame.
-std::vector<FramePair> SchedulePairs(const std::vector<int>& frame_indices,
+// Pairs of a video-ordered list of frames (ascending) under the schedule,
+// nearest first (by the limit nearest its edge).
+std::vector<FramePair> SchedulePairs(const std::vector<SurveyPlace>& places,
                                      const WindowSchedule& schedule);
 // All pairs, unlimited budget (unordered image sets).
 std::vector<FramePair> AllPairs(int num_images);
@@ -175,10 +204,10 @@ struct MatchingResult {
   double total_s = 0.0;   // Wall seconds.
 };
 
-// Matches the frames (features[i] belongs to frame_indices[i], ascending video
-// order unless options.unordered) on `pool`: one FLANN index per frame, pairs
-// from the schedule, ratio test, budget, essential-matrix verification.
-MatchingResult MatchFrames(const std::vector<int>& frame_indices,
+// Matches the frames (features[i] belongs to places[i], ascending video order
+// unless options.unordered) on `pool`: one FLANN index per frame, pairs from
+// the schedule, ratio test, budget, essential-matrix verification.
+MatchingResult MatchFrames(const std::vector<SurveyPlace>& places,
                            const std::vector<FrameFeatures>& features,
                            const Camera& camera, const MatchingOptions& options,
                            ThreadPool* pool,

@@ -123,7 +123,7 @@ ColmapRun RunColmapPipeline(const vl::BuildResult& built,
 struct Command {
   vl::BuildOptions options = vl::BuildOptions::ForColmapComparison();
   std::string work, colmap = "colmap", json_out;
-  std::string mapper_init;  // For ApplyBuildFlags.
+  vl::BuildFlagValues given;  // For ApplyBuildFlags.
   int threads = 0;
   bool skip_colmap = false;
 };
@@ -132,7 +132,7 @@ void AddFlags(CLI::App* app, Command* c) {
   app->add_option("--dataset", c->options.dataset,
                   "dataset.yaml (with survey ground truth)")
       ->required();
-  vl::AddBuildFlags(app, &c->options, &c->mapper_init);
+  vl::AddBuildFlags(app, &c->options, &c->given);
   app->add_option("--min-frames", c->options.compression.min_frames,
                   "N of the >=N/mean compression row")
       ->capture_default_str();
@@ -147,7 +147,7 @@ void AddFlags(CLI::App* app, Command* c) {
 // The scratch folder, with the build options completed for it.
 std::filesystem::path ApplyFlags(Command* c) {
   vl::SetLogLevel("warn");
-  vl::ApplyBuildFlags(c->mapper_init, &c->options);
+  vl::ApplyBuildFlags(c->given, &c->options);
   const std::filesystem::path scratch =
       c->work.empty()
           ? std::filesystem::temp_directory_path() / "vl-build-bench"

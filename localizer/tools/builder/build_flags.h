@@ -2,6 +2,7 @@
 
 // The flags vl-build and vl-build-bench share: how frames are selected,
 // matched and mapped. Each default is the option's value when added.
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -10,21 +11,42 @@
 
 namespace vl {
 
-// --frame-step, --window, the window's budget schedule, --max-features,
-// --sift-contrast,
-// --mapper-init and --max-disagreeing-fraction. --mapper-init's text goes to
-// `mapper_init`, for SetMapperInitialPairs once the command line is parsed.
+// The flags ApplyBuildFlags completes once the command line is parsed: the
+// window limits as given (unset: not given) and --mapper-init's text.
+struct BuildFlagValues {
+  std::optional<int> window;       // Video frames.
+  std::optional<double> window_s;  // Seconds.
+  std::optional<double> window_m;  // Metres of travel.
+  std::string mapper_init;
+};
+
+// --frame-step, the window (--window, --window-s, --window-m) and its budget
+// schedule, --max-features, --sift-contrast, --mapper-init,
+// --max-disagreeing-fraction and --prior-sigma-m.
 inline void AddBuildFlags(CLI::App* app, BuildOptions* options,
-                          std::string* mapper_init) {
+                          BuildFlagValues* given) {
   WindowSchedule& schedule = options->matching.schedule;
+  std::string* mapper_init = &given->mapper_init;
   app->add_option("--frame-step", options->selection.frame_step,
                   "Use every K-th frame")
       ->capture_default_str();
-  app->add_option("--window", schedule.window,
-                  "Largest frame gap matched (video frames)")
-      ->capture_default_str();
+  app->add_option("--window", given->window,
+                  "Largest gap matched, video frames (giving any of "
+                  "--window, --window-s, --window-m replaces the default "
+                  "window by the limits given)");
+  app->add_option("--window-s", given->window_s,
+                  "Largest gap matched, seconds of video");
+  app->add_option("--window-m", given->window_m,
+                  "Largest gap matched, metres of travel (from the survey's "
+                  "ground truth, priors or GPS)");
   app->add_option("--full-gap-frames", schedule.full_gap_frames,
                   "Pairs up to this gap keep every match (video frames)")
+      ->capture_default_str();
+  app->add_option("--full-gap-s", schedule.full_gap_s,
+                  "Pairs up to this gap keep every match (seconds)")
+      ->capture_default_str();
+  app->add_option("--full-gap-m", schedule.full_gap_m,
+                  "Pairs up to this gap keep every match (metres of travel)")
       ->capture_default_str();
   app->add_option("--start-budget", schedule.start_budget,
                   "Matches kept just beyond --full-gap-frames (falls "
@@ -47,6 +69,10 @@ inline void AddBuildFlags(CLI::App* app, BuildOptions* options,
          "motion:init_min_tri_angle, degrees), tried in order until a model "
          "agrees with the frame pairs' own geometry")
       ->capture_default_str();
+  app->add_option("--prior-sigma-m", options->prior_bundle.prior_sigma_m,
+                  "Standard deviation of each --priors position, metres "
+                  "(survey ground truth: centimetres; consumer GPS: metres)")
+      ->capture_default_str();
   app->add_option("--max-disagreeing-fraction",
                   options->consistency.max_disagreeing_fraction,
                   "A model agrees when at most this fraction of its frame "
@@ -55,11 +81,18 @@ inline void AddBuildFlags(CLI::App* app, BuildOptions* options,
 }
 
 // What AddBuildFlags leaves for after parsing: --mapper-init's settings into
-// the options, and the matching schedule fitted to --window.
-inline void ApplyBuildFlags(const std::string& mapper_init,
+// the options; the window limits given replace the default ones, and each
+// full gap is clamped to its window.
+inline void ApplyBuildFlags(const BuildFlagValues& given,
                             BuildOptions* options) {
-  SetMapperInitialPairs(mapper_init, options);
-  options->matching.schedule.FitToWindow();
+  SetMapperInitialPairs(given.mapper_init, options);
+  WindowSchedule& schedule = options->matching.schedule;
+  if (given.window || given.window_s || given.window_m) {
+    schedule.window = given.window.value_or(0);
+    schedule.window_s = given.window_s.value_or(0.0);
+    schedule.window_m = given.window_m.value_or(0.0);
+  }
+  schedule.FitToWindow();
 }
 
 }  // namespace vl

@@ -21,7 +21,7 @@ namespace {
 struct Command {
   vl::BuildOptions options;
   std::string out, report, ply, descriptors = "all", log_level = "warn";
-  std::string mapper_init;  // For ApplyBuildFlags.
+  vl::BuildFlagValues given;  // For ApplyBuildFlags.
   int threads = 0;
 };
 
@@ -39,7 +39,7 @@ void AddFlags(CLI::App* app, Command* c) {
       ->capture_default_str();
   app->add_option("--descriptors", c->descriptors, "all | mean")
       ->capture_default_str();
-  vl::AddBuildFlags(app, &o, &c->mapper_init);
+  vl::AddBuildFlags(app, &o, &c->given);
   app->add_flag("--unordered", o.matching.unordered,
                 "Match all frame pairs instead of the temporal window (image "
                 "sets without video order; automatic for a survey of stills)");
@@ -50,6 +50,9 @@ void AddFlags(CLI::App* app, Command* c) {
   app->add_option("--threads", c->threads, "Worker threads (0 = all cores)")
       ->capture_default_str();
   app->add_option("--report", c->report, "Build report (JSON)");
+  app->add_flag("--force", o.force,
+                "Write the model even if it fails its checks (the failure "
+                "stays in the report)");
   app->add_option("--locations", o.locations,
                   "Named locations CSV: id,name,x,y,z");
   app->add_option("--ply", c->ply, "Point cloud export (PLY, world frame)");
@@ -63,7 +66,7 @@ void AddFlags(CLI::App* app, Command* c) {
 // The flags that need more than a binding, then the checks, before any work.
 void ApplyFlags(Command* c) {
   vl::SetLogLevel(c->log_level);
-  vl::ApplyBuildFlags(c->mapper_init, &c->options);
+  vl::ApplyBuildFlags(c->given, &c->options);
   c->options.compression.descriptors = vl::ParseDescriptorMode(c->descriptors);
   if (!c->options.work_dir.empty()) c->options.keep_work_dir = true;
   c->options.Check();
@@ -84,9 +87,10 @@ void PrintSummary(const vl::BuildResult& result, const std::string& out,
             << " bytes; alignment " << result.alignment.method << " rms "
             << result.alignment.rms_m << " m; " << result.total_s << " s\n";
   std::cout << vl::MapperAttemptsSummary(result);
-  if (!result.KeptMapperAttempt()->consistency.consistent) {
-    std::cout << "vl-build: warning: the model disagrees with the frame "
-                 "pairs' own geometry and may be bent\n";
+  if (!result.judgement.passed()) {
+    std::cout << "vl-build: warning: written with --force, failing its "
+                 "checks: "
+              << result.judgement.Failures() << "\n";
   }
 }
 
@@ -96,13 +100,19 @@ int Build(Command* c) {
   c->options.mapper.num_threads = pool.num_threads();
   const vl::BuildResult result =
       vl::BuildModel(c->options, &pool, vl::ConsoleProgress());
-  vl::SaveModel(c->out, result.model);
-  const long bytes = static_cast<long>(std::filesystem::file_size(c->out));
-  if (!c->ply.empty()) vl::WritePly(c->ply, result.model, true);
+  // A model failing its checks is not written; its report is, saying why.
+  const std::string refusal = vl::BuildRefusal(result, c->options);
+  long bytes = 0;
+  if (refusal.empty()) {
+    vl::SaveModel(c->out, result.model);
+    bytes = static_cast<long>(std::filesystem::file_size(c->out));
+    if (!c->ply.empty()) vl::WritePly(c->ply, result.model, true);
+  }
   if (!c->report.empty()) {
     vl::WriteFileAtomic(c->report,
                         vl::BuildReportJson(result, c->options, bytes));
   }
+  if (!refusal.empty()) throw vl::Error(refusal);
   PrintSummary(result, c->out, bytes);
   return 0;
 }

@@ -72,7 +72,12 @@ TEST(BuildStagesTest, ProvenanceRecordsSettingsAndTheKeptRun) {
                    1.0);
   EXPECT_DOUBLE_EQ(settings["mapper_init_min_tri_angle_deg"].get<double>(),
                    2.0);
-  EXPECT_EQ(settings["window"], options.matching.schedule.window);
+  // The default window is in seconds and metres; its frames limit is unused.
+  EXPECT_TRUE(settings["window"]["frames"].is_null());
+  EXPECT_EQ(settings["window"]["seconds"]["window"],
+            options.matching.schedule.window_s);
+  EXPECT_EQ(settings["window"]["metres"]["window"],
+            options.matching.schedule.window_m);
   EXPECT_EQ(nlohmann::json::parse(BuildSettingsJson(options))["dataset"],
             "dataset.yaml");
 }
@@ -84,9 +89,10 @@ TEST(BuildStagesTest, ColmapComparisonPresetIsValid) {
   EXPECT_EQ(options.matching.schedule.window, 20);
   EXPECT_EQ(options.compression.min_frames, 10);
   EXPECT_EQ(options.compression.descriptors, DescriptorMode::kMean);
-  // The window is shorter than the default full-gap span: the tools fit it.
-  EXPECT_THROW(options.Check(), ConfigError);
-  options.matching.schedule.FitToWindow();
+  // Its window is in video frames only, its full gap fitted to it.
+  EXPECT_EQ(options.matching.schedule.window_s, 0.0);
+  EXPECT_EQ(options.matching.schedule.window_m, 0.0);
+  EXPECT_EQ(options.matching.schedule.full_gap_frames, 20);
   EXPECT_NO_THROW(options.Check());
 }
 

@@ -41,12 +41,22 @@ TEST(MatchingOptions, DefaultsAreValid) {
   EXPECT_NO_THROW(WindowSchedule().Check());
   EXPECT_NO_THROW(VerifyOptions().Check());
   EXPECT_EQ(DescriptorMatchOptions().ratio, 0.7);
-  EXPECT_EQ(WindowSchedule().window, 300);
+  // The reference work's 300 frames at 30 fps, and a walker's 14 m in them.
+  EXPECT_EQ(WindowSchedule().window, 0);
+  EXPECT_EQ(WindowSchedule().window_s, 10.0);
+  EXPECT_EQ(WindowSchedule().window_m, 14.0);
 }
 
 TEST(MatchingOptions, RejectsBadValues) {
   WindowSchedule s;
+  s.full_gap_s = 11.0;
+  EXPECT_THROW(s.Check(), ConfigError);
+  s = WindowSchedule();
+  s.window = 300;
   s.full_gap_frames = 400;
+  EXPECT_THROW(s.Check(), ConfigError);
+  s = WindowSchedule();
+  s.UseOnly(false, false, false);
   EXPECT_THROW(s.Check(), ConfigError);
   s = WindowSchedule();
   s.min_budget = 2000;
@@ -62,27 +72,75 @@ TEST(MatchingOptions, RejectsBadValues) {
   EXPECT_THROW(v.Check(), ConfigError);
 }
 
+// A window of `window` video frames only (with `full` frames of full
+// matches), as `--window`.
+WindowSchedule FramesWindow(int window, int full) {
+  WindowSchedule s;
+  s.window = window;
+  s.full_gap_frames = full;
+  s.UseOnly(true, false, false);
+  return s;
+}
+
+// Budget for two frames `gap` video frames apart at 30 fps, travel unknown.
+int BudgetAtGap(const WindowSchedule& s, int gap) {
+  const std::vector<SurveyPlace> places =
+      PlacesAtFrameRate({1000, 1000 + gap}, 30.0);
+  return MatchBudget(s, places[0], places[1]);
+}
+
 TEST(WindowSchedule, BudgetsFallWithGap) {
-  WindowSchedule s;  // window 300, all up to 90, 100 -> 20.
-  EXPECT_EQ(MatchBudget(s, 0), -1);
-  EXPECT_EQ(MatchBudget(s, 90), -1);
-  EXPECT_EQ(MatchBudget(s, -90), -1);
-  EXPECT_EQ(MatchBudget(s, 91), 100);
-  EXPECT_EQ(MatchBudget(s, 300), 20);
-  EXPECT_EQ(MatchBudget(s, 301), 0);
-  const int mid = MatchBudget(s, 195);  // Half-way through the decay.
+  const WindowSchedule s = FramesWindow(300, 90);  // All up to 90, 100 -> 20.
+  EXPECT_EQ(BudgetAtGap(s, 0), -1);
+  EXPECT_EQ(BudgetAtGap(s, 90), -1);
+  EXPECT_EQ(BudgetAtGap(s, -90), -1);
+  EXPECT_EQ(BudgetAtGap(s, 91), 100);
+  EXPECT_EQ(BudgetAtGap(s, 300), 20);
+  EXPECT_EQ(BudgetAtGap(s, 301), 0);
+  const int mid = BudgetAtGap(s, 195);  // Half-way through the decay.
   EXPECT_NEAR(mid, 60, 2);
   int previous = 100;
   for (int gap = 91; gap <= 300; ++gap) {
-    const int b = MatchBudget(s, gap);
+    const int b = BudgetAtGap(s, gap);
     EXPECT_LE(b, previous);
     EXPECT_GE(b, 20);
     previous = b;
   }
 }
 
+TEST(WindowSchedule, DefaultsMeanThreeHundredFramesOfAWalk) {
+  const WindowSchedule s;  // 10 s (3 s full), 14 m (4.2 m full).
+  // A walk at 30 fps, 1.4 m/s: the same as 300 frames with 90 in full.
+  auto walk = [](int frame) {
+    return SurveyPlace{frame, frame / 30.0, frame / 30.0 * 1.4};
+  };
+  EXPECT_EQ(MatchBudget(s, walk(0), walk(89)), -1);
+  EXPECT_EQ(MatchBudget(s, walk(0), walk(150)),
+            BudgetAtGap(FramesWindow(300, 90), 150));
+  EXPECT_EQ(MatchBudget(s, walk(0), walk(299)), 20);
+  EXPECT_EQ(MatchBudget(s, walk(0), walk(301)), 0);
+  // A drive at 10 fps, 10 m/s: the metres end the window after 1.4 s.
+  auto drive = [](int frame) {
+    return SurveyPlace{frame, frame / 10.0, frame * 1.0};
+  };
+  EXPECT_EQ(MatchBudget(s, drive(0), drive(4)), -1);
+  // 5 m: 0.8 of the 9.8 m from the full gap to the edge.
+  EXPECT_EQ(MatchBudget(s, drive(0), drive(5)), 93);
+  EXPECT_EQ(MatchBudget(s, drive(0), drive(14)), 20);
+  EXPECT_EQ(MatchBudget(s, drive(0), drive(15)), 0);
+  // Travel unknown: the seconds alone.
+  EXPECT_EQ(MatchBudget(s, SurveyPlace{0, 0.0}, SurveyPlace{99, 9.9}),
+            MatchBudget(s, walk(0), walk(297)));
+  EXPECT_EQ(MatchBudget(s, SurveyPlace{0, 0.0}, SurveyPlace{101, 10.1}), 0);
+  // Metres only, travel unknown: nothing to judge by, not matched.
+  WindowSchedule metres = s;
+  metres.UseOnly(false, false, true);
+  EXPECT_EQ(MatchBudget(metres, SurveyPlace{0, 0.0}, SurveyPlace{1, 0.1}), 0);
+  EXPECT_EQ(MatchBudget(metres, drive(0), drive(1)), -1);
+}
+
 TEST(WindowSchedule, FitToWindowKeepsEveryMatchOfAShortWindow) {
-  WindowSchedule s;  // window 300, all up to 90.
+  WindowSchedule s = FramesWindow(300, 90);
   s.FitToWindow();
   EXPECT_EQ(s.full_gap_frames, 90);
   s.window = 20;
@@ -90,18 +148,22 @@ TEST(WindowSchedule, FitToWindowKeepsEveryMatchOfAShortWindow) {
   s.FitToWindow();
   EXPECT_EQ(s.full_gap_frames, 20);
   EXPECT_NO_THROW(s.Check());
-  EXPECT_EQ(MatchBudget(s, 20), -1);
-  EXPECT_EQ(MatchBudget(s, 21), 0);
+  EXPECT_EQ(BudgetAtGap(s, 20), -1);
+  EXPECT_EQ(BudgetAtGap(s, 21), 0);
+  WindowSchedule m;
+  m.window_m = 2.0;
+  m.FitToWindow();
+  EXPECT_EQ(m.full_gap_m, 2.0);
+  EXPECT_EQ(m.full_gap_s, 3.0);
 }
 
 TEST(WindowSchedule, PairsWithinWindowNearestFirst) {
-  WindowSchedule s;
-  s.window = 10;
-  s.full_gap_frames = 4;
+  WindowSchedule s = FramesWindow(10, 4);
   s.start_budget = 50;
   s.min_budget = 10;
   const std::vector<int> frames = {0, 2, 4, 6, 8, 10, 12, 30};
-  const std::vector<FramePair> pairs = SchedulePairs(frames, s);
+  const std::vector<SurveyPlace> places = PlacesAtFrameRate(frames, 30.0);
+  const std::vector<FramePair> pairs = SchedulePairs(places, s);
   // Frames 0..12 step 2: gaps <= 10 between them; frame 30 pairs with nothing.
   int expected = 0;
   for (int i = 0; i < 7; ++i) {
@@ -115,10 +177,10 @@ TEST(WindowSchedule, PairsWithinWindowNearestFirst) {
     EXPECT_LE(gap, 10);
     EXPECT_GE(gap, last_gap);
     last_gap = gap;
-    EXPECT_EQ(p.budget, MatchBudget(s, gap));
+    EXPECT_EQ(p.budget, BudgetAtGap(s, gap));
   }
   EXPECT_EQ(AllPairs(8).size(), 28u);
-  EXPECT_THROW(SchedulePairs({3, 1}, s), ConfigError);
+  EXPECT_THROW(SchedulePairs(PlacesAtFrameRate({3, 1}, 30.0), s), ConfigError);
 }
 
 TEST(DescriptorMatching, RatioTestKeepsDistinctRejectsAmbiguous) {
@@ -369,19 +431,19 @@ TEST(MatchFrames, SyntheticVideoWithSchedule) {
     point_of_keypoint.push_back(ids);
   }
   MatchingOptions options;
-  options.schedule.window = 24;
-  options.schedule.full_gap_frames = 8;
+  options.schedule = FramesWindow(24, 8);
   options.schedule.start_budget = 300;
   options.schedule.min_budget = 50;
   ThreadPool pool(2);
+  const std::vector<SurveyPlace> places = PlacesAtFrameRate(frames, 30.0);
   const MatchingResult r =
-      MatchFrames(frames, features, camera, options, &pool);
-  EXPECT_EQ(r.pairs.size(), SchedulePairs(frames, options.schedule).size());
+      MatchFrames(places, features, camera, options, &pool);
+  EXPECT_EQ(r.pairs.size(), SchedulePairs(places, options.schedule).size());
   ASSERT_FALSE(r.pairs.empty());
   int correct = 0, total = 0;
   for (const PairResult& p : r.pairs) {
     const int gap = frames[p.image2] - frames[p.image1];
-    const int budget = MatchBudget(options.schedule, gap);
+    const int budget = BudgetAtGap(options.schedule, gap);
     if (budget >= 0) {
       EXPECT_LE(static_cast<int>(p.matches.size()), budget);
     }
@@ -398,7 +460,7 @@ TEST(MatchFrames, SyntheticVideoWithSchedule) {
 
   options.unordered = true;
   const MatchingResult all =
-      MatchFrames(frames, features, camera, options, nullptr);
+      MatchFrames(places, features, camera, options, nullptr);
   EXPECT_EQ(all.pairs.size(), frames.size() * (frames.size() - 1) / 2);
 }
 

@@ -85,10 +85,11 @@ TEST(KittiSfm, Sequence07EvenFrames) {
   MatchingOptions matching;
   matching.schedule.window = 40;  // Video frames: about 40 m at KITTI speeds.
   matching.schedule.full_gap_frames = 10;
+  matching.schedule.UseOnly(true, false, false);
   matching.schedule.start_budget = 800;
   matching.schedule.min_budget = 200;
-  const MatchingResult matches =
-      MatchFrames(frames, features, camera, matching, &pool);
+  const MatchingResult matches = MatchFrames(PlacesAtFrameRate(frames, 10.0),
+                                             features, camera, matching, &pool);
 
   const fs::path dir = fs::temp_directory_path() /
                        ("vl_kitti_sfm_" + std::to_string(::getpid()));

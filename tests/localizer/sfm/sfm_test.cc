@@ -348,8 +348,9 @@ TEST(ColmapMapper, ReconstructsSyntheticSurvey) {
       testing::MakeSyntheticScene(12, 3, 1.0, 3);
   ThreadPool pool(2);
   MatchingOptions matching;
-  const MatchingResult matches = MatchFrames(
-      scene.frame_indices, scene.features, scene.camera, matching, &pool);
+  const MatchingResult matches =
+      MatchFrames(PlacesAtFrameRate(scene.frame_indices, 30.0), scene.features,
+                  scene.camera, matching, &pool);
   const fs::path dir = TempDir("mapper");
   WriteColmapDatabase(dir / "database.db", scene.camera, scene.frame_indices,
                       scene.features, matches.pairs);
@@ -442,8 +443,8 @@ TEST(ColmapMapper, ReconstructsForwardWalk) {
       testing::MakeForwardScene(12, 3, 1.0, 7);
   ThreadPool pool(2);
   const MatchingResult matches =
-      MatchFrames(scene.frame_indices, scene.features, scene.camera,
-                  MatchingOptions(), &pool);
+      MatchFrames(PlacesAtFrameRate(scene.frame_indices, 30.0), scene.features,
+                  scene.camera, MatchingOptions(), &pool);
   const fs::path dir = TempDir("forward");
   WriteColmapDatabase(dir / "database.db", scene.camera, scene.frame_indices,
                       scene.features, matches.pairs);

@@ -171,6 +171,7 @@ TEST_F(BuildToolTest, BuildsKittiModel) {
   ASSERT_EQ(report["mapper_attempts"].size(), 1u) << report.dump(2);
   EXPECT_EQ(report["mapper_attempts"][0]["kept"], true);
   EXPECT_EQ(report["two_view_consistency"]["consistent"], true);
+  EXPECT_EQ(report["checks"]["passed"], true) << report["checks"].dump(2);
   EXPECT_GT(report["two_view_consistency"]["pairs"].get<int>(), 20);
   for (uint32_t n : model.observations) EXPECT_GE(n, 3u);
   ASSERT_EQ(model.locations.size(), 1u);
@@ -189,7 +190,7 @@ TEST_F(BuildToolTest, RetriesTheMapperUntilTheModelAgrees) {
       "--dataset " + Quote(dir_ / "dataset.yaml") + " --out " +
           Quote(dir_ / "m.vlm") + " --report " + Quote(dir_ / "b.json") +
           " --frame-step 2 --threads 2 --mapper-init 0.95:16,1.0:2"
-          " --max-disagreeing-fraction 0",
+          " --max-disagreeing-fraction 0 --force",
       dir_ / "log");
   ASSERT_EQ(code, 0) << ReadFile(dir_ / "log");
   const nlohmann::json report =
@@ -206,13 +207,61 @@ TEST_F(BuildToolTest, RetriesTheMapperUntilTheModelAgrees) {
     ASSERT_EQ(attempts.size(), 2u) << log;
     EXPECT_DOUBLE_EQ(attempts[1]["init_min_tri_angle_deg"].get<double>(), 2.0);
   }
-  if (!report["two_view_consistency"]["consistent"].get<bool>()) {
-    EXPECT_NE(log.find("may be bent"), std::string::npos) << log;
+  // A bent model fails its checks: written only because of --force, which
+  // the console and the report say.
+  const bool consistent = report["two_view_consistency"]["consistent"];
+  const bool passed = report["checks"]["passed"];
+  EXPECT_EQ(report["checks"]["forced"].get<bool>(), !passed);
+  EXPECT_EQ(report["checks"]["model_written"], true);
+  if (!consistent) {
+    EXPECT_FALSE(passed);
+    EXPECT_NE(log.find("written with --force, failing its checks: "
+                       "two_view_consistency"),
+              std::string::npos)
+        << log;
   }
   // Each run is listed on the console, the kept one marked.
   EXPECT_NE(log.find("[kept]"), std::string::npos) << log;
   EXPECT_NE(log.find("init_min_tri_angle 16.0"), std::string::npos) << log;
   EXPECT_TRUE(fs::exists(dir_ / "m.vlm"));
+}
+
+// A model that compression empties fails its checks: exit 1 naming the
+// check, no model file, the report saying why; --force does not write it
+// either.
+TEST_F(BuildToolTest, EmptyModelIsNeverWritten) {
+  if (!MakeKitti(40))
+    GTEST_SKIP() << "KITTI data not found under " << DataDir();
+  if (std::system("colmap -h >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "colmap not installed";
+  // BuildsKittiModel's sound map of 20 selected frames: no point can be seen
+  // in 21 of them.
+  const std::string args = "--dataset " + Quote(dir_ / "dataset.yaml") +
+                           " --out " + Quote(dir_ / "m.vlm") + " --report " +
+                           Quote(dir_ / "b.json") +
+                           " --frame-step 2 --min-frames 21 --threads 2";
+  ASSERT_EQ(RunBuild(args, dir_ / "log"), 1) << ReadFile(dir_ / "log");
+  const std::string log = ReadFile(dir_ / "log");
+  EXPECT_NE(log.find("vl-build: error: the model fails its checks"),
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find("points_after_compression: 0 points"), std::string::npos)
+      << log;
+  EXPECT_FALSE(fs::exists(dir_ / "m.vlm"));
+  nlohmann::json report = nlohmann::json::parse(ReadFile(dir_ / "b.json"));
+  EXPECT_EQ(report["checks"]["passed"], false);
+  EXPECT_EQ(report["checks"]["model_written"], false);
+  EXPECT_EQ(report["points"].get<long>(), 0);
+
+  ASSERT_EQ(RunBuild(args + " --force", dir_ / "log"), 1)
+      << ReadFile(dir_ / "log");
+  EXPECT_NE(ReadFile(dir_ / "log").find("not even with --force"),
+            std::string::npos)
+      << ReadFile(dir_ / "log");
+  EXPECT_FALSE(fs::exists(dir_ / "m.vlm"));
+  report = nlohmann::json::parse(ReadFile(dir_ / "b.json"));
+  EXPECT_EQ(report["checks"]["forced"], false);
+  EXPECT_EQ(report["checks"]["model_written"], false);
 }
 
 TEST_F(BuildToolTest, BadMapperInitIsAUsageError) {

@@ -1,0 +1,74 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "localizer/mapping/alignment.h"
+#include "localizer/sfm/two_view_consistency.h"
+
+namespace vl {
+
+// How a built model is judged before it is written. A bent model can agree
+// with most of its frame pairs (a drive mapped with a 300-frame window had
+// 38 of 499 pairs disagree, under the consistency limit) and still fit its
+// alignment reference well in places and metres off in others: its residuals'
+// rms is then many times their median (5.76 m against 0.22 m), where a sound
+// model's rms is a small multiple of its median.
+struct ModelCheckOptions {
+  // Alignment residuals fail when their rms exceeds this many times their
+  // median (ratio, > 1)...
+  double max_alignment_rms_to_median = 4.0;
+  // ...and this many metres: a model aligned to millimetres passes whatever
+  // the ratio (metres, >= 0).
+  double min_failing_alignment_rms_m = 0.5;
+  // Points and descriptors left after compression: fewer, and no query can be
+  // localized (counts, >= 1).
+  long min_points = 1;
+  long min_descriptors = 1;
+
+  void Check() const;
+};
+
+// One check's outcome, as BUILD.json's `checks` lists them.
+struct ModelCheck {
+  std::string name;  // "two_view_consistency", "alignment_residuals", ...
+  bool passed = true;
+  double value = 0.0;  // The measured figure (the check's unit).
+  double limit = 0.0;  // The bound it is held to.
+  std::string detail;  // One line: what was measured against what.
+  // Whether --force may write a model failing this check: not for an empty
+  // model, which no query could be localized against.
+  bool forceable = true;
+};
+
+struct ModelJudgement {
+  std::vector<ModelCheck> checks;
+
+  bool passed() const;
+  // Every failing check is forceable (true when all passed).
+  bool forceable() const;
+  // The failing checks on one line, the unforceable first, "; " between:
+  // "alignment_residuals: rms 5.76 m is 26.2x their median 0.22 m (limit
+  // 4x, ...)"; empty when every check passed.
+  std::string Failures() const;
+};
+
+// The kept mapper run's pairs against their two-view geometry.
+ModelCheck CheckTwoViewConsistency(const TwoViewConsistency& consistency,
+                                   const TwoViewConsistencyOptions& options);
+// The alignment's residuals: rms against median. An alignment without
+// residuals (none, or one control point per residual) passes.
+ModelCheck CheckAlignmentResiduals(const AlignmentResult& alignment,
+                                   const ModelCheckOptions& options);
+// What compression left: the model's points and descriptors. Not
+// forceable: an empty model is never written.
+ModelCheck CheckCompressedModel(long points, long descriptors,
+                                const ModelCheckOptions& options);
+
+// Every check of a built model (pure).
+ModelJudgement JudgeModel(const TwoViewConsistency& consistency,
+                          const TwoViewConsistencyOptions& consistency_options,
+                          const AlignmentResult& alignment, long points,
+                          long descriptors, const ModelCheckOptions& options);
+
+}  // namespace vl

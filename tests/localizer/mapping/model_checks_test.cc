@@ -1,0 +1,151 @@
+#include "localizer/mapping/model_checks.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "localizer/base/error.h"
+#include "localizer/mapping/build_pipeline.h"
+
+namespace vl {
+namespace {
+
+AlignmentResult AlignmentWith(std::vector<double> residuals) {
+  AlignmentResult a;
+  a.ok = true;
+  a.method = "survey-gt";
+  double sum = 0.0;
+  for (double r : residuals) sum += r * r;
+  a.rms_m = std::sqrt(sum / residuals.size());
+  a.residuals_m = std::move(residuals);
+  return a;
+}
+
+TwoViewConsistency Consistent() {
+  TwoViewConsistency c;
+  c.pairs = 100;
+  c.disagreeing_pairs = 3;
+  c.consistent = true;
+  return c;
+}
+
+// A bent model: most frames fit to decimetres, the route's end metres off
+// (the shape of the drive mapped with a 300-frame window).
+TEST(ModelChecksTest, BentAlignmentFailsSoundOnePasses) {
+  std::vector<double> bent(80, 0.2);
+  for (int i = 0; i < 20; ++i) bent.push_back(2.0 + i);
+  const ModelCheck failed =
+      CheckAlignmentResiduals(AlignmentWith(bent), ModelCheckOptions());
+  EXPECT_FALSE(failed.passed) << failed.detail;
+  EXPECT_GT(failed.value, 4.0);
+  EXPECT_NE(failed.detail.find("median 0.2 m"), std::string::npos)
+      << failed.detail;
+
+  std::vector<double> sound;
+  for (int i = 0; i < 100; ++i) sound.push_back(0.1 + 0.01 * i);
+  EXPECT_TRUE(CheckAlignmentResiduals(AlignmentWith(sound), ModelCheckOptions())
+                  .passed);
+}
+
+// Millimetre residuals pass whatever their ratio: nothing downstream sees
+// them.
+TEST(ModelChecksTest, SmallRmsPassesWhateverTheRatio) {
+  std::vector<double> residuals(99, 0.001);
+  residuals.push_back(0.2);
+  const AlignmentResult a = AlignmentWith(residuals);
+  ModelCheckOptions options;
+  EXPECT_TRUE(CheckAlignmentResiduals(a, options).passed);
+  options.min_failing_alignment_rms_m = 0.0;
+  EXPECT_FALSE(CheckAlignmentResiduals(a, options).passed);
+}
+
+TEST(ModelChecksTest, EmptyModelFails) {
+  const ModelJudgement empty =
+      JudgeModel(Consistent(), TwoViewConsistencyOptions(),
+                 AlignmentWith({0.1, 0.1, 0.1}), 0, 0, ModelCheckOptions());
+  EXPECT_FALSE(empty.passed());
+  EXPECT_EQ(empty.Failures().rfind("points_after_compression: 0 points", 0), 0u)
+      << empty.Failures();
+  const ModelJudgement full =
+      JudgeModel(Consistent(), TwoViewConsistencyOptions(),
+                 AlignmentWith({0.1, 0.1, 0.1}), 500, 600, ModelCheckOptions());
+  EXPECT_TRUE(full.passed()) << full.Failures();
+  EXPECT_EQ(full.checks.size(), 3u);
+  EXPECT_EQ(full.Failures(), "");
+}
+
+// An empty model is refused even with --force.
+TEST(ModelChecksTest, EmptyModelIsRefusedEvenForced) {
+  BuildResult result;
+  result.judgement =
+      JudgeModel(Consistent(), TwoViewConsistencyOptions(),
+                 AlignmentWith({0.1}), 0, 0, ModelCheckOptions());
+  EXPECT_FALSE(result.judgement.forceable());
+  BuildOptions options;
+  options.force = true;
+  const std::string refusal = BuildRefusal(result, options);
+  EXPECT_NE(refusal.find("not even with --force"), std::string::npos)
+      << refusal;
+  EXPECT_NE(refusal.find("points_after_compression: 0 points"),
+            std::string::npos)
+      << refusal;
+  // Bent and empty: the unforceable failure is named first.
+  TwoViewConsistency bent = Consistent();
+  bent.disagreeing_pairs = 30;
+  bent.consistent = false;
+  result.judgement =
+      JudgeModel(bent, TwoViewConsistencyOptions(), AlignmentWith({0.1}), 0, 0,
+                 ModelCheckOptions());
+  const std::string both = result.judgement.Failures();
+  EXPECT_EQ(both.rfind("points_after_compression: 0 points", 0), 0u) << both;
+  EXPECT_NE(both.find("; two_view_consistency: 30/100"), std::string::npos)
+      << both;
+  EXPECT_NE(BuildRefusal(result, options).find("not even with --force"),
+            std::string::npos);
+  // Points but no descriptors: as empty.
+  result.judgement =
+      JudgeModel(Consistent(), TwoViewConsistencyOptions(),
+                 AlignmentWith({0.1}), 500, 0, ModelCheckOptions());
+  EXPECT_NE(BuildRefusal(result, options), "");
+}
+
+TEST(ModelChecksTest, InconsistentPairsFail) {
+  TwoViewConsistency c = Consistent();
+  c.disagreeing_pairs = 30;
+  c.consistent = false;
+  const ModelCheck check =
+      CheckTwoViewConsistency(c, TwoViewConsistencyOptions());
+  EXPECT_FALSE(check.passed);
+  EXPECT_DOUBLE_EQ(check.value, 0.3);
+}
+
+// A model failing its checks is refused unless forced.
+TEST(ModelChecksTest, RefusalUnlessForced) {
+  TwoViewConsistency bent = Consistent();
+  bent.disagreeing_pairs = 30;
+  bent.consistent = false;
+  BuildResult result;
+  result.judgement =
+      JudgeModel(bent, TwoViewConsistencyOptions(), AlignmentWith({0.1}), 500,
+                 600, ModelCheckOptions());
+  BuildOptions options;
+  EXPECT_NE(BuildRefusal(result, options).find("two_view_consistency"),
+            std::string::npos);
+  options.force = true;
+  EXPECT_EQ(BuildRefusal(result, options), "");
+  options.force = false;
+  result.judgement =
+      JudgeModel(Consistent(), TwoViewConsistencyOptions(),
+                 AlignmentWith({0.1}), 500, 600, ModelCheckOptions());
+  EXPECT_EQ(BuildRefusal(result, options), "");
+  EXPECT_THROW(
+      [] {
+        ModelCheckOptions bad;
+        bad.max_alignment_rms_to_median = 1.0;
+        bad.Check();
+      }(),
+      ConfigError);
+}
+
+}  // namespace
+}  // namespace vl
