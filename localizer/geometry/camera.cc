@@ -62,6 +62,28 @@ T Get(const YAML::Node& root, const std::string& key, const std::string& file) {
   }
 }
 
+// The optional keys saying where the intrinsics come from.
+void ReadProvenance(const YAML::Node& root, const std::string& file,
+                    Camera* c) {
+  if (root["rms_px"]) {
+    c->rms_px = Get<double>(root, "rms_px", file);
+    if (!(c->rms_px >= 0.0) || !std::isfinite(c->rms_px)) {
+      throw FileError(file, "key 'rms_px'" + Where(root["rms_px"]) +
+                                " must be a finite number >= 0");
+    }
+  }
+  if (root["source"]) {
+    c->source = Get<std::string>(root, "source", file);
+    if (c->source != "calibration" && c->source != "self-calibration" &&
+        c->source != "nominal" && c->source != "dataset") {
+      throw FileError(file, "key 'source'" + Where(root["source"]) + ": '" +
+                                c->source +
+                                "' is not calibration, self-calibration, "
+                                "nominal or dataset");
+    }
+  }
+}
+
 }  // namespace
 
 Camera Camera::Pinhole(int width, int height, double fx, double fy, double cx,
@@ -182,6 +204,12 @@ std::string Camera::ModelName() const {
   return model == Model::kOpenCV ? "OPENCV" : "PINHOLE";
 }
 
+std::optional<Camera::Model> CameraModelFromName(const std::string& name) {
+  if (name == "PINHOLE") return Camera::Model::kPinhole;
+  if (name == "OPENCV") return Camera::Model::kOpenCV;
+  return std::nullopt;
+}
+
 Camera ReadCameraYaml(const std::filesystem::path& path) {
   const std::string file = path.string();
   YAML::Node root;
@@ -195,17 +223,15 @@ Camera ReadCameraYaml(const std::filesystem::path& path) {
     throw FileError(file, "expected a map of camera parameters");
   Camera c;
   const std::string model = Get<std::string>(root, "model", file);
-  if (model == "PINHOLE") {
-    c.model = Camera::Model::kPinhole;
-  } else if (model == "OPENCV") {
-    c.model = Camera::Model::kOpenCV;
+  if (const auto parsed = CameraModelFromName(model)) {
+    c.model = *parsed;
   } else {
     throw FileError(file, "key 'model'" + Where(root["model"]) +
                               ": unknown model '" + model +
                               "' (PINHOLE or OPENCV)");
   }
-  std::set<std::string> known = {"model", "width", "height", "fx",
-                                 "fy",    "cx",    "cy"};
+  std::set<std::string> known = {"model", "width", "height", "fx",    "fy",
+                                 "cx",    "cy",    "rms_px", "source"};
   c.width = Get<int>(root, "width", file);
   c.height = Get<int>(root, "height", file);
   c.fx = Get<double>(root, "fx", file);
@@ -220,6 +246,7 @@ Camera ReadCameraYaml(const std::filesystem::path& path) {
     c.p2 = Get<double>(root, "p2", file);
     if (root["k3"]) c.k3 = Get<double>(root, "k3", file);
   }
+  ReadProvenance(root, file, &c);
   for (const auto& entry : root) {
     const std::string key = entry.first.as<std::string>();
     if (known.count(key) == 0) {
@@ -250,6 +277,10 @@ void WriteCameraYaml(const std::filesystem::path& path, const Camera& camera) {
     out << YAML::Key << "p2" << YAML::Value << camera.p2;
     out << YAML::Key << "k3" << YAML::Value << camera.k3;
   }
+  if (camera.rms_px > 0.0)
+    out << YAML::Key << "rms_px" << YAML::Value << camera.rms_px;
+  if (!camera.source.empty())
+    out << YAML::Key << "source" << YAML::Value << camera.source;
   out << YAML::EndMap;
   WriteFileAtomic(path, std::string(out.c_str()) + "\n");
 }

@@ -20,6 +20,10 @@ struct Camera {
   double cx = 0.0, cy = 0.0;  // Principal point, pixels.
   // OPENCV radial (k1, k2, k3) and tangential (p1, p2) distortion; unitless.
   double k1 = 0.0, k2 = 0.0, p1 = 0.0, p2 = 0.0, k3 = 0.0;
+  // How the intrinsics were found: "calibration", "self-calibration",
+  // "nominal", "dataset", or empty when not said (docs/camera.md).
+  std::string source;
+  double rms_px = 0.0;  // Calibration reprojection RMS, pixels; 0 if unknown.
 
   static Camera Pinhole(int width, int height, double fx, double fy, double cx,
                         double cy);
@@ -56,7 +60,11 @@ struct Camera {
   std::string ModelName() const;  // "PINHOLE" or "OPENCV".
 };
 
-// camera.yaml I/O (SPEC.md). Errors name the file and the key.
+// The model named as camera.yaml names it ("PINHOLE", "OPENCV"); nullopt for
+// any other name.
+std::optional<Camera::Model> CameraModelFromName(const std::string& name);
+
+// camera.yaml I/O (docs/camera.md). Errors name the file and the key.
 Camera ReadCameraYaml(const std::filesystem::path& path);
 void WriteCameraYaml(const std::filesystem::path& path, const Camera& camera);
 

@@ -1,2 +1,2 @@
-vl_add_layers(base geometry geo dataset features matching sfm model mapping tracking pose filter
+vl_add_layers(base geometry geo dataset calibration features matching sfm model mapping tracking pose filter
               pipeline tools)

@@ -155,7 +155,23 @@ TEST(Camera, YamlRoundTrip) {
     EXPECT_DOUBLE_EQ(back.p1, c.p1);
     EXPECT_DOUBLE_EQ(back.p2, c.p2);
     EXPECT_DOUBLE_EQ(back.k3, c.k3);
+    EXPECT_EQ(back.source, "");
+    EXPECT_EQ(back.rms_px, 0.0);
   }
+}
+
+TEST(Camera, YamlKeepsSourceAndCalibrationRms) {
+  const fs::path dir = testing_util::TempDir("vl_camera");
+  Camera c = OpenCvCamera();
+  c.source = "calibration";
+  c.rms_px = 0.21;
+  WriteCameraYaml(dir / "camera.yaml", c);
+  const Camera back = ReadCameraYaml(dir / "camera.yaml");
+  EXPECT_EQ(back.source, "calibration");
+  EXPECT_DOUBLE_EQ(back.rms_px, 0.21);
+  EXPECT_EQ(CameraModelFromName("OPENCV"), Camera::Model::kOpenCV);
+  EXPECT_EQ(CameraModelFromName("PINHOLE"), Camera::Model::kPinhole);
+  EXPECT_FALSE(CameraModelFromName("opencv").has_value());
 }
 
 TEST(Camera, YamlErrorsNameFileAndKey) {
@@ -186,6 +202,10 @@ TEST(Camera, YamlErrorsNameFileAndKey) {
       "model: PINHOLE\nwidth: 640\nheight: 480\nfx: -5\nfy: 500\ncx: 320\ncy: "
       "240\n");
   ExpectThrowsWith([&] { ReadCameraYaml(file); }, "focal");
+  write("model: PINHOLE\n" + base + "source: guess\n");
+  ExpectThrowsWith([&] { ReadCameraYaml(file); }, "'source' (line 8)");
+  write("model: PINHOLE\n" + base + "rms_px: -1\n");
+  ExpectThrowsWith([&] { ReadCameraYaml(file); }, "'rms_px'");
   ExpectThrowsWith([&] { ReadCameraYaml(dir / "missing.yaml"); },
                    "missing.yaml");
 }
