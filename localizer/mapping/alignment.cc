@@ -43,9 +43,37 @@ std::string AlignSpec::Name() const {
   return "none";
 }
 
+GpsOffsetSpec GpsOffsetSpec::Parse(const std::string& text) {
+  GpsOffsetSpec spec;
+  if (text.empty()) return spec;
+  if (text == "auto") {
+    spec.mode = Mode::kEstimate;
+    return spec;
+  }
+  std::size_t used = 0;
+  try {
+    spec.offset_s = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !std::isfinite(spec.offset_s)) {
+    throw UsageError("--gps-offset must be auto or a number of seconds, not '" +
+                     text + "'");
+  }
+  spec.mode = Mode::kGiven;
+  return spec;
+}
+
 void AlignmentOptions::Check() const {
   CheckOption(max_time_gap_s > 0.0, "alignment: max_time_gap_s must be > 0");
   CheckOption(gps_huber_m > 0.0, "alignment: gps_huber_m must be > 0");
+  CheckOption(gps_max_time_gap_s > 0.0,
+              "alignment: gps_max_time_gap_s must be > 0");
+  CheckOption(gps_offset_range_s >= 0.0,
+              "alignment: gps_offset_range_s must be >= 0");
+  CheckOption(gps_offset_coarse_s > 0.0 && gps_offset_fine_s > 0.0 &&
+                  gps_offset_fine_s <= gps_offset_coarse_s,
+              "alignment: gps offset steps must be > 0, fine <= coarse");
   sim3.Check();
 }
 
@@ -283,6 +311,61 @@ Trajectory GpsTrajectory(const GpxTrack& track, const GeoPoint& origin,
     trajectory.push_back(pose);
   }
   return trajectory;
+}
+
+namespace {
+
+// Fits at offsets first, first + step, ... <= last; the best as
+// EstimateGpsOffset defines it, or nullopt.
+struct OffsetFit {
+  double offset_s = 0.0;
+  int used = 0;
+  double rms_m = 0.0;
+};
+
+std::optional<double> BestOffset(const std::vector<TimedCentre>& centres,
+                                 const Trajectory& gps, double first,
+                                 double last, double step,
+                                 const Sim3Options& sim3, double max_gap_s) {
+  std::vector<OffsetFit> fits;
+  int most = 0;
+  const int steps = static_cast<int>(std::floor((last - first) / step + 1e-9));
+  for (int i = 0; i <= steps; ++i) {
+    const double offset = first + i * step;
+    Trajectory shifted = gps;
+    for (StampedPose& p : shifted) p.t -= offset;
+    const AlignmentResult r =
+        AlignCentres(centres, shifted, sim3, max_gap_s, "gps");
+    if (!r.ok) continue;
+    fits.push_back({offset, r.points_used, r.rms_m});
+    most = std::max(most, r.points_used);
+  }
+  std::optional<OffsetFit> best;
+  for (const OffsetFit& f : fits) {
+    if (10 * f.used < 9 * most) continue;
+    if (!best || f.rms_m < best->rms_m) best = f;
+  }
+  if (!best) return std::nullopt;
+  return best->offset_s;
+}
+
+}  // namespace
+
+std::optional<double> EstimateGpsOffset(const std::vector<TimedCentre>& centres,
+                                        const GpxTrack& track,
+                                        const GeoPoint& origin, double start_s,
+                                        const Sim3Options& sim3,
+                                        const AlignmentOptions& options) {
+  const Trajectory gps = GpsTrajectory(track, origin);
+  const double range = options.gps_offset_range_s;
+  const double coarse = options.gps_offset_coarse_s;
+  const std::optional<double> rough =
+      BestOffset(centres, gps, start_s - range, start_s + range, coarse, sim3,
+                 options.gps_max_time_gap_s);
+  if (!rough) return std::nullopt;
+  return BestOffset(centres, gps, *rough - coarse, *rough + coarse,
+                    options.gps_offset_fine_s, sim3,
+                    options.gps_max_time_gap_s);
 }
 
 }  // namespace vl

@@ -27,12 +27,37 @@ struct AlignSpec {
   std::string Name() const;  // "none", "survey-gt", "control", "gps".
 };
 
+// `--gps-offset` of vl-build: how the GPS track's clock is put on the
+// video's. The offset is the seconds the video started after the track's
+// first fix.
+struct GpsOffsetSpec {
+  enum class Mode {
+    kDefault,   // The video's creation time, else the first fix.
+    kGiven,     // offset_s.
+    kEstimate,  // Searched by the alignment, from the default.
+  };
+  Mode mode = Mode::kDefault;
+  double offset_s = 0.0;  // kGiven: seconds.
+
+  // "" (default), "auto" (estimate) or a number of seconds; throws
+  // UsageError for anything else.
+  static GpsOffsetSpec Parse(const std::string& text);
+};
+
 struct AlignmentOptions {
   // A reference pose is used for a frame if one lies within this of the
   // frame's time (seconds); between two such poses it is interpolated.
   double max_time_gap_s = 0.2;
   // GPS fits are robust (Huber) at this scale: consumer GPS errs by metres.
   double gps_huber_m = 3.0;
+  // GPS fixes come about once a second: a frame's position is interpolated
+  // between fixes up to this far from its time (seconds).
+  double gps_max_time_gap_s = 1.5;
+  // --gps-offset auto searches the default offset +- this range, first in
+  // coarse and then in fine steps around the best (seconds).
+  double gps_offset_range_s = 30.0;
+  double gps_offset_coarse_s = 0.25;
+  double gps_offset_fine_s = 0.01;
   Sim3Options sim3;  // For survey-gt and control points.
 
   void Check() const;
@@ -56,6 +81,10 @@ struct AlignmentResult {
   std::vector<double> residuals_m;  // Per correspondence, metres.
   double rms_m = 0.0;               // Metres.
   std::vector<int> frames_used;     // Frame indices (camera-centre fits).
+  // gps: seconds the video started after the track's first fix, and where
+  // that came from: "first-fix", "creation-time", "flag" or "estimated".
+  double gps_offset_s = 0.0;
+  std::string gps_offset_from;
 };
 
 // Position of `reference` at time t, interpolated between the bracketing
@@ -108,5 +137,17 @@ AlignmentResult AlignControlPoints(const std::vector<ControlPoint>& points,
 // video started that many seconds after the first fix).
 Trajectory GpsTrajectory(const GpxTrack& track, const GeoPoint& origin,
                          double time_offset_s = 0.0);
+
+// The GPS clock offset (seconds the video started after the track's first
+// fix) within start_s +- options.gps_offset_range_s whose robust fit of
+// `centres` to the track (AlignCentres) has the least RMS, among the offsets
+// that match at least 90% of the most centres any offset matches. The RMS
+// can only single out an offset when the walk turns or changes speed.
+// nullopt when no offset gives a fit.
+std::optional<double> EstimateGpsOffset(const std::vector<TimedCentre>& centres,
+                                        const GpxTrack& track,
+                                        const GeoPoint& origin, double start_s,
+                                        const Sim3Options& sim3,
+                                        const AlignmentOptions& options);
 
 }  // namespace vl

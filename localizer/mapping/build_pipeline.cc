@@ -451,6 +451,10 @@ std::string BuildReportJson(const BuildResult& r, const BuildOptions& options,
                     {"median_m", Percentile(r.alignment.residuals_m, 0.5)},
                     {"points_used", r.alignment.points_used},
                     {"scale", r.alignment.world_from_model.scale}};
+  if (r.alignment.method == "gps") {
+    j["alignment"]["gps_offset_s"] = r.alignment.gps_offset_s;
+    j["alignment"]["gps_offset_from"] = r.alignment.gps_offset_from;
+  }
   j["priors"] = {{"used", r.priors_used},
                  {"file", options.priors.string()},
                  {"sigma_m", options.prior_bundle.prior_sigma_m}};

@@ -33,8 +33,11 @@ struct InitialPairSetting {
 struct BuildOptions {
   std::filesystem::path dataset;  // dataset.yaml.
   std::string align =
-      "survey-gt";               // survey-gt | none | control:FILE | gps:FILE.
-  std::filesystem::path priors;  // TUM positions for prior BA; empty: none.
+      "survey-gt";  // survey-gt | none | control:FILE | gps:FILE.
+  // gps: alignment's clock offset (GpsOffsetSpec::Parse): empty (the survey
+  // video's creation time, else its first fix), "auto" or seconds.
+  std::string gps_offset;
+  std::filesystem::path priors;     // TUM positions for prior BA; empty: none.
   std::filesystem::path locations;  // CSV id,name,x,y,z (world); empty: none.
   // Scratch folder for COLMAP (database, mapper output and log); empty: a
   // fresh folder under the system temp dir, removed afterwards.

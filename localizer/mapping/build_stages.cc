@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <spdlog/spdlog.h>
@@ -12,6 +14,7 @@
 
 #include "localizer/base/error.h"
 #include "localizer/dataset/frame_source.h"
+#include "localizer/dataset/video_file.h"
 #include "localizer/sfm/colmap_database.h"
 #include "localizer/sfm/colmap_model.h"
 #include "localizer/sfm/two_view_consistency.h"
@@ -138,6 +141,82 @@ TravelTrack ChooseTravelTrack(const BuildInputs& inputs) {
   return travel;
 }
 
+// The GPS clock offset to start from: the flag's, else the survey video's
+// creation time against the track's first fix, else none.
+void StartGpsClock(BuildInputs* inputs) {
+  if (inputs->gpx.points.empty()) {
+    throw FileError(inputs->align.file.string(), "GPX track has no points");
+  }
+  if (inputs->gps_offset.mode == GpsOffsetSpec::Mode::kGiven) {
+    inputs->gps_start_offset_s = inputs->gps_offset.offset_s;
+    inputs->gps_start_offset_from = "flag";
+    return;
+  }
+  inputs->gps_start_offset_from = "first-fix";
+  const std::filesystem::path& video = inputs->manifest.survey.video;
+  if (!std::filesystem::is_regular_file(video)) return;
+  const VideoFileInfo info = ProbeVideoFile(video);
+  if (!info.creation_time_s) return;
+  inputs->gps_start_offset_s =
+      *info.creation_time_s - inputs->gpx.points.front().t;
+  inputs->gps_start_offset_from = "creation-time";
+}
+
+// Fails naming the GPX file when its fixes, on the video's clock, miss the
+// mapped frames' time span.
+void CheckGpsOverlap(const BuildInputs& inputs,
+                     const std::vector<TimedCentre>& centres, double offset_s) {
+  if (centres.empty()) return;
+  const double first = inputs.gpx.points.front().t;
+  const double gps_begin = -offset_s;
+  const double gps_end = inputs.gpx.points.back().t - first - offset_s;
+  double begin = centres.front().t, end = centres.front().t;
+  for (const TimedCentre& c : centres) {
+    begin = std::min(begin, c.t);
+    end = std::max(end, c.t);
+  }
+  if (gps_end >= begin && gps_begin <= end) return;
+  char text[256];
+  std::snprintf(text, sizeof(text),
+                "the track (%.1f to %.1f s on the video's clock, offset %.2f "
+                "s) does not overlap the mapped survey frames (%.1f to %.1f "
+                "s); --gps-offset sets the clock offset",
+                gps_begin, gps_end, offset_s, begin, end);
+  throw FileError(inputs.align.file.string(), text);
+}
+
+AlignmentResult AlignToGps(const BuildInputs& inputs,
+                           const std::vector<TimedCentre>& centres,
+                           const AlignmentOptions& options) {
+  Sim3Options sim3 = options.sim3;
+  sim3.robust = true;
+  sim3.huber_m = options.gps_huber_m;
+  const GeoPoint& origin = *inputs.manifest.geo_origin;
+  double offset = inputs.gps_start_offset_s;
+  std::string from = inputs.gps_start_offset_from;
+  if (inputs.gps_offset.mode == GpsOffsetSpec::Mode::kEstimate) {
+    const std::optional<double> found =
+        EstimateGpsOffset(centres, inputs.gpx, origin, offset, sim3, options);
+    if (!found) {
+      throw FileError(inputs.align.file.string(),
+                      "no GPS clock offset within " +
+                          std::to_string(options.gps_offset_range_s) +
+                          " s of the start fits the survey");
+    }
+    offset = *found;
+    from = "estimated";
+  } else {
+    CheckGpsOverlap(inputs, centres, offset);
+  }
+  AlignmentResult result =
+      AlignCentres(centres, GpsTrajectory(inputs.gpx, origin, offset), sim3,
+                   options.gps_max_time_gap_s, "gps");
+  result.gps_offset_s = offset;
+  result.gps_offset_from = from;
+  spdlog::info("build: GPS clock offset {:.2f} s ({})", offset, from);
+  return result;
+}
+
 }  // namespace
 
 BuildInputs ReadBuildInputs(const BuildOptions& options) {
@@ -164,8 +243,11 @@ BuildInputs ReadBuildInputs(const BuildOptions& options) {
   if (method == AlignSpec::Method::kControl) {
     inputs.control = ReadControlPoints(inputs.align.file);
   }
-  if (method == AlignSpec::Method::kGps)
+  inputs.gps_offset = GpsOffsetSpec::Parse(options.gps_offset);
+  if (method == AlignSpec::Method::kGps) {
     inputs.gpx = ReadGpx(inputs.align.file);
+    StartGpsClock(&inputs);
+  }
   if (!options.priors.empty()) inputs.priors = ReadTum(options.priors);
   if (!options.locations.empty()) {
     inputs.locations = ReadLocations(options.locations);
@@ -390,16 +472,10 @@ AlignmentResult AlignToWorld(const BuildInputs& inputs,
       alignment = AlignControlPoints(inputs.control,
                                      *inputs.manifest.geo_origin, options.sim3);
       break;
-    case AlignSpec::Method::kGps: {
-      Sim3Options sim3 = options.sim3;
-      sim3.robust = true;
-      sim3.huber_m = options.gps_huber_m;
-      alignment =
-          AlignCentres(CameraCentres(reconstruction, frame_times),
-                       GpsTrajectory(inputs.gpx, *inputs.manifest.geo_origin),
-                       sim3, options.max_time_gap_s, "gps");
+    case AlignSpec::Method::kGps:
+      alignment = AlignToGps(inputs, CameraCentres(reconstruction, frame_times),
+                             options);
       break;
-    }
   }
   if (!alignment.ok) throw Error(alignment.message);
   return alignment;

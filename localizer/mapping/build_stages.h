@@ -38,11 +38,16 @@ namespace vl {
 // against the alignment method) before any long stage.
 struct BuildInputs {
   DatasetManifest manifest;
-  Camera camera;                         // The survey camera.
-  AlignSpec align;                       // Parsed BuildOptions::align.
-  Trajectory survey_gt;                  // With survey-gt alignment.
-  std::vector<ControlPoint> control;     // With control: alignment.
-  GpxTrack gpx;                          // With gps: alignment.
+  Camera camera;                      // The survey camera.
+  AlignSpec align;                    // Parsed BuildOptions::align.
+  Trajectory survey_gt;               // With survey-gt alignment.
+  std::vector<ControlPoint> control;  // With control: alignment.
+  GpxTrack gpx;                       // With gps: alignment.
+  GpsOffsetSpec gps_offset;           // Parsed BuildOptions::gps_offset.
+  // gps: the offset to start from (seconds the video started after the
+  // track's first fix) and where it came from (AlignmentResult).
+  double gps_start_offset_s = 0.0;
+  std::string gps_start_offset_from;
   Trajectory priors;                     // BuildOptions::priors; empty: none.
   std::vector<NamedLocation> locations;  // BuildOptions::locations.
   // What the matching window's metres are measured on: the survey's ground

@@ -32,6 +32,10 @@ void AddFlags(CLI::App* app, Command* c) {
   app->add_option("--align", o.align,
                   "survey-gt | none | control:FILE | gps:FILE")
       ->capture_default_str();
+  app->add_option("--gps-offset", o.gps_offset,
+                  "gps: seconds the video started after the track's first fix, "
+                  "or auto (estimated by the alignment); default: the video's "
+                  "creation time, else the first fix");
   app->add_option("--priors", o.priors,
                   "TUM positions for prior bundle adjustment");
   app->add_option("--min-frames", o.compression.min_frames,

@@ -1,6 +1,8 @@
 #include "localizer/mapping/alignment.h"
 
+#include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include <gtest/gtest.h>
 
@@ -209,6 +211,71 @@ TEST(AlignmentTest, GpsFitIsRobustToNoise) {
   ASSERT_TRUE(r.ok) << r.message;
   EXPECT_NEAR(r.world_from_model.scale, 3.0, 0.15);
   EXPECT_GT(r.rms_m, 0.1);
+}
+
+TEST(AlignmentTest, ParsesGpsOffsets) {
+  EXPECT_EQ(GpsOffsetSpec::Parse("").mode, GpsOffsetSpec::Mode::kDefault);
+  EXPECT_EQ(GpsOffsetSpec::Parse("auto").mode, GpsOffsetSpec::Mode::kEstimate);
+  const GpsOffsetSpec given = GpsOffsetSpec::Parse("-7.25");
+  EXPECT_EQ(given.mode, GpsOffsetSpec::Mode::kGiven);
+  EXPECT_DOUBLE_EQ(given.offset_s, -7.25);
+  for (const char* bad : {"7s", "soon", "nan", " "}) {
+    EXPECT_THROW(GpsOffsetSpec::Parse(bad), UsageError) << bad;
+  }
+}
+
+// A walk that turns and changes speed, mapped at 5 Hz in the model frame;
+// 1 Hz GPS fixes with decimetre noise, the video started `offset_s` after
+// the first fix.
+void MakeGpsWalk(double offset_s, std::vector<TimedCentre>* centres,
+                 GpxTrack* track, const GeoPoint& origin) {
+  const auto world_at = [](double t) {
+    // Along x, then curving north; speed 0.2 to 2.6 m/s.
+    const double s = 1.4 * t + 6.0 * std::sin(t / 5.0);
+    return Eigen::Vector3d(20.0 * std::sin(s / 20.0),
+                           20.0 * (1.0 - std::cos(s / 20.0)), 0.3);
+  };
+  const Sim3d model_from_world = kWorldFromModel.Inverse();
+  for (int i = 0; i <= 300; ++i) {
+    const double t = 0.2 * i;  // 60 s of video.
+    centres->push_back(TimedCentre{i, t, model_from_world * world_at(t),
+                                   Eigen::Quaterniond::Identity()});
+  }
+  const EnuFrame enu(origin);
+  const double epoch = 1.7e9;
+  for (int k = 0; k <= 75; ++k) {
+    Eigen::Vector3d p = world_at(k - offset_s);
+    p.x() += 0.3 * std::sin(1.7 * k);  // Uncorrelated-looking noise.
+    p.y() += 0.3 * std::cos(2.3 * k);
+    track->points.push_back(GpxPoint{enu.ToGeo(p), epoch + k});
+  }
+}
+
+TEST(AlignmentTest, GpsClockOffsetIsEstimated) {
+  const GeoPoint origin{41.8708, -87.6505, 181.0};
+  std::vector<TimedCentre> centres;
+  GpxTrack track;
+  MakeGpsWalk(6.4, &centres, &track, origin);
+  Sim3Options sim3;
+  sim3.huber_m = 3.0;
+  const AlignmentOptions options;
+  const std::optional<double> offset =
+      EstimateGpsOffset(centres, track, origin, 0.0, sim3, options);
+  ASSERT_TRUE(offset.has_value());
+  EXPECT_NEAR(*offset, 6.4, 0.1);
+  const AlignmentResult known =
+      AlignCentres(centres, GpsTrajectory(track, origin, 6.4), sim3,
+                   options.gps_max_time_gap_s, "gps");
+  const AlignmentResult found =
+      AlignCentres(centres, GpsTrajectory(track, origin, *offset), sim3,
+                   options.gps_max_time_gap_s, "gps");
+  const AlignmentResult none =
+      AlignCentres(centres, GpsTrajectory(track, origin), sim3,
+                   options.gps_max_time_gap_s, "gps");
+  ASSERT_TRUE(known.ok && found.ok && none.ok);
+  EXPECT_LT(found.rms_m, 1.5 * known.rms_m);
+  EXPECT_GT(none.rms_m, 2.0 * known.rms_m);
+  EXPECT_NEAR(found.world_from_model.scale, 3.0, 0.05);
 }
 
 }  // namespace
