@@ -1,5 +1,6 @@
 #include "evaluation/bench/collect.h"
 
+#include <algorithm>
 #include <map>
 
 #include <spdlog/spdlog.h>
@@ -33,6 +34,20 @@ std::optional<T> NumberIn(const json& j, const char* key) {
   const auto it = j.find(key);
   if (it == j.end() || !it->is_number()) return std::nullopt;
   return it->get<T>();
+}
+
+// The distinct non-empty `values`, in first-seen order, joined by ", ".
+std::string JoinDistinct(const std::vector<std::string>& values) {
+  std::vector<std::string> seen;
+  std::string joined;
+  for (const std::string& v : values) {
+    if (v.empty() || std::find(seen.begin(), seen.end(), v) != seen.end()) {
+      continue;
+    }
+    seen.push_back(v);
+    joined += (joined.empty() ? "" : ", ") + v;
+  }
+  return joined;
 }
 
 void Fail(const std::string& error, RunResult* result) {
@@ -119,6 +134,8 @@ void Collector::CollectLocalization(const PlannedRun& run, RunResult* result) {
   const fs::path dir = RunDir(run);
   if (o.state != JobState::kSkipped) {
     result->wall_s = o.wall_s;
+    result->node = o.node;
+    result->cpu_model = o.cpu_model;
     result->files.log = Relative(dir / "localize.log");
   }
   if (!o.ok()) return Fail(o.error, result);
@@ -204,6 +221,14 @@ void Collector::CollectLeaveOneOut(const PlannedRun& run, RunResult* result) {
     if (f.model_bytes) bytes.push_back(static_cast<double>(*f.model_bytes));
   }
   result->wall_s = wall_s;
+  std::vector<std::string> nodes, cpu_models;
+  for (int j : run.fold_jobs) {
+    if (j < 0) continue;
+    nodes.push_back(outcomes_[j].node);
+    cpu_models.push_back(outcomes_[j].cpu_model);
+  }
+  result->node = JoinDistinct(nodes);
+  result->cpu_model = JoinDistinct(cpu_models);
   try {
     MergeFoldOutputs(fold_dirs, dir);
     Evaluate(plan_.datasets[run.dataset].contents->survey.ground_truth, dir,
@@ -229,6 +254,8 @@ const PeerResult& Collector::PeerOf(int index, const fs::path& ground_truth) {
       if (const auto record = TryReadJson(planned.dir / "peer.json")) {
         peer = PeerResultFromJson(*record);
       }
+      peer.node = o.node;
+      peer.cpu_model = o.cpu_model;
       if (o.ok()) {
         const RunEvaluation e =
             EvaluateRun(ground_truth, planned.dir, evaluation_);

@@ -9,6 +9,7 @@
 
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
+#include "localizer/base/host_info.h"
 #include "localizer/base/process.h"
 
 namespace vl {
@@ -18,6 +19,13 @@ using nlohmann::json;
 namespace {
 
 constexpr char kRecordFile[] = "job.json";
+
+constexpr std::pair<JobKind, const char*> kKindNames[] = {
+    {JobKind::kDataset, "dataset"},
+    {JobKind::kModel, "model"},
+    {JobKind::kLocalize, "localize"},
+    {JobKind::kPeerMap, "peer-map"},
+    {JobKind::kPeerQuery, "peer-query"}};
 
 std::string ReplaceAll(std::string text, const std::string& from,
                        const std::string& to) {
@@ -130,24 +138,33 @@ std::string ExpandJobText(const std::string& text, const fs::path& out,
                     kBenchDirToken, bench_dir.string());
 }
 
-std::optional<JobOutcome> CachedOutcome(const Job& job) {
+std::optional<JobOutcome> RecordedOutcome(const Job& job) {
   const fs::path file = job.output / kRecordFile;
-  if (job.rerun || !fs::exists(file)) return std::nullopt;
+  if (!fs::exists(file)) return std::nullopt;
   try {
     const json record = json::parse(ReadFile(file));
-    if (record.value("key", "") != job.key ||
-        record.value("state", "") != "ok") {
-      return std::nullopt;
-    }
+    if (record.value("key", "") != job.key) return std::nullopt;
     JobOutcome outcome;
-    outcome.state = JobState::kCached;
+    outcome.state =
+        record.value("state", "") == "ok" ? JobState::kDone : JobState::kFailed;
+    outcome.error = record.value("error", "");
     outcome.wall_s = record.value("wall_s", 0.0);
     outcome.exit = record.value("exit", "");
+    outcome.node = record.value("node", "");
+    outcome.cpu_model = record.value("cpu_model", "");
     return outcome;
   } catch (const std::exception& e) {
     spdlog::warn("redoing {}: {}", job.name, e.what());
     return std::nullopt;
   }
+}
+
+std::optional<JobOutcome> CachedOutcome(const Job& job) {
+  if (job.rerun) return std::nullopt;
+  std::optional<JobOutcome> outcome = RecordedOutcome(job);
+  if (!outcome || !outcome->ok()) return std::nullopt;
+  outcome->state = JobState::kCached;
+  return outcome;
 }
 
 void RecordOutcome(const Job& job, const std::vector<std::string>& argv,
@@ -159,19 +176,78 @@ void RecordOutcome(const Job& job, const std::vector<std::string>& argv,
                        {"state", outcome.ok() ? "ok" : "failed"},
                        {"error", outcome.error},
                        {"exit", outcome.exit},
-                       {"wall_s", outcome.wall_s}};
+                       {"wall_s", outcome.wall_s},
+                       {"node", outcome.node},
+                       {"cpu_model", outcome.cpu_model}};
   WriteFileAtomic(job.output / kRecordFile, record.dump(2) + "\n");
 }
+
+void ForgetOutcome(const Job& job) { fs::remove(job.output / kRecordFile); }
 
 JobOutcome RunJob(const Job& job, const fs::path& bench_dir) {
   fs::remove_all(job.output);
   EnsureWritableDirectory(job.output);
   spdlog::info("running {}", job.name);
-  const JobOutcome outcome =
+  JobOutcome outcome =
       job.action ? ActionOutcome(job) : CommandOutcome(job, bench_dir);
+  outcome.node = HostName();
+  outcome.cpu_model = CpuModel();
   RecordOutcome(job, ExpandedArgv(job, bench_dir), outcome);
   if (!outcome.ok()) spdlog::warn("{} failed: {}", job.name, outcome.error);
   return outcome;
+}
+
+json JobSpec(const Job& job, const fs::path& bench_dir) {
+  if (job.action) {
+    throw ConfigError(job.name + " runs inside vl-bench and cannot be sent " +
+                      "to another process");
+  }
+  std::string kind;
+  for (const auto& [k, name] : kKindNames) {
+    if (k == job.kind) kind = name;
+  }
+  return {{"name", job.name},
+          {"kind", kind},
+          {"tool", job.tool},
+          {"argv", job.argv},
+          {"key", job.key},
+          {"output", job.output.string()},
+          {"log", job.log},
+          {"product", job.product},
+          {"cores", job.cores},
+          {"rerun", job.rerun},
+          {"bench", bench_dir.string()}};
+}
+
+Job JobFromSpec(const json& spec, const std::string& source,
+                fs::path* bench_dir) {
+  Job job;
+  try {
+    job.name = spec.at("name").get<std::string>();
+    const std::string kind = spec.at("kind").get<std::string>();
+    bool known = false;
+    for (const auto& [k, name] : kKindNames) {
+      if (kind != name) continue;
+      job.kind = k;
+      known = true;
+    }
+    if (!known) throw FileError(source, "unknown job kind '" + kind + "'");
+    job.tool = spec.at("tool").get<std::string>();
+    job.argv = spec.at("argv").get<std::vector<std::string>>();
+    job.key = spec.at("key").get<std::string>();
+    job.output = spec.at("output").get<std::string>();
+    job.log = spec.at("log").get<std::string>();
+    job.product = spec.at("product").get<std::string>();
+    job.cores = spec.at("cores").get<int>();
+    job.rerun = spec.at("rerun").get<bool>();
+    *bench_dir = spec.at("bench").get<std::string>();
+  } catch (const json::exception& e) {
+    throw FileError(source, std::string("not a job: ") + e.what());
+  }
+  if (job.argv.empty() || job.output.empty()) {
+    throw FileError(source, "not a job: no command or output folder");
+  }
+  return job;
 }
 
 }  // namespace vl

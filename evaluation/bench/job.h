@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 namespace vl {
 
 // Placeholders in a job's command line, substituted when it runs: the job's
@@ -89,6 +91,10 @@ struct JobOutcome {
   std::string error;    // Why it failed or was skipped.
   std::string exit;     // How a command ended: "exit 0", "signal 9", ...
   double wall_s = 0.0;  // Seconds it ran (when it ran, then or earlier).
+  // Where it ran (HostName, CpuModel), so that timings from different
+  // machines are not compared unawares. Empty when it did not run.
+  std::string node;
+  std::string cpu_model;
 
   bool ok() const {
     return state == JobState::kDone || state == JobState::kCached;
@@ -96,15 +102,32 @@ struct JobOutcome {
 };
 
 // Each job's output folder holds job.json once it has run: its key, command,
-// state, error, exit and wall seconds. A job is done when that record has its
-// key and succeeded (and the job is not marked rerun).
+// state, error, exit, wall seconds, node and CPU model. A job is done when
+// that record has its key and succeeded (and the job is not marked rerun).
 std::optional<JobOutcome> CachedOutcome(const Job& job);
+// The outcome job.json records under the job's key, failed or not (state
+// kDone or kFailed), whether or not the job is marked rerun; nullopt when
+// there is no such record. How an executor learns what a job that ran
+// elsewhere did.
+std::optional<JobOutcome> RecordedOutcome(const Job& job);
 void RecordOutcome(const Job& job, const std::vector<std::string>& argv,
                    const JobOutcome& outcome);
+// Removes the job's record, so that only a run yet to come can leave one.
+void ForgetOutcome(const Job& job);
 
 // Runs one job now, in this process or as a child process, with its output
 // folder emptied first; records and returns the outcome. Exceptions of an
 // in-process job become its failure.
 JobOutcome RunJob(const Job& job, const std::filesystem::path& bench_dir);
+
+// A command job as a self-contained JSON document (name, kind, tool, argv,
+// key, output, log, product, cores and the bench folder), so that another
+// process, on another machine of a cluster, can run it with RunJob. In-process
+// jobs (Job::action) cannot be written: ConfigError.
+nlohmann::json JobSpec(const Job& job, const std::filesystem::path& bench_dir);
+// The job and bench folder of a JobSpec document; FileError naming `source`
+// when a field is missing or of the wrong type.
+Job JobFromSpec(const nlohmann::json& spec, const std::string& source,
+                std::filesystem::path* bench_dir);
 
 }  // namespace vl

@@ -12,6 +12,9 @@ namespace fs = std::filesystem;
 
 void BenchOptions::Check() const {
   CheckOption(!out_dir.empty(), "bench needs an output folder");
+  CheckOption(executor == "local" || executor == "slurm",
+              "--executor must be local or slurm, not '" + executor + "'");
+  if (executor == "slurm") slurm.Check();
 }
 
 ScenarioResult RunScenario(const Scenario& scenario,
@@ -33,10 +36,21 @@ ScenarioResult RunScenario(const Scenario& scenario,
   return results;
 }
 
+std::unique_ptr<Executor> MakeExecutor(const BenchOptions& options) {
+  options.Check();
+  const fs::path bench_dir = fs::absolute(options.out_dir);
+  if (options.executor == "slurm") {
+    SlurmOptions slurm = options.slurm;
+    slurm.resume = options.resume;
+    return std::make_unique<SlurmExecutor>(bench_dir, slurm, options.progress);
+  }
+  return std::make_unique<LocalExecutor>(bench_dir, options.progress);
+}
+
 ScenarioResult RunScenario(const Scenario& scenario,
                            const BenchOptions& options) {
-  LocalExecutor executor(fs::absolute(options.out_dir), options.progress);
-  return RunScenario(scenario, options, executor);
+  const std::unique_ptr<Executor> executor = MakeExecutor(options);
+  return RunScenario(scenario, options, *executor);
 }
 
 }  // namespace vl

@@ -1,9 +1,12 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
+#include <string>
 
 #include "evaluation/bench/executor.h"
 #include "evaluation/bench/scenario.h"
+#include "evaluation/bench/slurm.h"
 #include "evaluation/results/run_result.h"
 #include "localizer/base/progress.h"
 
@@ -14,7 +17,15 @@ struct BenchOptions {
   // Where vl-synth, vl-build and vl-localize are; empty = next to the running
   // executable, then PATH.
   std::filesystem::path tools_dir;
-  bool rerun = false;         // Redo localizations that are done already.
+  bool rerun = false;  // Redo localizations that are done already.
+  // Where jobs run: "local" (this machine, one at a time) or "slurm" (batch
+  // jobs on a cluster sharing DIR's filesystem; slurm.h).
+  std::string executor = "local";
+  // Pick up after an earlier vl-bench on DIR died: finished jobs are never
+  // run again (their records say so, with or without this), and with Slurm
+  // the jobs it left queued or running are waited for, not submitted again.
+  bool resume = false;
+  SlurmOptions slurm;         // With executor "slurm".
   ProgressCallback progress;  // Jobs done / total; may be empty.
 
   void Check() const;
@@ -31,8 +42,12 @@ struct BenchOptions {
 // reason and log file); only unusable options or an unwritable DIR throw.
 ScenarioResult RunScenario(const Scenario& scenario,
                            const BenchOptions& options, Executor& executor);
-// The same with a LocalExecutor reporting to options.progress.
+// The same with the executor options.executor names, reporting to
+// options.progress.
 ScenarioResult RunScenario(const Scenario& scenario,
                            const BenchOptions& options);
+
+// The executor options.executor names, for DIR = options.out_dir.
+std::unique_ptr<Executor> MakeExecutor(const BenchOptions& options);
 
 }  // namespace vl

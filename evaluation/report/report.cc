@@ -1,6 +1,8 @@
 #include "evaluation/report/report.h"
 
 #include <map>
+#include <string>
+#include <vector>
 
 #include "evaluation/report/baseline.h"
 #include "evaluation/report/canvas.h"
@@ -124,6 +126,38 @@ void TimingSection(ReportCanvas* canvas, const ScenarioResult& results,
   doc.Table("timing", table);
 }
 
+// Timings compare only between runs on one processor model. On a cluster the
+// runs of one dataset and query, the rows the timing and peer tables set side
+// by side, may land on different nodes; each such group is warned about,
+// naming which run ran on what.
+void CpuModelWarnings(ReportCanvas* canvas, const ScenarioResult& results) {
+  // Dataset / query -> CPU model -> runs.
+  std::map<std::string, std::map<std::string, std::vector<std::string>>> groups;
+  std::vector<std::string> order;
+  for (const RunResult& run : results.runs) {
+    if (!run.ok()) continue;
+    const std::string group = run.dataset + " / " + run.query;
+    if (!groups.count(group)) order.push_back(group);
+    auto& models = groups[group];
+    if (!run.cpu_model.empty()) models[run.cpu_model].push_back(run.id);
+    if (run.peer && !run.peer->cpu_model.empty()) {
+      models[run.peer->cpu_model].push_back(run.id + " (peer)");
+    }
+  }
+  for (const std::string& group : order) {
+    const auto& models = groups[group];
+    if (models.size() < 2) continue;
+    std::string where;
+    for (const auto& [cpu, ids] : models) {
+      where += (where.empty() ? "" : "; ") + cpu + ":";
+      for (const std::string& id : ids) where += " " + id;
+    }
+    canvas->Warn("the timed runs of " + group + " ran on " +
+                 std::to_string(models.size()) +
+                 " CPU models, so their timings do not compare: " + where);
+  }
+}
+
 std::string BaselineText(const Baseline& baseline) {
   if (baseline.file.empty()) return "none";
   return baseline.file.string() + " (" + std::to_string(baseline.runs.size()) +
@@ -158,6 +192,7 @@ ReportOutput WriteReport(const ScenarioResult& results, const fs::path& dir,
   ModelSection(&canvas, results, baseline);
   StorageSection(&canvas, results, baseline);
   TimingSection(&canvas, results, baseline);
+  CpuModelWarnings(&canvas, results);
   if (!canvas.warnings().empty()) {
     doc.Heading("Warnings");
     for (const std::string& w : canvas.warnings()) doc.Paragraph(w);

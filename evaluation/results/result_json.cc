@@ -262,6 +262,8 @@ void WriteRunFigures(const RunResult& run, json* j) {
   if (run.build) (*j)["build"] = run.build->report;
   Write(run.model_bytes, "model_bytes", j);
   Write(run.wall_s, "wall_s", j);
+  if (!run.node.empty()) (*j)["node"] = run.node;
+  if (!run.cpu_model.empty()) (*j)["cpu_model"] = run.cpu_model;
   Write(run.time_per_frame_ms, "time_per_frame_ms", j);
   if (run.peer) (*j)["peer"] = ToJson(*run.peer);
   if (run.peer_ratio) (*j)["peer_ratio"] = PeerRatioJson(*run.peer_ratio);
@@ -283,6 +285,8 @@ void ReadRunFigures(const json& j, RunResult* run) {
   }
   Read(j, "model_bytes", &run->model_bytes);
   Read(j, "wall_s", &run->wall_s);
+  Read(j, "node", &run->node);
+  Read(j, "cpu_model", &run->cpu_model);
   Read(j, "time_per_frame_ms", &run->time_per_frame_ms);
   if (const auto peer = j.find("peer"); peer != j.end() && peer->is_object()) {
     run->peer = PeerResultFromJson(*peer);
@@ -390,6 +394,8 @@ json ToJson(const PeerResult& p) {
   if (!p.error.empty()) j["error"] = p.error;
   if (p.errors) WriteErrors(*p.errors, &j);
   j.update(FilesJson(p.files));
+  if (!p.node.empty()) j["node"] = p.node;
+  if (!p.cpu_model.empty()) j["cpu_model"] = p.cpu_model;
   return j;
 }
 
@@ -404,6 +410,8 @@ PeerResult PeerResultFromJson(const json& j) {
   Read(j, "alignment_rms_m", &p.alignment_rms_m);
   Read(j, "frames", &p.frames);
   Read(j, "frames_with_pose", &p.frames_with_pose);
+  Read(j, "node", &p.node);
+  Read(j, "cpu_model", &p.cpu_model);
   if (const auto q = j.find("query_s"); q != j.end()) {
     Read(*q, "extract", &p.extract_s);
     Read(*q, "match", &p.match_s);

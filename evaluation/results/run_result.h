@@ -132,6 +132,9 @@ struct PeerResult {
   int frames_with_pose = 0;  // Of them registered.
   double extract_s = 0.0, match_s = 0.0, register_s = 0.0;  // Wall seconds.
   double time_per_frame_ms = 0.0;  // Query wall clock per query frame.
+  // Where the query registration ran (as RunResult's); empty when unknown.
+  std::string node;
+  std::string cpu_model;
   std::optional<ErrorSummary> errors;
   RunFiles files;  // trajectory, ground_truth, errors_csv.
 };
@@ -175,6 +178,12 @@ struct RunResult {
   std::string model_hash;        // Cache key of its model.
   std::string localizer_hash;    // Content hash of the localizer executable.
   std::optional<double> wall_s;  // Seconds of localization (wall clock).
+  // Where the localization ran (host name, /proc/cpuinfo model name):
+  // timings are comparable only between runs on the same processor model.
+  // Leave-one-out: each of the folds' distinct values, joined by ", ". Empty
+  // when unknown.
+  std::string node;
+  std::string cpu_model;
   RunFiles files;
   std::optional<ErrorSummary> errors;  // Filtered trajectory.
   std::optional<ErrorSummary> raw;     // Unfiltered poses (raw_* columns).

@@ -306,16 +306,17 @@ ProcessResult RunProcess(const ProcessOptions& options) {
   do {
     n = ::read(error_read.get(), &exec_error, sizeof(exec_error));
   } while (n < 0 && errno == EINTR);
-  const bool killed = n == sizeof(exec_error)
-                          ? false
-                          : AwaitChild(pid, options.timeout_s, &out, &err);
+  const bool exec_failed = n == sizeof(exec_error);
+  if (!exec_failed && options.on_start) options.on_start(pid);
+  const bool killed =
+      !exec_failed && AwaitChild(pid, options.timeout_s, &out, &err);
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   result.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
           .count();
-  if (n == sizeof(exec_error)) {
+  if (exec_failed) {
     result.start_error = std::strerror(exec_error);
     spdlog::error("cannot execute {}: {}", options.argv[0], result.start_error);
     return result;

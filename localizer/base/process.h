@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,10 @@ struct ProcessOptions {
   // Restrict the child to the first this many CPUs this process may use
   // (FirstAllowedCpus in cpu_affinity.h); 0 = inherit the parent's set.
   int cpus = 0;
+  // Called (in the calling thread) with the child's pid once the program
+  // runs, before waiting for it: for signalling it from another thread.
+  // Empty = not called.
+  std::function<void(int pid)> on_start;
 };
 
 struct ProcessResult {

@@ -1,6 +1,7 @@
-// vl-bench SCENARIO.yaml [--out DIR]: runs a scenario's sweep with vl-synth,
-// vl-build and vl-localize, writes DIR/results.json, DIR/report.html and
-// DIR/report.md, and exits 3 when an expectation of the scenario fails.
+// vl-bench SCENARIO.yaml [--out DIR] [--executor local|slurm]: runs a
+// scenario's sweep with vl-synth, vl-build and vl-localize, writes
+// DIR/results.json, DIR/report.html and DIR/report.md, and exits 3 when an
+// expectation of the scenario fails.
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -29,9 +30,39 @@ struct Flags {
   std::string baseline;
   std::string log_level = "warn";
   bool rerun = false;
+  std::string executor = "local";
+  bool resume = false;
+  vl::SlurmOptions slurm;
   bool no_report = false;
   bool report_only = false;
 };
+
+void AddSlurmFlags(CLI::App* app, vl::SlurmOptions* s) {
+  const char* group = "Slurm (--executor slurm)";
+  app->add_option("--partition", s->partition, "sbatch --partition")
+      ->group(group);
+  app->add_option("--account", s->account, "sbatch --account")->group(group);
+  app->add_option("--time", s->time,
+                  "sbatch --time per job (e.g. 30 or 2:00:00)")
+      ->group(group);
+  app->add_option("--mem", s->memory, "sbatch --mem per job (e.g. 8G)")
+      ->capture_default_str()
+      ->group(group);
+  app->add_option("--sbatch-arg", s->sbatch_args,
+                  "More sbatch arguments, one per flag (e.g. "
+                  "--sbatch-arg=--qos=short); repeatable")
+      ->allow_extra_args(false)
+      ->group(group);
+  app->add_option("--cpus", s->default_cpus,
+                  "sbatch --cpus-per-task of dataset and model jobs (0 = the "
+                  "CPUs vl-bench may use)")
+      ->capture_default_str()
+      ->group(group);
+  app->add_option("--poll", s->poll_s,
+                  "Longest wait between two looks at the queue, seconds")
+      ->capture_default_str()
+      ->group(group);
+}
 
 void AddFlags(CLI::App* app, Flags* f) {
   app->add_option("scenario", f->scenario_file, "Scenario YAML file")
@@ -50,6 +81,16 @@ void AddFlags(CLI::App* app, Flags* f) {
                 "Redo runs that already have a result (generated datasets "
                 "and models stay cached in DIR/cache/: delete it to redo "
                 "them)");
+  app->add_option("--executor", f->executor,
+                  "Where jobs run: local (this machine, one at a time) or "
+                  "slurm (sbatch jobs; DIR on a filesystem the nodes share)")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  app->add_flag("--resume", f->resume,
+                "Pick up after an earlier vl-bench on DIR died: with slurm, "
+                "wait for the jobs it left queued or running instead of "
+                "refusing to start (finished jobs are never rerun either "
+                "way)");
+  AddSlurmFlags(app, &f->slurm);
   app->add_flag("--no-report", f->no_report, "Skip report.html / report.md");
   app->add_flag("--report-only", f->report_only,
                 "Re-render the report and re-check expectations from an "
@@ -111,6 +152,9 @@ int Main(int argc, char** argv) {
     options.out_dir = out;
     options.tools_dir = flags.tools_dir;
     options.rerun = flags.rerun;
+    options.executor = flags.executor;
+    options.resume = flags.resume;
+    options.slurm = flags.slurm;
     options.progress = vl::ConsoleProgress();
     results = vl::RunScenario(scenario, options);
   }

@@ -6,3 +6,8 @@ vl_test(bench_test
 vl_test(bench_statistics_test
   SOURCES statistics_test.cc
   LIBS vl_results)
+# The Slurm executor against the fake scheduler of fake_slurm/.
+vl_test(bench_slurm_test
+  SOURCES slurm_executor_test.cc
+  LIBS vl_bench vl_base)
+add_dependencies(bench_slurm_test vl-bench-job)

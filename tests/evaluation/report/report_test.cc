@@ -86,6 +86,36 @@ TEST_F(ReportTest, PeerColumnsAndCdfSeriesBesideVl) {
   EXPECT_GT(Count(cdf, ",filtered,"), 1) << cdf;
 }
 
+TEST_F(ReportTest, WarnsWhenTimedRunsRanOnDifferentCpuModels) {
+  EXPECT_TRUE(Render().warnings.empty());
+  // The runs of one query ran on two processor models (or its peer did).
+  int n = 0;
+  for (RunResult& run : results_.runs) {
+    if (run.query == "same-day") {
+      run.cpu_model = n++ == 0 ? "Xeon Gold 6130" : "EPYC 7302";
+    } else {
+      run.cpu_model = "EPYC 7302";
+    }
+  }
+  const ReportOutput out = Render();
+  ASSERT_EQ(out.warnings.size(), 1u);
+  EXPECT_NE(out.warnings[0].find("street / same-day ran on 2 CPU models"),
+            std::string::npos)
+      << out.warnings[0];
+  EXPECT_NE(out.warnings[0].find("Xeon Gold 6130: street_same-day"),
+            std::string::npos)
+      << out.warnings[0];
+  EXPECT_NE(ReadFile(out.html).find("do not compare"), std::string::npos);
+  for (RunResult& run : results_.runs) {
+    run.cpu_model = "EPYC 7302";
+    PeerResult peer;
+    peer.status = RunStatus::kOk;
+    peer.cpu_model = "M1";
+    run.peer = peer;
+  }
+  EXPECT_EQ(Render().warnings.size(), 2u);  // Each query with its peer.
+}
+
 TEST_F(ReportTest, BaselineOfAnotherScenarioIsNotCompared) {
   nlohmann::json other = nlohmann::json::parse(ReadFile(baseline_));
   other["scenario"] = "outdoor";

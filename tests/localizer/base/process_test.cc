@@ -53,6 +53,25 @@ TEST(Process, Signals) {
   EXPECT_EQ(r.Describe(), "killed by signal " + std::to_string(SIGTERM));
 }
 
+// The pid handed to on_start is the running child's: signalling it ends it.
+TEST(Process, HandsOutTheChildsPid) {
+  ProcessOptions options;
+  options.argv = {"sleep", "30"};
+  int seen = 0;
+  options.on_start = [&](int pid) {
+    seen = pid;
+    ::kill(pid, SIGTERM);
+  };
+  const ProcessResult r = RunProcess(options);
+  EXPECT_GT(seen, 0);
+  EXPECT_TRUE(r.started);
+  EXPECT_EQ(r.signal, SIGTERM);
+  options.argv = {"/nonexistent/program"};
+  seen = 0;
+  EXPECT_FALSE(RunProcess(options).started);
+  EXPECT_EQ(seen, 0);  // Not called for a program that never ran.
+}
+
 TEST(Process, TimeoutKillsTheChild) {
   ProcessOptions options;
   options.timeout_s = 0.2;
