@@ -5,7 +5,10 @@
 #
 #   ./vl.sh demo     the main job on the built-in synthetic scenario: generate
 #                    it, build a model, localize the queries, write the report
-#   ./vl.sh test     the test suite (ctest)
+#   ./vl.sh test     the test suite (ctest), but for the Slurm test
+#   ./vl.sh slurm-test  the CI scenario through a single-node Slurm started
+#                    on this machine, against the local executor (installs
+#                    SLURM_PACKAGES; skips, saying why, where it cannot run)
 #   ./vl.sh sanitize the unit tests under AddressSanitizer + UBSan
 #   ./vl.sh tsan     the threaded tests under ThreadSanitizer
 #   ./vl.sh format   check formatting (clang-format, Google style)
@@ -24,12 +27,17 @@ PACKAGES=(
   libexif-dev libpugixml-dev libgtest-dev libgmock-dev libbenchmark-dev
   ffmpeg colmap gnuplot-nox chromium clang libclang-rt-14-dev
 )
+# Only for ./vl.sh slurm-test (vl-bench --executor slurm needs slurm-client
+# on the submitting machine, nothing else).
+SLURM_PACKAGES=(slurm-wlm slurm-client munge)
 
 log() { printf '[vl.sh] %s\n' "$*" >&2; }
 
+# ensure_packages [PACKAGE...]: installs the missing ones (default PACKAGES).
 ensure_packages() {
   local missing=()
-  for p in "${PACKAGES[@]}"; do
+  [ $# -gt 0 ] || set -- "${PACKAGES[@]}"
+  for p in "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" ||
       missing+=("$p")
   done
@@ -83,7 +91,22 @@ case "$cmd" in
   test)
     ensure_packages
     build_release
-    ctest --test-dir build/release --output-on-failure -j "$JOBS" "$@"
+    ctest --test-dir build/release --output-on-failure -j "$JOBS" -LE slurm "$@"
+    ;;
+  slurm-test)
+    ensure_packages
+    # The test's own slurmd must run as root; as anyone else it skips, so
+    # nothing is installed for it.
+    if [ "$(id -u)" -eq 0 ]; then
+      ensure_packages "${SLURM_PACKAGES[@]}" ||
+        log "could not install ${SLURM_PACKAGES[*]}: the test will say it skipped"
+    fi
+    build_release
+    # The datasets of an earlier CI-scenario run (the accuracy gate's) spare
+    # the executor comparison making them twice (slurm_sweep_test.cc).
+    export VL_SLURM_DATASETS=${VL_SLURM_DATASETS:-$ROOT/out/bench/ci}
+    # Verbose, so that a skip says why.
+    ctest --test-dir build/release -V -L slurm "$@"
     ;;
   sanitize)
     ensure_packages
@@ -135,7 +158,7 @@ case "$cmd" in
     log "formatting ok"
     ;;
   *)
-    sed -n '2,12p' "$0"
+    sed -n '2,15p' "$0"
     exit 2
     ;;
 esac

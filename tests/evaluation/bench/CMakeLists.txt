@@ -6,6 +6,19 @@ vl_test(bench_test
 vl_test(bench_statistics_test
   SOURCES statistics_test.cc
   LIBS vl_results)
+# The Slurm executor against a real single-node Slurm, which slurm_test.sh
+# starts around the test binary and stops (./vl.sh slurm-test). Not a
+# vl_test: the binary runs only inside that script; 77 = skipped.
+add_executable(slurm_sweep_test slurm_sweep_test.cc)
+target_link_libraries(slurm_sweep_test PRIVATE vl_base
+  nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+target_compile_definitions(slurm_sweep_test PRIVATE
+  VL_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VL_BINARY_DIR="${PROJECT_BINARY_DIR}")
+add_test(NAME SlurmSweep
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh
+    $<TARGET_FILE:slurm_sweep_test>)
+set_tests_properties(SlurmSweep PROPERTIES
+  LABELS "slow;slurm" SKIP_RETURN_CODE 77 TIMEOUT 5400)
 # The Slurm executor against the fake scheduler of fake_slurm/.
 vl_test(bench_slurm_test
   SOURCES slurm_executor_test.cc
