@@ -10,6 +10,7 @@
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
 #include "localizer/geo/geodesy.h"
+#include "localizer/geo/lat_lon_argument.h"
 
 namespace vl::annotate {
 
@@ -133,24 +134,10 @@ void WriteAlignJson(const std::filesystem::path& path, const Alignment& a) {
 }
 
 GeoPoint ParseGeoPoint(const std::string& text) {
-  const auto fields = SplitFields(text);
-  GeoPoint p;
-  double* out[3] = {&p.lat, &p.lon, &p.alt};
-  if (fields.size() != 3)
-    throw UsageError("expected LAT,LON,ALT, got '" + text + "'");
-  for (int i = 0; i < 3; ++i) {
-    std::size_t used = 0;
-    try {
-      *out[i] = std::stod(fields[i], &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != fields[i].size()) {
-      throw UsageError("expected LAT,LON,ALT, got '" + text + "'");
-    }
-  }
-  CheckGeoPoint(p, "origin");
-  return p;
+  const LatLonArgument parsed = ParseLatLon(text, "origin", true);
+  if (!parsed.third)
+    throw UsageError("origin: expected LAT,LON,ALT, got '" + text + "'");
+  return GeoPoint{parsed.point.lat, parsed.point.lon, *parsed.third};
 }
 
 }  // namespace vl::annotate

@@ -1,5 +1,5 @@
 vl_library(vl_base
-  SOURCES image.cc thread_pool.cc file_util.cc stats.cc progress.cc tool_main.cc cpu_affinity.cc host_info.cc
-          process.cc csv.cc
+  SOURCES image.cc thread_pool.cc file_util.cc file_lock.cc stats.cc progress.cc tool_main.cc cpu_affinity.cc
+          host_info.cc process.cc csv.cc
   PUBLIC_LIBS Threads::Threads
   PRIVATE_LIBS spdlog::spdlog)

@@ -69,6 +69,17 @@ void FilterOptions::Check() const {
               "filter max_world_pitch_rad must be in (0, 1.5)");
 }
 
+std::string ToString(FilterGate gate) {
+  return gate == FilterGate::kJoint ? "joint" : "per-component";
+}
+
+FilterGate ParseFilterGate(const std::string& text) {
+  if (text == "joint") return FilterGate::kJoint;
+  if (text == "per-component") return FilterGate::kPerComponent;
+  throw ConfigError("filter gate '" + text +
+                    "': expected joint or per-component");
+}
+
 std::string ToString(FilterOutcome outcome) {
   switch (outcome) {
     case FilterOutcome::kInitialised:
@@ -200,6 +211,7 @@ FilterUpdate PoseFilter::Update(const Rigid3d& world_from_cam) {
     // A NaN pose never enters the state.
     update.outcome = FilterOutcome::kRejected;
     update.mahalanobis = std::numeric_limits<double>::infinity();
+    update.max_component_sd = update.mahalanobis;
     return update;
   }
   if (!initialized_) {
@@ -224,7 +236,12 @@ FilterUpdate PoseFilter::Update(const Rigid3d& world_from_cam) {
   const Eigen::Matrix<double, 6, 6> s = h * p_ * h.transpose() + r;
   const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> s_ldlt(s);
   update.mahalanobis = std::sqrt(std::max(0.0, y.dot(s_ldlt.solve(y))));
-  if (!(update.mahalanobis <= options_.gate_sigma)) {
+  update.max_component_sd =
+      (y.array().abs() / s.diagonal().array().sqrt()).maxCoeff();
+  const double gated = options_.gate == FilterGate::kJoint
+                           ? update.mahalanobis
+                           : update.max_component_sd;
+  if (!(gated <= options_.gate_sigma)) {
     if (++rejections_ >= options_.max_consecutive_rejections) {
       Initialise(world_from_cam);
       update.outcome = FilterOutcome::kReinitialised;

@@ -32,6 +32,20 @@ Eigen::Quaterniond WorldFromCamFromRollPitchYaw(
 // Wraps an angle into (-pi, pi].
 double WrapAngle(double radians);
 
+// How a measurement is tested against the prediction before it is fused.
+enum class FilterGate {
+  // One test on the whole 6-D innovation: its Mahalanobis distance (the
+  // innovation covariance's full inverse) must be within gate_sigma.
+  kJoint,
+  // The reference design's test: each of the six components (x, y, z, roll,
+  // pitch, yaw) must lie within gate_sigma standard deviations of its own
+  // innovation variance (the covariance's diagonal); any one outside rejects.
+  kPerComponent,
+};
+std::string ToString(FilterGate gate);
+// "joint" or "per-component"; throws ConfigError listing them otherwise.
+FilterGate ParseFilterGate(const std::string& text);
+
 struct FilterOptions {
   // White-jerk process noise (constant-acceleration model), as the spectral
   // density of the third derivative.
@@ -44,7 +58,8 @@ struct FilterOptions {
   double initial_acceleration_sd = 5.0;   // m/s^2.
   double initial_angular_rate_sd = 1.0;   // rad/s.
   double initial_angular_accel_sd = 2.0;  // rad/s^2.
-  double gate_sigma = 4.0;  // Mahalanobis gate on a measurement (std devs).
+  FilterGate gate = FilterGate::kJoint;   // Which test gate_sigma bounds.
+  double gate_sigma = 4.0;                // Gate on a measurement (std devs).
   int max_consecutive_rejections =
       5;                     // This many rejections in a row re-initialise.
   double max_coast_s = 2.0;  // Seconds without an accepted measurement before
@@ -66,7 +81,10 @@ std::string ToString(FilterOutcome outcome);
 
 struct FilterUpdate {
   FilterOutcome outcome = FilterOutcome::kInitialised;
-  double mahalanobis = 0.0;  // Std devs of the innovation (0 when initialised).
+  // Std devs of the innovation (0 when initialised): joint Mahalanobis
+  // distance, and the largest single component's |innovation| / its sd.
+  double mahalanobis = 0.0;
+  double max_component_sd = 0.0;
 };
 
 // Linear Kalman filter over position and roll/pitch/yaw with their first and

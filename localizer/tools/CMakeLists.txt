@@ -1,2 +1,2 @@
 # One sub-folder per tool.
-vl_add_layers(builder localize calibrate)
+vl_add_layers(builder localize calibrate catalogue)

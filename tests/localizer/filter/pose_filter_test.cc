@@ -1,5 +1,6 @@
 #include "localizer/filter/pose_filter.h"
 
+#include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -21,6 +22,13 @@ TEST(FilterOptions, RejectsBadGate) {
   options.gate_sigma = 0.0;
   EXPECT_THROW(options.Check(), ConfigError);
   EXPECT_THROW(PoseFilter{options}, ConfigError);
+}
+
+TEST(FilterGate, ParsesAndPrintsBothGates) {
+  for (const FilterGate gate : {FilterGate::kJoint, FilterGate::kPerComponent})
+    EXPECT_EQ(ParseFilterGate(ToString(gate)), gate);
+  EXPECT_EQ(ToString(FilterGate::kPerComponent), "per-component");
+  EXPECT_THROW(ParseFilterGate("chi2"), ConfigError);
 }
 
 TEST(WrapAngle, IntoHalfOpenRange) {
@@ -170,6 +178,72 @@ TEST(PoseFilter, RejectsInjectedOutliers) {
     }
   }
   EXPECT_EQ(outliers_rejected, outliers);
+  EXPECT_LT((filter.Pose()->translation - truth.Position(200 * dt)).norm(),
+            0.1);
+}
+
+// A measurement off by 3 standard deviations in each position axis: its joint
+// Mahalanobis distance is about 5.2 (outside 4), no single component is.
+TEST(PoseFilter, GatesDisagreeOnManyModerateComponents) {
+  const Truth truth;
+  const double dt = 1.0 / 30.0;
+  for (const FilterGate gate :
+       {FilterGate::kJoint, FilterGate::kPerComponent}) {
+    FilterOptions options;
+    options.gate = gate;
+    PoseFilter filter(options);
+    for (int i = 0; i <= 60; ++i) {
+      if (i > 0) filter.Predict(dt);
+      filter.Update(truth.Pose(i * dt));
+    }
+    filter.Predict(dt);
+    const PoseFilter::Covariance& p = filter.covariance();
+    Rigid3d measured = *filter.Pose();
+    for (int axis = 0; axis < 3; ++axis) {
+      const double sd = std::sqrt(p(axis, axis) + options.position_sd_m *
+                                                      options.position_sd_m);
+      measured.translation(axis) += 3.0 * sd;
+    }
+    const FilterUpdate u = filter.Update(measured);
+    EXPECT_NEAR(u.max_component_sd, 3.0, 1e-6);
+    EXPECT_GT(u.mahalanobis, 5.0);
+    EXPECT_EQ(u.outcome, gate == FilterGate::kJoint ? FilterOutcome::kRejected
+                                                    : FilterOutcome::kAccepted)
+        << ToString(gate);
+  }
+}
+
+TEST(PoseFilter, PerComponentGateRejectsInjectedOutliers) {
+  const Truth truth;
+  FilterOptions options;
+  options.gate = FilterGate::kPerComponent;
+  PoseFilter filter(options);
+  std::mt19937 rng(3);
+  const double dt = 1.0 / 30.0;
+  int good_rejected = 0;
+  for (int i = 0; i <= 200; ++i) {
+    if (i > 0) filter.Predict(dt);
+    Rigid3d measured = Noisy(truth.Pose(i * dt), 0.05, 0.01, &rng);
+    if (i > 30 && i % 10 == 0) {
+      // One axis only: 1.5 m along y, or 15 degrees of roll.
+      if (i % 20 == 0) {
+        measured.translation.y() += 1.5;
+      } else {
+        measured.rotation =
+            Eigen::AngleAxisd(15 * kDeg,
+                              measured.rotation * Eigen::Vector3d::UnitZ()) *
+            measured.rotation;
+      }
+      const FilterUpdate u = filter.Update(measured);
+      EXPECT_EQ(u.outcome, FilterOutcome::kRejected) << "frame " << i;
+      EXPECT_GT(u.max_component_sd, 4.0);
+      continue;
+    }
+    good_rejected +=
+        filter.Update(measured).outcome == FilterOutcome::kRejected ? 1 : 0;
+  }
+  // Six 4-sigma tests reject ~0.04% of good data.
+  EXPECT_LE(good_rejected, 2);
   EXPECT_LT((filter.Pose()->translation - truth.Position(200 * dt)).norm(),
             0.1);
 }

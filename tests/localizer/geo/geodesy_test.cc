@@ -1,4 +1,5 @@
 #include "localizer/geo/geodesy.h"
+#include "localizer/geo/lat_lon_argument.h"
 
 #include <fstream>
 
@@ -150,4 +151,23 @@ TEST(Gpx, MalformedFilesNameFileAndElement) {
 }
 
 }  // namespace
+TEST(ParseLatLon, ParsesTwoOrThreeNumbers) {
+  const LatLonArgument two = ParseLatLon("41.5,-87.25", "--near", false);
+  EXPECT_DOUBLE_EQ(two.point.lat, 41.5);
+  EXPECT_DOUBLE_EQ(two.point.lon, -87.25);
+  EXPECT_FALSE(two.third.has_value());
+  const LatLonArgument three = ParseLatLon(" 41.5 , -87.25,30", "--near", true);
+  ASSERT_TRUE(three.third.has_value());
+  EXPECT_DOUBLE_EQ(*three.third, 30.0);
+  for (const char* bad : {"41.5", "41.5,", "41.5,x", "1,2,3,4", "", "1;2"})
+    EXPECT_THROW(ParseLatLon(bad, "--near", true), UsageError) << bad;
+  EXPECT_THROW(ParseLatLon("1,2,3", "--near", false), UsageError);
+  EXPECT_THROW(ParseLatLon("91,2", "--near", false), ConfigError);
+  try {
+    ParseLatLon("oops", "--near", false);
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("--near"), std::string::npos);
+  }
+}
+
 }  // namespace vl

@@ -1,6 +1,10 @@
 vl_test(model_test
   SOURCES model_test.cc compression_test.cc model_index_test.cc catalogue_test.cc
-  LIBS vl_model)
+  LIBS vl_model vl_geo)
+
+vl_benchmark(catalogue_benchmark
+  SOURCES catalogue_benchmark.cc
+  LIBS vl_model vl_geo)
 
 vl_benchmark(model_index_benchmark
   SOURCES model_index_benchmark.cc
