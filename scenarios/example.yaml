@@ -40,6 +40,7 @@ sweep:
     - {min_frames: 10, descriptors: mean}
   cores: [2, 1]           # CPU cores per run (affinity, --threads, --cores)
   mode: [offline, realtime]   # realtime = vl-localize --realtime
+  gate: [joint, per-component]  # vl-localize --gate (default: its default)
 
 # Seconds: an estimated pose is paired with the ground-truth frame nearest in
 # time within this tolerance (default 0.02).

@@ -21,6 +21,7 @@ sweep:
     - {min_frames: 0, descriptors: all}
   cores: [2]
   mode: [offline]
+  gate: [joint, per-component]  # both filter gates, side by side (gate.yaml)
 peer: colmap
 expect:
   - {dataset: kitti-07, query: query, median_m: 0.25, coverage: 0.95,

@@ -138,6 +138,8 @@ Job LocalizeJob(const std::string& name, const DatasetInput& dataset,
       "--threads",     cores,
       "--cores",       cores};
   if (settings.mode == "realtime") args.push_back("--realtime");
+  if (!settings.gate.empty())
+    args.insert(args.end(), {"--gate", settings.gate});
   Job job =
       CommandJob("run " + name, JobKind::kLocalize, localize, std::move(args),
                  settings.cores, {dataset.hash, model.key});

@@ -310,6 +310,7 @@ std::vector<RunSettings> ExpandSweep(const Sweep& sweep,
   Multiply(&settings, sweep.compression, &RunSettings::compression);
   Multiply(&settings, sweep.cores, &RunSettings::cores);
   Multiply(&settings, sweep.mode, &RunSettings::mode);
+  Multiply(&settings, sweep.gate, &RunSettings::gate);
   return settings;
 }
 
@@ -317,7 +318,8 @@ std::string RunId(const std::string& dataset, const std::string& query,
                   const RunSettings& settings) {
   return SafeName(dataset + "_" + query + "_" +
                   CompressionName(settings.compression) + "_c" +
-                  std::to_string(settings.cores) + "_" + settings.mode);
+                  std::to_string(settings.cores) + "_" + settings.mode +
+                  (settings.gate.empty() ? "" : "_" + settings.gate));
 }
 
 BenchPlan PlanSweep(const PlanContext& context,

@@ -145,7 +145,7 @@ ScenarioDataset ReadDataset(const Reader& r, const YAML::Node& node, int i) {
 // The sweep's axes; each a list, defaults kept for those not given.
 Sweep ReadSweep(const Reader& r, const YAML::Node& sweep) {
   Sweep s;
-  r.CheckMap(sweep, "sweep", {"compression", "cores", "mode"});
+  r.CheckMap(sweep, "sweep", {"compression", "cores", "mode", "gate"});
   if (const YAML::Node list = sweep["compression"]) {
     if (!list.IsSequence() || list.size() == 0) {
       r.Fail(list, "sweep.compression", "must be a non-empty list");
@@ -166,6 +166,10 @@ Sweep ReadSweep(const Reader& r, const YAML::Node& sweep) {
   if (sweep["mode"]) {
     s.mode =
         r.List<std::string>(sweep["mode"], "sweep.mode", "offline or realtime");
+  }
+  if (sweep["gate"]) {
+    s.gate = r.List<std::string>(sweep["gate"], "sweep.gate",
+                                 "joint or per-component");
   }
   return s;
 }
@@ -202,9 +206,9 @@ void Scenario::Check() const {
   CheckOption(!datasets.empty(), "scenario needs at least one dataset");
   CheckOption(build.frame_step >= 1, "build.frame_step must be >= 1");
   CheckOption(build.window >= 1, "build.window must be >= 1");
-  CheckOption(
-      !sweep.compression.empty() && !sweep.cores.empty() && !sweep.mode.empty(),
-      "sweep lists must not be empty");
+  CheckOption(!sweep.compression.empty() && !sweep.cores.empty() &&
+                  !sweep.mode.empty() && !sweep.gate.empty(),
+              "sweep lists must not be empty");
   for (const Compression& c : sweep.compression) {
     CheckOption(c.min_frames >= 0, "sweep.compression min_frames must be >= 0");
     CheckOption(c.descriptors == "all" || c.descriptors == "mean",
@@ -214,6 +218,10 @@ void Scenario::Check() const {
   for (const std::string& m : sweep.mode) {
     CheckOption(m == "offline" || m == "realtime",
                 "sweep.mode must be offline or realtime");
+  }
+  for (const std::string& g : sweep.gate) {
+    CheckOption(g.empty() || g == "joint" || g == "per-component",
+                "sweep.gate must be joint or per-component");
   }
   CheckOption(max_dt_s >= 0.0, "max_dt_s must be >= 0");
   CheckOption(peer == "colmap" || peer == "none",

@@ -36,6 +36,8 @@ struct Sweep {
   std::vector<Compression> compression = {Compression()};
   std::vector<int> cores = {2};                 // CPU cores per run.
   std::vector<std::string> mode = {"offline"};  // "offline" or "realtime".
+  // vl-localize --gate: "joint" or "per-component"; "" = the tool's default.
+  std::vector<std::string> gate = {""};
 };
 
 // The CI gate: every run of `dataset` (and `query`, when given) must meet each

@@ -168,6 +168,7 @@ json SettingsJson(const RunSettings& s) {
             {"frame_step", s.build.frame_step},
             {"window", s.build.window},
             {"align", s.build.align}};
+  if (!s.gate.empty()) j["gate"] = s.gate;
   if (s.leave_one_out) j["leave_one_out"] = true;
   return j;
 }
@@ -178,6 +179,7 @@ RunSettings SettingsFromJson(const json& j) {
   Read(j, "descriptors", &s.compression.descriptors);
   Read(j, "cores", &s.cores);
   Read(j, "mode", &s.mode);
+  Read(j, "gate", &s.gate);
   Read(j, "frame_step", &s.build.frame_step);
   Read(j, "window", &s.build.window);
   Read(j, "align", &s.build.align);

@@ -11,7 +11,8 @@ std::string CompressionName(const Compression& compression) {
 
 std::string SettingLabel(const RunSettings& settings) {
   return CompressionName(settings.compression) + " c" +
-         std::to_string(settings.cores) + " " + settings.mode;
+         std::to_string(settings.cores) + " " + settings.mode +
+         (settings.gate.empty() ? "" : " " + settings.gate);
 }
 
 std::string FormatThreshold(double value) {

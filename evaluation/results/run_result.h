@@ -41,6 +41,7 @@ struct RunSettings {
   Compression compression;
   int cores = 2;                 // CPU cores of the run (affinity, threads).
   std::string mode = "offline";  // "offline" or "realtime".
+  std::string gate;              // vl-localize --gate; "" = the tool's default.
   BuildSettings build;
   bool leave_one_out = false;  // One model per survey image (image sets).
 };

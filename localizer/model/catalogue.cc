@@ -14,6 +14,7 @@
 
 #include "localizer/base/csv.h"
 #include "localizer/base/error.h"
+#include "localizer/base/file_lock.h"
 #include "localizer/base/file_util.h"
 
 namespace vl {
@@ -508,6 +509,20 @@ std::optional<CatalogueMatch> ModelCatalogue::Nearest(
 void ModelChoiceOptions::Check() const {
   CheckOption(max_distance_m >= 0.0 && std::isfinite(max_distance_m),
               "model choice: max_distance_m must be finite and >= 0");
+}
+
+Model LoadCataloguedModel(const CatalogueEntry& entry) {
+  const std::string bytes = ReadFile(entry.file);
+  const uint32_t crc = Crc32(bytes.data(), bytes.size());
+  if (static_cast<long>(bytes.size()) != entry.bytes || crc != entry.crc32) {
+    char what[160];
+    std::snprintf(what, sizeof(what),
+                  "%zu bytes, crc32 %08x, but the catalogue indexed %ld bytes, "
+                  "crc32 %08x: the model changed or is damaged",
+                  bytes.size(), crc, entry.bytes, entry.crc32);
+    throw FileError(entry.file.string(), what);
+  }
+  return ParseModel(bytes, entry.file.string());
 }
 
 CatalogueMatch ChooseModel(const ModelCatalogue& catalogue,

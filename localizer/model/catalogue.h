@@ -120,6 +120,11 @@ class ModelCatalogue {
   std::vector<CatalogueEntry> entries_;
 };
 
+// The entry's model, loaded once its file is checked to be the one indexed
+// (same size and CRC-32): a model replaced or damaged since it was added is a
+// FileError naming the file.
+Model LoadCataloguedModel(const CatalogueEntry& entry);
+
 // How a query picks its model from a catalogue.
 struct ModelChoiceOptions {
   // A query this close to a model's coverage area is in it: consumer GPS is

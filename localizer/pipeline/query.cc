@@ -15,6 +15,7 @@ Query DatasetQuery(const std::filesystem::path& manifest,
   query.source_options.fps = sequence.fps;
   query.source_options.times = sequence.times;
   query.kind = QueryKindOf(sequence);
+  query.gps = sequence.gps;
   return query;
 }
 

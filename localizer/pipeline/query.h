@@ -18,6 +18,7 @@ struct Query {
   Camera camera;       // The query camera; its size is the frames'.
   FrameSourceOptions source_options;  // Frame rate and times file.
   QueryKind kind = QueryKind::kVideo;
+  std::filesystem::path gps;  // The query's GPX track (a dataset's); or none.
 };
 
 // Query `name` of the dataset manifest, with the dataset's camera; stills

@@ -14,6 +14,10 @@
 #include "localizer/base/thread_pool.h"
 #include "localizer/base/tool_main.h"
 #include "localizer/features/sift.h"
+#include "localizer/filter/pose_filter.h"
+#include "localizer/geo/geodesy.h"
+#include "localizer/geo/lat_lon_argument.h"
+#include "localizer/model/catalogue.h"
 #include "localizer/model/model.h"
 #include "localizer/pipeline/localizer.h"
 #include "localizer/pipeline/overlay.h"
@@ -24,7 +28,8 @@ namespace {
 
 // The command line, each flag bound to the option it sets.
 struct Command {
-  std::string model, dataset, query, video, camera, overlay;
+  std::string model, catalogue, near, dataset, query, video, camera, overlay;
+  std::string gate = vl::ToString(vl::FilterOptions{}.gate);
   std::string log_level = "warn";
   vl::RunOutputPaths outputs;
   int threads = 0, cores = 0;
@@ -42,7 +47,21 @@ struct Command {
 };
 
 void AddFlags(CLI::App* app, Command* c) {
-  app->add_option("--model", c->model, "Model file (.vlm)")->required();
+  CLI::Option* model =
+      app->add_option("--model", c->model, "Model file (.vlm)");
+  CLI::Option* catalogue = app->add_option(
+      "--catalogue", c->catalogue,
+      "Catalogue folder (vl-catalogue): the model covering the query");
+  model->excludes(catalogue);
+  app->add_option("--near", c->near,
+                  "LAT,LON of the query, to pick its model from --catalogue "
+                  "(default: the query's first GPS fix)")
+      ->needs(catalogue);
+  app->add_option("--gate", c->gate,
+                  "Filter gate: joint (6-D Mahalanobis) or per-component "
+                  "(each of x, y, z, roll, pitch, yaw)")
+      ->check(CLI::IsMember({"joint", "per-component"}))
+      ->capture_default_str();
   app->add_option("--dataset", c->dataset, "dataset.yaml (with --query)");
   app->add_option("--query", c->query, "Query name in the dataset");
   app->add_option("--video", c->video,
@@ -99,6 +118,8 @@ void CheckAndPrepare(Command* c) {
     throw vl::UsageError(
         "give either --dataset and --query, or --video and --camera");
   }
+  if (c->model.empty() == c->catalogue.empty())
+    throw vl::UsageError("give either --model or --catalogue");
   if (c->threads < 0) throw vl::UsageError("--threads must be >= 0");
   if (c->cores < 0) throw vl::UsageError("--cores must be >= 0");
   vl::SetLogLevel(c->log_level);
@@ -121,14 +142,45 @@ vl::Query ResolveQuery(Command* c) {
   if (c->fps > 0) query.source_options.fps = c->fps;
   c->options.ApplyMode(c->pacing(), query.kind);
   if (c->match_scale) c->options.match_scale = *c->match_scale;
+  c->options.filter.gate = vl::ParseFilterGate(c->gate);
   c->options.Check();
   return query;
+}
+
+// Where the query is, to pick its model from a catalogue: --near, else the
+// first fix of the dataset query's GPS track.
+vl::GeoPoint QueryPosition(const Command& c, const vl::Query& query) {
+  if (!c.near.empty()) return vl::ParseLatLon(c.near, "--near", false).point;
+  if (query.gps.empty()) {
+    throw vl::UsageError(
+        "--catalogue: give --near LAT,LON (the query has no GPS track)");
+  }
+  const vl::GpxTrack track = vl::ReadGpx(query.gps);
+  if (track.points.empty())
+    throw vl::FileError(query.gps.string(), "GPS track without a fix");
+  return track.points.front().position;
+}
+
+// The model: --model's file, or the catalogue's model covering the query
+// (c->model set to its file, for the messages).
+vl::Model LoadChosenModel(Command* c, const vl::Query& query) {
+  if (c->catalogue.empty()) return vl::LoadModel(c->model);
+  if (!std::filesystem::is_directory(c->catalogue))
+    throw vl::FileError(c->catalogue, "no such catalogue folder");
+  const vl::ModelCatalogue catalogue(c->catalogue);
+  const vl::CatalogueMatch match =
+      vl::ChooseModel(catalogue, QueryPosition(*c, query));
+  std::cout << "vl-localize: model '" << match.entry.name << "' of "
+            << c->catalogue << " (" << match.distance_m
+            << " m from its area)\n";
+  c->model = match.entry.file.string();
+  return vl::LoadCataloguedModel(match.entry);
 }
 
 int Localize(Command* c) {
   CheckAndPrepare(c);
   const vl::Query query = ResolveQuery(c);
-  const vl::Model model = vl::LoadModel(c->model);
+  const vl::Model model = LoadChosenModel(c, query);
   const std::unique_ptr<vl::FrameSource> source = vl::OpenQuery(query);
   vl::ThreadPool pool(vl::ResolveThreadCount(c->threads));
   // Parallelism comes from vl's pool (SIFT tiles, index queries) and the

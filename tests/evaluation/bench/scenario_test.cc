@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "evaluation/bench/plan.h"
 #include "localizer/base/error.h"
 
 namespace vl {
@@ -35,6 +36,7 @@ TEST(ScenarioTest, ExampleParsesWithAllKeys) {
   EXPECT_EQ(s.sweep.compression[2].min_frames, 10);
   EXPECT_EQ(s.sweep.cores, (std::vector<int>{2, 1}));
   EXPECT_EQ(s.sweep.mode.size(), 2u);
+  EXPECT_EQ(s.sweep.gate, (std::vector<std::string>{"joint", "per-component"}));
   ASSERT_EQ(s.expect.size(), 1u);
   EXPECT_EQ(s.expect[0].query, "same-day");
   EXPECT_DOUBLE_EQ(s.expect[0].bounds.at("median_m"), 0.15);
@@ -67,11 +69,27 @@ TEST(ScenarioTest, DefaultsAreDocumentedValues) {
   EXPECT_EQ(s.sweep.compression[0].descriptors, "all");
   EXPECT_EQ(s.sweep.cores, std::vector<int>{2});
   EXPECT_EQ(s.sweep.mode, std::vector<std::string>{"offline"});
+  EXPECT_EQ(s.sweep.gate, std::vector<std::string>{""});
   EXPECT_TRUE(s.datasets[0].queries.empty());
   EXPECT_EQ(s.datasets[0].manifest, "/tmp/scenarios/data/dataset.yaml");
   EXPECT_DOUBLE_EQ(s.max_dt_s, 0.02);
   EXPECT_FALSE(s.datasets[0].leave_one_out);
   EXPECT_EQ(s.peer, "none");
+}
+
+// The gate axis multiplies the runs; a run without one keeps its old id.
+TEST(ScenarioTest, GateAxisNamesItsRuns) {
+  Sweep sweep;
+  EXPECT_EQ(ExpandSweep(sweep, BuildSettings(), false).size(), 1u);
+  EXPECT_EQ(RunId("d", "q", ExpandSweep(sweep, BuildSettings(), false)[0]),
+            "d_q_mf0-all_c2_offline");
+  sweep.gate = {"joint", "per-component"};
+  const std::vector<RunSettings> runs =
+      ExpandSweep(sweep, BuildSettings(), false);
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(RunId("d", "q", runs[0]), "d_q_mf0-all_c2_offline_joint");
+  EXPECT_EQ(RunId("d", "q", runs[1]), "d_q_mf0-all_c2_offline_per-component");
+  EXPECT_EQ(SettingLabel(runs[1]), "mf0-all c2 offline per-component");
 }
 
 TEST(ScenarioTest, LeaveOneOutAndPeerKeys) {
@@ -148,6 +166,9 @@ TEST(ScenarioTest, InvalidValuesAreRejected) {
             std::string::npos);
   EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\nsweep: {mode: [fast]}\n")
                 .find("sweep.mode"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\nsweep: {gate: [sideways]}\n")
+                .find("sweep.gate"),
             std::string::npos);
   EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\nexpect:\n  - {dataset: e}\n")
                 .find("unknown dataset 'e'"),

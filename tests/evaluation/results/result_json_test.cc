@@ -99,6 +99,16 @@ TEST(ResultJsonTest, RoundTripsEveryBlock) {
   EXPECT_EQ(run["build"]["x"], "y");  // The build report is kept whole.
 }
 
+// A run's gate is written only when the sweep set one, and read back.
+TEST(ResultJsonTest, GateRoundTrips) {
+  RunResult run = FullRun();
+  EXPECT_FALSE(ToJson(run)["settings"].contains("gate"));
+  run.settings.gate = "per-component";
+  const json j = ToJson(run);
+  EXPECT_EQ(j["settings"]["gate"], "per-component");
+  EXPECT_EQ(RunResultFromJson(j).settings.gate, "per-component");
+}
+
 TEST(ResultJsonTest, ReadsTheUnversionedForm) {
   const fs::path baseline = fs::path(VL_SOURCE_DIR) / "reports" / "baseline";
   for (const fs::path& file :

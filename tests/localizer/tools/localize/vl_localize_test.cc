@@ -11,8 +11,10 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "localizer/base/process.h"
 #include "localizer/geometry/camera.h"
 #include "localizer/geometry/tum.h"
+#include "localizer/model/catalogue.h"
 #include "localizer/model/model.h"
 #include "tests/localizer/pipeline/planar_scene.h"
 
@@ -26,6 +28,17 @@ int Localize(const std::string& args) {
                               args + " 2>/dev/null >/dev/null";
   const int status = std::system(command.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// The run's exit code and what it printed, for messages.
+ProcessResult RunLocalize(const std::string& args) {
+  ProcessOptions options;
+  options.argv = {"/bin/sh", "-c",
+                  std::string(VL_BINARY_DIR) + "/bin/vl-localize " + args};
+  options.capture_stdout = true;
+  options.capture_stderr = true;
+  options.timeout_s = 600;
+  return RunProcess(options);
 }
 
 class VlLocalizeTool : public ::testing::Test {
@@ -153,6 +166,72 @@ TEST_F(VlLocalizeTool, RealtimeStillsAreMatchedAsTheyArrive) {
               0.05)
         << i;
   }
+}
+
+// --catalogue: the model covering --near localizes as --model does; a query
+// far from every model is exit 1 naming the nearest one and its distance; a
+// model damaged since it was catalogued is refused.
+TEST_F(VlLocalizeTool, PicksItsModelFromACatalogue) {
+  Model placed = scene_->model;
+  placed.geo_origin = GeoPoint{48.1374, 11.5755, 520.0};
+  SaveModel(*dir_ / "placed.vlm", placed);
+  const fs::path catalogue = *dir_ / "catalogue";
+  ModelCatalogue(catalogue).AddFile(*dir_ / "placed.vlm", "plane");
+  const std::string query = " --video " + P("frames") + " --camera " +
+                            P("camera.yaml") + " --fps 10 --seed 3 --out ";
+  const std::string from_catalogue = "--catalogue " + catalogue.string();
+  const ProcessResult inside = RunLocalize(
+      from_catalogue + " --near 48.1374,11.5755" + query + P("cat.txt"));
+  ASSERT_TRUE(inside.ok()) << inside.stderr_text;
+  EXPECT_NE(inside.stdout_text.find("model 'plane'"), std::string::npos)
+      << inside.stdout_text;
+  ASSERT_EQ(Localize("--model " + P("placed.vlm") + query + P("direct.txt")),
+            0);
+  const Trajectory chosen = ReadTum(P("cat.txt"));
+  const Trajectory direct = ReadTum(P("direct.txt"));
+  ASSERT_EQ(chosen.size(), direct.size());
+  for (std::size_t i = 0; i < chosen.size(); ++i) {
+    EXPECT_EQ(chosen[i].world_from_cam.translation,
+              direct[i].world_from_cam.translation);
+  }
+
+  // About 1.1 km north of the model.
+  const ProcessResult far = RunLocalize(
+      from_catalogue + " --near 48.1474,11.5755" + query + P("far.txt"));
+  EXPECT_EQ(far.exit_code, 1);
+  EXPECT_NE(far.stderr_text.find("the nearest, 'plane', is 1"),
+            std::string::npos)
+      << far.stderr_text;
+  EXPECT_FALSE(fs::exists(P("far.txt")));
+
+  EXPECT_EQ(RunLocalize(from_catalogue + query + P("x.txt")).exit_code, 2);
+  EXPECT_EQ(RunLocalize(from_catalogue + " --model " + P("placed.vlm") +
+                        " --near 48.1374,11.5755" + query + P("x.txt"))
+                .exit_code,
+            2);
+  EXPECT_EQ(RunLocalize("--model " + P("placed.vlm") +
+                        " --near 48.1374,11.5755" + query + P("x.txt"))
+                .exit_code,
+            2);
+
+  std::ofstream(catalogue / "plane.vlm", std::ios::app) << "x";
+  const ProcessResult damaged = RunLocalize(
+      from_catalogue + " --near 48.1374,11.5755" + query + P("damaged.txt"));
+  EXPECT_EQ(damaged.exit_code, 1);
+  EXPECT_NE(damaged.stderr_text.find("changed or is damaged"),
+            std::string::npos)
+      << damaged.stderr_text;
+  EXPECT_FALSE(fs::exists(P("x.txt")));
+}
+
+// Either gate localizes the clean clip; an unknown one is a usage error.
+TEST_F(VlLocalizeTool, GateIsAFlag) {
+  const std::string args = "--model " + P("model.vlm") + " --video " +
+                           P("frames") + " --camera " + P("camera.yaml") +
+                           " --fps 10 --seed 3 --out " + P("gate.txt");
+  ASSERT_EQ(Localize(args + " --gate per-component"), 0);
+  EXPECT_EQ(ReadTum(P("gate.txt")).size(), scene_->world_from_cam.size());
+  EXPECT_EQ(Localize(args + " --gate sideways"), 2);
 }
 
 TEST_F(VlLocalizeTool, UsageErrorsExitTwo) {
