@@ -21,7 +21,7 @@ struct BuildFlagValues {
 };
 
 // --frame-step, the window (--window, --window-s, --window-m) and its budget
-// schedule, --max-features, --sift-contrast, --mapper-init,
+// schedule, --max-features, --sift-tile-px, --sift-contrast, --mapper-init,
 // --max-disagreeing-fraction and --prior-sigma-m.
 inline void AddBuildFlags(CLI::App* app, BuildOptions* options,
                           BuildFlagValues* given) {
@@ -57,6 +57,10 @@ inline void AddBuildFlags(CLI::App* app, BuildOptions* options,
       ->capture_default_str();
   app->add_option("--max-features", options->sift.max_features,
                   "SIFT keypoints per frame")
+      ->capture_default_str();
+  app->add_option("--sift-tile-px", options->sift.tile_size_px,
+                  "SIFT on tiles of this side, pixels (0 = whole frames; the "
+                  "frames are extracted in parallel either way)")
       ->capture_default_str();
   app->add_option("--sift-contrast", options->sift.contrast_threshold,
                   "SIFT contrast threshold (OpenCV's; COLMAP's default "
