@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
-#include <sstream>
 
 #include <spdlog/spdlog.h>
 #include <nlohmann/json.hpp>
@@ -12,10 +11,11 @@
 #include "evaluation/bench/leave_one_out.h"
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
-#include "localizer/base/process.h"
 #include "localizer/geometry/camera.h"
 #include "localizer/mapping/alignment.h"
+#include "localizer/sfm/colmap_commands.h"
 #include "localizer/sfm/colmap_database.h"
+#include "localizer/sfm/colmap_model.h"
 
 namespace vl {
 namespace fs = std::filesystem;
@@ -26,52 +26,30 @@ namespace {
 constexpr char kSurveyFolder[] = "survey";
 
 // Runs one COLMAP command with its output in `log`; returns the wall seconds,
-// or sets *error (naming the log) when it fails.
-double RunColmap(const PeerOptions& options, std::vector<std::string> args,
-                 const fs::path& log, std::string* error) {
-  ProcessOptions po;
-  // RunProcess executes a path; a bare name is looked up on PATH.
-  const fs::path program = options.colmap.find('/') == std::string::npos
-                               ? FindTool(options.colmap, "")
-                               : fs::path(options.colmap);
-  if (program.empty()) {
-    if (error->empty()) *error = options.colmap + " not found on PATH";
-    return 0.0;
-  }
-  po.argv = {program.string()};
-  po.argv.insert(po.argv.end(), args.begin(), args.end());
-  po.log_file = log;
-  const ProcessResult r = RunProcess(po);
-  if (!r.ok() && error->empty()) {
-    *error = "colmap " + args.front() + " failed (" + r.Describe() + "), see " +
-             log.string();
-  }
-  return r.wall_s;
+// or sets *error (unless already set) when it fails.
+double RunPeerColmap(const PeerOptions& options,
+                     const std::vector<std::string>& args, const fs::path& log,
+                     std::string* error) {
+  const ColmapRunResult r = RunColmap(options.colmap, args, log);
+  if (!r.ok && error->empty()) *error = r.error;
+  return r.seconds;
 }
 
-// feature_extractor arguments for the dataset's camera, intrinsics fixed as
-// vl-build fixes them (COLMAP puts pixel centres at .5).
-std::vector<std::string> ExtractorArgs(const Camera& camera,
+// feature_extractor on the listed images, intrinsics fixed as vl-build fixes
+// them.
+std::vector<std::string> ExtractorArgs(const fs::path& db,
+                                       const fs::path& images,
+                                       const fs::path& list,
+                                       const Camera& camera,
                                        const PeerOptions& options) {
-  const ColmapCamera colmap = ToColmapCamera(camera);
-  return {"--ImageReader.single_camera",
-          "1",
-          "--ImageReader.camera_model",
-          colmap.model_name,
-          "--ImageReader.camera_params",
-          colmap.ParamsString(),
-          "--SiftExtraction.use_gpu",
-          "0",
-          "--SiftExtraction.num_threads",
-          std::to_string(options.threads),
-          "--SiftExtraction.max_num_features",
-          std::to_string(options.max_features)};
-}
-
-std::vector<std::string> FixedIntrinsics() {
-  return {"--Mapper.ba_refine_focal_length",    "0",
-          "--Mapper.ba_refine_principal_point", "0",
-          "--Mapper.ba_refine_extra_params",    "0"};
+  ColmapFeatureExtractorOptions e;
+  e.database_path = db;
+  e.image_path = images;
+  e.image_list_path = list;
+  e.camera = ToColmapCamera(camera);
+  e.num_threads = options.threads;
+  e.max_num_features = options.max_features;
+  return ColmapFeatureExtractorArgs(e);
 }
 
 // Every step-th image of the sequence, named folder/<file name>.
@@ -121,7 +99,7 @@ void RunCommands(const PeerOptions& options,
   for (std::size_t i = 0; i < commands.size() && error->empty(); ++i) {
     if (before) before(i);
     const double s =
-        RunColmap(options, commands[i].args, commands[i].log, error);
+        RunPeerColmap(options, commands[i].args, commands[i].log, error);
     if (i < seconds.size() && seconds[i]) *seconds[i] = s;
   }
 }
@@ -139,10 +117,8 @@ fs::path LargestModel(const PeerOptions& options, const fs::path& sparse,
     const fs::path txt = txt_root / entry.path().filename();
     fs::create_directories(txt);
     std::string convert_error;
-    RunColmap(options,
-              {"model_converter", "--input_path", entry.path().string(),
-               "--output_path", txt.string(), "--output_type", "TXT"},
-              log, &convert_error);
+    RunPeerColmap(options, ColmapModelToTextArgs(entry.path(), txt), log,
+                  &convert_error);
     if (!convert_error.empty()) {
       *error = convert_error;
       continue;
@@ -233,84 +209,31 @@ std::vector<std::pair<std::string, std::string>> PeerQueryPairs(
   return pairs;
 }
 
-std::map<std::string, Rigid3d> ReadColmapImagesTxt(const fs::path& images_txt) {
-  std::istringstream in(ReadFile(images_txt));
-  std::map<std::string, Rigid3d> images;
-  std::string line;
-  int number = 0;
-  bool points_line = false;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.empty() && !points_line) continue;
-    if (!line.empty() && line[0] == '#') continue;
-    // Each image takes two lines: the pose, then its 2D points.
-    if (points_line) {
-      points_line = false;
-      continue;
-    }
-    std::istringstream fields(line);
-    long id = 0, camera_id = 0;
-    double qw, qx, qy, qz, tx, ty, tz;
-    std::string name;
-    if (!(fields >> id >> qw >> qx >> qy >> qz >> tx >> ty >> tz >> camera_id >>
-          name)) {
-      throw FileError(images_txt.string(),
-                      "line " + std::to_string(number) +
-                          ": expected IMAGE_ID QW QX QY QZ TX TY TZ "
-                          "CAMERA_ID NAME");
-    }
-    const Rigid3d cam_from_world(Eigen::Quaterniond(qw, qx, qy, qz),
-                                 Eigen::Vector3d(tx, ty, tz));
-    images[name] = cam_from_world.Inverse();
-    points_line = true;
-  }
-  return images;
-}
-
 PeerMapPlan PlanPeerMap(const DatasetManifest& dataset, const fs::path& dir,
                         const PeerOptions& options) {
   PeerMapPlan plan;
   plan.survey =
       ListPeerImages(dataset.survey, kSurveyFolder, options.frame_step);
   const fs::path images = dir / "images", db = dir / "database.db";
-  std::vector<std::string> extract = {"feature_extractor",
-                                      "--database_path",
-                                      db.string(),
-                                      "--image_path",
-                                      images.string(),
-                                      "--image_list_path",
-                                      (dir / "survey_list.txt").string()};
-  for (const std::string& a :
-       ExtractorArgs(ReadCameraYaml(dataset.camera), options)) {
-    extract.push_back(a);
-  }
-  const std::string t = std::to_string(options.threads);
-  const bool unordered = dataset.survey.kind == "intermittent";
-  std::vector<std::string> match = {
-      unordered ? "exhaustive_matcher" : "sequential_matcher",
-      "--database_path",
-      db.string(),
-      "--SiftMatching.use_gpu",
-      "0",
-      "--SiftMatching.num_threads",
-      t};
-  if (!unordered) {
-    match.insert(match.end(), {"--SequentialMatching.overlap",
-                               std::to_string(options.overlap)});
-  }
-  std::vector<std::string> mapper = {"mapper",
-                                     "--database_path",
-                                     db.string(),
-                                     "--image_path",
-                                     images.string(),
-                                     "--output_path",
-                                     (dir / "sparse").string(),
-                                     "--Mapper.num_threads",
-                                     t};
-  for (const std::string& a : FixedIntrinsics()) mapper.push_back(a);
+  const std::vector<std::string> extract =
+      ExtractorArgs(db, images, dir / "survey_list.txt",
+                    ReadCameraYaml(dataset.camera), options);
+  ColmapSequentialMatcherOptions sequential;
+  sequential.database_path = db;
+  sequential.num_threads = options.threads;
+  sequential.overlap = options.overlap;
+  const std::vector<std::string> match =
+      dataset.survey.kind == "intermittent"
+          ? ColmapExhaustiveMatcherArgs({db, options.threads})
+          : ColmapSequentialMatcherArgs(sequential);
+  ColmapMapperCommand mapper;
+  mapper.database_path = db;
+  mapper.image_path = images;
+  mapper.output_path = dir / "sparse";
+  mapper.num_threads = options.threads;
   plan.commands = {{extract, dir / "extract.log"},
                    {match, dir / "match.log"},
-                   {mapper, dir / "mapper.log"}};
+                   {ColmapMapperArgs(mapper), dir / "mapper.log"}};
   return plan;
 }
 
@@ -407,38 +330,16 @@ PeerQueryPlan PlanPeerQuery(const DatasetManifest& dataset,
       PeerQueryPairs(NamesAndTimes(plan.queries), NamesAndTimes(survey),
                      options.overlap, dataset.survey.kind == "intermittent");
   const fs::path db = dir / "database.db";
-  std::vector<std::string> extract = {"feature_extractor",
-                                      "--database_path",
-                                      db.string(),
-                                      "--image_path",
-                                      (map.dir / "images").string(),
-                                      "--image_list_path",
-                                      (dir / "query_list.txt").string()};
-  for (const std::string& a :
-       ExtractorArgs(ReadCameraYaml(dataset.camera), options)) {
-    extract.push_back(a);
-  }
-  const std::string t = std::to_string(options.threads);
-  std::vector<std::string> reg = {"image_registrator",
-                                  "--database_path",
-                                  db.string(),
-                                  "--input_path",
-                                  map.model.string(),
-                                  "--output_path",
-                                  (dir / "registered").string(),
-                                  "--Mapper.num_threads",
-                                  t};
-  for (const std::string& a : FixedIntrinsics()) reg.push_back(a);
   plan.commands = {
-      {extract, dir / "extract.log"},
-      {{"matches_importer", "--database_path", db.string(), "--match_list_path",
-        (dir / "pairs.txt").string(), "--match_type", "pairs",
-        "--SiftMatching.use_gpu", "0", "--SiftMatching.num_threads", t},
+      {ExtractorArgs(db, map.dir / "images", dir / "query_list.txt",
+                     ReadCameraYaml(dataset.camera), options),
+       dir / "extract.log"},
+      {ColmapMatchesImporterArgs({db, dir / "pairs.txt", options.threads}),
        dir / "match.log"},
-      {reg, dir / "register.log"},
-      {{"model_converter", "--input_path", (dir / "registered").string(),
-        "--output_path", (dir / "registered_txt").string(), "--output_type",
-        "TXT"},
+      {ColmapImageRegistratorArgs(
+           {db, map.model, dir / "registered", options.threads}),
+       dir / "register.log"},
+      {ColmapModelToTextArgs(dir / "registered", dir / "registered_txt"),
        dir / "convert.log"}};
   return plan;
 }

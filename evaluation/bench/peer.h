@@ -1,7 +1,6 @@
 #pragma once
 
 #include <filesystem>
-#include <map>
 #include <string>
 #include <vector>
 
@@ -125,10 +124,5 @@ std::vector<std::pair<std::string, std::string>> PeerQueryPairs(
     const std::vector<std::pair<std::string, double>>& queries,
     const std::vector<std::pair<std::string, double>>& survey, int overlap,
     bool unordered);
-
-// Images of a COLMAP text model (images.txt): name -> world_from_cam in the
-// model's frame. Throws FileError for a malformed file.
-std::map<std::string, Rigid3d> ReadColmapImagesTxt(
-    const std::filesystem::path& images_txt);
 
 }  // namespace vl

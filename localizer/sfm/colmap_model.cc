@@ -1,17 +1,12 @@
 #include "localizer/sfm/colmap_model.h"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
-#include <cstring>
-#include <deque>
 #include <fstream>
 #include <limits>
+#include <map>
+#include <sstream>
 #include <string>
 #include <system_error>
 #include <unordered_map>
@@ -21,8 +16,7 @@
 
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
-
-extern char** environ;
+#include "localizer/sfm/colmap_commands.h"
 
 namespace vl {
 namespace {
@@ -128,54 +122,6 @@ Camera ReadCamera(BinaryReader& in) {
   return c;
 }
 
-std::string LastLines(const std::filesystem::path& path, int count) {
-  std::ifstream in(path);
-  std::deque<std::string> lines;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    lines.push_back(line);
-    if (static_cast<int>(lines.size()) > count) lines.pop_front();
-  }
-  std::string out;
-  for (const std::string& l : lines) out += (out.empty() ? "" : " | ") + l;
-  return out;
-}
-
-// Runs argv with stdout and stderr appended to `log`; returns the exit status
-// (or -1 if it could not start or was killed).
-int RunLogged(const std::vector<std::string>& args,
-              const std::filesystem::path& log, std::string* why) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  posix_spawn_file_actions_addclose(&actions, STDIN_FILENO);
-  std::vector<char*> argv;
-  for (const std::string& a : args)
-    argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc =
-      posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) {
-    *why = "cannot start " + args[0] + ": " + std::strerror(rc);
-    return -1;
-  }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) {
-      *why = std::string("waitpid: ") + std::strerror(errno);
-      return -1;
-    }
-  }
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  *why = args[0] + " killed by signal " + std::to_string(WTERMSIG(status));
-  return -1;
-}
-
 }  // namespace
 
 Reconstruction ReadColmapBinaryModel(const std::filesystem::path& dir) {
@@ -257,6 +203,41 @@ Reconstruction ReadColmapBinaryModel(const std::filesystem::path& dir) {
   return rec;
 }
 
+std::map<std::string, Rigid3d> ReadColmapImagesTxt(
+    const std::filesystem::path& images_txt) {
+  std::istringstream in(ReadFile(images_txt));
+  std::map<std::string, Rigid3d> images;
+  std::string line;
+  int number = 0;
+  bool points_line = false;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty() && !points_line) continue;
+    if (!line.empty() && line[0] == '#') continue;
+    // Each image takes two lines: the pose, then its 2D points (maybe none).
+    if (points_line) {
+      points_line = false;
+      continue;
+    }
+    std::istringstream fields(line);
+    long id = 0, camera_id = 0;
+    double qw, qx, qy, qz, tx, ty, tz;
+    std::string name;
+    if (!(fields >> id >> qw >> qx >> qy >> qz >> tx >> ty >> tz >> camera_id >>
+          name)) {
+      throw FileError(images_txt.string(),
+                      "line " + std::to_string(number) +
+                          ": expected IMAGE_ID QW QX QY QZ TX TY TZ "
+                          "CAMERA_ID NAME");
+    }
+    const Rigid3d cam_from_world(Eigen::Quaterniond(qw, qx, qy, qz),
+                                 Eigen::Vector3d(tx, ty, tz));
+    images[name] = cam_from_world.Inverse();
+    points_line = true;
+  }
+  return images;
+}
+
 void MapperOptions::Check() const {
   CheckOption(!colmap.empty(), "mapper.colmap must name the COLMAP executable");
   CheckOption(min_num_matches >= 5, "mapper.min_num_matches must be >= 5");
@@ -284,51 +265,28 @@ std::vector<std::string> ColmapMapperArguments(
     const std::filesystem::path& image_path,
     const std::filesystem::path& output_path, const MapperOptions& options,
     int threads) {
-  std::vector<std::string> args = {
-      options.colmap,
-      "mapper",
-      "--database_path",
-      database.string(),
-      "--image_path",
-      image_path.string(),
-      "--output_path",
-      output_path.string(),
-      "--random_seed",
-      std::to_string(options.seed),
-      "--Mapper.ba_refine_focal_length",
-      "0",
-      "--Mapper.ba_refine_principal_point",
-      "0",
-      "--Mapper.ba_refine_extra_params",
-      "0",
-      "--Mapper.extract_colors",
-      "0",
-      "--Mapper.num_threads",
-      std::to_string(threads),
-      "--Mapper.min_num_matches",
-      std::to_string(options.min_num_matches),
-      "--Mapper.min_model_size",
-      std::to_string(options.min_model_size),
-      "--Mapper.multiple_models",
-      options.multiple_models ? "1" : "0",
-      "--Mapper.init_max_forward_motion",
-      std::to_string(options.init_max_forward_motion),
-      "--Mapper.init_min_tri_angle",
-      std::to_string(options.init_min_tri_angle),
-      "--Mapper.init_min_num_inliers",
-      std::to_string(options.init_min_num_inliers),
-      "--Mapper.ba_global_max_num_iterations",
-      std::to_string(options.ba_global_max_num_iterations),
-      "--Mapper.ba_global_images_ratio",
-      std::to_string(options.ba_global_images_ratio),
-      "--Mapper.ba_global_points_ratio",
-      std::to_string(options.ba_global_points_ratio)};
+  ColmapMapperCommand c;
+  c.database_path = database;
+  c.image_path = image_path;
+  c.output_path = output_path;
+  c.random_seed = options.seed;
+  c.extract_colors = false;
+  c.num_threads = threads;
+  c.min_num_matches = options.min_num_matches;
+  c.min_model_size = options.min_model_size;
+  c.multiple_models = options.multiple_models;
+  c.init_max_forward_motion = options.init_max_forward_motion;
+  c.init_min_tri_angle = options.init_min_tri_angle;
+  c.init_min_num_inliers = options.init_min_num_inliers;
+  c.ba_global_max_num_iterations = options.ba_global_max_num_iterations;
+  c.ba_global_images_ratio = options.ba_global_images_ratio;
+  c.ba_global_points_ratio = options.ba_global_points_ratio;
   if (options.init_image_id1 > 0) {
-    args.insert(
-        args.end(),
-        {"--Mapper.init_image_id1", std::to_string(options.init_image_id1),
-         "--Mapper.init_image_id2", std::to_string(options.init_image_id2)});
+    c.init_image_id1 = options.init_image_id1;
+    c.init_image_id2 = options.init_image_id2;
   }
+  std::vector<std::string> args = ColmapMapperArgs(c);
+  args.insert(args.begin(), options.colmap);
   return args;
 }
 
@@ -337,9 +295,10 @@ namespace {
 // The sub-models the mapper wrote under `sparse` into `result->models`,
 // largest first (most registered frames, then most points), and the largest
 // into `result->reconstruction`. False, with the failure reason, when one is
-// unreadable or there is none.
+// unreadable or there is none (`log_tail`, the mapper's last log lines, in
+// the reason).
 bool ReadLargestSubModel(const std::filesystem::path& sparse,
-                         MapperResult* result) {
+                         const std::string& log_tail, MapperResult* result) {
   std::vector<Reconstruction> models;
   for (const auto& entry : std::filesystem::directory_iterator(sparse)) {
     if (!entry.is_directory() ||
@@ -359,8 +318,7 @@ bool ReadLargestSubModel(const std::filesystem::path& sparse,
   }
   if (models.empty()) {
     result->failure_reason =
-        "colmap mapper produced no model; last log lines: " +
-        LastLines(result->log_path, 5);
+        "colmap mapper produced no model; last log lines: " + log_tail;
     return false;
   }
   std::vector<int> order(models.size());
@@ -406,21 +364,17 @@ MapperResult RunColmapMapper(const std::filesystem::path& database,
       ColmapMapperArguments(database, images, sparse, options, threads);
   spdlog::info("sfm: running colmap mapper ({} threads), log {}", threads,
                result.log_path.string());
-  std::string why;
-  const int status = RunLogged(args, result.log_path, &why);
+  const ColmapRunResult run =
+      RunColmap(args.front(), {args.begin() + 1, args.end()}, result.log_path);
   result.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
           .count();
-  if (status != 0) {
-    result.failure_reason =
-        (status < 0
-             ? why
-             : "colmap mapper exited with status " + std::to_string(status)) +
-        "; last log lines: " + LastLines(result.log_path, 5);
+  if (!run.ok) {
+    result.failure_reason = run.error;
     return result;
   }
 
-  if (!ReadLargestSubModel(sparse, &result)) return result;
+  if (!ReadLargestSubModel(sparse, run.log_tail, &result)) return result;
   result.stats = ComputeStats(result.reconstruction);
   result.success = true;
   for (size_t i = 1; i < result.models.size(); ++i) {

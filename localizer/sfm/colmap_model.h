@@ -1,10 +1,12 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "localizer/base/thread_pool.h"
+#include "localizer/geometry/rigid3.h"
 #include "localizer/sfm/reconstruction.h"
 
 namespace vl {
@@ -16,6 +18,13 @@ namespace vl {
 // by -0.5 px to vl's pixel-centre convention. Supports one camera of model
 // SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL or OPENCV. Throws FileError.
 Reconstruction ReadColmapBinaryModel(const std::filesystem::path& dir);
+
+// The images of a COLMAP text model (images.txt, as model_converter writes
+// it): image name -> world_from_cam in the model's frame. Image names are
+// kept as COLMAP stores them (relative to its image path). Throws FileError
+// naming the file and line for a malformed file.
+std::map<std::string, Rigid3d> ReadColmapImagesTxt(
+    const std::filesystem::path& images_txt);
 
 struct MapperOptions {
   std::string colmap = "colmap";  // Executable (PATH lookup).

@@ -4,13 +4,10 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -28,55 +25,27 @@
 #include "localizer/geometry/camera.h"
 #include "localizer/geometry/similarity.h"
 #include "localizer/geometry/tum.h"
+#include "localizer/sfm/colmap_commands.h"
 #include "localizer/sfm/colmap_database.h"
+#include "localizer/sfm/colmap_model.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string Quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 // Runs one COLMAP command, its output appended to `log`.
-void RunColmap(const std::string& args, const fs::path& log) {
-  const std::string cmd = "QT_QPA_PLATFORM=offscreen colmap " + args + " >>" +
-                          Quote(log.string()) + " 2>&1";
-  std::fprintf(stderr, "vl-synth-check: colmap %s\n",
-               args.substr(0, args.find(' ')).c_str());
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) {
-    throw vl::FileError(
-        log.string(), "colmap " + args.substr(0, args.find(' ')) +
-                          " failed (exit " + std::to_string(rc) + "), see log");
-  }
+void RunColmapStage(const std::vector<std::string>& args, const fs::path& log) {
+  std::fprintf(stderr, "vl-synth-check: colmap %s\n", args.front().c_str());
+  const vl::ColmapRunResult r = vl::RunColmap("colmap", args, log, true);
+  if (!r.ok) throw vl::FileError(log.string(), r.error);
 }
 
-// Camera centres by image name from a COLMAP images.txt (cam_from_world).
+// Camera centres by image name from a COLMAP text model's images.txt.
 std::map<std::string, Eigen::Vector3d> ReadCentres(const fs::path& images_txt) {
-  std::ifstream in(images_txt);
-  if (!in) throw vl::FileError(images_txt.string(), "cannot read");
   std::map<std::string, Eigen::Vector3d> centres;
-  std::string line;
-  bool pose_line = true;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    if (pose_line) {
-      std::istringstream s(line);
-      int id = 0, camera = 0;
-      double qw, qx, qy, qz, tx, ty, tz;
-      std::string name;
-      if (!(s >> id >> qw >> qx >> qy >> qz >> tx >> ty >> tz >> camera >>
-            name)) {
-        throw vl::FileError(images_txt.string(), "malformed line: " + line);
-      }
-      const Eigen::Quaterniond q(qw, qx, qy, qz);
-      centres[name] =
-          -(q.normalized().conjugate() * Eigen::Vector3d(tx, ty, tz));
-    }
-    pose_line = !pose_line;  // Every pose line is followed by a points line.
+  for (const auto& [name, world_from_cam] :
+       vl::ReadColmapImagesTxt(images_txt)) {
+    centres[name] = world_from_cam.translation;
   }
   return centres;
 }
@@ -218,26 +187,22 @@ int Main(int argc, char** argv) {
                 step);
   }
 
-  const std::string nthreads = std::to_string(vl::ResolveThreadCount(threads));
-  const vl::ColmapCamera colmap_camera = vl::ToColmapCamera(camera);
-  const std::string db = Quote((dir / "database.db").string());
+  const int nthreads = vl::ResolveThreadCount(threads);
+  const fs::path db = dir / "database.db";
   if (!mapper_only) {
-    RunColmap("feature_extractor --database_path " + db + " --image_path " +
-                  Quote((dir / "images").string()) +
-                  " --SiftExtraction.use_gpu 0 --SiftExtraction.num_threads " +
-                  nthreads + " --SiftExtraction.max_num_features " +
-                  std::to_string(max_features) +
-                  " --ImageReader.single_camera 1 --ImageReader.camera_model " +
-                  colmap_camera.model_name + " --ImageReader.camera_params " +
-                  colmap_camera.ParamsString(),
-              log);
-    RunColmap("sequential_matcher --database_path " + db +
-                  " --SiftMatching.use_gpu 0 --SiftMatching.num_threads " +
-                  nthreads + " --SequentialMatching.overlap " +
-                  std::to_string(overlap) +
-                  " --SequentialMatching.quadratic_overlap " +
-                  (quadratic_overlap ? "1" : "0"),
-              log);
+    vl::ColmapFeatureExtractorOptions extract;
+    extract.database_path = db;
+    extract.image_path = dir / "images";
+    extract.camera = vl::ToColmapCamera(camera);
+    extract.num_threads = nthreads;
+    extract.max_num_features = max_features;
+    RunColmapStage(vl::ColmapFeatureExtractorArgs(extract), log);
+    vl::ColmapSequentialMatcherOptions match;
+    match.database_path = db;
+    match.num_threads = nthreads;
+    match.overlap = overlap;
+    match.quadratic_overlap = quadratic_overlap;
+    RunColmapStage(vl::ColmapSequentialMatcherArgs(match), log);
   }
   // COLMAP's initial-pair defaults first, then the settings for a walk that
   // looks straight ahead (forward-motion pairs allowed, narrow baselines),
@@ -271,19 +236,15 @@ int Main(int argc, char** argv) {
         "mapper: init_max_forward_motion %.2f, init_min_tri_angle %.1f, "
         "seed %d\n",
         attempt.forward_motion, attempt.tri_angle_deg, attempt.seed);
-    RunColmap("mapper --random_seed " + std::to_string(attempt.seed) +
-                  " --database_path " + db + " --image_path " +
-                  Quote((dir / "images").string()) + " --output_path " +
-                  Quote((dir / "sparse").string()) +
-                  " --Mapper.ba_refine_focal_length 0"
-                  " --Mapper.ba_refine_principal_point 0"
-                  " --Mapper.ba_refine_extra_params 0"
-                  " --Mapper.init_max_forward_motion " +
-                  std::to_string(attempt.forward_motion) +
-                  " --Mapper.init_min_tri_angle " +
-                  std::to_string(attempt.tri_angle_deg) +
-                  " --Mapper.num_threads " + nthreads,
-              log);
+    vl::ColmapMapperCommand mapper;
+    mapper.database_path = db;
+    mapper.image_path = dir / "images";
+    mapper.output_path = dir / "sparse";
+    mapper.random_seed = static_cast<unsigned>(attempt.seed);
+    mapper.num_threads = nthreads;
+    mapper.init_max_forward_motion = attempt.forward_motion;
+    mapper.init_min_tri_angle = attempt.tri_angle_deg;
+    RunColmapStage(vl::ColmapMapperArgs(mapper), log);
 
     // The mapper may split the sequence; list every sub-model (frame range,
     // frames shared with the largest: a merge needs >= 3 shared) and keep
@@ -294,10 +255,7 @@ int Main(int argc, char** argv) {
       if (!entry.is_directory()) continue;
       const fs::path txt = dir / "txt" / entry.path().filename();
       fs::create_directories(txt);
-      RunColmap("model_converter --input_path " + Quote(entry.path().string()) +
-                    " --output_path " + Quote(txt.string()) +
-                    " --output_type TXT",
-                log);
+      RunColmapStage(vl::ColmapModelToTextArgs(entry.path(), txt), log);
       models.emplace_back(entry.path().filename().string(),
                           ReadCentres(txt / "images.txt"));
     }

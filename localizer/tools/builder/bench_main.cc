@@ -4,11 +4,10 @@
 // (feature_extractor + sequential_matcher + mapper as subprocesses) on the
 // same selected frames, with registered frames and error for both.
 #include <algorithm>
-#include <chrono>
-#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -24,34 +23,23 @@
 #include "localizer/dataset/manifest.h"
 #include "localizer/geometry/tum.h"
 #include "localizer/mapping/build_pipeline.h"
+#include "localizer/sfm/colmap_commands.h"
 #include "localizer/sfm/colmap_database.h"
 #include "localizer/sfm/colmap_model.h"
 #include "localizer/tools/builder/build_flags.h"
 
 namespace {
 
-std::string Quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-// Runs one COLMAP stage, saying on stderr when it starts and ends, since each
-// can take many minutes with no other output.
-double Run(const std::string& stage, const std::string& command,
+// Runs one COLMAP stage, its output appended to `log`, saying on stderr when
+// it starts and ends, since each can take many minutes with no other output.
+double Run(const std::string& colmap, const std::vector<std::string>& args,
            const std::filesystem::path& log) {
-  std::cerr << "colmap " << stage << " ... (log " << log.string() << ")\n";
-  const auto start = std::chrono::steady_clock::now();
-  const int status =
-      std::system((command + " >>" + Quote(log.string()) + " 2>&1").c_str());
-  if (status != 0) {
-    throw vl::Error("command failed (see " + log.string() + "): " + command);
-  }
-  const double s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-          .count();
-  std::cerr << "colmap " << stage << " done in " << s << " s\n";
-  return s;
+  std::cerr << "colmap " << args.front() << " ... (log " << log.string()
+            << ")\n";
+  const vl::ColmapRunResult r = vl::RunColmap(colmap, args, log, true);
+  if (!r.ok) throw vl::Error(r.error);
+  std::cerr << "colmap " << args.front() << " done in " << r.seconds << " s\n";
+  return r.seconds;
 }
 
 struct ColmapRun {
@@ -78,33 +66,24 @@ ColmapRun RunColmapPipeline(const vl::BuildResult& built,
                 vl::AsMat(image));
   }
   // Intrinsics fixed, as vl-build does.
-  const vl::ColmapCamera colmap_camera = vl::ToColmapCamera(camera);
-  const std::string t = std::to_string(threads);
+  vl::ColmapFeatureExtractorOptions extract;
+  extract.database_path = db;
+  extract.image_path = images;
+  extract.camera = vl::ToColmapCamera(camera);
+  extract.num_threads = threads;
+  extract.max_num_features = max_features;
+  vl::ColmapSequentialMatcherOptions match;
+  match.database_path = db;
+  match.num_threads = threads;
+  vl::ColmapMapperCommand mapper;
+  mapper.database_path = db;
+  mapper.image_path = images;
+  mapper.output_path = sparse;
+  mapper.num_threads = threads;
   ColmapRun run;
-  run.extract_s = Run(
-      "feature_extractor",
-      colmap + " feature_extractor --database_path " + Quote(db.string()) +
-          " --image_path " + Quote(images.string()) +
-          " --ImageReader.single_camera 1 --ImageReader.camera_model " +
-          colmap_camera.model_name + " --ImageReader.camera_params " +
-          colmap_camera.ParamsString() +
-          " --SiftExtraction.use_gpu 0 --SiftExtraction.num_threads " + t +
-          " --SiftExtraction.max_num_features " + std::to_string(max_features),
-      log);
-  run.match_s =
-      Run("sequential_matcher",
-          colmap + " sequential_matcher --database_path " + Quote(db.string()) +
-              " --SiftMatching.use_gpu 0 --SiftMatching.num_threads " + t,
-          log);
-  run.mapper_s =
-      Run("mapper",
-          colmap + " mapper --database_path " + Quote(db.string()) +
-              " --image_path " + Quote(images.string()) + " --output_path " +
-              Quote(sparse.string()) + " --Mapper.num_threads " + t +
-              " --Mapper.ba_refine_focal_length 0"
-              " --Mapper.ba_refine_principal_point 0"
-              " --Mapper.ba_refine_extra_params 0",
-          log);
+  run.extract_s = Run(colmap, vl::ColmapFeatureExtractorArgs(extract), log);
+  run.match_s = Run(colmap, vl::ColmapSequentialMatcherArgs(match), log);
+  run.mapper_s = Run(colmap, vl::ColmapMapperArgs(mapper), log);
   vl::Reconstruction best;
   for (const auto& entry : std::filesystem::directory_iterator(sparse)) {
     if (!entry.is_directory()) continue;

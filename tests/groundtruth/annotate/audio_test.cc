@@ -1,16 +1,18 @@
 #include "groundtruth/annotate/audio.h"
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <random>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "groundtruth/annotate/clicks.h"
 #include "localizer/base/error.h"
+#include "localizer/base/process.h"
 #include "localizer/dataset/video_file.h"
 
 namespace vl::annotate {
@@ -22,7 +24,7 @@ namespace fs = std::filesystem;
 class AudioTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (std::system("ffmpeg -version > /dev/null 2>&1") != 0) {
+    if (!RunProcess(Quietly({"ffmpeg", "-version"})).ok()) {
       GTEST_SKIP() << "the ffmpeg command-line tool is not installed";
     }
     dir_ =
@@ -60,9 +62,18 @@ class AudioTest : public ::testing::Test {
     return raw;
   }
 
-  void Run(const std::string& command) {
-    ASSERT_EQ(std::system((command + " > /dev/null 2>&1").c_str()), 0)
-        << command;
+  // Options running `argv` with its output captured (and dropped).
+  static ProcessOptions Quietly(const std::vector<std::string>& argv) {
+    ProcessOptions po;
+    po.argv = argv;
+    po.capture_stdout = po.capture_stderr = true;
+    return po;
+  }
+
+  void Run(const std::vector<std::string>& command) {
+    const ProcessResult r = RunProcess(Quietly(command));
+    ASSERT_TRUE(r.ok()) << command.front() << ": " << r.Describe() << "\n"
+                        << r.stderr_text;
   }
 
   fs::path dir_;
@@ -71,8 +82,8 @@ class AudioTest : public ::testing::Test {
 TEST_F(AudioTest, DecodesWavToTheSample) {
   const fs::path raw = WriteRaw({1.0, 2.5});
   const fs::path wav = dir_ / "clicks.wav";
-  Run("ffmpeg -y -f f32le -ar 48000 -ac 1 -i " + raw.string() +
-      " -ac 2 -c:a pcm_s16le " + wav.string());
+  Run({"ffmpeg", "-y", "-f", "f32le", "-ar", "48000", "-ac", "1", "-i",
+       raw.string(), "-ac", "2", "-c:a", "pcm_s16le", wav.string()});
   const AudioTrack audio = DecodeAudio(wav);
   EXPECT_EQ(audio.sample_rate, 48000);
   EXPECT_EQ(audio.samples.size(), 4u * 48000u);
@@ -86,10 +97,14 @@ TEST_F(AudioTest, DecodesWavToTheSample) {
 TEST_F(AudioTest, DecodesAVideosAacTrackAndItsFrames) {
   const fs::path raw = WriteRaw({1.0, 3.0});
   const fs::path mp4 = dir_ / "walk.mp4";
-  Run("ffmpeg -y -f lavfi -i color=c=gray:s=64x48:r=10:d=4 -f f32le -ar 48000 "
-      "-ac 1 -i " +
-      raw.string() + " -c:v mpeg4 -c:a aac -b:a 128k -shortest " +
-      mp4.string());
+  Run({"ffmpeg",    "-y",         "-f",
+       "lavfi",     "-i",         "color=c=gray:s=64x48:r=10:d=4",
+       "-f",        "f32le",      "-ar",
+       "48000",     "-ac",        "1",
+       "-i",        raw.string(), "-c:v",
+       "mpeg4",     "-c:a",       "aac",
+       "-b:a",      "128k",       "-shortest",
+       mp4.string()});
   const VideoFileInfo info = ProbeVideoFile(mp4);
   EXPECT_NEAR(info.nominal_fps, 10.0, 1e-6);
   EXPECT_NEAR(static_cast<double>(info.frame_times.size()), 40.0, 1.0);
@@ -105,8 +120,8 @@ TEST_F(AudioTest, DecodesAVideosAacTrackAndItsFrames) {
 
 TEST_F(AudioTest, VideoWithoutAudioOrNotMediaIsAFileError) {
   const fs::path mp4 = dir_ / "silent_film.mp4";
-  Run("ffmpeg -y -f lavfi -i color=c=gray:s=64x48:r=10:d=1 -c:v mpeg4 " +
-      mp4.string());
+  Run({"ffmpeg", "-y", "-f", "lavfi", "-i", "color=c=gray:s=64x48:r=10:d=1",
+       "-c:v", "mpeg4", mp4.string()});
   EXPECT_FALSE(ProbeVideoFile(mp4).has_audio);
   try {
     DecodeAudio(mp4);
@@ -123,8 +138,8 @@ TEST_F(AudioTest, VideoWithoutAudioOrNotMediaIsAFileError) {
 
 TEST_F(AudioTest, SilentTrackIsReportedAsSilent) {
   const fs::path wav = dir_ / "quiet.wav";
-  Run("ffmpeg -y -f lavfi -i anullsrc=r=44100:cl=mono -t 1 -c:a pcm_s16le " +
-      wav.string());
+  Run({"ffmpeg", "-y", "-f", "lavfi", "-i", "anullsrc=r=44100:cl=mono", "-t",
+       "1", "-c:a", "pcm_s16le", wav.string()});
   const AudioTrack audio = DecodeAudio(wav);
   EXPECT_EQ(audio.sample_rate, 44100);
   EXPECT_EQ(DetectClicks(audio, {}).status, ClickStatus::kSilent);

@@ -1,4 +1,4 @@
-vl_test(sfm_test SOURCES sfm_test.cc two_view_consistency_test.cc
+vl_test(sfm_test SOURCES sfm_test.cc two_view_consistency_test.cc colmap_commands_test.cc
   LIBS vl_sfm SQLite::SQLite3)
 
 vl_test(kitti_sfm_test

@@ -14,6 +14,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "localizer/base/opencv_interop.h"
+#include "localizer/base/process.h"
 #include "localizer/features/sift.h"
 #include "localizer/geometry/similarity.h"
 #include "localizer/matching/matching.h"
@@ -55,8 +56,10 @@ TEST(KittiSfm, Sequence07EvenFrames) {
     GTEST_SKIP() << "KITTI 07 not found under " << DataDir()
                  << " (set VL_DATA_DIR)";
   }
-  if (std::system("colmap -h > /dev/null 2>&1") != 0)
-    GTEST_SKIP() << "colmap not on PATH";
+  ProcessOptions colmap_help;
+  colmap_help.argv = {"colmap", "-h"};
+  colmap_help.capture_stdout = colmap_help.capture_stderr = true;
+  if (!RunProcess(colmap_help).ok()) GTEST_SKIP() << "colmap not on PATH";
   const Camera camera =
       Camera::Pinhole(1226, 370, 707.0912, 707.0912, 601.8873, 183.1104);
   ThreadPool pool(2);

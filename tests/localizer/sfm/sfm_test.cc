@@ -11,6 +11,7 @@
 #include <string>
 
 #include "localizer/base/error.h"
+#include "localizer/base/process.h"
 #include "localizer/sfm/colmap_database.h"
 #include "localizer/sfm/colmap_model.h"
 #include "localizer/sfm/prior_bundle_adjustment.h"
@@ -32,7 +33,10 @@ fs::path TempDir(const std::string& name) {
 }
 
 bool ColmapAvailable() {
-  return std::system("colmap -h > /dev/null 2>&1") == 0;
+  ProcessOptions po;
+  po.argv = {"colmap", "-h"};
+  po.capture_stdout = po.capture_stderr = true;
+  return RunProcess(po).ok();
 }
 
 TEST(ImageNames, RoundTrip) {

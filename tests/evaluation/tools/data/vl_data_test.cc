@@ -1,15 +1,15 @@
 // Runs the vl-data binary: exit codes and messages per SPEC.md.
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
 #include "localizer/base/file_util.h"
+#include "localizer/base/process.h"
 #include "localizer/dataset/manifest.h"
 #include "tests/localizer/geometry/test_util.h"
 
@@ -22,16 +22,22 @@ struct ToolRun {
   std::string err;
 };
 
-ToolRun VlData(const std::string& args, const fs::path& dir) {
-  const fs::path err = dir / "stderr.txt";
-  const std::string command = std::string(VL_DATA_TOOL) + " " + args + " >" +
-                              (dir / "stdout.txt").string() + " 2>" +
-                              err.string();
-  const int status = std::system(command.c_str());
+ToolRun VlData(const std::vector<std::string>& args) {
+  ProcessOptions po;
+  po.argv = {VL_DATA_TOOL};
+  po.argv.insert(po.argv.end(), args.begin(), args.end());
+  po.capture_stdout = po.capture_stderr = true;
+  const ProcessResult r = RunProcess(po);
   ToolRun run;
-  run.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.err = ReadFile(err);
+  run.code = r.exit_code;
+  run.err = r.stderr_text;
   return run;
+}
+
+std::vector<std::string> With(std::vector<std::string> args,
+                              const std::vector<std::string>& more) {
+  args.insert(args.end(), more.begin(), more.end());
+  return args;
 }
 
 fs::path MakeKitti(const fs::path& root) {
@@ -54,21 +60,16 @@ fs::path MakeKitti(const fs::path& root) {
 
 TEST(VlData, ExitCodes) {
   const fs::path dir = testing_util::TempDir("vl_data_tool");
-  EXPECT_EQ(VlData("--help", dir).code, 0);
-  EXPECT_EQ(VlData("import --help", dir).code, 0);
-  ToolRun run = VlData("", dir);
+  EXPECT_EQ(VlData({"--help"}).code, 0);
+  EXPECT_EQ(VlData({"import", "--help"}).code, 0);
+  ToolRun run = VlData({});
   EXPECT_EQ(run.code, 2);
-  run = VlData(
-      "import nuscenes " + dir.string() + " --out " + (dir / "o").string(),
-      dir);
+  run = VlData({"import", "nuscenes", dir, "--out", dir / "o"});
   EXPECT_EQ(run.code, 2);
   EXPECT_NE(run.err.find("nuscenes"), std::string::npos) << run.err;
-  run = VlData("import kitti " + (dir / "none").string() + " --out " +
-                   (dir / "o").string(),
-               dir);
+  run = VlData({"import", "kitti", dir / "none", "--out", dir / "o"});
   EXPECT_EQ(run.code, 2) << run.err;
-  run = VlData(
-      "import kitti " + dir.string() + " --out " + (dir / "o").string(), dir);
+  run = VlData({"import", "kitti", dir, "--out", dir / "o"});
   EXPECT_EQ(run.code, 1) << run.err;  // No KITTI layout inside.
   EXPECT_NE(run.err.find("vl-data: error: "), std::string::npos) << run.err;
 }
@@ -76,9 +77,9 @@ TEST(VlData, ExitCodes) {
 TEST(VlData, ImportsKitti) {
   const fs::path dir = testing_util::TempDir("vl_data_tool");
   const fs::path root = MakeKitti(dir / "kitti");
-  const std::string base =
-      "import kitti " + root.string() + " 03 --out " + (dir / "out").string();
-  ToolRun run = VlData(base + " --survey 0:3 --query 3:4", dir);
+  const std::vector<std::string> base = {"import", "kitti", root,
+                                         "03",     "--out", dir / "out"};
+  ToolRun run = VlData(With(base, {"--survey", "0:3", "--query", "3:4"}));
   ASSERT_EQ(run.code, 0) << run.err;
   const DatasetManifest m = ReadDatasetManifest(dir / "out" / "dataset.yaml");
   EXPECT_EQ(m.name, "kitti-03");
@@ -87,13 +88,15 @@ TEST(VlData, ImportsKitti) {
                 .find("0.300000 3.000000000 0.000000000 6"),
             std::string::npos);
 
-  run = VlData(base, dir);
+  run = VlData(base);
   EXPECT_EQ(run.code, 1);
   EXPECT_NE(run.err.find("--force"), std::string::npos) << run.err;
   EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
-  EXPECT_EQ(VlData(base + " --force", dir).code, 0);
-  EXPECT_EQ(VlData(base + " --survey 0:3 --force", dir).code, 2);
-  EXPECT_EQ(VlData(base + " --survey 0:3 --query 3:9 --force", dir).code, 2);
+  EXPECT_EQ(VlData(With(base, {"--force"})).code, 0);
+  EXPECT_EQ(VlData(With(base, {"--survey", "0:3", "--force"})).code, 2);
+  EXPECT_EQ(
+      VlData(With(base, {"--survey", "0:3", "--query", "3:9", "--force"})).code,
+      2);
 }
 
 }  // namespace

@@ -1,10 +1,7 @@
 // End-to-end checks of the vl-annotate command line: exit codes, one-line
 // errors naming the file, and no partial outputs.
 
-#include <sys/wait.h>
-
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -12,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "localizer/base/process.h"
 #include "localizer/model/model.h"
 
 namespace {
@@ -31,21 +29,24 @@ class VlAnnotate : public ::testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
 
   // Runs the tool; returns its exit code and keeps its stderr in err_.
-  int Run(const std::string& args) {
-    const fs::path err = dir_ / "stderr.txt";
-    const std::string command = std::string(VL_BINARY_DIR) +
-                                "/bin/vl-annotate " + args +
-                                " > /dev/null 2> " + err.string();
-    const int status = std::system(command.c_str());
-    std::ifstream in(err);
-    std::stringstream buffer;
-    buffer << in.rdbuf();
-    err_ = buffer.str();
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  int Run(const std::vector<std::string>& args) {
+    vl::ProcessOptions po;
+    po.argv = {std::string(VL_BINARY_DIR) + "/bin/vl-annotate"};
+    po.argv.insert(po.argv.end(), args.begin(), args.end());
+    po.capture_stdout = po.capture_stderr = true;
+    const vl::ProcessResult r = vl::RunProcess(po);
+    err_ = r.stderr_text;
+    return r.exit_code;
   }
 
-  bool HaveFfmpeg() {
-    return std::system("ffmpeg -version > /dev/null 2>&1") == 0;
+  bool HaveFfmpeg() { return Succeeds({"ffmpeg", "-version"}); }
+
+  // Runs a helper program with its output dropped; true if it exits 0.
+  static bool Succeeds(const std::vector<std::string>& argv) {
+    vl::ProcessOptions po;
+    po.argv = argv;
+    po.capture_stdout = po.capture_stderr = true;
+    return vl::RunProcess(po).ok();
   }
 
   // A 10 fps, 8 s video whose audio has clicks at 1, 3, 5 and 7 s.
@@ -72,12 +73,14 @@ class VlAnnotate : public ::testing::Test {
     std::ofstream(raw, std::ios::binary)
         .write(reinterpret_cast<const char*>(samples.data()),
                static_cast<std::streamsize>(samples.size() * sizeof(float)));
-    std::string command =
-        "ffmpeg -y -f lavfi -i color=c=gray:s=64x48:r=10:d=8 ";
-    if (with_audio)
-      command += "-f f32le -ar 48000 -ac 1 -i " + raw.string() + " -c:a aac ";
-    command += "-c:v mpeg4 -shortest " + video.string() + " > /dev/null 2>&1";
-    EXPECT_EQ(std::system(command.c_str()), 0);
+    std::vector<std::string> command = {
+        "ffmpeg", "-y", "-f", "lavfi", "-i", "color=c=gray:s=64x48:r=10:d=8"};
+    if (with_audio) {
+      command.insert(command.end(), {"-f", "f32le", "-ar", "48000", "-ac", "1",
+                                     "-i", raw, "-c:a", "aac"});
+    }
+    command.insert(command.end(), {"-c:v", "mpeg4", "-shortest", video});
+    EXPECT_TRUE(Succeeds(command));
     return video;
   }
 
@@ -91,11 +94,12 @@ class VlAnnotate : public ::testing::Test {
 };
 
 TEST_F(VlAnnotate, HelpAndUsageErrors) {
-  EXPECT_EQ(Run("--help"), 0);
-  EXPECT_EQ(Run(""), 2);
-  EXPECT_EQ(Run("clicks"), 2);
-  EXPECT_EQ(Run("frobnicate"), 2);
-  EXPECT_EQ(Run("align --points x.csv"), 2) << "needs --json or --model";
+  EXPECT_EQ(Run({"--help"}), 0);
+  EXPECT_EQ(Run({}), 2);
+  EXPECT_EQ(Run({"clicks"}), 2);
+  EXPECT_EQ(Run({"frobnicate"}), 2);
+  EXPECT_EQ(Run({"align", "--points", "x.csv"}), 2)
+      << "needs --json or --model";
 }
 
 TEST_F(VlAnnotate, ClicksToGroundTruth) {
@@ -103,10 +107,9 @@ TEST_F(VlAnnotate, ClicksToGroundTruth) {
     GTEST_SKIP() << "the ffmpeg command-line tool is not installed";
   const fs::path video = MakeWalkVideo();
   WriteText("landmarks.csv", "id,x,y,z\nA,0,0,0\nB,4,0,0\nC,8,0,0\nD,12,0,0\n");
-  ASSERT_EQ(
-      Run("clicks " + video.string() + " --out " + P("clicks.csv") +
-          " --landmarks " + P("landmarks.csv") + " --gt-out " + P("gt.txt")),
-      0)
+  ASSERT_EQ(Run({"clicks", video.string(), "--out", P("clicks.csv"),
+                 "--landmarks", P("landmarks.csv"), "--gt-out", P("gt.txt")}),
+            0)
       << err_;
   std::ifstream clicks(dir_ / "clicks.csv");
   std::string line;
@@ -136,9 +139,9 @@ TEST_F(VlAnnotate, HandMadeTimesWithAMissedClick) {
   WriteText("landmarks.csv",
             "id,x,y,z\nA,0,0,0\nB,4,0,0\nC,8,0,0\nD,12,0,0\nE,16,0,0\n");
   WriteText("times.txt", "1.0\n2.5\n2.6\n4.0\n7.0\n");  // 2.6: a double press.
-  ASSERT_EQ(Run("clicks " + video.string() + " --times " + P("times.txt") +
-                " --out " + P("clicks.csv") + " --landmarks " +
-                P("landmarks.csv") + " --gt-out " + P("gt.txt")),
+  ASSERT_EQ(Run({"clicks", video.string(), "--times", P("times.txt"), "--out",
+                 P("clicks.csv"), "--landmarks", P("landmarks.csv"), "--gt-out",
+                 P("gt.txt")}),
             0)
       << err_;
   std::ifstream gt(dir_ / "gt.txt");
@@ -154,10 +157,9 @@ TEST_F(VlAnnotate, ClickMismatchLeavesNoOutputs) {
     GTEST_SKIP() << "the ffmpeg command-line tool is not installed";
   const fs::path video = MakeWalkVideo();
   WriteText("landmarks.csv", "id,x,y,z\nA,0,0,0\nB,4,0,0\nC,8,0,0\n");
-  EXPECT_EQ(
-      Run("clicks " + video.string() + " --out " + P("clicks.csv") +
-          " --landmarks " + P("landmarks.csv") + " --gt-out " + P("gt.txt")),
-      1);
+  EXPECT_EQ(Run({"clicks", video.string(), "--out", P("clicks.csv"),
+                 "--landmarks", P("landmarks.csv"), "--gt-out", P("gt.txt")}),
+            1);
   EXPECT_NE(err_.find("landmarks.csv"), std::string::npos) << err_;
   EXPECT_NE(err_.find("4 clicks for 3 landmarks"), std::string::npos) << err_;
   EXPECT_EQ(std::count(err_.begin(), err_.end(), '\n'), 1) << err_;
@@ -169,11 +171,11 @@ TEST_F(VlAnnotate, VideoWithoutAudioOrSilentAudioFails) {
   if (!HaveFfmpeg())
     GTEST_SKIP() << "the ffmpeg command-line tool is not installed";
   fs::path video = MakeWalkVideo(false);
-  EXPECT_EQ(Run("clicks " + video.string() + " --out " + P("c.csv")), 1);
+  EXPECT_EQ(Run({"clicks", video.string(), "--out", P("c.csv")}), 1);
   EXPECT_NE(err_.find("walk.mp4: has no audio track"), std::string::npos)
       << err_;
   video = MakeWalkVideo(true, true);
-  EXPECT_EQ(Run("clicks " + video.string() + " --out " + P("c.csv")), 1);
+  EXPECT_EQ(Run({"clicks", video.string(), "--out", P("c.csv")}), 1);
   EXPECT_NE(err_.find("silent"), std::string::npos) << err_;
   EXPECT_FALSE(fs::exists(dir_ / "c.csv"));
 }
@@ -181,27 +183,26 @@ TEST_F(VlAnnotate, VideoWithoutAudioOrSilentAudioFails) {
 TEST_F(VlAnnotate, MalformedInputsNameFileAndLine) {
   fs::create_directories(dir_ / "photos");
   WriteText("path.csv", "x,y,z\n0,0,0\n1,oops,0\n");
-  EXPECT_EQ(Run("marks " + P("photos") + " --path " + P("path.csv") +
-                " --out " + P("m.csv")),
-            1);
+  EXPECT_EQ(
+      Run({"marks", P("photos"), "--path", P("path.csv"), "--out", P("m.csv")}),
+      1);
   EXPECT_NE(err_.find("path.csv: line 3"), std::string::npos) << err_;
   EXPECT_FALSE(fs::exists(dir_ / "m.csv"));
 
   WriteText(
       "cp.csv",
       "id,x,y,z,lat,lon,alt\na,0,0,0,41,-87,180\nb,1,0,0,41.00001,-87,180\n");
-  EXPECT_EQ(Run("align --points " + P("cp.csv") + " --json " + P("a.json")), 1);
+  EXPECT_EQ(Run({"align", "--points", P("cp.csv"), "--json", P("a.json")}), 1);
   EXPECT_NE(err_.find("at least 3"), std::string::npos) << err_;
   EXPECT_FALSE(fs::exists(dir_ / "a.json"));
 
   WriteText("bad_range.csv", "id,x,y,z,lat,lon,alt\na,0,0,0,41,-187,180\n");
   EXPECT_EQ(
-      Run("align --points " + P("bad_range.csv") + " --json " + P("a.json")),
-      1);
+      Run({"align", "--points", P("bad_range.csv"), "--json", P("a.json")}), 1);
   EXPECT_NE(err_.find("bad_range.csv: line 2"), std::string::npos) << err_;
 
   WriteText("empty.csv", "");
-  EXPECT_EQ(Run("align --points " + P("empty.csv") + " --json " + P("a.json")),
+  EXPECT_EQ(Run({"align", "--points", P("empty.csv"), "--json", P("a.json")}),
             1);
   EXPECT_NE(err_.find("empty.csv"), std::string::npos) << err_;
 }
@@ -213,22 +214,21 @@ TEST_F(VlAnnotate, AlignAndExport) {
             "b,100,0,0,41.0,-86.99881,180\n"
             "c,0,100,0,41.0009,-87.0,180\n"
             "d,100,100,5,41.0009,-86.99881,185\n");
-  ASSERT_EQ(Run("align --points " + P("cp.csv") +
-                " --origin 41,-87,180 --json " + P("a.json")),
+  ASSERT_EQ(Run({"align", "--points", P("cp.csv"), "--origin", "41,-87,180",
+                 "--json", P("a.json")}),
             0)
       << err_;
   EXPECT_TRUE(fs::exists(dir_ / "a.json"));
   WriteText("traj.txt", "0 0 0 0 0 0 0 1\n1 10 5 1 0 0 0 1\n");
-  ASSERT_EQ(
-      Run("export " + P("traj.txt") + " --origin 41,-87,180 --gpx " +
-          P("t.gpx") + " --geojson " + P("t.geojson") + " --kml " + P("t.kml")),
-      0)
+  ASSERT_EQ(Run({"export", P("traj.txt"), "--origin", "41,-87,180", "--gpx",
+                 P("t.gpx"), "--geojson", P("t.geojson"), "--kml", P("t.kml")}),
+            0)
       << err_;
   EXPECT_TRUE(fs::exists(dir_ / "t.gpx"));
   EXPECT_TRUE(fs::exists(dir_ / "t.geojson"));
   EXPECT_TRUE(fs::exists(dir_ / "t.kml"));
   EXPECT_EQ(
-      Run("export " + P("traj.txt") + " --origin 41,-87 --gpx " + P("u.gpx")),
+      Run({"export", P("traj.txt"), "--origin", "41,-87", "--gpx", P("u.gpx")}),
       2);
   EXPECT_FALSE(fs::exists(dir_ / "u.gpx"));
 }
@@ -246,18 +246,17 @@ TEST_F(VlAnnotate, AlignRewritesAModelsTransform) {
             "b,50,0,0,41.0,-86.99881,180\n"
             "c,0,50,0,41.0009,-87.0,180\n"
             "d,50,50,2.5,41.0009,-86.99881,185\n");
-  ASSERT_EQ(
-      Run("align --points " + P("cp.csv") + " --origin 41,-87,180 --model " +
-          P("in.vlm") + " --out " + P("out.vlm")),
-      0)
+  ASSERT_EQ(Run({"align", "--points", P("cp.csv"), "--origin", "41,-87,180",
+                 "--model", P("in.vlm"), "--out", P("out.vlm")}),
+            0)
       << err_;
   const vl::Model out = vl::LoadModel(dir_ / "out.vlm");
   EXPECT_NEAR(out.world_from_model.scale, 2.0, 0.01);
   ASSERT_TRUE(out.geo_origin.has_value());
   EXPECT_NEAR(out.geo_origin->lat, 41.0, 1e-12);
   ASSERT_EQ(out.points.size(), 1u);
-  EXPECT_EQ(Run("align --points " + P("cp.csv") + " --model " +
-                P("missing.vlm") + " --out " + P("out2.vlm")),
+  EXPECT_EQ(Run({"align", "--points", P("cp.csv"), "--model", P("missing.vlm"),
+                 "--out", P("out2.vlm")}),
             1);
   EXPECT_NE(err_.find("missing.vlm"), std::string::npos) << err_;
   EXPECT_FALSE(fs::exists(dir_ / "out2.vlm"));

@@ -2,17 +2,17 @@
 // end-to-end --quick run that must produce every output; vl-synth-check on
 // a quick street.
 
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "localizer/base/file_util.h"
+#include "localizer/base/process.h"
 #include "localizer/dataset/manifest.h"
 #include "localizer/geo/geodesy.h"
 #include "localizer/geometry/camera.h"
@@ -23,11 +23,20 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::string kTool = VL_BINARY_DIR "/bin/vl-synth";
+const std::string kCheckTool = VL_BINARY_DIR "/bin/vl-synth-check";
 
-int Synth(const std::string& args) {
-  const std::string cmd = kTool + " " + args + " >/dev/null 2>&1";
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+// Runs `tool` with `args`; its output is captured (and dropped).
+vl::ProcessResult RunTool(const std::string& tool,
+                          const std::vector<std::string>& args) {
+  vl::ProcessOptions po;
+  po.argv = {tool};
+  po.argv.insert(po.argv.end(), args.begin(), args.end());
+  po.capture_stdout = po.capture_stderr = true;
+  return vl::RunProcess(po);
+}
+
+int Synth(const std::vector<std::string>& args) {
+  return RunTool(kTool, args).exit_code;
 }
 
 fs::path TempDir(const std::string& name) {
@@ -38,35 +47,36 @@ fs::path TempDir(const std::string& name) {
   return dir;
 }
 
-TEST(VlSynthCli, HelpExitsZero) { EXPECT_EQ(Synth("--help"), 0); }
+TEST(VlSynthCli, HelpExitsZero) { EXPECT_EQ(Synth({"--help"}), 0); }
 
 TEST(VlSynthCli, UsageErrorsExitTwo) {
   const std::string out = TempDir("usage").string();
-  EXPECT_EQ(Synth("--world moon --out " + out), 2);
-  EXPECT_EQ(Synth("--out " + out), 2);    // No --world.
-  EXPECT_EQ(Synth("--world street"), 2);  // No --out.
-  EXPECT_EQ(Synth("--world street --out " + out + " --size 640"), 2);
-  EXPECT_EQ(Synth("--world street --out " + out + " --size 641x360"), 2);
-  EXPECT_EQ(Synth("--world street --out " + out + " --size 0x0"), 2);
-  EXPECT_EQ(Synth("--world street --out " + out + " --fps -3"), 2);
-  EXPECT_EQ(Synth("--world street --out " + out + " --length-m 1"), 2);
-  EXPECT_EQ(Synth("--world street --out " + out + " --bogus"), 2);
+  EXPECT_EQ(Synth({"--world", "moon", "--out", out}), 2);
+  EXPECT_EQ(Synth({"--out", out}), 2);         // No --world.
+  EXPECT_EQ(Synth({"--world", "street"}), 2);  // No --out.
+  EXPECT_EQ(Synth({"--world", "street", "--out", out, "--size", "640"}), 2);
+  EXPECT_EQ(Synth({"--world", "street", "--out", out, "--size", "641x360"}), 2);
+  EXPECT_EQ(Synth({"--world", "street", "--out", out, "--size", "0x0"}), 2);
+  EXPECT_EQ(Synth({"--world", "street", "--out", out, "--fps", "-3"}), 2);
+  EXPECT_EQ(Synth({"--world", "street", "--out", out, "--length-m", "1"}), 2);
+  EXPECT_EQ(Synth({"--world", "street", "--out", out, "--bogus"}), 2);
   EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(VlSynthCli, UnwritableOutputExitsOne) {
   // /proc refuses new folders even to root.
-  EXPECT_EQ(Synth("--world street --quick --out /proc/vl_synth_no"), 1);
+  EXPECT_EQ(
+      Synth({"--world", "street", "--quick", "--out", "/proc/vl_synth_no"}), 1);
   const fs::path file = TempDir("file");
   std::ofstream(file.string()) << "x";
-  EXPECT_EQ(Synth("--world street --quick --out " + file.string()), 1);
+  EXPECT_EQ(Synth({"--world", "street", "--quick", "--out", file.string()}), 1);
   fs::remove(file);
 }
 
 TEST(VlSynthCli, QuickRunWritesEveryOutputAndRefusesToOverwrite) {
   const fs::path out = TempDir("quick");
-  ASSERT_EQ(Synth("--world street --quick --size 320x180 --threads 2 --out " +
-                  out.string()),
+  ASSERT_EQ(Synth({"--world", "street", "--quick", "--size", "320x180",
+                   "--threads", "2", "--out", out.string()}),
             0);
   for (const char* f :
        {"dataset.yaml", "camera.yaml", "survey.mp4", "survey_gt.txt",
@@ -104,8 +114,8 @@ TEST(VlSynthCli, QuickRunWritesEveryOutputAndRefusesToOverwrite) {
 
   // An existing dataset is kept unless --force.
   const std::string before = vl::ReadFile(out / "survey_gt.txt");
-  EXPECT_EQ(Synth("--world street --quick --size 320x180 --seed 2 --out " +
-                  out.string()),
+  EXPECT_EQ(Synth({"--world", "street", "--quick", "--size", "320x180",
+                   "--seed", "2", "--out", out.string()}),
             1);
   EXPECT_EQ(vl::ReadFile(out / "survey_gt.txt"), before);
   fs::remove_all(out);
@@ -115,33 +125,26 @@ TEST(VlSynthCli, QuickRunWritesEveryOutputAndRefusesToOverwrite) {
 // quick street's survey frames agrees with the ground truth to < 5 cm.
 TEST(VlSynthCheck, QuickStreetGroundTruthAgreesWithColmap) {
   const fs::path out = TempDir("check");
-  ASSERT_EQ(Synth("--world street --quick --survey-only --threads 2 --out " +
-                  out.string()),
+  ASSERT_EQ(Synth({"--world", "street", "--quick", "--survey-only", "--threads",
+                   "2", "--out", out.string()}),
             0);
-  const fs::path log = out / "check.log";
-  const std::string cmd = VL_BINARY_DIR "/bin/vl-synth-check --dataset " +
-                          (out / "dataset.yaml").string() +
-                          " --step 4 --threads 2 >" + log.string() + " 2>&1";
-  const int rc = std::system(cmd.c_str());
-  const std::string output = vl::ReadFile(log);
-  ASSERT_TRUE(WIFEXITED(rc)) << output;
-  EXPECT_EQ(WEXITSTATUS(rc), 0) << output;
+  const vl::ProcessResult r =
+      RunTool(kCheckTool, {"--dataset", (out / "dataset.yaml").string(),
+                           "--step", "4", "--threads", "2"});
+  const std::string output = r.stdout_text + r.stderr_text;
+  ASSERT_EQ(r.signal, 0) << output;
+  EXPECT_EQ(r.exit_code, 0) << output;
   EXPECT_NE(output.find("PASS: median"), std::string::npos) << output;
   fs::remove_all(out);
 }
 
 TEST(VlSynthCheck, MissingDatasetFailsWithItsName) {
-  const fs::path log = TempDir("check_missing");
-  const std::string cmd =
-      VL_BINARY_DIR
-      "/bin/vl-synth-check --dataset /nonexistent/dataset.yaml >" +
-      log.string() + " 2>&1";
-  const int rc = std::system(cmd.c_str());
-  ASSERT_TRUE(WIFEXITED(rc));
-  EXPECT_NE(WEXITSTATUS(rc), 0);
-  EXPECT_NE(vl::ReadFile(log).find("/nonexistent/dataset.yaml"),
+  const vl::ProcessResult r =
+      RunTool(kCheckTool, {"--dataset", "/nonexistent/dataset.yaml"});
+  ASSERT_EQ(r.signal, 0);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE((r.stdout_text + r.stderr_text).find("/nonexistent/dataset.yaml"),
             std::string::npos);
-  fs::remove(log);
 }
 
 }  // namespace

@@ -1,16 +1,17 @@
 // End-to-end tests of the vl-build binary: a small KITTI survey (the first 40
 // frames of sequence 07, every 2nd) through COLMAP to a model, and the exit
 // codes and no-partial-output guarantees on bad input.
-#include <sys/wait.h>
-
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "localizer/base/file_util.h"
+#include "localizer/base/process.h"
 #include "localizer/model/model.h"
 
 namespace vl {
@@ -25,14 +26,21 @@ fs::path DataDir() {
   return fs::path(VL_SOURCE_DIR) / ".." / "shared" / "datasets";
 }
 
-int RunBuild(const std::string& args, const fs::path& log) {
-  const std::string command =
-      kTool.string() + " " + args + " >" + log.string() + " 2>&1";
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+// Runs vl-build with stdout and stderr in `log`; returns its exit code.
+int RunBuild(const std::vector<std::string>& args, const fs::path& log) {
+  ProcessOptions po;
+  po.argv = {kTool.string()};
+  po.argv.insert(po.argv.end(), args.begin(), args.end());
+  po.log_file = log;
+  return RunProcess(po).exit_code;
 }
 
-std::string Quote(const fs::path& p) { return "'" + p.string() + "'"; }
+bool ColmapAvailable() {
+  ProcessOptions po;
+  po.argv = {"colmap", "-h"};
+  po.capture_stdout = po.capture_stderr = true;
+  return RunProcess(po).ok();
+}
 
 class BuildToolTest : public ::testing::Test {
  protected:
@@ -91,16 +99,17 @@ class BuildToolTest : public ::testing::Test {
 };
 
 TEST_F(BuildToolTest, UsageErrorsExitTwo) {
-  EXPECT_EQ(RunBuild("", dir_ / "log"), 2);
+  EXPECT_EQ(RunBuild({}, dir_ / "log"), 2);
   EXPECT_EQ(
-      RunBuild("--dataset x.yaml --out m.vlm --align sideways", dir_ / "log"),
+      RunBuild({"--dataset", "x.yaml", "--out", "m.vlm", "--align", "sideways"},
+               dir_ / "log"),
       2);
-  EXPECT_EQ(RunBuild("--help", dir_ / "log"), 0);
+  EXPECT_EQ(RunBuild({"--help"}, dir_ / "log"), 0);
 }
 
 TEST_F(BuildToolTest, MissingDatasetExitsOneWithoutModel) {
-  EXPECT_EQ(RunBuild("--dataset " + Quote(dir_ / "none.yaml") + " --out " +
-                         Quote(dir_ / "m.vlm"),
+  EXPECT_EQ(RunBuild({"--dataset", (dir_ / "none.yaml").string(), "--out",
+                      (dir_ / "m.vlm").string()},
                      dir_ / "log"),
             1);
   EXPECT_FALSE(fs::exists(dir_ / "m.vlm"));
@@ -111,8 +120,8 @@ TEST_F(BuildToolTest, MissingDatasetExitsOneWithoutModel) {
 
 TEST_F(BuildToolTest, UnwritableOutputExitsOne) {
   if (!MakeKitti(4)) GTEST_SKIP() << "KITTI data not found under " << DataDir();
-  EXPECT_EQ(RunBuild("--dataset " + Quote(dir_ / "dataset.yaml") +
-                         " --out /proc/nonexistent/m.vlm --frame-step 1",
+  EXPECT_EQ(RunBuild({"--dataset", (dir_ / "dataset.yaml").string(), "--out",
+                      "/proc/nonexistent/m.vlm", "--frame-step", "1"},
                      dir_ / "log"),
             1);
 }
@@ -120,11 +129,10 @@ TEST_F(BuildToolTest, UnwritableOutputExitsOne) {
 TEST_F(BuildToolTest, MissingColmapExitsOneWithoutModel) {
   if (!MakeKitti(6)) GTEST_SKIP() << "KITTI data not found under " << DataDir();
   EXPECT_EQ(
-      RunBuild(
-          "--dataset " + Quote(dir_ / "dataset.yaml") + " --out " +
-              Quote(dir_ / "m.vlm") +
-              " --frame-step 1 --max-features 500 --colmap /nonexistent/colmap",
-          dir_ / "log"),
+      RunBuild({"--dataset", (dir_ / "dataset.yaml").string(), "--out",
+                (dir_ / "m.vlm").string(), "--frame-step", "1",
+                "--max-features", "500", "--colmap", "/nonexistent/colmap"},
+               dir_ / "log"),
       1);
   EXPECT_FALSE(fs::exists(dir_ / "m.vlm"));
   const std::string log = ReadFile(dir_ / "log");
@@ -134,15 +142,14 @@ TEST_F(BuildToolTest, MissingColmapExitsOneWithoutModel) {
 TEST_F(BuildToolTest, BuildsKittiModel) {
   if (!MakeKitti(40))
     GTEST_SKIP() << "KITTI data not found under " << DataDir();
-  if (std::system("colmap -h >/dev/null 2>&1") != 0)
-    GTEST_SKIP() << "colmap not installed";
+  if (!ColmapAvailable()) GTEST_SKIP() << "colmap not installed";
   std::ofstream(dir_ / "locations.csv") << "id,name,x,y,z\n1,start,0,0,0\n";
   const int code = RunBuild(
-      "--dataset " + Quote(dir_ / "dataset.yaml") + " --out " +
-          Quote(dir_ / "m.vlm") + " --report " + Quote(dir_ / "b.json") +
-          " --ply " + Quote(dir_ / "m.ply") + " --locations " +
-          Quote(dir_ / "locations.csv") +
-          " --frame-step 2 --min-frames 3 --descriptors mean --threads 2",
+      {"--dataset", (dir_ / "dataset.yaml").string(), "--out",
+       (dir_ / "m.vlm").string(), "--report", (dir_ / "b.json").string(),
+       "--ply", (dir_ / "m.ply").string(), "--locations",
+       (dir_ / "locations.csv").string(), "--frame-step", "2", "--min-frames",
+       "3", "--descriptors", "mean", "--threads", "2"},
       dir_ / "log");
   ASSERT_EQ(code, 0) << ReadFile(dir_ / "log");
   const Model model = LoadModel(dir_ / "m.vlm");
@@ -182,15 +189,14 @@ TEST_F(BuildToolTest, BuildsKittiModel) {
 TEST_F(BuildToolTest, RetriesTheMapperUntilTheModelAgrees) {
   if (!MakeKitti(40))
     GTEST_SKIP() << "KITTI data not found under " << DataDir();
-  if (std::system("colmap -h >/dev/null 2>&1") != 0)
-    GTEST_SKIP() << "colmap not installed";
+  if (!ColmapAvailable()) GTEST_SKIP() << "colmap not installed";
   // No pair may disagree: 20 frames matched across the whole 40 m give some
   // pairs with a poor two-view pose, so each setting is tried in turn.
   const int code = RunBuild(
-      "--dataset " + Quote(dir_ / "dataset.yaml") + " --out " +
-          Quote(dir_ / "m.vlm") + " --report " + Quote(dir_ / "b.json") +
-          " --frame-step 2 --threads 2 --mapper-init 0.95:16,1.0:2"
-          " --max-disagreeing-fraction 0 --force",
+      {"--dataset", (dir_ / "dataset.yaml").string(), "--out",
+       (dir_ / "m.vlm").string(), "--report", (dir_ / "b.json").string(),
+       "--frame-step", "2", "--threads", "2", "--mapper-init", "0.95:16,1.0:2",
+       "--max-disagreeing-fraction", "0", "--force"},
       dir_ / "log");
   ASSERT_EQ(code, 0) << ReadFile(dir_ / "log");
   const nlohmann::json report =
@@ -232,14 +238,16 @@ TEST_F(BuildToolTest, RetriesTheMapperUntilTheModelAgrees) {
 TEST_F(BuildToolTest, EmptyModelIsNeverWritten) {
   if (!MakeKitti(40))
     GTEST_SKIP() << "KITTI data not found under " << DataDir();
-  if (std::system("colmap -h >/dev/null 2>&1") != 0)
-    GTEST_SKIP() << "colmap not installed";
+  if (!ColmapAvailable()) GTEST_SKIP() << "colmap not installed";
   // BuildsKittiModel's sound map of 20 selected frames: no point can be seen
   // in 21 of them.
-  const std::string args = "--dataset " + Quote(dir_ / "dataset.yaml") +
-                           " --out " + Quote(dir_ / "m.vlm") + " --report " +
-                           Quote(dir_ / "b.json") +
-                           " --frame-step 2 --min-frames 21 --threads 2";
+  std::vector<std::string> args = {
+      "--dataset",    (dir_ / "dataset.yaml").string(),
+      "--out",        (dir_ / "m.vlm").string(),
+      "--report",     (dir_ / "b.json").string(),
+      "--frame-step", "2",
+      "--min-frames", "21",
+      "--threads",    "2"};
   ASSERT_EQ(RunBuild(args, dir_ / "log"), 1) << ReadFile(dir_ / "log");
   const std::string log = ReadFile(dir_ / "log");
   EXPECT_NE(log.find("vl-build: error: the model fails its checks"),
@@ -253,8 +261,8 @@ TEST_F(BuildToolTest, EmptyModelIsNeverWritten) {
   EXPECT_EQ(report["checks"]["model_written"], false);
   EXPECT_EQ(report["points"].get<long>(), 0);
 
-  ASSERT_EQ(RunBuild(args + " --force", dir_ / "log"), 1)
-      << ReadFile(dir_ / "log");
+  args.push_back("--force");
+  ASSERT_EQ(RunBuild(args, dir_ / "log"), 1) << ReadFile(dir_ / "log");
   EXPECT_NE(ReadFile(dir_ / "log").find("not even with --force"),
             std::string::npos)
       << ReadFile(dir_ / "log");
@@ -266,7 +274,8 @@ TEST_F(BuildToolTest, EmptyModelIsNeverWritten) {
 
 TEST_F(BuildToolTest, BadMapperInitIsAUsageError) {
   EXPECT_EQ(
-      RunBuild("--dataset x.yaml --out m.vlm --mapper-init 16", dir_ / "log"),
+      RunBuild({"--dataset", "x.yaml", "--out", "m.vlm", "--mapper-init", "16"},
+               dir_ / "log"),
       2);
   EXPECT_NE(ReadFile(dir_ / "log").find("--mapper-init"), std::string::npos);
 }

@@ -1,12 +1,12 @@
 // End-to-end: vl-localize on a tiny synthetic input (a model written with
 // SaveModel, frames written as PNGs), and its exit codes on bad input.
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -23,11 +23,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int Localize(const std::string& args) {
-  const std::string command = std::string(VL_BINARY_DIR) + "/bin/vl-localize " +
-                              args + " 2>/dev/null >/dev/null";
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+int Localize(const std::vector<std::string>& args) {
+  ProcessOptions po;
+  po.argv = {std::string(VL_BINARY_DIR) + "/bin/vl-localize"};
+  po.argv.insert(po.argv.end(), args.begin(), args.end());
+  po.capture_stdout = po.capture_stderr = true;
+  return RunProcess(po).exit_code;
+}
+
+std::vector<std::string> With(std::vector<std::string> args,
+                              const std::vector<std::string>& more) {
+  args.insert(args.end(), more.begin(), more.end());
+  return args;
 }
 
 // The run's exit code and what it printed, for messages.
@@ -79,12 +86,18 @@ fs::path* VlLocalizeTool::dir_ = nullptr;
 testing::PlanarScene* VlLocalizeTool::scene_ = nullptr;
 
 TEST_F(VlLocalizeTool, LocalizesAndWritesAllOutputs) {
-  const std::string args =
-      "--model " + P("model.vlm") + " --video " + P("frames") + " --camera " +
-      P("camera.yaml") + " --fps 10 --out " + P("traj.txt") +
-      " --diagnostics " + P("frames.csv") + " --timing " + P("timing.json") +
-      " --overlay " + P("overlay.mp4") + " --threads 2 --cores 1 --seed 3";
-  ASSERT_EQ(Localize(args), 0);
+  const std::vector<std::string> args = {"--model",       P("model.vlm"),
+                                         "--video",       P("frames"),
+                                         "--camera",      P("camera.yaml"),
+                                         "--fps",         "10",
+                                         "--out",         P("traj.txt"),
+                                         "--diagnostics", P("frames.csv"),
+                                         "--timing",      P("timing.json"),
+                                         "--overlay",     P("overlay.mp4"),
+                                         "--threads",     "2",
+                                         "--cores",       "1",
+                                         "--seed",        "3"};
+  ASSERT_EQ(Localize({args}), 0);
   const Trajectory trajectory = ReadTum(P("traj.txt"));
   ASSERT_EQ(trajectory.size(), scene_->world_from_cam.size());
   for (const StampedPose& pose : trajectory) {
@@ -109,11 +122,14 @@ std::string ReadAll(const std::string& path) {
 
 // The default mode is for CI regression: same input and seed, same bytes.
 TEST_F(VlLocalizeTool, SameInputAndSeedWriteTheSameTrajectory) {
-  const std::string args = "--model " + P("model.vlm") + " --video " +
-                           P("frames") + " --camera " + P("camera.yaml") +
-                           " --fps 10 --threads 2 --seed 5 --out ";
-  ASSERT_EQ(Localize(args + P("same_a.txt")), 0);
-  ASSERT_EQ(Localize(args + P("same_b.txt")), 0);
+  const std::vector<std::string> args = {
+      "--model",   P("model.vlm"), "--video",
+      P("frames"), "--camera",     P("camera.yaml"),
+      "--fps",     "10",           "--threads",
+      "2",         "--seed",       "5",
+      "--out"};
+  ASSERT_EQ(Localize({With(args, {P("same_a.txt")})}), 0);
+  ASSERT_EQ(Localize({With(args, {P("same_b.txt")})}), 0);
   const std::string a = ReadAll(P("same_a.txt"));
   EXPECT_FALSE(a.empty());
   EXPECT_EQ(a, ReadAll(P("same_b.txt")));
@@ -124,9 +140,9 @@ TEST_F(VlLocalizeTool, RealtimeModeRuns) {
   // depends on the machine: "no frame localized" (exit 1) is a valid outcome,
   // a crash is not; the timing report is written either way.
   const int code = Localize(
-      "--model " + P("model.vlm") + " --video " + P("frames") + " --camera " +
-      P("camera.yaml") + " --fps 10 --realtime --clock-scale 2 --out " +
-      P("traj_rt.txt") + " --timing " + P("timing_rt.json"));
+      {"--model", P("model.vlm"), "--video", P("frames"), "--camera",
+       P("camera.yaml"), "--fps", "10", "--realtime", "--clock-scale", "2",
+       "--out", P("traj_rt.txt"), "--timing", P("timing_rt.json")});
   EXPECT_TRUE(code == 0 || code == 1) << code;
   std::ifstream timing(P("timing_rt.json"));
   std::stringstream text;
@@ -150,8 +166,8 @@ TEST_F(VlLocalizeTool, RealtimeStillsAreMatchedAsTheyArrive) {
            "    kind: intermittent\n";
   }
   ASSERT_EQ(
-      Localize("--model " + P("model.vlm") + " --dataset " + P("stills.yaml") +
-               " --query marks --realtime --out " + P("stills_rt.txt")),
+      Localize({"--model", P("model.vlm"), "--dataset", P("stills.yaml"),
+                "--query", "marks", "--realtime", "--out", P("stills_rt.txt")}),
       0);
   // Stills that arrive while one is being matched are dropped, so how many
   // get a pose depends on the machine; each pose must be right.
@@ -235,25 +251,27 @@ TEST_F(VlLocalizeTool, GateIsAFlag) {
 }
 
 TEST_F(VlLocalizeTool, UsageErrorsExitTwo) {
-  EXPECT_EQ(Localize("--model " + P("model.vlm") + " --video " + P("frames")),
+  EXPECT_EQ(Localize({"--model", P("model.vlm"), "--video", P("frames")}), 2);
+  EXPECT_EQ(Localize({"--model", P("model.vlm"), "--video", P("frames"),
+                      "--dataset", "d.yaml", "--query", "q", "--camera",
+                      "c.yaml", "--out", "x.txt"}),
             2);
-  EXPECT_EQ(Localize("--model " + P("model.vlm") + " --video " + P("frames") +
-                     " --dataset d.yaml --query q --camera c.yaml --out x.txt"),
-            2);
-  EXPECT_EQ(Localize("--help"), 0);
+  EXPECT_EQ(Localize({"--help"}), 0);
 }
 
 TEST_F(VlLocalizeTool, BadInputExitsOne) {
-  const std::string tail = " --out " + P("bad.txt");
-  EXPECT_EQ(Localize("--model " + P("garbage.vlm") + " --video " + P("frames") +
-                     " --camera " + P("camera.yaml") + " --fps 10" + tail),
+  const std::vector<std::string> tail = {"--out", P("bad.txt")};
+  EXPECT_EQ(Localize(With({"--model", P("garbage.vlm"), "--video", P("frames"),
+                           "--camera", P("camera.yaml"), "--fps", "10"},
+                          tail)),
             1);
-  EXPECT_EQ(
-      Localize("--model " + P("model.vlm") + " --video " + P("frames") +
-               " --camera " + P("wrong_camera.yaml") + " --fps 10" + tail),
-      1);
-  EXPECT_EQ(Localize("--model " + P("model.vlm") + " --video " +
-                     P("missing.mp4") + " --camera " + P("camera.yaml") + tail),
+  EXPECT_EQ(Localize(With({"--model", P("model.vlm"), "--video", P("frames"),
+                           "--camera", P("wrong_camera.yaml"), "--fps", "10"},
+                          tail)),
+            1);
+  EXPECT_EQ(Localize(With({"--model", P("model.vlm"), "--video",
+                           P("missing.mp4"), "--camera", P("camera.yaml")},
+                          tail)),
             1);
   EXPECT_FALSE(fs::exists(P("bad.txt")));
 }
