@@ -17,6 +17,7 @@ endif()
 option(VL_BUILD_TESTS "Build the unit tests" ON)
 option(VL_BUILD_BENCHMARKS "Build the Google Benchmark microbenchmarks" ON)
 option(VL_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+option(VL_CHECK_HEADERS "Compile each public header alone (<library>_headers targets)" OFF)
 set(VL_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined or thread")
 
 find_program(CCACHE_PROGRAM ccache)
@@ -38,9 +39,14 @@ include(VlDependencies)
 add_subdirectory(localizer)
 add_subdirectory(groundtruth)
 add_subdirectory(evaluation)
+vl_write_library_manifest(${PROJECT_BINARY_DIR}/vl_libraries.cmake)
 
 if(VL_BUILD_TESTS)
   enable_testing()
   include(GoogleTest)
   add_subdirectory(tests)
+  add_test(NAME LibraryDependencies
+           COMMAND ${CMAKE_COMMAND} -DMANIFEST=${PROJECT_BINARY_DIR}/vl_libraries.cmake
+                   -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/VlCheckLibraryDeps.cmake)
+  set_tests_properties(LibraryDependencies PROPERTIES LABELS unit)
 endif()

@@ -5,12 +5,13 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <sstream>
+#include <optional>
 
 #include <spdlog/spdlog.h>
 #include <nlohmann/json.hpp>
 
 #include "evaluation/metrics/timing.h"
+#include "localizer/base/csv.h"
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
 #include "localizer/base/stats.h"
@@ -182,33 +183,33 @@ void MergeTrajectories(const std::vector<fs::path>& fold_dirs,
 // frame column renumbered in fold order: vl-localize numbers frames per run.
 void MergeDiagnostics(const std::vector<fs::path>& fold_dirs,
                       const fs::path& dir) {
-  std::string csv_header, csv_rows;
-  int csv_row = 0;
+  std::optional<CsvWriter> merged;
+  std::vector<std::string> header;
+  int frame_column = -1;
+  int row_number = 0;
   for (const fs::path& fold : fold_dirs) {
-    if (!fs::exists(fold / "frames.csv")) continue;
-    std::istringstream in(ReadFile(fold / "frames.csv"));
-    std::string line;
-    if (!std::getline(in, line)) continue;
-    if (csv_header.empty()) csv_header = line;
-    if (line != csv_header) {
+    const fs::path file = fold / "frames.csv";
+    if (!fs::exists(file)) continue;
+    const CsvTable table = ReadCsv(file, {.allow_short_rows = true});
+    if (!merged) {
+      header = table.header();
+      merged.emplace(header);
+      if (!header.empty() && header.front() == "frame") frame_column = 0;
+    }
+    if (table.header() != header) {
       spdlog::warn("{}: columns differ from the first fold's; skipped",
-                   (fold / "frames.csv").string());
+                   file.string());
       continue;
     }
-    const bool numbered = csv_header.rfind("frame,", 0) == 0;
-    while (std::getline(in, line)) {
-      if (line.empty()) continue;
-      const auto comma = line.find(',');
-      if (numbered && comma != std::string::npos) {
-        line = std::to_string(csv_row) + line.substr(comma);
+    for (CsvRow row : table.rows()) {
+      if (frame_column >= 0) {
+        row.fields[frame_column] = std::to_string(row_number);
       }
-      ++csv_row;
-      csv_rows += line + "\n";
+      ++row_number;
+      merged->AddRow(row.fields);
     }
   }
-  if (!csv_header.empty()) {
-    WriteFileAtomic(dir / "frames.csv", csv_header + "\n" + csv_rows);
-  }
+  if (merged) merged->Write(dir / "frames.csv");
 }
 
 // Per-stage figures over the folds: counts add up, means are weighted by

@@ -1,7 +1,6 @@
 #include "evaluation/results/evaluate.h"
 
 #include <cmath>
-#include <sstream>
 
 #include "localizer/base/csv.h"
 #include "localizer/base/error.h"
@@ -14,18 +13,17 @@ namespace fs = std::filesystem;
 namespace {
 
 void WriteErrorsCsv(const fs::path& path, const Association& a) {
-  std::ostringstream out;
-  out.precision(9);
-  out << "t,gt_x,gt_y,gt_z,est_x,est_y,est_z,position_m,rotation_deg\n";
+  CsvWriter csv({"t", "gt_x", "gt_y", "gt_z", "est_x", "est_y", "est_z",
+                 "position_m", "rotation_deg"});
+  const auto g = [](double v) { return FormatGeneral(v, 9); };
   for (const PoseError& p : a.pairs) {
-    out << p.t << ',' << p.gt_position.x() << ',' << p.gt_position.y() << ','
-        << p.gt_position.z() << ',' << p.estimate_position.x() << ','
-        << p.estimate_position.y() << ',' << p.estimate_position.z() << ','
-        << p.position_m << ',';
-    if (!std::isnan(p.rotation_deg)) out << p.rotation_deg;
-    out << '\n';
+    csv.AddRow({g(p.t), g(p.gt_position.x()), g(p.gt_position.y()),
+                g(p.gt_position.z()), g(p.estimate_position.x()),
+                g(p.estimate_position.y()), g(p.estimate_position.z()),
+                g(p.position_m),
+                std::isnan(p.rotation_deg) ? "" : g(p.rotation_deg)});
   }
-  WriteFileAtomic(path, out.str());
+  csv.Write(path);
 }
 
 // The raw (unfiltered) poses of vl-localize's diagnostics, when it has the

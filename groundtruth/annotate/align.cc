@@ -6,39 +6,12 @@
 #include <spdlog/spdlog.h>
 #include <nlohmann/json.hpp>
 
-#include "groundtruth/annotate/csv.h"
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
 #include "localizer/geo/geodesy.h"
 #include "localizer/geo/lat_lon_argument.h"
 
 namespace vl::annotate {
-
-std::vector<ControlPoint> ReadControlPoints(const std::filesystem::path& path) {
-  const CsvTable table = ReadCsv(path);
-  table.RequireColumns({"id", "x", "y", "z", "lat", "lon", "alt"});
-  std::vector<ControlPoint> points;
-  for (const auto& row : table.rows) {
-    ControlPoint p;
-    p.id = table.Text(row, table.Column("id"));
-    p.line = row.line;
-    p.model = {table.Number(row, table.Column("x")),
-               table.Number(row, table.Column("y")),
-               table.Number(row, table.Column("z"))};
-    p.geo.lat = table.Number(row, table.Column("lat"));
-    p.geo.lon = table.Number(row, table.Column("lon"));
-    p.geo.alt = table.Number(row, table.Column("alt"));
-    try {
-      CheckGeoPoint(p.geo, "point '" + p.id + "'");
-    } catch (const ConfigError& e) {
-      throw FileError(path.string(),
-                      "line " + std::to_string(row.line) + ": " + e.what());
-    }
-    points.push_back(p);
-  }
-  if (points.empty()) throw FileError(path.string(), "no control points");
-  return points;
-}
 
 void AlignOptions::Check() const {
   sim3.Check();
@@ -68,7 +41,7 @@ Alignment AlignToGeo(const std::vector<ControlPoint>& points,
   const EnuFrame enu(result.origin);
   std::vector<Eigen::Vector3d> src, dst;
   for (const auto& p : points) {
-    src.push_back(p.model);
+    src.push_back(p.xyz);
     dst.push_back(enu.ToEnu(p.geo));
     result.ids.push_back(p.id);
   }

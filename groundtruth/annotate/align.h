@@ -7,23 +7,12 @@
 
 #include <Eigen/Core>
 
-#include "localizer/dataset/manifest.h"
+#include "localizer/geo/control_points.h"
+#include "localizer/geo/geo_point.h"
 #include "localizer/geometry/rigid3.h"
 #include "localizer/geometry/similarity.h"
 
 namespace vl::annotate {
-
-// A model point whose WGS84 position is known (surveyed or read off a map).
-struct ControlPoint {
-  std::string id;
-  Eigen::Vector3d model = Eigen::Vector3d::Zero();  // Model frame, model units.
-  GeoPoint geo;
-  int line = 0;  // Line in the file it came from (0 if none).
-};
-
-// CONTROL.csv (SPEC.md): `id,x,y,z,lat,lon,alt`. Throws FileError naming the
-// file and line for malformed rows and coordinates out of range.
-std::vector<ControlPoint> ReadControlPoints(const std::filesystem::path& path);
 
 struct AlignOptions {
   Sim3Options sim3;  // Closed form + Huber refinement settings.

@@ -9,7 +9,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include "groundtruth/annotate/csv.h"
+#include "localizer/base/csv.h"
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
 #include "localizer/base/stats.h"
@@ -253,18 +253,18 @@ ClickDetection DetectClicks(const AudioTrack& audio,
   return result;
 }
 
+std::string ClicksCsv(const std::vector<Click>& clicks) {
+  CsvWriter csv({"index", "t", "confidence"});
+  for (std::size_t i = 0; i < clicks.size(); ++i) {
+    csv.AddRow({std::to_string(i), FormatFixed(clicks[i].t, 6),
+                FormatFixed(clicks[i].confidence, 3)});
+  }
+  return csv.text();
+}
+
 void WriteClicksCsv(const std::filesystem::path& path,
                     const std::vector<Click>& clicks) {
-  AtomicFile file(path);
-  std::ostream& out = file.stream();
-  out << "index,t,confidence\n";
-  char line[96];
-  for (std::size_t i = 0; i < clicks.size(); ++i) {
-    std::snprintf(line, sizeof(line), "%zu,%.6f,%.3f\n", i, clicks[i].t,
-                  clicks[i].confidence);
-    out << line;
-  }
-  file.Commit();
+  WriteFileAtomic(path, ClicksCsv(clicks));
 }
 
 namespace {
@@ -291,7 +291,7 @@ std::vector<Click> ReadClicksCsv(const std::filesystem::path& path) {
   const int c_col = table.Column("confidence");
   std::vector<Click> clicks;
   std::vector<int> lines;
-  for (const auto& row : table.rows) {
+  for (const auto& row : table.rows()) {
     Click c;
     c.t = table.Number(row, t_col);
     if (c_col >= 0) c.confidence = table.Number(row, c_col);

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "groundtruth/annotate/audio.h"
@@ -51,7 +52,9 @@ ClickDetection DetectClicks(const AudioTrack& audio,
 std::vector<Click> MergeDoublePresses(const std::vector<Click>& clicks,
                                       double merge_s, int* merged = nullptr);
 
-// CLICKS.csv (SPEC.md): header `index,t,confidence`. Written atomically.
+// CLICKS.csv (SPEC.md): header `index,t,confidence`. ClicksCsv is its
+// text; WriteClicksCsv writes it atomically.
+std::string ClicksCsv(const std::vector<Click>& clicks);
 void WriteClicksCsv(const std::filesystem::path& path,
                     const std::vector<Click>& clicks);
 std::vector<Click> ReadClicksCsv(const std::filesystem::path& path);

@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <string>
 
-#include "localizer/dataset/manifest.h"
+#include "localizer/geo/geo_point.h"
 #include "localizer/geometry/tum.h"
 
 namespace vl::annotate {

@@ -12,7 +12,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "groundtruth/annotate/csv.h"
+#include "localizer/base/csv.h"
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
 #include "localizer/base/opencv_interop.h"
@@ -276,22 +276,20 @@ MarksResult AssignMarks(const std::vector<Photo>& photos, const Polyline& path,
 }
 
 void WriteMarksCsv(const fs::path& path, const MarksResult& result) {
-  AtomicFile file(path);
-  file.stream() << "photo,mark,distance_m,x,y,z\n";
-  char line[256];
+  CsvWriter csv({"photo", "mark", "distance_m", "x", "y", "z"});
   for (const auto& r : result.rows) {
-    std::snprintf(line, sizeof(line), ",%d,%.4f,%.4f,%.4f,%.4f\n", r.mark,
-                  r.distance_m, r.position.x(), r.position.y(), r.position.z());
-    file.stream() << r.photo << line;
+    csv.AddRow({r.photo, std::to_string(r.mark), FormatFixed(r.distance_m, 4),
+                FormatFixed(r.position.x(), 4), FormatFixed(r.position.y(), 4),
+                FormatFixed(r.position.z(), 4)});
   }
-  file.Commit();
+  csv.Write(path);
 }
 
 std::vector<MarkAssignment> ReadMarksCsv(const fs::path& path) {
   const CsvTable table = ReadCsv(path);
   table.RequireColumns({"photo", "mark", "distance_m", "x", "y", "z"});
   std::vector<MarkAssignment> rows;
-  for (const auto& row : table.rows) {
+  for (const auto& row : table.rows()) {
     MarkAssignment m;
     m.photo = table.Text(row, table.Column("photo"));
     m.mark = static_cast<int>(table.Number(row, table.Column("mark")));

@@ -6,7 +6,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include "groundtruth/annotate/csv.h"
+#include "localizer/base/csv.h"
 #include "localizer/base/error.h"
 #include "localizer/base/stats.h"
 
@@ -24,7 +24,7 @@ Landmarks ReadLandmarks(const std::filesystem::path& file,
                       "landmarks given as distances need a path (--path)");
     }
     const int d = table.Column("distance_m");
-    for (const auto& row : table.rows) {
+    for (const auto& row : table.rows()) {
       out.ids.push_back(table.Text(row, id));
       out.distance_m.push_back(table.Number(row, d));
     }
@@ -33,7 +33,7 @@ Landmarks ReadLandmarks(const std::filesystem::path& file,
     table.RequireColumns({"x", "y", "z"});
     const int x = table.Column("x"), y = table.Column("y"),
               z = table.Column("z");
-    for (const auto& row : table.rows) {
+    for (const auto& row : table.rows()) {
       out.ids.push_back(table.Text(row, id));
       points.emplace_back(table.Number(row, x), table.Number(row, y),
                           table.Number(row, z));
@@ -55,7 +55,7 @@ Landmarks ReadLandmarks(const std::filesystem::path& file,
   for (std::size_t i = 1; i < out.distance_m.size(); ++i) {
     if (!(out.distance_m[i] > out.distance_m[i - 1])) {
       throw FileError(file.string(),
-                      "line " + std::to_string(table.rows[i].line) +
+                      "line " + std::to_string(table.rows()[i].line) +
                           ": landmark '" + out.ids[i] +
                           "' is not beyond the previous one along the route");
     }

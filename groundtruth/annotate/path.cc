@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <limits>
 
-#include "groundtruth/annotate/csv.h"
+#include "localizer/base/csv.h"
 #include "localizer/base/error.h"
 
 namespace vl::annotate {
@@ -53,7 +53,7 @@ Polyline ReadPathCsv(const std::filesystem::path& path) {
   table.RequireColumns({"x", "y", "z"});
   const int x = table.Column("x"), y = table.Column("y"), z = table.Column("z");
   std::vector<Eigen::Vector3d> vertices;
-  for (const auto& row : table.rows) {
+  for (const auto& row : table.rows()) {
     vertices.emplace_back(table.Number(row, x), table.Number(row, y),
                           table.Number(row, z));
   }

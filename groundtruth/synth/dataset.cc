@@ -18,6 +18,7 @@
 #include "groundtruth/synth/trajectory.h"
 #include "groundtruth/synth/video_writer.h"
 #include "localizer/base/bounded_queue.h"
+#include "localizer/base/csv.h"
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
 #include "localizer/dataset/manifest.h"
@@ -47,17 +48,16 @@ uint64_t SubSeed(uint64_t seed, uint64_t stream, uint64_t index = 0) {
   return Mix(Mix(Mix(seed) ^ stream) ^ index);
 }
 
-std::string Fixed(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
-  return buf;
-}
-
-std::string PoseColumns(const Rigid3d& p) {
+// tx,ty,tz,qx,qy,qz,qw of a pose.
+std::vector<std::string> PoseFields(const Rigid3d& p) {
   const Eigen::Quaterniond& q = p.rotation;
-  return Fixed(p.translation.x(), 9) + "," + Fixed(p.translation.y(), 9) + "," +
-         Fixed(p.translation.z(), 9) + "," + Fixed(q.x(), 12) + "," +
-         Fixed(q.y(), 12) + "," + Fixed(q.z(), 12) + "," + Fixed(q.w(), 12);
+  return {FormatFixed(p.translation.x(), 9),
+          FormatFixed(p.translation.y(), 9),
+          FormatFixed(p.translation.z(), 9),
+          FormatFixed(q.x(), 12),
+          FormatFixed(q.y(), 12),
+          FormatFixed(q.z(), 12),
+          FormatFixed(q.w(), 12)};
 }
 
 // One continuous video to render: its motion, look and soundtrack.
@@ -79,37 +79,35 @@ struct Photo {
 };
 
 void WritePointsCsv(const fs::path& path, const std::vector<WorldPoint>& pts) {
-  std::ostringstream s;
-  s << "id,x,y,z\n";
+  CsvWriter csv({"id", "x", "y", "z"});
   for (const WorldPoint& p : pts) {
-    s << p.id << "," << Fixed(p.position.x(), 6) << ","
-      << Fixed(p.position.y(), 6) << "," << Fixed(p.position.z(), 6) << "\n";
+    csv.AddRow({p.id, FormatFixed(p.position.x(), 6),
+                FormatFixed(p.position.y(), 6),
+                FormatFixed(p.position.z(), 6)});
   }
-  WriteFileAtomic(path, s.str());
+  csv.Write(path);
 }
 
 void WriteControlPointsCsv(const fs::path& path, const World& world) {
   const EnuFrame enu(world.geo_origin);
-  std::ostringstream s;
-  s << "id,x,y,z,lat,lon,alt\n";
+  CsvWriter csv({"id", "x", "y", "z", "lat", "lon", "alt"});
   for (const WorldPoint& p : world.control_points) {
     const GeoPoint g = enu.ToGeo(p.position);
-    s << p.id << "," << Fixed(p.position.x(), 6) << ","
-      << Fixed(p.position.y(), 6) << "," << Fixed(p.position.z(), 6) << ","
-      << Fixed(g.lat, 10) << "," << Fixed(g.lon, 10) << "," << Fixed(g.alt, 4)
-      << "\n";
+    csv.AddRow({p.id, FormatFixed(p.position.x(), 6),
+                FormatFixed(p.position.y(), 6), FormatFixed(p.position.z(), 6),
+                FormatFixed(g.lat, 10), FormatFixed(g.lon, 10),
+                FormatFixed(g.alt, 4)});
   }
-  WriteFileAtomic(path, s.str());
+  csv.Write(path);
 }
 
 void WritePathCsv(const fs::path& path, const std::vector<Eigen::Vector3d>& r) {
-  std::ostringstream s;
-  s << "x,y,z\n";
+  CsvWriter csv({"x", "y", "z"});
   for (const Eigen::Vector3d& p : r) {
-    s << Fixed(p.x(), 6) << "," << Fixed(p.y(), 6) << "," << Fixed(p.z(), 6)
-      << "\n";
+    csv.AddRow(
+        {FormatFixed(p.x(), 6), FormatFixed(p.y(), 6), FormatFixed(p.z(), 6)});
   }
-  WriteFileAtomic(path, s.str());
+  csv.Write(path);
 }
 
 void WriteGps(const fs::path& path, const World& world, const Trajectory& truth,
@@ -128,11 +126,13 @@ void WriteGps(const fs::path& path, const World& world, const Trajectory& truth,
 
 // Clicks truth: one row per click sound; a double press gives two rows with
 // the same landmark index.
-void WriteClicksCsv(const fs::path& path, const std::vector<Click>& clicks) {
-  std::ostringstream s;
-  s << "index,t\n";
-  for (const Click& c : clicks) s << c.index << "," << Fixed(c.t, 6) << "\n";
-  WriteFileAtomic(path, s.str());
+void WriteClickTruthCsv(const fs::path& path,
+                        const std::vector<Click>& clicks) {
+  CsvWriter csv({"index", "t"});
+  for (const Click& c : clicks) {
+    csv.AddRow({std::to_string(c.index), FormatFixed(c.t, 6)});
+  }
+  csv.Write(path);
 }
 
 std::vector<double> LandmarkPassTimes(const World& world, const Motion& m) {
@@ -304,7 +304,9 @@ Trajectory Generator::RenderVideo(const VideoPlan& plan) {
            "vl-synth " + plan.name +
                ": world_from_cam of every frame, t = "
                "index / fps");
-  if (sound) WriteClicksCsv(out_ / (plan.stem + "_clicks.csv"), sound->clicks);
+  if (sound) {
+    WriteClickTruthCsv(out_ / (plan.stem + "_clicks.csv"), sound->clicks);
+  }
   result_.frames += static_cast<long>(poses.size());
   return poses;
 }
@@ -379,7 +381,7 @@ Trajectory Generator::RenderMarks(const std::vector<Photo>& photos) {
     sp.t = p.t;
     sp.world_from_cam = p.world_from_cam;
     gt.push_back(sp);
-    times << Fixed(p.t, 6) << "\n";
+    times << FormatFixed(p.t, 6) << "\n";
     meter.Update(static_cast<long>(i + 1));
   }
   WriteFileAtomic(out_ / "marks_times.txt", times.str());
@@ -393,27 +395,36 @@ Trajectory Generator::RenderMarks(const std::vector<Photo>& photos) {
 void Generator::WriteMarksTruth(const std::vector<Photo>& photos,
                                 const std::vector<int>& skipped) const {
   const std::vector<double> s = RouteArcLengths(world_->route);
-  std::ostringstream out;
-  out << "photo,mark,distance_m,x,y,z,tx,ty,tz,qx,qy,qz,qw,note\n";
-  auto mark_columns = [&](int k) {
+  CsvWriter csv({"photo", "mark", "distance_m", "x", "y", "z", "tx", "ty", "tz",
+                 "qx", "qy", "qz", "qw", "note"});
+  // photo, then mark..z of mark k, then the pose fields and the note.
+  const auto row = [&](const std::string& photo, int k,
+                       std::vector<std::string> pose, const std::string& note) {
     const double d = k * o_.mark_spacing_m;
     const Eigen::Vector3d m = RoutePoint(world_->route, s, d);
-    return std::to_string(k) + "," + Fixed(d, 6) + "," + Fixed(m.x(), 6) + "," +
-           Fixed(m.y(), 6) + "," + Fixed(m.z(), 6);
+    std::vector<std::string> fields = {photo,
+                                       std::to_string(k),
+                                       FormatFixed(d, 6),
+                                       FormatFixed(m.x(), 6),
+                                       FormatFixed(m.y(), 6),
+                                       FormatFixed(m.z(), 6)};
+    fields.insert(fields.end(), pose.begin(), pose.end());
+    fields.push_back(note);
+    csv.AddRow(fields);
   };
+  const std::vector<std::string> no_pose(7);
   std::size_t next = 0;
   for (const Photo& p : photos) {
     for (; next < skipped.size() && skipped[next] < p.mark; ++next) {
-      out << "," << mark_columns(skipped[next]) << ",,,,,,,,skipped\n";
+      row("", skipped[next], no_pose, "skipped");
     }
-    out << p.file << "," << mark_columns(p.mark) << ","
-        << PoseColumns(p.world_from_cam) << ","
-        << (p.duplicate ? "duplicate" : "ok") << "\n";
+    row(p.file, p.mark, PoseFields(p.world_from_cam),
+        p.duplicate ? "duplicate" : "ok");
   }
   for (; next < skipped.size(); ++next) {
-    out << "," << mark_columns(skipped[next]) << ",,,,,,,,skipped\n";
+    row("", skipped[next], no_pose, "skipped");
   }
-  WriteFileAtomic(out_ / "marks_truth.csv", out.str());
+  csv.Write(out_ / "marks_truth.csv");
 }
 
 DatasetResult Generator::Run() {
@@ -438,7 +449,7 @@ DatasetResult Generator::Run() {
   WritePathCsv(out_ / "path.csv", world_->route);
 
   DatasetManifest manifest;
-  manifest.name = world_->name + "-" + Fixed(o_.length_m, 0) + "m";
+  manifest.name = world_->name + "-" + FormatFixed(o_.length_m, 0) + "m";
   manifest.camera = out_ / "camera.yaml";
   manifest.geo_origin = world_->geo_origin;
   manifest.control_points = out_ / "control_points.csv";

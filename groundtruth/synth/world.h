@@ -8,7 +8,7 @@
 #include <Eigen/Core>
 
 #include "localizer/base/thread_pool.h"
-#include "localizer/dataset/manifest.h"
+#include "localizer/geo/geo_point.h"
 
 namespace vl::synth {
 

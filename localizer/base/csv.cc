@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <limits>
 #include <stdexcept>
@@ -246,6 +247,18 @@ std::string CsvLine(const std::vector<std::string>& fields) {
     line += quote ? Quoted(f) : f;
   }
   return line + "\n";
+}
+
+std::string FormatFixed(double value, int decimals) {
+  char text[512];
+  std::snprintf(text, sizeof(text), "%.*f", decimals, value);
+  return text;
+}
+
+std::string FormatGeneral(double value, int digits) {
+  char text[64];
+  std::snprintf(text, sizeof(text), "%.*g", digits, value);
+  return text;
 }
 
 CsvWriter::CsvWriter(const std::vector<std::string>& header)

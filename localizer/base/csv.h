@@ -87,6 +87,12 @@ std::optional<std::vector<std::string>> SplitCsvRecord(const std::string& text);
 // or ends with a blank, or would read back as a comment or a blank line.
 std::string CsvLine(const std::vector<std::string>& fields);
 
+// Numbers as text (CSV fields): with `decimals` digits after the point
+// ("%.*f"), or with up to `digits` significant digits ("%.*g", as a stream
+// prints with std::setprecision(digits)).
+std::string FormatFixed(double value, int decimals);
+std::string FormatGeneral(double value, int digits);
+
 // Builds a CSV file row by row.
 class CsvWriter {
  public:

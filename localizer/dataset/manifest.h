@@ -5,14 +5,9 @@
 #include <string>
 #include <vector>
 
-namespace vl {
+#include "localizer/geo/geo_point.h"
 
-// WGS84 geodetic coordinates.
-struct GeoPoint {
-  double lat = 0.0;  // Degrees, north positive.
-  double lon = 0.0;  // Degrees, east positive.
-  double alt = 0.0;  // Metres above the WGS84 ellipsoid.
-};
+namespace vl {
 
 // A video (file or image folder) and its ground truth.
 struct Sequence {

@@ -1,3 +1,4 @@
 vl_library(vl_filter
   SOURCES pose_filter.cc
-  PUBLIC_LIBS vl_base vl_geometry Eigen3::Eigen)
+  PUBLIC_LIBS vl_geometry Eigen3::Eigen
+  PRIVATE_LIBS vl_base)

@@ -114,18 +114,6 @@ GeoPoint EnuFrame::ToGeo(const Eigen::Vector3d& enu) const {
   return p;
 }
 
-void CheckGeoPoint(const GeoPoint& p, const std::string& what) {
-  CheckOption(
-      std::isfinite(p.lat) && std::isfinite(p.lon) && std::isfinite(p.alt),
-      what + ": coordinates must be finite");
-  CheckOption(
-      p.lat >= -90.0 && p.lat <= 90.0,
-      what + ": latitude " + std::to_string(p.lat) + " is outside [-90, 90]");
-  CheckOption(p.lon >= -180.0 && p.lon <= 180.0, what + ": longitude " +
-                                                     std::to_string(p.lon) +
-                                                     " is outside [-180, 180]");
-}
-
 GpxTrack ReadGpx(const std::filesystem::path& path) {
   const std::string file = path.string();
   const std::string text = ReadFile(path);

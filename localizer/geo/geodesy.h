@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-#include "localizer/dataset/manifest.h"
+#include "localizer/geo/geo_point.h"
 
 namespace vl {
 
@@ -29,10 +29,6 @@ class EnuFrame {
   GeoPoint origin_;
   std::unique_ptr<Impl> impl_;
 };
-
-// Throws ConfigError for latitude outside [-90, 90], longitude outside
-// [-180, 180] or non-finite values; `what` names the value in the message.
-void CheckGeoPoint(const GeoPoint& p, const std::string& what);
 
 struct GpxPoint {
   GeoPoint position;

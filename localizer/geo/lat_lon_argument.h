@@ -3,7 +3,7 @@
 #include <optional>
 #include <string>
 
-#include "localizer/dataset/manifest.h"
+#include "localizer/geo/geo_point.h"
 
 namespace vl {
 

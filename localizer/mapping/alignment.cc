@@ -227,63 +227,6 @@ AlignmentResult AlignCentres(const std::vector<TimedCentre>& centres,
   return WithFrames(FromSim3(fit, method, used), std::move(frames));
 }
 
-std::vector<ControlPoint> ReadControlPoints(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw FileError(path.string(), "cannot open control points");
-  std::string line;
-  int line_no = 0;
-  std::vector<ControlPoint> points;
-  bool header = false;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> fields;
-    std::stringstream ss(line);
-    std::string field;
-    while (std::getline(ss, field, ',')) fields.push_back(field);
-    const std::string where = "line " + std::to_string(line_no);
-    if (!header) {
-      if (fields !=
-          std::vector<std::string>{"id", "x", "y", "z", "lat", "lon", "alt"}) {
-        throw FileError(path.string(),
-                        where + ": expected header id,x,y,z,lat,lon,alt");
-      }
-      header = true;
-      continue;
-    }
-    if (fields.size() != 7) {
-      throw FileError(path.string(), where + ": expected 7 fields, found " +
-                                         std::to_string(fields.size()));
-    }
-    ControlPoint p;
-    p.id = fields[0];
-    double v[6];
-    for (int i = 0; i < 6; ++i) {
-      std::size_t used = 0;
-      try {
-        v[i] = std::stod(fields[i + 1], &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || !std::isfinite(v[i])) {
-        throw FileError(path.string(),
-                        where + ": bad number '" + fields[i + 1] + "'");
-      }
-    }
-    p.xyz = Eigen::Vector3d(v[0], v[1], v[2]);
-    p.geo = GeoPoint{v[3], v[4], v[5]};
-    try {
-      CheckGeoPoint(p.geo, "control point " + p.id);
-    } catch (const ConfigError& e) {
-      throw FileError(path.string(), where + ": " + e.what());
-    }
-    points.push_back(p);
-  }
-  if (!header) throw FileError(path.string(), "empty control points file");
-  return points;
-}
-
 AlignmentResult AlignControlPoints(const std::vector<ControlPoint>& points,
                                    const GeoPoint& origin,
                                    const Sim3Options& sim3) {

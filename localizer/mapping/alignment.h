@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include "localizer/dataset/manifest.h"
+#include "localizer/geo/control_points.h"
 #include "localizer/geo/geodesy.h"
 #include "localizer/geometry/rigid3.h"
 #include "localizer/geometry/similarity.h"
@@ -114,17 +114,6 @@ AlignmentResult AlignCentres(const std::vector<TimedCentre>& centres,
 // the same rules as PositionAt. nullopt for position-only references.
 std::optional<Rigid3d> PoseAt(const Trajectory& reference, double t,
                               double max_gap_s);
-
-// A row of control_points.csv: id,x,y,z,lat,lon,alt.
-struct ControlPoint {
-  std::string id;
-  Eigen::Vector3d xyz = Eigen::Vector3d::Zero();  // Model frame, metres.
-  GeoPoint geo;
-};
-
-// Header line `id,x,y,z,lat,lon,alt` required; throws FileError naming the
-// file and line.
-std::vector<ControlPoint> ReadControlPoints(const std::filesystem::path& path);
 
 // Fit of control points' model xyz to their WGS84 positions in ENU about
 // `origin` (as vl-annotate align does).

@@ -13,6 +13,7 @@
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
+#include "localizer/base/csv.h"
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
 #include "localizer/base/stats.h"
@@ -211,49 +212,24 @@ std::string MapperAttemptsSummary(const BuildResult& result) {
 }
 
 std::vector<NamedLocation> ReadLocations(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw FileError(path.string(), "cannot open locations");
+  const CsvTable table = ReadCsv(path);
+  table.RequireColumns({"id", "name", "x", "y", "z"});
+  const int id = table.Column("id"), name = table.Column("name"),
+            x = table.Column("x"), y = table.Column("y"), z = table.Column("z");
   std::vector<NamedLocation> locations;
-  std::string line;
-  int line_no = 0;
-  bool header = false;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    std::string field;
-    while (std::getline(ss, field, ',')) f.push_back(field);
-    const std::string where = "line " + std::to_string(line_no);
-    if (!header) {
-      if (f != std::vector<std::string>{"id", "name", "x", "y", "z"}) {
-        throw FileError(path.string(),
-                        where + ": expected header id,name,x,y,z");
-      }
-      header = true;
-      continue;
-    }
-    if (f.size() != 5)
-      throw FileError(path.string(), where + ": expected 5 fields");
+  for (const CsvRow& row : table.rows()) {
     NamedLocation l;
-    try {
-      std::size_t used = 0;
-      l.id = std::stoi(f[0], &used);
-      if (used != f[0].size()) throw std::invalid_argument("id");
-      l.name = f[1];
-      for (int i = 0; i < 3; ++i) {
-        l.position[i] = std::stod(f[2 + i], &used);
-        if (used != f[2 + i].size() || !std::isfinite(l.position[i])) {
-          throw std::invalid_argument("xyz");
-        }
-      }
-    } catch (const std::exception&) {
-      throw FileError(path.string(), where + ": bad id or coordinate");
+    const double id_value = table.Number(row, id);
+    l.id = static_cast<int>(id_value);
+    if (l.id != id_value) {
+      throw FileError(path.string(), "line " + std::to_string(row.line) +
+                                         ": id is not an integer");
     }
+    l.name = table.Text(row, name);
+    l.position = {table.Number(row, x), table.Number(row, y),
+                  table.Number(row, z)};
     locations.push_back(l);
   }
-  if (!header) throw FileError(path.string(), "empty locations file");
   return locations;
 }
 

@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include "localizer/dataset/manifest.h"
+#include "localizer/geo/geo_point.h"
 #include "localizer/model/model.h"
 
 namespace vl {

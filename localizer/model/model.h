@@ -8,8 +8,8 @@
 
 #include <Eigen/Core>
 
-#include "localizer/dataset/manifest.h"
 #include "localizer/features/keypoints.h"
+#include "localizer/geo/geo_point.h"
 #include "localizer/geometry/camera.h"
 #include "localizer/geometry/rigid3.h"
 

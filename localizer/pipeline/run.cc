@@ -1,7 +1,6 @@
 #include "localizer/pipeline/run.h"
 
 #include <chrono>
-#include <iomanip>
 #include <mutex>
 #include <thread>
 
@@ -9,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "localizer/base/bounded_queue.h"
+#include "localizer/base/csv.h"
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
 #include "localizer/base/stats.h"
@@ -185,36 +185,70 @@ std::string TimingJson(const RunSummary& run, bool realtime) {
 
 void WriteDiagnosticsCsv(const std::filesystem::path& path,
                          const RunSummary& run) {
-  AtomicFile file(path);
-  std::ostream& out = file.stream();
-  out << "frame,t,status,tracked,matched,gated,inliers,extract_ms,match_ms,"
-         "track_ms,"
-         "pose_ms,filter_ms,raw_tx,raw_ty,raw_tz,raw_qx,raw_qy,raw_qz,raw_qw,"
-         "tx,ty,tz,qx,"
-         "qy,qz,qw,latency_ms,matched_frame,nearest_location\n";
-  out << std::setprecision(9);
-  auto pose = [&](const std::optional<Rigid3d>& p) {
+  CsvWriter csv({"frame",
+                 "t",
+                 "status",
+                 "tracked",
+                 "matched",
+                 "gated",
+                 "inliers",
+                 "extract_ms",
+                 "match_ms",
+                 "track_ms",
+                 "pose_ms",
+                 "filter_ms",
+                 "raw_tx",
+                 "raw_ty",
+                 "raw_tz",
+                 "raw_qx",
+                 "raw_qy",
+                 "raw_qz",
+                 "raw_qw",
+                 "tx",
+                 "ty",
+                 "tz",
+                 "qx",
+                 "qy",
+                 "qz",
+                 "qw",
+                 "latency_ms",
+                 "matched_frame",
+                 "nearest_location"});
+  const auto number = [](double v) { return FormatGeneral(v, 9); };
+  const auto add_pose = [&](const std::optional<Rigid3d>& p,
+                            std::vector<std::string>* row) {
     if (!p) {
-      out << ",,,,,,,";
+      row->insert(row->end(), 7, "");
       return;
     }
     const Eigen::Quaterniond& q = p->rotation;
-    out << p->translation.x() << ',' << p->translation.y() << ','
-        << p->translation.z() << ',' << q.x() << ',' << q.y() << ',' << q.z()
-        << ',' << q.w() << ',';
+    for (double v : {p->translation.x(), p->translation.y(), p->translation.z(),
+                     q.x(), q.y(), q.z(), q.w()}) {
+      row->push_back(number(v));
+    }
   };
   for (const FrameResult& r : run.frames) {
-    out << r.index << ',' << r.t << ',' << r.status << ',' << r.tracked << ','
-        << r.matched << ',' << r.gated << ',' << r.inliers << ','
-        << r.ms.extract << ',' << r.ms.match << ',' << r.ms.track << ','
-        << r.ms.pose << ',' << r.ms.filter << ',';
-    pose(r.raw_world_from_cam);
-    pose(r.filtered_world_from_cam);
-    // Location names come from the model; quote them for commas.
-    out << r.latency_ms << ',' << r.matched_frame << ",\"" << r.nearest_location
-        << "\"\n";
+    std::vector<std::string> row = {std::to_string(r.index),
+                                    number(r.t),
+                                    r.status,
+                                    std::to_string(r.tracked),
+                                    std::to_string(r.matched),
+                                    std::to_string(r.gated),
+                                    std::to_string(r.inliers),
+                                    number(r.ms.extract),
+                                    number(r.ms.match),
+                                    number(r.ms.track),
+                                    number(r.ms.pose),
+                                    number(r.ms.filter)};
+    add_pose(r.raw_world_from_cam, &row);
+    add_pose(r.filtered_world_from_cam, &row);
+    // Location names come from the model: CsvWriter quotes their commas.
+    row.insert(row.end(),
+               {number(r.latency_ms), std::to_string(r.matched_frame),
+                r.nearest_location});
+    csv.AddRow(row);
   }
-  file.Commit();
+  csv.Write(path);
 }
 
 int FramesWithRawPose(const RunSummary& run) {

@@ -11,9 +11,9 @@
 #include "groundtruth/annotate/align.h"
 #include "groundtruth/annotate/audio.h"
 #include "groundtruth/annotate/clicks.h"
-#include "groundtruth/annotate/csv.h"
 #include "groundtruth/annotate/marks.h"
 #include "groundtruth/annotate/pace.h"
+#include "localizer/base/csv.h"
 #include "localizer/base/error.h"
 #include "localizer/base/stats.h"
 #include "localizer/base/thread_pool.h"
@@ -35,7 +35,7 @@ std::map<int, double> ReadClickTruth(const fs::path& path) {
   const CsvTable table = ReadCsv(path);
   table.RequireColumns({"index", "t"});
   std::map<int, double> first;
-  for (const auto& row : table.rows) {
+  for (const auto& row : table.rows()) {
     const int index =
         static_cast<int>(table.Number(row, table.Column("index")));
     const double t = table.Number(row, table.Column("t"));
@@ -211,7 +211,7 @@ void BenchMarks(const DatasetManifest& manifest, ThreadPool* pool) {
   truth.RequireColumns({"photo", "mark", "note"});
   std::map<std::string, int> true_mark;
   int true_duplicates = 0, true_skips = 0;
-  for (const auto& row : truth.rows) {
+  for (const auto& row : truth.rows()) {
     const std::string& photo = truth.Text(row, truth.Column("photo"));
     const std::string& note = truth.Text(row, truth.Column("note"));
     if (note == "skipped") ++true_skips;

@@ -128,10 +128,7 @@ int RunClicks(const ClicksArgs& a) {
   if (!a.out.empty()) {
     WriteClicksCsv(a.out, clicks);
   } else {
-    std::printf("index,t,confidence\n");
-    for (std::size_t i = 0; i < clicks.size(); ++i) {
-      std::printf("%zu,%.6f,%.3f\n", i, clicks[i].t, clicks[i].confidence);
-    }
+    std::fputs(ClicksCsv(clicks).c_str(), stdout);
   }
   if (gt) WriteTum(a.gt_out, gt->positions, GroundTruthHeader(a.video, *gt));
   std::fprintf(stderr, "%zu clicks (%d double presses merged)", clicks.size(),

@@ -22,7 +22,7 @@ std::vector<ControlPoint> MakePoints(
   for (std::size_t i = 0; i < model.size(); ++i) {
     ControlPoint p;
     p.id = "cp" + std::to_string(i);
-    p.model = model[i];
+    p.xyz = model[i];
     p.geo = enu.ToGeo(enu_from_model * model[i]);
     points.push_back(p);
   }

@@ -5,3 +5,8 @@ vl_test(vl_annotate_tool_test
   LIBS vl_model vl_base
   LABELS slow)
 add_dependencies(vl_annotate_tool_test vl-annotate)
+# vl-build and vl-annotate on the same control-points files.
+vl_test(control_points_tools_test
+  SOURCES control_points_tools_test.cc
+  LIBS vl_geometry vl_base)
+add_dependencies(control_points_tools_test vl-build vl-annotate)
