@@ -37,11 +37,22 @@ std::vector<std::string> With(std::vector<std::string> args,
   return args;
 }
 
+// `args` split at blanks (the test's paths have none): no shell.
+std::vector<std::string> Words(const std::string& args) {
+  std::istringstream in(args);
+  std::vector<std::string> words;
+  for (std::string word; in >> word;) words.push_back(word);
+  return words;
+}
+
+int LocalizeLine(const std::string& args) { return Localize(Words(args)); }
+
 // The run's exit code and what it printed, for messages.
 ProcessResult RunLocalize(const std::string& args) {
   ProcessOptions options;
-  options.argv = {"/bin/sh", "-c",
-                  std::string(VL_BINARY_DIR) + "/bin/vl-localize " + args};
+  options.argv = {std::string(VL_BINARY_DIR) + "/bin/vl-localize"};
+  const std::vector<std::string> words = Words(args);
+  options.argv.insert(options.argv.end(), words.begin(), words.end());
   options.capture_stdout = true;
   options.capture_stderr = true;
   options.timeout_s = 600;
@@ -201,8 +212,8 @@ TEST_F(VlLocalizeTool, PicksItsModelFromACatalogue) {
   ASSERT_TRUE(inside.ok()) << inside.stderr_text;
   EXPECT_NE(inside.stdout_text.find("model 'plane'"), std::string::npos)
       << inside.stdout_text;
-  ASSERT_EQ(Localize("--model " + P("placed.vlm") + query + P("direct.txt")),
-            0);
+  ASSERT_EQ(
+      LocalizeLine("--model " + P("placed.vlm") + query + P("direct.txt")), 0);
   const Trajectory chosen = ReadTum(P("cat.txt"));
   const Trajectory direct = ReadTum(P("direct.txt"));
   ASSERT_EQ(chosen.size(), direct.size());
@@ -245,9 +256,9 @@ TEST_F(VlLocalizeTool, GateIsAFlag) {
   const std::string args = "--model " + P("model.vlm") + " --video " +
                            P("frames") + " --camera " + P("camera.yaml") +
                            " --fps 10 --seed 3 --out " + P("gate.txt");
-  ASSERT_EQ(Localize(args + " --gate per-component"), 0);
+  ASSERT_EQ(LocalizeLine(args + " --gate per-component"), 0);
   EXPECT_EQ(ReadTum(P("gate.txt")).size(), scene_->world_from_cam.size());
-  EXPECT_EQ(Localize(args + " --gate sideways"), 2);
+  EXPECT_EQ(LocalizeLine(args + " --gate sideways"), 2);
 }
 
 TEST_F(VlLocalizeTool, UsageErrorsExitTwo) {
