@@ -11,7 +11,8 @@
 
 namespace vl {
 
-// A dataset that vl-synth generates (SPEC.md: vl-synth --world ...).
+// A dataset that vl-synth generates (docs/command_line.md: vl-synth --world
+// ...).
 struct SyntheticDataset {
   std::string world;      // "street" or "cafe".
   int seed = 1;           // Generator seed.

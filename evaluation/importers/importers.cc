@@ -179,7 +179,7 @@ struct SequenceWriter {
     if (!gt.empty()) {
       s.ground_truth = out / (name + "_gt.txt");
       WriteTum(s.ground_truth, gt,
-               "world_from_cam (vl SPEC.md): t tx ty tz qx qy qz qw");
+               "world_from_cam (docs/trajectory.md): t tx ty tz qx qy qz qw");
     }
     s.kind = kind;
     result->sequences.push_back(info);

@@ -9,11 +9,11 @@
 
 namespace vl {
 
-// Importers of real datasets into vl's layout (SPEC.md): DIR/dataset.yaml,
-// DIR/camera.yaml, image-folder sequences DIR/<name>/ with DIR/<name>_times.txt
-// and TUM ground truth DIR/<name>_gt.txt (world_from_cam). Source images are
-// symlinked (or copied), never modified. Inputs whose counts or timestamps do
-// not line up are refused with a FileError naming the file.
+// Importers of real datasets into vl's layout (docs/dataset.md):
+// DIR/dataset.yaml, DIR/camera.yaml, image-folder sequences DIR/<name>/ with
+// DIR/<name>_times.txt and TUM ground truth DIR/<name>_gt.txt (world_from_cam).
+// Source images are symlinked (or copied), never modified. Inputs whose counts
+// or timestamps do not line up are refused with a FileError naming the file.
 
 // Frames [first, end) of a source sequence, 0-based.
 struct FrameRange {

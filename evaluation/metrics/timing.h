@@ -6,7 +6,7 @@
 
 namespace vl {
 
-// One pipeline stage of vl-localize's TIMING.json (SPEC.md).
+// One pipeline stage of vl-localize's TIMING.json (docs/outputs.md).
 struct StageTiming {
   int count = 0;
   double mean_ms = 0.0;    // Milliseconds.
@@ -24,9 +24,10 @@ struct TimingSummary {
   std::map<std::string, StageTiming> stages;  // By stage name.
 };
 
-// Parses TIMING.json text; `source` names it in errors. Keys beyond SPEC.md's
-// are ignored and missing optional ones stay 0, so newer localizers still
-// parse; malformed JSON or a wrong type throws FileError naming `source`.
+// Parses TIMING.json text; `source` names it in errors. Keys beyond
+// docs/outputs.md's are ignored and missing optional ones stay 0, so newer
+// localizers still parse; malformed JSON or a wrong type throws FileError
+// naming `source`.
 TimingSummary ParseTiming(const std::string& text, const std::string& source);
 TimingSummary ReadTiming(const std::filesystem::path& path);
 

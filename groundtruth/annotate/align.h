@@ -41,7 +41,7 @@ Alignment AlignToGeo(const std::vector<ControlPoint>& points,
                      const std::optional<GeoPoint>& origin,
                      const AlignOptions& options);
 
-// SPEC.md's align JSON, atomically.
+// docs/outputs.md's align JSON, atomically.
 void WriteAlignJson(const std::filesystem::path& path,
                     const Alignment& alignment);
 

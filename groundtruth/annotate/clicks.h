@@ -52,7 +52,7 @@ ClickDetection DetectClicks(const AudioTrack& audio,
 std::vector<Click> MergeDoublePresses(const std::vector<Click>& clicks,
                                       double merge_s, int* merged = nullptr);
 
-// CLICKS.csv (SPEC.md): header `index,t,confidence`. ClicksCsv is its
+// CLICKS.csv (docs/outputs.md): header `index,t,confidence`. ClicksCsv is its
 // text; WriteClicksCsv writes it atomically.
 std::string ClicksCsv(const std::vector<Click>& clicks);
 void WriteClicksCsv(const std::filesystem::path& path,

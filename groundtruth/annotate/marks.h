@@ -72,7 +72,7 @@ struct MarksResult {
 MarksResult AssignMarks(const std::vector<Photo>& photos, const Polyline& path,
                         const MarksOptions& options);
 
-// MARKS.csv (SPEC.md): `photo,mark,distance_m,x,y,z`, atomically.
+// MARKS.csv (docs/outputs.md): `photo,mark,distance_m,x,y,z`, atomically.
 void WriteMarksCsv(const std::filesystem::path& path,
                    const MarksResult& result);
 // Reads MARKS.csv back; throws FileError naming the file and line.

@@ -31,7 +31,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// 2024-06-15 14:00:00 UTC: the survey starts here; the marks survey later.
+// Unix time of the survey's start (a June afternoon, UTC: daylight, and GPX
+// and EXIF times of a plausible recording); the marks survey comes later.
 constexpr double kEpochUnixS = 1718460000.0;
 constexpr double kMarksStartS = 900.0;
 constexpr double kDegToRad = std::numbers::pi / 180.0;

@@ -15,9 +15,9 @@
 
 namespace vl::synth {
 
-// Everything `vl-synth` writes into one dataset folder (SPEC.md): camera.yaml,
-// dataset.yaml, the survey and query videos with TUM ground truth, GPS,
-// control points, landmarks, the chalk-mark photos and the click truth.
+// Everything `vl-synth` writes into one dataset folder (docs/dataset.md):
+// camera.yaml, dataset.yaml, the survey and query videos with TUM ground truth,
+// GPS, control points, landmarks, the chalk-mark photos and the click truth.
 struct DatasetOptions {
   WorldType world = WorldType::kStreet;
   uint64_t seed = 1;       // Everything random derives from it.

@@ -7,8 +7,9 @@
 
 namespace vl {
 
-// The one place where a tool's exceptions are caught, per SPEC.md's exit codes:
-// 0 success, 2 usage error (UsageError), 1 any other failure, with one line
+// The one place where a tool's exceptions are caught, per
+// docs/command_line.md's exit codes: 0 success, 2 usage error (UsageError), 1
+// any other failure, with one line
 // "<tool>: error: <message>" on stderr. `body` returns the exit code.
 int RunTool(const std::string& tool_name, const std::function<int()>& body);
 

@@ -13,7 +13,7 @@ namespace vl {
 
 struct Frame {
   int index = 0;  // 0-based frame number in the source.
-  // Seconds from the start (SPEC.md): a video frame's presentation
+  // Seconds from the start (docs/trajectory.md): a video frame's presentation
   // timestamp minus the first frame's (index / fps where the container has
   // none), an image's time from the times file (else index / fps).
   double timestamp = 0.0;

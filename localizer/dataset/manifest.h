@@ -27,8 +27,8 @@ struct MarksSurvey {
   std::filesystem::path path;    // Path polyline CSV.
 };
 
-// dataset.yaml (SPEC.md). Paths are stored absolute after reading (resolved
-// against the manifest's folder) and written relative to it.
+// dataset.yaml (docs/dataset.md). Paths are stored absolute after reading
+// (resolved against the manifest's folder) and written relative to it.
 struct DatasetManifest {
   std::filesystem::path file;  // The manifest itself (absolute), set on read.
   std::string name;

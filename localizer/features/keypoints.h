@@ -14,7 +14,7 @@ using DescriptorMatrix =
     Eigen::Matrix<uint8_t, Eigen::Dynamic, kDescriptorDim, Eigen::RowMajor>;
 
 struct Keypoint {
-  Eigen::Vector2f xy;  // Pixels, pixel-centre convention (SPEC.md).
+  Eigen::Vector2f xy;  // Pixels, pixel-centre convention (docs/frames.md).
   float scale = 0.0f;  // Keypoint size (diameter), pixels.
   float angle = 0.0f;  // Orientation, degrees.
   float response = 0.0f;

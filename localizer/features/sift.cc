@@ -22,7 +22,7 @@ struct Detection {
 
 // OpenCV 4.6's SIFT upsamples the frame x2 (pixel centres kept) and halves the
 // coordinates found there, which puts keypoints 0.25 px right of and below
-// the pixel-centre convention of SPEC.md.
+// the pixel-centre convention of docs/frames.md.
 constexpr float kOpenCvSiftOffsetPx = 0.25f;
 
 struct TileResult {

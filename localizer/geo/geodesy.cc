@@ -50,7 +50,7 @@ bool ParseIsoTime(const std::string& text, double* t) {
   return true;
 }
 
-// UTC with milliseconds, e.g. "2024-05-01T12:34:56.789Z".
+// ISO 8601 UTC with milliseconds: "YYYY-MM-DDTHH:MM:SS.mmmZ".
 std::string FormatIsoTime(double t) {
   double whole = std::floor(t);
   long millis = std::lround((t - whole) * 1000.0);

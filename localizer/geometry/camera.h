@@ -8,7 +8,7 @@
 
 namespace vl {
 
-// Intrinsics per ../shared/SPEC.md (camera.yaml). Pixel (0,0) is the centre of
+// Intrinsics per docs/camera.md (camera.yaml). Pixel (0,0) is the centre of
 // the top-left pixel. Camera axes: x right, y down, z forward.
 struct Camera {
   enum class Model { kPinhole, kOpenCV };

@@ -14,7 +14,7 @@ namespace vl {
 //
 // p_a = rotation * p_b + translation. For world_from_cam the translation is
 // the camera centre in the world. Cameras use OpenCV's axes (x right, y down,
-// z forward); see ../shared/SPEC.md.
+// z forward); see docs/frames.md.
 struct Rigid3d {
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();

@@ -9,8 +9,8 @@
 
 namespace vl {
 
-// One line of a TUM trajectory (SPEC.md): `t tx ty tz qx qy qz qw`, the pose
-// world_from_cam; or, for position-only ground truth, `t tx ty tz`.
+// One line of a TUM trajectory (docs/trajectory.md): `t tx ty tz qx qy qz qw`,
+// the pose world_from_cam; or, for position-only ground truth, `t tx ty tz`.
 struct StampedPose {
   double t = 0.0;  // Seconds from the start of the video.
   Rigid3d world_from_cam;

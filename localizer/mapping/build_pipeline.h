@@ -127,7 +127,7 @@ struct BuildResult {
 BuildResult BuildModel(const BuildOptions& options, ThreadPool* pool,
                        const ProgressCallback& progress = {});
 
-// The report of SPEC.md (selected_frames, registered_frames, points,
+// The report of docs/outputs.md (selected_frames, registered_frames, points,
 // descriptors, model_bytes, alignment {method, rms_m}, stages_s) plus the
 // storage table, skipped-frame counts, registered ratio, mean track length,
 // reprojection error, observation histogram and priors. JSON text.

@@ -45,9 +45,9 @@ RunSummary RunLocalizer(FrameSource& source, Localizer& localizer,
 
 // Filtered poses as a TUM trajectory (frames without a pose have no line).
 Trajectory FilteredTrajectory(const RunSummary& run);
-// TIMING.json per SPEC.md: frames, frames_with_pose, poses_per_s, latency_ms
-// {median, p95}, stages {extract|match|track|pose|filter: {count, mean_ms,
-// median_ms, p95_ms, max_ms}}, plus realtime and dropped frames.
+// TIMING.json per docs/outputs.md: frames, frames_with_pose, poses_per_s,
+// latency_ms {median, p95}, stages {extract|match|track|pose|filter: {count,
+// mean_ms, median_ms, p95_ms, max_ms}}, plus realtime and dropped frames.
 std::string TimingJson(const RunSummary& run, bool realtime);
 // One CSV line per frame (see the header written), atomically.
 void WriteDiagnosticsCsv(const std::filesystem::path& path,

@@ -1,4 +1,4 @@
-// vl-annotate: ground-truth tools for field recordings (SPEC.md): click
+// vl-annotate: ground-truth tools for field recordings (docs/outputs.md): click
 // detection and constant-pace ground truth, chalk-mark photo assignment,
 // control-point alignment and trajectory export.
 

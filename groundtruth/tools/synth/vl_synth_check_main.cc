@@ -1,6 +1,7 @@
-// vl-synth-check: issue 2's "done when" check. Runs COLMAP's own pipeline on
-// every Nth survey frame of a synthetic dataset, Sim3-aligns the registered
-// camera centres to the survey ground truth and prints the error.
+// vl-synth-check: checks a synthetic dataset's ground truth against COLMAP.
+// Runs COLMAP's own pipeline on every Nth survey frame, Sim3-aligns the
+// registered camera centres to the survey ground truth and prints the error;
+// exits 3 when the median misses --target-m.
 
 #include <algorithm>
 #include <cstdio>
@@ -89,10 +90,7 @@ std::optional<double> CentreError(
   return err.median;
 }
 
-int Main(int argc, char** argv) {
-  CLI::App app{
-      "Runs COLMAP on every Nth survey frame and reports the "
-      "Sim3-aligned camera-centre error against the ground truth."};
+struct CheckArgs {
   std::string dataset;
   std::string work;
   int step = 10;
@@ -104,187 +102,232 @@ int Main(int argc, char** argv) {
   std::optional<double> init_max_forward_motion;
   std::optional<double> init_min_tri_angle;
   bool mapper_only = false;
-  app.add_option("--dataset", dataset, "dataset.yaml")->required();
-  app.add_option("--step", step, "Use every Nth survey frame")
+};
+
+void AddFlags(CLI::App* app, CheckArgs* a) {
+  app->add_option("--dataset", a->dataset, "dataset.yaml")->required();
+  app->add_option("--step", a->step, "Use every Nth survey frame")
       ->check(CLI::PositiveNumber);
-  app.add_option("--work", work,
-                 "Working folder (default: <dataset>/synth_check)");
-  app.add_option("--threads", threads, "COLMAP threads (0 = all cores)");
-  app.add_option("--max-features", max_features,
-                 "SIFT features per image (COLMAP's default 8192 is slow on a "
-                 "CPU)")
+  app->add_option("--work", a->work,
+                  "Working folder (default: <dataset>/synth_check)");
+  app->add_option("--threads", a->threads, "COLMAP threads (0 = all cores)");
+  app->add_option("--max-features", a->max_features,
+                  "SIFT features per image (COLMAP's default 8192 is slow on a "
+                  "CPU)")
       ->check(CLI::PositiveNumber);
-  app.add_option("--overlap", overlap,
-                 "Sequential matcher: neighbours matched per image")
+  app->add_option("--overlap", a->overlap,
+                  "Sequential matcher: neighbours matched per image")
       ->check(CLI::PositiveNumber);
-  app.add_option("--quadratic-overlap", quadratic_overlap,
-                 "Sequential matcher: also match neighbours 2^k apart")
+  app->add_option("--quadratic-overlap", a->quadratic_overlap,
+                  "Sequential matcher: also match neighbours 2^k apart")
       ->capture_default_str();
   // Unset: COLMAP's defaults, then the other settings in turn while the
-  // model misses the target (see `attempts`).
-  app.add_option("--init-max-forward-motion", init_max_forward_motion,
-                 "Mapper: largest |t_z| of an initial pair's unit baseline "
-                 "(default: 0.95, then 1.0, 0.95 and 0.95 on retries)")
+  // model misses the target (see MapperAttempts).
+  app->add_option("--init-max-forward-motion", a->init_max_forward_motion,
+                  "Mapper: largest |t_z| of an initial pair's unit baseline "
+                  "(default: 0.95, then 1.0, 0.95 and 0.95 on retries)")
       ->check(CLI::Range(0.0, 1.0));
-  app.add_option("--init-min-tri-angle", init_min_tri_angle,
-                 "Mapper: smallest median triangulation angle of an initial "
-                 "pair, degrees (default: 16, then 2, 8 and 16 with seed 1 on "
-                 "retries)")
+  app->add_option("--init-min-tri-angle", a->init_min_tri_angle,
+                  "Mapper: smallest median triangulation angle of an initial "
+                  "pair, degrees (default: 16, then 2, 8 and 16 with seed 1 on "
+                  "retries)")
       ->check(CLI::PositiveNumber);
-  app.add_flag("--mapper-only", mapper_only,
-               "Reuse the images and database of an earlier run in --work; "
-               "run only the mapper (to compare mapper options)");
-  app.add_option("--target-m", target_m,
-                 "Median error to pass, metres; exit 3 above it");
+  app->add_flag("--mapper-only", a->mapper_only,
+                "Reuse the images and database of an earlier run in --work; "
+                "run only the mapper (to compare mapper options)");
+  app->add_option("--target-m", a->target_m,
+                  "Median error to pass, metres; exit 3 above it");
+}
+
+// The working folder and what runs in it.
+struct Work {
+  fs::path dir;
+  fs::path log;
+  fs::path db;
+  int threads = 1;
+};
+
+// The frames of an earlier run's images folder, by file name.
+std::map<std::string, int> ReusedFrames(const fs::path& dir) {
+  std::map<std::string, int> frame_of_name;
+  for (const auto& entry : fs::directory_iterator(dir / "images")) {
+    const std::string name = entry.path().filename().string();
+    int index = -1;
+    if (std::sscanf(name.c_str(), "frame_%d.png", &index) == 1) {
+      frame_of_name[name] = index;
+    }
+  }
+  std::printf("reusing %zu frames in %s\n", frame_of_name.size(),
+              dir.string().c_str());
+  return frame_of_name;
+}
+
+// Every `step`-th survey frame written to DIR/images, by file name.
+std::map<std::string, int> ExtractFrames(const vl::DatasetManifest& manifest,
+                                         int step, const fs::path& dir) {
+  vl::FrameSourceOptions source_options;
+  source_options.times = manifest.survey.times;
+  source_options.fps = manifest.survey.fps;
+  const std::unique_ptr<vl::FrameSource> video =
+      vl::OpenFrameSource(manifest.survey.video.string(), source_options);
+  std::map<std::string, int> frame_of_name;
+  while (std::optional<vl::Frame> frame = video->Next()) {
+    const int i = frame->index;
+    if (i % step != 0) continue;
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame_%06d.png", i);
+    if (!cv::imwrite((dir / "images" / name).string(),
+                     vl::AsMat(frame->image))) {
+      throw vl::FileError((dir / "images" / name).string(), "cannot write");
+    }
+    frame_of_name[name] = i;
+  }
+  std::printf("extracted %zu frames (every %d)\n", frame_of_name.size(), step);
+  return frame_of_name;
+}
+
+// COLMAP's features and sequential matching into the work folder's database.
+void ExtractAndMatch(const CheckArgs& a, const vl::Camera& camera,
+                     const Work& work) {
+  vl::ColmapFeatureExtractorOptions extract;
+  extract.database_path = work.db;
+  extract.image_path = work.dir / "images";
+  extract.camera = vl::ToColmapCamera(camera);
+  extract.num_threads = work.threads;
+  extract.max_num_features = a.max_features;
+  RunColmapStage(vl::ColmapFeatureExtractorArgs(extract), work.log);
+  vl::ColmapSequentialMatcherOptions match;
+  match.database_path = work.db;
+  match.num_threads = work.threads;
+  match.overlap = a.overlap;
+  match.quadratic_overlap = a.quadratic_overlap;
+  RunColmapStage(vl::ColmapSequentialMatcherArgs(match), work.log);
+}
+
+struct Attempt {
+  double forward_motion;
+  double tri_angle_deg;
+  int seed;  // COLMAP's --random_seed.
+};
+
+// COLMAP's initial-pair defaults first, then the settings for a walk that
+// looks straight ahead (forward-motion pairs allowed, narrow baselines), each
+// checked against the ground truth: on the 15 m quick street the walk
+// settings pick a poor initial pair (1.0 m median), on the 60 m street the
+// defaults register every frame into a distorted model (6.5 m). The ground
+// truth is consistent with the images if one of COLMAP's reconstructions
+// matches it; every attempt's figure is printed. COLMAP's threaded runs
+// differ from run to run, and on the quick street the defaults also gave a
+// bent model once (0.43 m, with the walk settings at 0.94 m), so vl-build's
+// 8 deg and the defaults with another seed follow. Explicit flags: that one
+// try.
+std::vector<Attempt> MapperAttempts(const CheckArgs& a) {
+  if (a.init_max_forward_motion || a.init_min_tri_angle) {
+    return {{a.init_max_forward_motion.value_or(0.95),
+             a.init_min_tri_angle.value_or(16.0), 0}};
+  }
+  return {{0.95, 16.0, 0}, {1.0, 2.0, 0}, {0.95, 8.0, 0}, {0.95, 16.0, 1}};
+}
+
+// The mapper's sub-models (the mapper may split the sequence), each listed
+// with its frame range and the frames it shares with the largest (a merge
+// needs >= 3 shared); the largest's camera centres.
+std::map<std::string, Eigen::Vector3d> LargestSubModel(
+    const Work& work, const std::map<std::string, int>& frame_of_name) {
+  std::vector<std::pair<std::string, std::map<std::string, Eigen::Vector3d>>>
+      models;
+  for (const auto& entry : fs::directory_iterator(work.dir / "sparse")) {
+    if (!entry.is_directory()) continue;
+    const fs::path txt = work.dir / "txt" / entry.path().filename();
+    fs::create_directories(txt);
+    RunColmapStage(vl::ColmapModelToTextArgs(entry.path(), txt), work.log);
+    models.emplace_back(entry.path().filename().string(),
+                        ReadCentres(txt / "images.txt"));
+  }
+  std::sort(models.begin(), models.end(), [](const auto& a, const auto& b) {
+    return a.second.size() > b.second.size();
+  });
+  std::map<std::string, Eigen::Vector3d> largest;
+  if (!models.empty()) largest = models.front().second;
+  for (const auto& [id, centres] : models) {
+    int shared = 0;
+    for (const auto& entry : centres) shared += largest.count(entry.first);
+    std::printf(
+        "sub-model %s: %zu frames (%d..%d), %d shared with the largest\n",
+        id.c_str(), centres.size(),
+        centres.empty() ? -1 : frame_of_name.at(centres.begin()->first),
+        centres.empty() ? -1 : frame_of_name.at(centres.rbegin()->first),
+        shared);
+  }
+  return largest;
+}
+
+// One mapper run; the median camera-centre error of its largest sub-model.
+std::optional<double> MapAndScore(
+    const Attempt& attempt, const Work& work,
+    const std::map<std::string, int>& frame_of_name, const vl::Trajectory& gt) {
+  fs::remove_all(work.dir / "sparse");
+  fs::remove_all(work.dir / "txt");
+  fs::create_directories(work.dir / "sparse");
+  fs::create_directories(work.dir / "txt");
+  std::printf(
+      "mapper: init_max_forward_motion %.2f, init_min_tri_angle %.1f, "
+      "seed %d\n",
+      attempt.forward_motion, attempt.tri_angle_deg, attempt.seed);
+  vl::ColmapMapperCommand mapper;
+  mapper.database_path = work.db;
+  mapper.image_path = work.dir / "images";
+  mapper.output_path = work.dir / "sparse";
+  mapper.random_seed = static_cast<unsigned>(attempt.seed);
+  mapper.num_threads = work.threads;
+  mapper.init_max_forward_motion = attempt.forward_motion;
+  mapper.init_min_tri_angle = attempt.tri_angle_deg;
+  RunColmapStage(vl::ColmapMapperArgs(mapper), work.log);
+  return CentreError(LargestSubModel(work, frame_of_name), frame_of_name, gt,
+                     frame_of_name.size());
+}
+
+int Main(int argc, char** argv) {
+  CLI::App app{
+      "Runs COLMAP on every Nth survey frame and reports the "
+      "Sim3-aligned camera-centre error against the ground truth."};
+  CheckArgs a;
+  AddFlags(&app, &a);
   if (const auto exit_code = vl::ParseCommandLine(app, argc, argv)) {
     return *exit_code;
   }
-
-  const vl::DatasetManifest manifest = vl::ReadDatasetManifest(dataset);
+  const vl::DatasetManifest manifest = vl::ReadDatasetManifest(a.dataset);
   const vl::Camera camera = vl::ReadCameraYaml(manifest.camera);
   const vl::Trajectory gt = vl::ReadTum(manifest.survey.ground_truth);
-  const fs::path dir = work.empty()
-                           ? manifest.file.parent_path() / "synth_check"
-                           : fs::path(work);
-  const fs::path log = dir / "colmap.log";
-  if (!mapper_only) {
-    fs::remove_all(dir);
-    fs::create_directories(dir / "images");
-  } else if (!fs::exists(dir / "database.db")) {
-    throw vl::FileError((dir / "database.db").string(),
+  Work work;
+  work.dir = a.work.empty() ? manifest.file.parent_path() / "synth_check"
+                            : fs::path(a.work);
+  work.log = work.dir / "colmap.log";
+  work.db = work.dir / "database.db";
+  work.threads = vl::ResolveThreadCount(a.threads);
+  if (!a.mapper_only) {
+    fs::remove_all(work.dir);
+    fs::create_directories(work.dir / "images");
+  } else if (!fs::exists(work.db)) {
+    throw vl::FileError(work.db.string(),
                         "--mapper-only needs the database of an earlier run");
   }
-
-  std::map<std::string, int> frame_of_name;
-  if (mapper_only) {
-    for (const auto& entry : fs::directory_iterator(dir / "images")) {
-      const std::string name = entry.path().filename().string();
-      int index = -1;
-      if (std::sscanf(name.c_str(), "frame_%d.png", &index) == 1) {
-        frame_of_name[name] = index;
-      }
-    }
-    std::printf("reusing %zu frames in %s\n", frame_of_name.size(),
-                dir.string().c_str());
-  } else {
-    vl::FrameSourceOptions source_options;
-    source_options.times = manifest.survey.times;
-    source_options.fps = manifest.survey.fps;
-    const std::unique_ptr<vl::FrameSource> video =
-        vl::OpenFrameSource(manifest.survey.video.string(), source_options);
-    while (std::optional<vl::Frame> frame = video->Next()) {
-      const int i = frame->index;
-      if (i % step != 0) continue;
-      char name[32];
-      std::snprintf(name, sizeof(name), "frame_%06d.png", i);
-      if (!cv::imwrite((dir / "images" / name).string(),
-                       vl::AsMat(frame->image))) {
-        throw vl::FileError((dir / "images" / name).string(), "cannot write");
-      }
-      frame_of_name[name] = i;
-    }
-    std::printf("extracted %zu frames (every %d)\n", frame_of_name.size(),
-                step);
-  }
-
-  const int nthreads = vl::ResolveThreadCount(threads);
-  const fs::path db = dir / "database.db";
-  if (!mapper_only) {
-    vl::ColmapFeatureExtractorOptions extract;
-    extract.database_path = db;
-    extract.image_path = dir / "images";
-    extract.camera = vl::ToColmapCamera(camera);
-    extract.num_threads = nthreads;
-    extract.max_num_features = max_features;
-    RunColmapStage(vl::ColmapFeatureExtractorArgs(extract), log);
-    vl::ColmapSequentialMatcherOptions match;
-    match.database_path = db;
-    match.num_threads = nthreads;
-    match.overlap = overlap;
-    match.quadratic_overlap = quadratic_overlap;
-    RunColmapStage(vl::ColmapSequentialMatcherArgs(match), log);
-  }
-  // COLMAP's initial-pair defaults first, then the settings for a walk that
-  // looks straight ahead (forward-motion pairs allowed, narrow baselines),
-  // each checked against the ground truth: on the 15 m quick street the walk
-  // settings pick a poor initial pair (1.0 m median), on the 60 m street the
-  // defaults register every frame into a distorted model (6.5 m). The
-  // ground truth is consistent with the images if one of COLMAP's
-  // reconstructions matches it; every attempt's figure is printed. COLMAP's
-  // threaded runs differ from run to run, and on the quick street the
-  // defaults also gave a bent model once (0.43 m, with the walk settings
-  // at 0.94 m), so vl-build's 8 deg and the defaults with another seed
-  // follow. Explicit flags: that one try.
-  struct Attempt {
-    double forward_motion;
-    double tri_angle_deg;
-    int seed;  // COLMAP's --random_seed.
-  };
-  std::vector<Attempt> attempts = {
-      {0.95, 16.0, 0}, {1.0, 2.0, 0}, {0.95, 8.0, 0}, {0.95, 16.0, 1}};
-  if (init_max_forward_motion || init_min_tri_angle) {
-    attempts = {{init_max_forward_motion.value_or(0.95),
-                 init_min_tri_angle.value_or(16.0), 0}};
-  }
-  bool pass = false;
-  for (const Attempt& attempt : attempts) {
-    fs::remove_all(dir / "sparse");
-    fs::remove_all(dir / "txt");
-    fs::create_directories(dir / "sparse");
-    fs::create_directories(dir / "txt");
-    std::printf(
-        "mapper: init_max_forward_motion %.2f, init_min_tri_angle %.1f, "
-        "seed %d\n",
-        attempt.forward_motion, attempt.tri_angle_deg, attempt.seed);
-    vl::ColmapMapperCommand mapper;
-    mapper.database_path = db;
-    mapper.image_path = dir / "images";
-    mapper.output_path = dir / "sparse";
-    mapper.random_seed = static_cast<unsigned>(attempt.seed);
-    mapper.num_threads = nthreads;
-    mapper.init_max_forward_motion = attempt.forward_motion;
-    mapper.init_min_tri_angle = attempt.tri_angle_deg;
-    RunColmapStage(vl::ColmapMapperArgs(mapper), log);
-
-    // The mapper may split the sequence; list every sub-model (frame range,
-    // frames shared with the largest: a merge needs >= 3 shared) and keep
-    // the largest.
-    std::vector<std::pair<std::string, std::map<std::string, Eigen::Vector3d>>>
-        models;
-    for (const auto& entry : fs::directory_iterator(dir / "sparse")) {
-      if (!entry.is_directory()) continue;
-      const fs::path txt = dir / "txt" / entry.path().filename();
-      fs::create_directories(txt);
-      RunColmapStage(vl::ColmapModelToTextArgs(entry.path(), txt), log);
-      models.emplace_back(entry.path().filename().string(),
-                          ReadCentres(txt / "images.txt"));
-    }
-    std::sort(models.begin(), models.end(), [](const auto& a, const auto& b) {
-      return a.second.size() > b.second.size();
-    });
-    std::map<std::string, Eigen::Vector3d> largest;
-    if (!models.empty()) largest = models.front().second;
-    for (const auto& [id, centres] : models) {
-      int shared = 0;
-      for (const auto& entry : centres) shared += largest.count(entry.first);
-      std::printf(
-          "sub-model %s: %zu frames (%d..%d), %d shared with the "
-          "largest\n",
-          id.c_str(), centres.size(),
-          centres.empty() ? -1 : frame_of_name.at(centres.begin()->first),
-          centres.empty() ? -1 : frame_of_name.at(centres.rbegin()->first),
-          shared);
-    }
+  const std::map<std::string, int> frame_of_name =
+      a.mapper_only ? ReusedFrames(work.dir)
+                    : ExtractFrames(manifest, a.step, work.dir);
+  if (!a.mapper_only) ExtractAndMatch(a, camera, work);
+  for (const Attempt& attempt : MapperAttempts(a)) {
     const std::optional<double> median =
-        CentreError(largest, frame_of_name, gt, frame_of_name.size());
-    pass = median && *median < target_m;
+        MapAndScore(attempt, work, frame_of_name, gt);
+    const bool pass = median && *median < a.target_m;
     if (median) {
       std::printf("%s: median %.4f m %s target %.3f m\n",
-                  pass ? "PASS" : "FAIL", *median, pass ? "<" : ">=", target_m);
+                  pass ? "PASS" : "FAIL", *median,
+                  pass ? "<" : ">=", a.target_m);
     }
-    if (pass) break;
+    if (pass) return 0;
   }
-  return pass ? 0 : 3;
+  return 3;
 }
 
 }  // namespace

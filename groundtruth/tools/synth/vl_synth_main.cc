@@ -1,4 +1,4 @@
-// vl-synth: records a synthetic world into a dataset folder (SPEC.md).
+// vl-synth: records a synthetic world into a dataset folder (docs/dataset.md).
 
 #include <cstdio>
 #include <regex>

@@ -1,4 +1,4 @@
-// vl-build-bench: issue 3's measured targets on one dataset, in one run:
+// vl-build-bench: vl-build's measured targets on one dataset, in one run:
 // registered ratio and camera-centre error after survey-gt, compression ratio
 // all/all vs >=N/mean, and vl's build time against COLMAP's own pipeline
 // (feature_extractor + sequential_matcher + mapper as subprocesses) on the
@@ -249,7 +249,7 @@ int Bench(Command* c) {
 int main(int argc, char** argv) {
   return vl::RunTool("vl-build-bench", [&]() -> int {
     CLI::App app{
-        "Measures vl-build against issue 3's targets and COLMAP's own "
+        "Measures vl-build against its targets and COLMAP's own "
         "pipeline."};
     Command command;
     AddFlags(&app, &command);

@@ -1,4 +1,4 @@
-// vl-build: a localization model from a survey video (SPEC.md).
+// vl-build: a localization model from a survey video (docs/model.md).
 #include <filesystem>
 #include <iostream>
 #include <string>

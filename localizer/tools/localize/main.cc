@@ -1,5 +1,5 @@
 // vl-localize: camera poses of a query video against a localization model
-// (SPEC.md).
+// (docs/command_line.md).
 #include <filesystem>
 #include <iostream>
 #include <optional>

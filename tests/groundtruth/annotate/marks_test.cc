@@ -113,7 +113,7 @@ TEST_F(MarksTest, ReadsExifTimeWithSubseconds) {
   Shoot("a.jpg", 0, 5.25);
   const auto t = ReadExifTime(dir_ / "a.jpg");
   ASSERT_TRUE(t.has_value());
-  EXPECT_NEAR(*t, 1718452805.25, 1e-6);  // 2024-06-15 12:00:05.25 UTC.
+  EXPECT_NEAR(*t, 1718452805.25, 1e-6);  // The EXIF time, sub-seconds kept.
   Shoot("b.jpg", 0, 5.0, false);
   EXPECT_FALSE(ReadExifTime(dir_ / "b.jpg").has_value());
 }

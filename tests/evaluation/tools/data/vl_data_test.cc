@@ -1,4 +1,4 @@
-// Runs the vl-data binary: exit codes and messages per SPEC.md.
+// Runs the vl-data binary: exit codes and messages per docs/command_line.md.
 #include <algorithm>
 #include <cstdio>
 #include <fstream>

@@ -1,6 +1,6 @@
-// The vl-synth command line: exit codes for bad input (SPEC.md) and an
-// end-to-end --quick run that must produce every output; vl-synth-check on
-// a quick street.
+// The vl-synth command line: exit codes for bad input (docs/command_line.md)
+// and an end-to-end --quick run that must produce every output; vl-synth-check
+// on a quick street.
 
 #include <unistd.h>
 
@@ -121,7 +121,7 @@ TEST(VlSynthCli, QuickRunWritesEveryOutputAndRefusesToOverwrite) {
   fs::remove_all(out);
 }
 
-// Issue 2's ground-truth check end to end: COLMAP's own pipeline on the
+// The ground-truth check end to end: COLMAP's own pipeline on the
 // quick street's survey frames agrees with the ground truth to < 5 cm.
 TEST(VlSynthCheck, QuickStreetGroundTruthAgreesWithColmap) {
   const fs::path out = TempDir("check");
