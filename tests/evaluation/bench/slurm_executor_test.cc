@@ -123,7 +123,8 @@ TEST_F(SlurmExecutorTest, PassesSiteSettingsThrough) {
   options_.slurm.time = "30";
   options_.slurm.sbatch_args = {"--qos=low"};
   RunScenario(scenario_, options_);
-  const std::string& args = Submitted().at(1);
+  // A copy: Submitted() returns a temporary map.
+  const std::string args = Submitted().at(1);
   for (const char* flag : {"--partition=short\n", "--account=lab\n",
                            "--time=30\n", "--qos=low\n"}) {
     EXPECT_NE(args.find(flag), std::string::npos) << flag << " in " << args;
