@@ -2,6 +2,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <string>
+
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -19,7 +22,14 @@ const GeoPoint kOrigin{41.8708, -87.6505, 181.0};
 class ExportTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / "vl_export_test";
+    // One folder per test and process: ctest runs this fixture's tests in
+    // parallel, and one's TearDown must not remove another's files.
+    dir_ =
+        fs::temp_directory_path() /
+        ("vl_export_test_" +
+         std::string(
+             ::testing::UnitTest::GetInstance()->current_test_info()->name()) +
+         "_" + std::to_string(::getpid()));
     fs::create_directories(dir_);
     for (int i = 0; i < 5; ++i) {
       StampedPose p;
