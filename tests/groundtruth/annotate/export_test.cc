@@ -2,9 +2,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <string>
-
-#include <unistd.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -12,6 +9,7 @@
 
 #include "localizer/base/error.h"
 #include "localizer/geo/geodesy.h"
+#include "tests/localizer/geometry/test_util.h"
 
 namespace vl::annotate {
 namespace {
@@ -22,14 +20,7 @@ const GeoPoint kOrigin{41.8708, -87.6505, 181.0};
 class ExportTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    // One folder per test and process: ctest runs this fixture's tests in
-    // parallel, and one's TearDown must not remove another's files.
-    dir_ =
-        fs::temp_directory_path() /
-        ("vl_export_test_" +
-         std::string(
-             ::testing::UnitTest::GetInstance()->current_test_info()->name()) +
-         "_" + std::to_string(::getpid()));
+    dir_ = testing_util::TempDir("vl_export_test");
     fs::create_directories(dir_);
     for (int i = 0; i < 5; ++i) {
       StampedPose p;

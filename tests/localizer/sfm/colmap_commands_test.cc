@@ -11,6 +11,7 @@
 
 #include "localizer/base/error.h"
 #include "localizer/sfm/colmap_model.h"
+#include "tests/localizer/geometry/test_util.h"
 
 namespace vl {
 namespace {
@@ -18,12 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path TempDir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() /
-      ("vl_colmap_commands_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return testing_util::TempDir("vl_colmap_commands_" + name);
 }
 
 // The value after `flag`, "<absent>" if the flag is not there.

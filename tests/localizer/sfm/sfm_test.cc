@@ -16,6 +16,7 @@
 #include "localizer/sfm/colmap_model.h"
 #include "localizer/sfm/prior_bundle_adjustment.h"
 #include "localizer/sfm/reconstruction.h"
+#include "tests/localizer/geometry/test_util.h"
 #include "tests/localizer/sfm/synthetic_scene.h"
 
 namespace vl {
@@ -24,12 +25,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path TempDir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() /
-      ("vl_sfm_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return testing_util::TempDir("vl_sfm_test_" + name);
 }
 
 bool ColmapAvailable() {
