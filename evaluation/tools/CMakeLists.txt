@@ -1,2 +1,2 @@
 # One sub-folder per tool.
-vl_add_layers(bench bench_job data)
+vl_add_layers(bench bench_job data eval)

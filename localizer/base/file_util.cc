@@ -62,6 +62,27 @@ std::optional<double> ParseSingleNumber(const std::string& line) {
   return value;
 }
 
+std::vector<double> ReadTimesFile(const std::filesystem::path& path) {
+  std::vector<double> times;
+  for (const auto& [number, line] : DataLines(ReadFile(path))) {
+    const std::optional<double> t = ParseSingleNumber(line);
+    if (!t) {
+      throw FileError(path.string(), "line " + std::to_string(number) +
+                                         ": expected one time in seconds");
+    }
+    if (!times.empty() && !(*t > times.back())) {
+      throw FileError(
+          path.string(),
+          "line " + std::to_string(number) + ": time " +
+              std::string(*t == times.back() ? "repeats" : "goes back") + " (" +
+              std::to_string(*t) + " s after " + std::to_string(times.back()) +
+              " s)");
+    }
+    times.push_back(*t);
+  }
+  return times;
+}
+
 namespace {
 fs::path TempPathFor(const fs::path& path) {
   static std::atomic<int> counter{0};

@@ -20,6 +20,11 @@ std::vector<std::pair<int, std::string>> DataLines(const std::string& contents);
 // the line holds anything else.
 std::optional<double> ParseSingleNumber(const std::string& line);
 
+// A times file (an image folder's, KITTI's times.txt): one time in seconds per
+// line, increasing, '#' comments. Throws FileError naming the file and line
+// (a time that repeats or goes back).
+std::vector<double> ReadTimesFile(const std::filesystem::path& path);
+
 // Writes `contents` to `path` atomically: to a temporary file beside it, then
 // renamed over it, so a reader (or a crash) never sees a half-written file and
 // an existing file survives a failed write.

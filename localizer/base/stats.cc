@@ -40,11 +40,16 @@ SummaryStats Summarize(const std::vector<double>& values) {
   }
   s.mean = sum / s.count;
   s.rmse = std::sqrt(sum_sq / s.count);
+  s.sse = sum_sq;
+  double sum_dev_sq = 0.0;
+  for (double v : sorted) sum_dev_sq += (v - s.mean) * (v - s.mean);
+  s.std = std::sqrt(sum_dev_sq / s.count);
   s.median = SortedPercentile(sorted, 0.5);
   s.p68 = SortedPercentile(sorted, 0.68);
   s.p90 = SortedPercentile(sorted, 0.90);
   s.p95 = SortedPercentile(sorted, 0.95);
   s.max = sorted.back();
+  s.min = sorted.front();
   return s;
 }
 

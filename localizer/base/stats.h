@@ -13,7 +13,10 @@ struct SummaryStats {
   double p90 = 0.0;
   double p95 = 0.0;
   double max = 0.0;
+  double min = 0.0;
   double rmse = 0.0;  // sqrt(mean(x^2)).
+  double std = 0.0;   // Population standard deviation (numpy's np.std).
+  double sse = 0.0;   // Sum of squares.
 };
 
 // Percentile q in [0, 1] by linear interpolation between order statistics

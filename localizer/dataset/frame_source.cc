@@ -349,27 +349,6 @@ std::vector<fs::path> ListImageFiles(const fs::path& folder) {
   return files;
 }
 
-std::vector<double> ReadTimesFile(const fs::path& path) {
-  std::vector<double> times;
-  for (const auto& [number, line] : DataLines(ReadFile(path))) {
-    const std::optional<double> t = ParseSingleNumber(line);
-    if (!t) {
-      throw FileError(path.string(), "line " + std::to_string(number) +
-                                         ": expected one time in seconds");
-    }
-    if (!times.empty() && !(*t > times.back())) {
-      throw FileError(
-          path.string(),
-          "line " + std::to_string(number) + ": time " +
-              std::string(*t == times.back() ? "repeats" : "goes back") + " (" +
-              std::to_string(*t) + " s after " + std::to_string(times.back()) +
-              " s)");
-    }
-    times.push_back(*t);
-  }
-  return times;
-}
-
 void FrameSourceOptions::Check() const {
   CheckOption(
       fps >= 0.0 && std::isfinite(fps),

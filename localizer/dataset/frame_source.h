@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "localizer/base/file_util.h"
 #include "localizer/base/image.h"
 #include "localizer/geometry/camera.h"
 
@@ -70,9 +71,7 @@ bool NaturalLess(const std::string& a, const std::string& b);
 std::vector<std::filesystem::path> ListImageFiles(
     const std::filesystem::path& folder);
 
-// An image folder's times file: one time in seconds per line, increasing,
-// '#' comments. Throws FileError naming the file and line.
-std::vector<double> ReadTimesFile(const std::filesystem::path& path);
+// ReadTimesFile (an image folder's times file) is in file_util.h.
 
 // A video file, an image folder, or "0", "1", ... for a live camera.
 std::unique_ptr<FrameSource> OpenFrameSource(

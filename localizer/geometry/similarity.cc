@@ -43,7 +43,8 @@ Sim3Result::Status CheckPointSet(const std::vector<Eigen::Vector3d>& points,
                                  const Sim3Options& options,
                                  std::string* message) {
   const int n = static_cast<int>(points.size());
-  for (int i = 0; i < n; ++i) {
+  // Quadratic in the points: skipped (duplicate_m = 0) for long trajectories.
+  for (int i = 0; i < n && options.duplicate_m > 0.0; ++i) {
     for (int j = i + 1; j < n; ++j) {
       if ((points[i] - points[j]).norm() < options.duplicate_m) {
         *message = which + " points " + IndexPair(i, j) + " are duplicates";

@@ -18,8 +18,10 @@ struct Sim3Options {
   // Smallest ratio of the second to the largest singular value of the centred
   // points (unitless); below it the set counts as collinear.
   double collinear_ratio = 1e-3;
-  double duplicate_m = 1e-9;  // Points closer than this count as one, metres.
-  int max_iterations = 100;   // Ceres iterations of the robust refinement.
+  // Points closer than this count as one, metres; 0 skips the (quadratic)
+  // check.
+  double duplicate_m = 1e-9;
+  int max_iterations = 100;  // Ceres iterations of the robust refinement.
 
   void Check() const;
 };

@@ -1,5 +1,6 @@
 #include "localizer/geometry/tum.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -22,16 +23,13 @@ bool ParseDouble(const std::string& token, double* value) {
 
 std::string FormatTumLine(const StampedPose& pose) {
   const Eigen::Vector3d& t = pose.world_from_cam.translation;
+  const Eigen::Quaterniond q = pose.has_rotation
+                                   ? pose.world_from_cam.rotation
+                                   : Eigen::Quaterniond::Identity();
   char buffer[256];
-  if (!pose.has_rotation) {
-    std::snprintf(buffer, sizeof(buffer), "%.6f %.9f %.9f %.9f", pose.t, t.x(),
-                  t.y(), t.z());
-  } else {
-    const Eigen::Quaterniond& q = pose.world_from_cam.rotation;
-    std::snprintf(buffer, sizeof(buffer),
-                  "%.6f %.9f %.9f %.9f %.12f %.12f %.12f %.12f", pose.t, t.x(),
-                  t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
-  }
+  std::snprintf(buffer, sizeof(buffer),
+                "%.6f %.9f %.9f %.9f %.12f %.12f %.12f %.12f", pose.t, t.x(),
+                t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
   return buffer;
 }
 
@@ -72,13 +70,21 @@ std::optional<StampedPose> ParseTumLine(const std::string& line,
 }
 
 Trajectory ReadTum(const std::filesystem::path& path) {
+  const std::string contents = ReadFile(path);
+  std::string first_line = contents.substr(0, contents.find('\n'));
+  first_line.erase(first_line.find_last_not_of(" \t\r") + 1);
+  const bool position_only = first_line == kPositionOnlyLine;
   Trajectory trajectory;
-  for (const auto& [number, line] : DataLines(ReadFile(path))) {
+  for (const auto& [number, line] : DataLines(contents)) {
     std::string why;
     std::optional<StampedPose> pose = ParseTumLine(line, &why);
     if (!pose)
       throw FileError(path.string(),
                       "line " + std::to_string(number) + ": " + why);
+    if (position_only) {
+      pose->has_rotation = false;
+      pose->world_from_cam.rotation = Eigen::Quaterniond::Identity();
+    }
     trajectory.push_back(*pose);
   }
   return trajectory;
@@ -86,7 +92,18 @@ Trajectory ReadTum(const std::filesystem::path& path) {
 
 void WriteTum(const std::filesystem::path& path, const Trajectory& trajectory,
               const std::string& header) {
+  const auto without_rotation =
+      std::count_if(trajectory.begin(), trajectory.end(),
+                    [](const StampedPose& p) { return !p.has_rotation; });
+  if (without_rotation > 0 &&
+      without_rotation < static_cast<std::ptrdiff_t>(trajectory.size())) {
+    throw ConfigError(path.string() + ": " + std::to_string(without_rotation) +
+                      " of " + std::to_string(trajectory.size()) +
+                      " poses have no rotation; a TUM file is either "
+                      "position-only or has every rotation");
+  }
   std::string contents;
+  if (without_rotation > 0) contents += std::string(kPositionOnlyLine) + "\n";
   if (!header.empty()) {
     std::istringstream lines(header);
     std::string line;

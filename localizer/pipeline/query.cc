@@ -41,4 +41,13 @@ std::unique_ptr<FrameSource> OpenQuery(const Query& query) {
   return source;
 }
 
+std::vector<std::string> QueryFrameNames(const Query& query) {
+  std::vector<std::string> names;
+  if (!std::filesystem::is_directory(query.source)) return names;
+  for (const auto& file : ListImageFiles(query.source)) {
+    names.push_back(file.filename().string());
+  }
+  return names;
+}
+
 }  // namespace vl

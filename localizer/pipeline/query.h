@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "localizer/dataset/frame_source.h"
 #include "localizer/geometry/camera.h"
@@ -28,6 +29,10 @@ Query DatasetQuery(const std::filesystem::path& manifest,
 // A video (or image folder) and its camera.yaml.
 Query VideoQuery(const std::filesystem::path& video,
                  const std::filesystem::path& camera_yaml);
+
+// The file names of an image-folder query's frames, in frame order; empty
+// for a video.
+std::vector<std::string> QueryFrameNames(const Query& query);
 
 // The query's frames. Throws FileError naming the source when its frames are
 // not the camera's size.

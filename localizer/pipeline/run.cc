@@ -125,13 +125,17 @@ RunSummary RunLocalizer(FrameSource& source, Localizer& localizer,
   return run;
 }
 
-Trajectory FilteredTrajectory(const RunSummary& run) {
+Trajectory FilteredTrajectory(const RunSummary& run,
+                              const std::vector<std::string>& frame_names) {
   Trajectory trajectory;
   for (const FrameResult& r : run.frames) {
     if (!r.filtered_world_from_cam) continue;
     StampedPose pose;
     pose.t = r.t;
     pose.world_from_cam = *r.filtered_world_from_cam;
+    if (r.index >= 0 && r.index < static_cast<int>(frame_names.size())) {
+      pose.name = frame_names[r.index];
+    }
     trajectory.push_back(pose);
   }
   return trajectory;
@@ -260,7 +264,9 @@ int FramesWithRawPose(const RunSummary& run) {
 void WriteRunOutputs(const RunSummary& run, const RunOutputPaths& paths,
                      bool realtime, const std::string& comment) {
   if (!paths.trajectory.empty()) {
-    WriteTum(paths.trajectory, FilteredTrajectory(run), comment);
+    WriteTrajectory(paths.trajectory,
+                    FilteredTrajectory(run, paths.frame_names),
+                    paths.trajectory_format, comment);
   }
   if (!paths.diagnostics.empty()) WriteDiagnosticsCsv(paths.diagnostics, run);
   if (!paths.timing.empty()) {

@@ -7,6 +7,7 @@
 
 #include "localizer/base/progress.h"
 #include "localizer/dataset/frame_source.h"
+#include "localizer/geometry/trajectory_io.h"
 #include "localizer/geometry/tum.h"
 #include "localizer/pipeline/localizer.h"
 
@@ -43,8 +44,11 @@ RunSummary RunLocalizer(FrameSource& source, Localizer& localizer,
                         const ProgressCallback& progress,
                         const FrameCallback& on_frame = nullptr);
 
-// Filtered poses as a TUM trajectory (frames without a pose have no line).
-Trajectory FilteredTrajectory(const RunSummary& run);
+// Filtered poses as a trajectory (frames without a pose have none). With
+// `frame_names` (one per frame of the source, e.g. an image folder's file
+// names), each pose is named after its frame.
+Trajectory FilteredTrajectory(const RunSummary& run,
+                              const std::vector<std::string>& frame_names = {});
 // TIMING.json per docs/outputs.md: frames, frames_with_pose, poses_per_s,
 // latency_ms {median, p95}, stages {extract|match|track|pose|filter: {count,
 // mean_ms, median_ms, p95_ms, max_ms}}, plus realtime and dropped frames.
@@ -57,9 +61,15 @@ int FramesWithRawPose(const RunSummary& run);
 
 // The files a localization run writes; an empty path is not written.
 struct RunOutputPaths {
-  std::filesystem::path trajectory;   // TUM, filtered poses.
+  std::filesystem::path trajectory;   // Filtered poses.
   std::filesystem::path diagnostics;  // Per-frame CSV (WriteDiagnosticsCsv).
   std::filesystem::path timing;       // TIMING.json (TimingJson).
+  // TUM, KITTI (times beside it) or visuallocalization.net results
+  // (docs/trajectory.md).
+  TrajectoryFormat trajectory_format = TrajectoryFormat::kTum;
+  // One name per source frame (an image folder's file names), naming the
+  // poses; empty for a video.
+  std::vector<std::string> frame_names;
 };
 // Writes each output atomically; `comment` heads the trajectory.
 void WriteRunOutputs(const RunSummary& run, const RunOutputPaths& paths,

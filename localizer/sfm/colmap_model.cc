@@ -6,7 +6,6 @@
 #include <fstream>
 #include <limits>
 #include <map>
-#include <sstream>
 #include <string>
 #include <system_error>
 #include <unordered_map>
@@ -16,6 +15,7 @@
 
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
+#include "localizer/geometry/trajectory_io.h"
 #include "localizer/sfm/colmap_commands.h"
 
 namespace vl {
@@ -205,35 +205,9 @@ Reconstruction ReadColmapBinaryModel(const std::filesystem::path& dir) {
 
 std::map<std::string, Rigid3d> ReadColmapImagesTxt(
     const std::filesystem::path& images_txt) {
-  std::istringstream in(ReadFile(images_txt));
   std::map<std::string, Rigid3d> images;
-  std::string line;
-  int number = 0;
-  bool points_line = false;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.empty() && !points_line) continue;
-    if (!line.empty() && line[0] == '#') continue;
-    // Each image takes two lines: the pose, then its 2D points (maybe none).
-    if (points_line) {
-      points_line = false;
-      continue;
-    }
-    std::istringstream fields(line);
-    long id = 0, camera_id = 0;
-    double qw, qx, qy, qz, tx, ty, tz;
-    std::string name;
-    if (!(fields >> id >> qw >> qx >> qy >> qz >> tx >> ty >> tz >> camera_id >>
-          name)) {
-      throw FileError(images_txt.string(),
-                      "line " + std::to_string(number) +
-                          ": expected IMAGE_ID QW QX QY QZ TX TY TZ "
-                          "CAMERA_ID NAME");
-    }
-    const Rigid3d cam_from_world(Eigen::Quaterniond(qw, qx, qy, qz),
-                                 Eigen::Vector3d(tx, ty, tz));
-    images[name] = cam_from_world.Inverse();
-    points_line = true;
+  for (const StampedPose& pose : ReadColmapImages(images_txt)) {
+    images[pose.name] = pose.world_from_cam;
   }
   return images;
 }

@@ -21,8 +21,9 @@ Reconstruction ReadColmapBinaryModel(const std::filesystem::path& dir);
 
 // The images of a COLMAP text model (images.txt, as model_converter writes
 // it): image name -> world_from_cam in the model's frame. Image names are
-// kept as COLMAP stores them (relative to its image path). Throws FileError
-// naming the file and line for a malformed file.
+// kept as COLMAP stores them (relative to its image path). Read through
+// ReadColmapImages (localizer/geometry/trajectory_io.h), the one images.txt
+// parser; throws FileError naming the file and line for a malformed file.
 std::map<std::string, Rigid3d> ReadColmapImagesTxt(
     const std::filesystem::path& images_txt);
 

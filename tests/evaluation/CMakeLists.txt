@@ -1,1 +1,1 @@
-vl_add_layers(importers metrics results bench report tools)
+vl_add_layers(importers metrics scoring results bench report tools)

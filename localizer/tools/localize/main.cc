@@ -31,6 +31,7 @@ struct Command {
   std::string model, catalogue, near, dataset, query, video, camera, overlay;
   std::string gate = vl::ToString(vl::FilterOptions{}.gate);
   std::string log_level = "warn";
+  std::string format = "tum";  // Of the trajectory.
   vl::RunOutputPaths outputs;
   int threads = 0, cores = 0;
   double fps = 0.0;
@@ -68,8 +69,13 @@ void AddFlags(CLI::App* app, Command* c) {
                   "Query video file or image folder (with --camera)");
   app->add_option("--camera", c->camera, "camera.yaml of the query video");
   app->add_option("--out", c->outputs.trajectory,
-                  "Trajectory to write (TUM, filtered poses)")
+                  "Trajectory to write (filtered poses)")
       ->required();
+  app->add_option("--format", c->format,
+                  "Trajectory format: tum, kitti (with OUT's .times.txt) or "
+                  "vlnet (stills, by image name; docs/trajectory.md)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"tum", "kitti", "vlnet"}));
   app->add_flag(
       "--realtime", c->realtime,
       "Frames arrive by the wall clock; matching runs asynchronously");
@@ -134,7 +140,8 @@ void CheckAndPrepare(Command* c) {
   }
 }
 
-// The query, with --fps applied and the mode's preset in `c->options`.
+// The query, with --fps applied, the mode's preset in `c->options` and the
+// trajectory's format and frame names in `c->outputs`.
 vl::Query ResolveQuery(Command* c) {
   vl::Query query = c->from_dataset() ? vl::DatasetQuery(c->dataset, c->query)
                                       : vl::VideoQuery(c->video, c->camera);
@@ -144,6 +151,15 @@ vl::Query ResolveQuery(Command* c) {
   if (c->match_scale) c->options.match_scale = *c->match_scale;
   c->options.filter.gate = vl::ParseFilterGate(c->gate);
   c->options.Check();
+  c->outputs.trajectory_format = vl::ParseTrajectoryFormat(c->format);
+  c->outputs.frame_names = vl::QueryFrameNames(query);
+  if (c->outputs.trajectory_format ==
+          vl::TrajectoryFormat::kVisualLocalization &&
+      c->outputs.frame_names.empty()) {
+    throw vl::UsageError(
+        "--format vlnet names each pose by its image file: the query must be "
+        "an image folder");
+  }
   return query;
 }
 

@@ -1,2 +1,2 @@
 # Tests of each tool, one sub-folder per tool.
-vl_add_layers(bench data)
+vl_add_layers(bench data eval)

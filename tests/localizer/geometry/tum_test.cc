@@ -1,6 +1,7 @@
 #include "localizer/geometry/tum.h"
 
 #include <fstream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -45,11 +46,55 @@ TEST(Tum, OrderIsXyzw) {
 
 TEST(Tum, PositionOnly) {
   std::string why;
-  const auto pose = ParseTumLine("0.1 4 5 6", &why);
+  const auto pose = ParseTumLine("0.1 4 5 6", &why);  // The older 4-value form.
   ASSERT_TRUE(pose.has_value()) << why;
   EXPECT_FALSE(pose->has_rotation);
+  // Written with all 8 values, so that evo reads it.
   EXPECT_EQ(FormatTumLine(*pose),
-            "0.100000 4.000000000 5.000000000 6.000000000");
+            "0.100000 4.000000000 5.000000000 6.000000000 0.000000000000 "
+            "0.000000000000 0.000000000000 1.000000000000");
+}
+
+TEST(Tum, PositionOnlyFileRoundTrip) {
+  const fs::path dir = testing_util::TempDir("vl_tum");
+  Trajectory positions;
+  for (int i = 0; i < 3; ++i) {
+    StampedPose p;
+    p.t = i;
+    p.world_from_cam.translation = Eigen::Vector3d(i, -i, 0.5);
+    p.has_rotation = false;
+    positions.push_back(p);
+  }
+  WriteTum(dir / "gt.txt", positions, "clicks");
+  std::ifstream in(dir / "gt.txt");
+  std::string first, second, third;
+  std::getline(in, first);
+  std::getline(in, second);
+  std::getline(in, third);
+  EXPECT_EQ(first, kPositionOnlyLine);
+  EXPECT_EQ(second, "# clicks");
+  std::istringstream values(third);
+  int count = 0;
+  for (std::string v; values >> v;) ++count;
+  EXPECT_EQ(count, 8);
+  const Trajectory back = ReadTum(dir / "gt.txt");
+  ASSERT_EQ(back.size(), 3u);
+  for (std::size_t i = 0; i < back.size(); ++i) {
+    EXPECT_FALSE(back[i].has_rotation);
+    EXPECT_LT((back[i].world_from_cam.translation -
+               positions[i].world_from_cam.translation)
+                  .norm(),
+              1e-9);
+  }
+  // The older 4-value files still read, as position-only.
+  std::ofstream(dir / "old.txt") << "0 1 2 3\n1 2 3 4\n";
+  const Trajectory old = ReadTum(dir / "old.txt");
+  ASSERT_EQ(old.size(), 2u);
+  EXPECT_FALSE(old[1].has_rotation);
+  // A trajectory is position-only as a whole.
+  positions[1].has_rotation = true;
+  EXPECT_THROW(WriteTum(dir / "mixed.txt", positions), ConfigError);
+  EXPECT_FALSE(fs::exists(dir / "mixed.txt"));
 }
 
 TEST(Tum, MalformedLines) {

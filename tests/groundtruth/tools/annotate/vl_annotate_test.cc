@@ -118,13 +118,21 @@ TEST_F(VlAnnotate, ClicksToGroundTruth) {
   int rows = 0;
   while (std::getline(clicks, line)) ++rows;
   EXPECT_EQ(rows, 4);
-  // Frames from 1 s to 7 s at 10 fps, 2 m/s along x.
+  // Frames from 1 s to 7 s at 10 fps, 2 m/s along x; position-only lines
+  // with all 8 values (evo reads them).
   std::ifstream gt(dir_ / "gt.txt");
+  std::getline(gt, line);
+  EXPECT_EQ(line, "# position-only");
   int poses = 0;
   double t = 0, x = 0, y = 0, z = 0;
   while (std::getline(gt, line)) {
     if (line.empty() || line[0] == '#') continue;
-    std::istringstream(line) >> t >> x >> y >> z;
+    std::istringstream values(line);
+    values >> t >> x >> y >> z;
+    double qx = 1, qy = 1, qz = 1, qw = 0;
+    EXPECT_TRUE(values >> qx >> qy >> qz >> qw) << line;
+    EXPECT_EQ(qx * qx + qy * qy + qz * qz, 0.0) << line;
+    EXPECT_EQ(qw, 1.0) << line;
     if (std::abs(t - 4.0) < 1e-6) EXPECT_NEAR(x, 6.0, 0.01);
     ++poses;
   }

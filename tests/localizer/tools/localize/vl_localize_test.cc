@@ -11,8 +11,10 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "localizer/base/file_util.h"
 #include "localizer/base/process.h"
 #include "localizer/geometry/camera.h"
+#include "localizer/geometry/trajectory_io.h"
 #include "localizer/geometry/tum.h"
 #include "localizer/model/catalogue.h"
 #include "localizer/model/model.h"
@@ -259,6 +261,41 @@ TEST_F(VlLocalizeTool, GateIsAFlag) {
   ASSERT_EQ(LocalizeLine(args + " --gate per-component"), 0);
   EXPECT_EQ(ReadTum(P("gate.txt")).size(), scene_->world_from_cam.size());
   EXPECT_EQ(LocalizeLine(args + " --gate sideways"), 2);
+}
+
+// The trajectory in the formats other tools read: KITTI with its times, and
+// a visuallocalization.net results file keyed by the frames' file names.
+TEST_F(VlLocalizeTool, WritesKittiAndVisualLocalizationResults) {
+  const std::string input = "--model " + P("model.vlm") + " --video " +
+                            P("frames") + " --camera " + P("camera.yaml") +
+                            " --fps 10 --threads 2 --seed 3";
+  ASSERT_EQ(LocalizeLine(input + " --out " + P("tum.txt")), 0);
+  ASSERT_EQ(LocalizeLine(input + " --format kitti --out " + P("kitti.txt")), 0);
+  ASSERT_EQ(LocalizeLine(input + " --format vlnet --out " + P("vlnet.txt")), 0);
+  const Trajectory tum = ReadTum(P("tum.txt"));
+  const Trajectory kitti =
+      ReadKitti(P("kitti.txt"), ReadTimesFile(P("kitti.times.txt")));
+  const Trajectory vlnet = ReadVisualLocalizationResults(P("vlnet.txt"));
+  ASSERT_EQ(kitti.size(), tum.size());
+  ASSERT_EQ(vlnet.size(), tum.size());
+  for (std::size_t k = 0; k < tum.size(); ++k) {
+    const int i = static_cast<int>(std::lround(tum[k].t * 10));
+    char name[32];
+    std::snprintf(name, sizeof(name), "%04d.png", i);
+    EXPECT_EQ(vlnet[k].name, name);
+    EXPECT_NEAR(kitti[k].t, tum[k].t, 1e-6);
+    for (const Trajectory* other : {&kitti, &vlnet}) {
+      EXPECT_LT(((*other)[k].world_from_cam.translation -
+                 tum[k].world_from_cam.translation)
+                    .norm(),
+                1e-6);
+    }
+  }
+  // Names need an image folder.
+  EXPECT_EQ(LocalizeLine("--model " + P("model.vlm") + " --video " +
+                         P("missing.mp4") + " --camera " + P("camera.yaml") +
+                         " --format vlnet --out " + P("x.txt")),
+            2);
 }
 
 TEST_F(VlLocalizeTool, UsageErrorsExitTwo) {
