@@ -45,16 +45,29 @@ sweep:
 # Seconds: an estimated pose is paired with the ground-truth frame nearest in
 # time within this tolerance (default 0.02).
 max_dt_s: 0.02
+# Score against the ground truth interpolated at each pose's time (position
+# linear, rotation slerp) instead of its nearest sample (default false).
+interpolate: false
+# Fractions of ground-truth frames within each position threshold (metres)
+# and within each [metres, degrees] bin of the long-term visual localization
+# benchmark; each becomes an expect: key below (defaults shown).
+thresholds_m: [0.25, 0.5, 1, 5]
+bins: [[0.25, 2], [0.5, 5], [5, 10]]
 
 # The CI gate: every run of `dataset` (and `query`, if given) must meet every
 # bound listed, else vl-bench exits 3 naming the run, figure and shortfall.
 # Upper bounds: median_m p68_m p90_m p95_m max_m rmse_m (metres, filtered
 #   trajectory), raw_median_m raw_p95_m (metres, the unfiltered poses of the
 #   diagnostics' raw_* columns),
-#   rotation_median_deg rotation_p95_deg (degrees).
+#   rotation_median_deg rotation_p95_deg (degrees),
+#   rpe_median_m (relative pose error of consecutive poses, metres),
+#   rpe_m_per_m rpe_deg_per_m rpe_m_per_s rpe_deg_per_s (drift per metre and
+#   per second travelled), jitter_median_m jitter_p95_m jitter_median_deg
+#   (frame-to-frame change of the error; docs/evaluation.md).
 # Lower bounds (fractions of ground-truth frames): coverage, within_0_25m,
 #   within_0_5m, within_1m, within_5m, and the (metres, degrees) bins
-#   bin_0_25m_2deg, bin_0_5m_5deg, bin_5m_10deg.
+#   bin_0_25m_2deg, bin_0_5m_5deg, bin_5m_10deg (named after thresholds_m
+#   and bins).
 # With a peer (peer: colmap), upper bounds on vl / peer ratios:
 #   peer_median_ratio, peer_time_ratio.
 expect:

@@ -60,8 +60,7 @@ class Collector {
   Collector(const PlanContext& context, const BenchPlan& plan,
             const std::vector<JobOutcome>& outcomes)
       : context_(context), plan_(plan), outcomes_(outcomes) {
-    evaluation_.association.max_dt_s = context.scenario.max_dt_s;
-    evaluation_.metrics = context.scenario.metrics;
+    evaluation_ = context.scenario.Evaluation();
   }
 
   RunResult Collect(const PlannedRun& run);
@@ -87,7 +86,7 @@ class Collector {
   const PlanContext& context_;
   const BenchPlan& plan_;
   const std::vector<JobOutcome>& outcomes_;
-  EvaluationOptions evaluation_;
+  TrajectoryEvaluationOptions evaluation_;
   std::map<int, PeerResult> peers_;
 };
 

@@ -199,7 +199,44 @@ Expectation ReadExpectation(const Reader& r, const YAML::Node& node, int i,
   return e;
 }
 
+// thresholds_m: [0.25, 0.5] and bins: [[0.25, 2], [0.5, 5]], before the
+// expectations that may bound them.
+ErrorMetricsOptions ReadScoring(const Reader& r, const YAML::Node& root) {
+  ErrorMetricsOptions options;
+  if (const YAML::Node t = root["thresholds_m"]) {
+    options.position_thresholds_m =
+        r.List<double>(t, "thresholds_m", "a number (metres)");
+  }
+  if (const YAML::Node bins = root["bins"]) {
+    if (!bins.IsSequence() || bins.size() == 0) {
+      r.Fail(bins, "bins", "must be a non-empty list of [metres, degrees]");
+    }
+    options.bins.clear();
+    for (std::size_t i = 0; i < bins.size(); ++i) {
+      const std::string key = "bins[" + std::to_string(i) + "]";
+      const std::vector<double> pair =
+          r.List<double>(bins[i], key, "a number");
+      if (pair.size() != 2) r.Fail(bins[i], key, "must be [metres, degrees]");
+      options.bins.push_back({pair[0], pair[1]});
+    }
+  }
+  try {
+    options.Check();
+  } catch (const ConfigError& e) {
+    r.Fail(root, "", e.what());
+  }
+  return options;
+}
+
 }  // namespace
+
+TrajectoryEvaluationOptions Scenario::Evaluation() const {
+  TrajectoryEvaluationOptions options;
+  options.max_dt_s = max_dt_s;
+  options.interpolate = interpolate;
+  options.recall = metrics;
+  return options;
+}
 
 void Scenario::Check() const {
   CheckOption(!name.empty(), "scenario needs a name");
@@ -258,7 +295,8 @@ Scenario ParseScenario(const std::string& text,
   }();
   r.CheckMap(
       root, "",
-      {"name", "datasets", "build", "sweep", "expect", "max_dt_s", "peer"});
+      {"name", "datasets", "build", "sweep", "expect", "max_dt_s", "peer",
+       "interpolate", "thresholds_m", "bins"});
   Scenario s;
   s.file = std::filesystem::absolute(file);
   if (!root["name"]) r.Fail(root, "name", "is required");
@@ -282,6 +320,7 @@ Scenario ParseScenario(const std::string& text,
     r.Optional(build, "build", "align", "a string", &s.build.align);
   }
   if (const YAML::Node sweep = root["sweep"]) s.sweep = ReadSweep(r, sweep);
+  s.metrics = ReadScoring(r, root);
   if (const YAML::Node expect = root["expect"]) {
     if (!expect.IsSequence()) r.Fail(expect, "expect", "must be a list");
     for (std::size_t i = 0; i < expect.size(); ++i) {
@@ -290,6 +329,7 @@ Scenario ParseScenario(const std::string& text,
     }
   }
   r.Optional(root, "", "max_dt_s", "a number (seconds)", &s.max_dt_s);
+  r.Optional(root, "", "interpolate", "true or false", &s.interpolate);
   r.Optional(root, "", "peer", "colmap or none", &s.peer);
   if (s.peer != "colmap" && s.peer != "none") {
     r.Fail(root["peer"], "peer",

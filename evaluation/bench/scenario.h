@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "evaluation/metrics/metrics.h"
+#include "evaluation/metrics/trajectory_evaluation.h"
 #include "evaluation/results/run_result.h"
 
 namespace vl {
@@ -60,14 +61,20 @@ struct Scenario {
   Sweep sweep;
   std::vector<Expectation> expect;
   double max_dt_s = 0.02;  // Seconds: trajectory association tolerance.
-  // Position thresholds and (metres, degrees) bins every run is scored with;
-  // expect: keys and report columns follow from them (RunMetricTable).
+  // Score against the ground truth interpolated at each pose's time
+  // (position linear, rotation slerp) instead of its nearest sample.
+  bool interpolate = false;
+  // Position thresholds (`thresholds_m:`) and (metres, degrees) bins
+  // (`bins:`) every run is scored with; expect: keys and report columns
+  // follow from them (RunMetricTable).
   ErrorMetricsOptions metrics;
   // Also localize every query with this peer's own tools ("colmap"), or not
   // ("none"); leave-one-out datasets are left to vl.
   std::string peer = "none";
 
   void Check() const;
+  // How every trajectory of the sweep is scored (EvaluateRun).
+  TrajectoryEvaluationOptions Evaluation() const;
 };
 
 // Parses a scenario (see scenarios/example.yaml). Unknown keys, wrong types,

@@ -101,6 +101,7 @@ std::vector<PosePair> MakePairs(const Trajectory& gt, const Trajectory& est,
   for (const auto& [g, e] : index) {
     PosePair p;
     p.t = est[e].t;
+    p.gt_t = interpolate ? est[e].t : gt[g].t;
     p.gt_index = g;
     p.estimate_index = e;
     p.gt =
@@ -144,11 +145,10 @@ std::optional<Sim3d> FitOnPairs(const std::vector<PosePair>& pairs,
 void ScorePairs(const Sim3d& gt_from_estimate, std::vector<PosePair>* pairs) {
   // Without an alignment the poses stay as read, bit for bit (TransformPose
   // would renormalise the rotation).
-  const bool identity =
-      gt_from_estimate.scale == 1.0 &&
-      gt_from_estimate.rotation.coeffs() ==
-          Eigen::Quaterniond::Identity().coeffs() &&
-      gt_from_estimate.translation == Eigen::Vector3d::Zero();
+  const bool identity = gt_from_estimate.scale == 1.0 &&
+                        gt_from_estimate.rotation.coeffs() ==
+                            Eigen::Quaterniond::Identity().coeffs() &&
+                        gt_from_estimate.translation == Eigen::Vector3d::Zero();
   for (PosePair& p : *pairs) {
     if (!identity) p.estimate = gt_from_estimate.TransformPose(p.estimate);
     p.position_m = (p.estimate.translation - p.gt.translation).norm();
@@ -292,9 +292,9 @@ void TrajectoryEvaluationOptions::Check() const {
   recall.Check();
 }
 
-std::vector<std::pair<int, int>> MatchPoses(const Trajectory& ground_truth,
-                                            const Trajectory& estimate,
-                                            const TrajectoryEvaluationOptions& options) {
+std::vector<std::pair<int, int>> MatchPoses(
+    const Trajectory& ground_truth, const Trajectory& estimate,
+    const TrajectoryEvaluationOptions& options) {
   options.Check();
   switch (options.key) {
     case PoseKey::kTime:
@@ -355,10 +355,10 @@ RelativeErrorSummary RelativePoseErrors(const std::vector<PosePair>& pairs,
   return summary;
 }
 
-TrajectoryEvaluation EvaluateTrajectory(const Trajectory& ground_truth,
-                                        const Trajectory& estimate,
-                                        const TrajectoryEvaluationOptions& options,
-                                        const std::optional<Sim3d>& alignment) {
+TrajectoryEvaluation EvaluateTrajectory(
+    const Trajectory& ground_truth, const Trajectory& estimate,
+    const TrajectoryEvaluationOptions& options,
+    const std::optional<Sim3d>& alignment) {
   options.Check();
   TrajectoryEvaluation result;
   result.gt_poses = static_cast<int>(ground_truth.size());
@@ -370,6 +370,7 @@ TrajectoryEvaluation EvaluateTrajectory(const Trajectory& ground_truth,
   if (result.pairs.empty()) {
     result.status = TrajectoryEvaluation::Status::kNoPairs;
     result.message = "no estimated pose pairs with the ground truth";
+    ComputeRecall(options.recall, &result);
     return result;
   }
   std::string why;

@@ -59,7 +59,8 @@ struct TrajectoryEvaluationOptions {
 
 // One estimated pose paired with the ground truth.
 struct PosePair {
-  double t = 0.0;  // Seconds: the estimate's time.
+  double t = 0.0;     // Seconds: the estimate's time.
+  double gt_t = 0.0;  // Seconds: the ground truth's (t when interpolated).
   int gt_index = 0;
   int estimate_index = 0;
   Rigid3d gt;                 // world_from_cam (interpolated if asked).
@@ -126,9 +127,9 @@ struct TrajectoryEvaluation {
 // evo's associate_trajectories: each pose of the trajectory with fewer poses
 // (the estimate on a tie) takes the first pose of the other nearest in time,
 // if within max_dt_s. Throws ConfigError for kIndex with unequal lengths.
-std::vector<std::pair<int, int>> MatchPoses(const Trajectory& ground_truth,
-                                            const Trajectory& estimate,
-                                            const TrajectoryEvaluationOptions& options);
+std::vector<std::pair<int, int>> MatchPoses(
+    const Trajectory& ground_truth, const Trajectory& estimate,
+    const TrajectoryEvaluationOptions& options);
 
 // Umeyama's fit of gt centres to the estimate's over the matched pairs (the
 // first align_first_n of them), as evo's PosePath3D.align; nullopt with *why
@@ -141,7 +142,8 @@ std::optional<Sim3d> FitAlignment(const Trajectory& ground_truth,
 // Scores `estimate` against `ground_truth`: pairs, alignment (`alignment` if
 // given, e.g. fitted on other files by FitAlignment, else fitted here per
 // options.align), APE, RPE, jitter and recall. Expected failures (no pairs,
-// no alignment) are a status. Pure; O(n log n) in the poses.
+// no alignment) are a status; without pairs, coverage and recall are 0. Pure;
+// O(n log n) in the poses.
 TrajectoryEvaluation EvaluateTrajectory(
     const Trajectory& ground_truth, const Trajectory& estimate,
     const TrajectoryEvaluationOptions& options,

@@ -25,8 +25,10 @@ void RunsSection(ReportCanvas* canvas, const ScenarioResult& results,
   doc.Heading("All runs");
   doc.Paragraph(
       "Position error (m) of the filtered trajectory against ground truth; "
-      "coverage is the fraction of ground-truth frames with a pose. Delta "
-      "columns compare with the baseline run of the same id.");
+      "coverage is the fraction of ground-truth frames with a pose; rpe is "
+      "the relative pose error of consecutive poses per metre travelled, "
+      "jitter the frame-to-frame change of the error. Delta columns compare "
+      "with the baseline run of the same id.");
   doc.Table("runs", RunsTable(results, baseline, metrics));
 }
 

@@ -12,15 +12,15 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void WriteErrorsCsv(const fs::path& path, const Association& a) {
+void WriteErrorsCsv(const fs::path& path, const TrajectoryEvaluation& e) {
   CsvWriter csv({"t", "gt_x", "gt_y", "gt_z", "est_x", "est_y", "est_z",
                  "position_m", "rotation_deg"});
   const auto g = [](double v) { return FormatGeneral(v, 9); };
-  for (const PoseError& p : a.pairs) {
-    csv.AddRow({g(p.t), g(p.gt_position.x()), g(p.gt_position.y()),
-                g(p.gt_position.z()), g(p.estimate_position.x()),
-                g(p.estimate_position.y()), g(p.estimate_position.z()),
-                g(p.position_m),
+  for (const PosePair& p : e.pairs) {
+    const Eigen::Vector3d& gt = p.gt.translation;
+    const Eigen::Vector3d& est = p.estimate.translation;
+    csv.AddRow({g(p.gt_t), g(gt.x()), g(gt.y()), g(gt.z()), g(est.x()),
+                g(est.y()), g(est.z()), g(p.position_m),
                 std::isnan(p.rotation_deg) ? "" : g(p.rotation_deg)});
   }
   csv.Write(path);
@@ -54,23 +54,17 @@ std::optional<Trajectory> RawTrajectory(const CsvTable& diagnostics) {
 
 // Scores `estimate` and writes its per-frame errors to `errors_csv`.
 ErrorSummary Score(const Trajectory& gt, const Trajectory& estimate,
-                   const EvaluationOptions& options,
+                   const TrajectoryEvaluationOptions& options,
                    const fs::path& errors_csv) {
-  const Association a = Associate(gt, estimate, options.association);
-  WriteErrorsCsv(errors_csv, a);
-  return SummarizeErrors(ComputeErrorMetrics(a, options.metrics),
-                         options.metrics);
+  const TrajectoryEvaluation e = EvaluateTrajectory(gt, estimate, options);
+  WriteErrorsCsv(errors_csv, e);
+  return SummarizeEvaluation(e, options.recall);
 }
 
 }  // namespace
 
-void EvaluationOptions::Check() const {
-  association.Check();
-  metrics.Check();
-}
-
 RunEvaluation EvaluateRun(const fs::path& ground_truth, const fs::path& run_dir,
-                          const EvaluationOptions& options) {
+                          const TrajectoryEvaluationOptions& options) {
   options.Check();
   RunEvaluation e;
   const Trajectory gt = ReadTum(ground_truth);

@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <optional>
 
-#include "evaluation/metrics/metrics.h"
+#include "evaluation/metrics/trajectory_evaluation.h"
 #include "evaluation/metrics/timing.h"
 #include "evaluation/results/run_result.h"
 
@@ -19,22 +19,16 @@ struct RunEvaluation {
   RunFiles files;
 };
 
-struct EvaluationOptions {
-  AssociationOptions association;
-  ErrorMetricsOptions metrics;
-
-  void Check() const;
-};
-
 // Scores the outputs of one localization in `run_dir` (trajectory.txt, and
 // when present frames.csv with raw_* columns and timing.json) against the
 // TUM `ground_truth`, and writes the per-frame errors beside them
 // (errors.csv, errors_raw.csv: t, gt_x..z, est_x..z, position_m,
-// rotation_deg). A missing trajectory scores as no poses. The one evaluator
-// of vl-bench: vl's runs, leave-one-out merges and the peer's go through it.
-// Throws FileError for unreadable or malformed files.
+// rotation_deg). A missing trajectory scores as no poses. vl-bench's runs,
+// leave-one-out merges and the peer's go through it, and so through
+// EvaluateTrajectory, vl-eval's evaluator. Throws FileError for unreadable or
+// malformed files.
 RunEvaluation EvaluateRun(const std::filesystem::path& ground_truth,
                           const std::filesystem::path& run_dir,
-                          const EvaluationOptions& options);
+                          const TrajectoryEvaluationOptions& options);
 
 }  // namespace vl

@@ -16,6 +16,14 @@ Value Errors(double (*field)(const ErrorSummary&), bool raw = false) {
   };
 }
 
+// A figure of the run's motion errors (RPE, jitter), if it has them.
+Value Motion(double (*field)(const MotionErrors&)) {
+  return [field](const RunResult& run) -> std::optional<double> {
+    if (!run.errors || !run.errors->motion) return std::nullopt;
+    return field(*run.errors->motion);
+  };
+}
+
 Value PeerRatioOf(std::optional<double> PeerRatio::*field) {
   return [field](const RunResult& run) -> std::optional<double> {
     if (!run.peer_ratio) return std::nullopt;
@@ -40,6 +48,41 @@ MetricDefinition Metre(std::string key, std::string label, Value value,
           summary,
           delta,
           std::move(value)};
+}
+
+MetricDefinition Rate(std::string key, std::string label, Value value,
+                      bool summary = false) {
+  return {std::move(key),
+          std::move(label),
+          MetricUnit::kRate,
+          MetricBound::kUpper,
+          4,
+          summary,
+          false,
+          std::move(value)};
+}
+
+// RPE of consecutive poses and frame-to-frame jitter (docs/evaluation.md).
+void AddMotion(MetricTable* table) {
+  using M = const MotionErrors&;
+  table->push_back(Metre("rpe_median_m", "rpe median m",
+                         Motion([](M m) { return m.rpe_m.median; }), false));
+  // Drift per metre and jitter are runs-table columns.
+  table->push_back(Rate("rpe_m_per_m", "rpe m/m",
+                        Motion([](M m) { return m.rpe_m_per_m; }), true));
+  table->push_back(Rate("rpe_deg_per_m", "rpe deg/m",
+                        Motion([](M m) { return m.rpe_deg_per_m; }), true));
+  table->push_back(Rate("rpe_m_per_s", "rpe m/s",
+                        Motion([](M m) { return m.rpe_m_per_s; })));
+  table->push_back(Rate("rpe_deg_per_s", "rpe deg/s",
+                        Motion([](M m) { return m.rpe_deg_per_s; })));
+  table->push_back(Metre("jitter_median_m", "jitter median m",
+                         Motion([](M m) { return m.jitter_m.median; })));
+  table->push_back(Metre("jitter_p95_m", "jitter p95 m",
+                         Motion([](M m) { return m.jitter_m.p95; }), false));
+  table->push_back({"jitter_median_deg", "jitter median deg",
+                    MetricUnit::kDegrees, MetricBound::kUpper, 3, false, false,
+                    Motion([](M m) { return m.jitter_deg.median; })});
 }
 
 MetricDefinition Fraction(std::string key, std::string label, Value value,
@@ -100,6 +143,7 @@ MetricTable RunMetricTable(const ErrorMetricsOptions& options) {
                true),
   };
   AddThresholdsAndBins(options, &t);
+  AddMotion(&t);
   t.push_back(Metre("raw_median_m", "raw median m",
                     Errors([](E e) { return e.position_m.median; }, true),
                     false));
@@ -130,6 +174,8 @@ std::string UnitDescription(MetricUnit unit) {
       return "a number (degrees)";
     case MetricUnit::kFraction:
       return "a fraction in [0, 1]";
+    case MetricUnit::kRate:
+      return "a number (per metre or per second travelled)";
     case MetricUnit::kRatio:
       break;
   }

@@ -10,7 +10,13 @@
 
 namespace vl {
 
-enum class MetricUnit { kMetres, kDegrees, kFraction, kRatio };
+enum class MetricUnit {
+  kMetres,
+  kDegrees,
+  kFraction,
+  kRatio,  // vl / peer.
+  kRate,   // Metres or degrees per metre or second.
+};
 
 // Which side of an expectation's bound a figure must be on.
 enum class MetricBound {

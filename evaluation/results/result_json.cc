@@ -72,6 +72,30 @@ SummaryStats StatsFromJson(const json& j) {
   return s;
 }
 
+json MotionJson(const MotionErrors& m) {
+  return {{"rpe_m", StatsJson(m.rpe_m)},
+          {"rpe_deg", StatsJson(m.rpe_deg)},
+          {"rpe_m_per_m", m.rpe_m_per_m},
+          {"rpe_deg_per_m", m.rpe_deg_per_m},
+          {"rpe_m_per_s", m.rpe_m_per_s},
+          {"rpe_deg_per_s", m.rpe_deg_per_s},
+          {"jitter_m", StatsJson(m.jitter_m)},
+          {"jitter_deg", StatsJson(m.jitter_deg)}};
+}
+
+MotionErrors MotionFromJson(const json& j) {
+  MotionErrors m;
+  m.rpe_m = StatsFromJson(j.value("rpe_m", json::object()));
+  m.rpe_deg = StatsFromJson(j.value("rpe_deg", json::object()));
+  Read(j, "rpe_m_per_m", &m.rpe_m_per_m);
+  Read(j, "rpe_deg_per_m", &m.rpe_deg_per_m);
+  Read(j, "rpe_m_per_s", &m.rpe_m_per_s);
+  Read(j, "rpe_deg_per_s", &m.rpe_deg_per_s);
+  m.jitter_m = StatsFromJson(j.value("jitter_m", json::object()));
+  m.jitter_deg = StatsFromJson(j.value("jitter_deg", json::object()));
+  return m;
+}
+
 // Adds the summary's keys to the object `j` (a run's errors sit at its top).
 void WriteErrors(const ErrorSummary& e, json* j) {
   (*j)["position_error_m"] = StatsJson(e.position_m);
@@ -91,6 +115,7 @@ void WriteErrors(const ErrorSummary& e, json* j) {
                     {"fraction", b.fraction}});
   }
   (*j)["bins"] = bins;
+  if (e.motion) (*j)["motion"] = MotionJson(*e.motion);
 }
 
 json FilesJson(const RunFiles& f) {
@@ -375,6 +400,9 @@ std::optional<ErrorSummary> ErrorSummaryFromJson(const json& j) {
     e.bins.push_back(
         {{b.value("position_m", 0.0), b.value("rotation_deg", 0.0)},
          b.value("fraction", 0.0)});
+  }
+  if (const auto m = j.find("motion"); m != j.end() && m->is_object()) {
+    e.motion = MotionFromJson(*m);
   }
   return e;
 }

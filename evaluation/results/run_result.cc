@@ -38,20 +38,26 @@ std::optional<double> ErrorSummary::InBin(const AccuracyBin& bin) const {
   return std::nullopt;
 }
 
-ErrorSummary SummarizeErrors(const ErrorMetrics& metrics,
-                             const ErrorMetricsOptions& options) {
+ErrorSummary SummarizeEvaluation(const TrajectoryEvaluation& evaluation,
+                                 const ErrorMetricsOptions& options) {
   ErrorSummary s;
-  s.position_m = metrics.position_m;
-  s.rotation_deg = metrics.rotation_deg;
-  s.coverage = metrics.coverage;
-  s.gt_frames = metrics.gt_frames;
-  s.matched_frames = metrics.matched_frames;
-  for (std::size_t i = 0; i < metrics.within_m.size(); ++i) {
-    s.within.push_back({options.position_thresholds_m[i], metrics.within_m[i]});
+  s.position_m = evaluation.ape_m;
+  s.rotation_deg = evaluation.ape_rotation_deg;
+  s.coverage = evaluation.coverage;
+  s.gt_frames = evaluation.gt_poses;
+  s.matched_frames = static_cast<int>(evaluation.pairs.size());
+  for (std::size_t i = 0; i < evaluation.within_m.size(); ++i) {
+    s.within.push_back(
+        {options.position_thresholds_m[i], evaluation.within_m[i]});
   }
-  for (std::size_t i = 0; i < metrics.within_bin.size(); ++i) {
-    s.bins.push_back({options.bins[i], metrics.within_bin[i]});
+  for (std::size_t i = 0; i < evaluation.within_bin.size(); ++i) {
+    s.bins.push_back({options.bins[i], evaluation.within_bin[i]});
   }
+  const RelativeErrorSummary& rpe = evaluation.rpe;
+  s.motion = MotionErrors{rpe.translation_m,     rpe.rotation_deg,
+                          rpe.translation_per_m, rpe.rotation_deg_per_m,
+                          rpe.translation_per_s, rpe.rotation_deg_per_s,
+                          evaluation.jitter_m,   evaluation.jitter_deg};
   return s;
 }
 

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "evaluation/metrics/metrics.h"
+#include "evaluation/metrics/trajectory_evaluation.h"
 #include "evaluation/metrics/timing.h"
 #include "localizer/base/stats.h"
 
@@ -66,9 +67,23 @@ struct BinFraction {
   double fraction = 0.0;  // Of all ground-truth frames.
 };
 
+// How a trajectory moves against the ground truth's motion (results.json
+// "rpe" and "jitter"; docs/evaluation.md): the relative pose error of
+// consecutive poses and the frame-to-frame jitter of the error.
+struct MotionErrors {
+  SummaryStats rpe_m;    // Metres, per consecutive pair.
+  SummaryStats rpe_deg;  // Degrees, per consecutive pair with rotation.
+  double rpe_m_per_m = 0.0;    // Summed error over ground-truth travel.
+  double rpe_deg_per_m = 0.0;  // Degrees per metre travelled.
+  double rpe_m_per_s = 0.0;    // Metres per second.
+  double rpe_deg_per_s = 0.0;  // Degrees per second.
+  SummaryStats jitter_m;       // Metres: change of the error per frame.
+  SummaryStats jitter_deg;     // Degrees.
+};
+
 // Accuracy of one trajectory against ground truth (results.json
 // position_error_m, rotation_error_deg, coverage, gt_frames, matched_frames,
-// within_m, bins).
+// within_m, bins, rpe, jitter).
 struct ErrorSummary {
   SummaryStats position_m;    // Metres, over the associated pairs.
   SummaryStats rotation_deg;  // Degrees, over pairs with rotation.
@@ -77,6 +92,8 @@ struct ErrorSummary {
   int matched_frames = 0;
   std::vector<ThresholdFraction> within;  // One per position threshold.
   std::vector<BinFraction> bins;          // One per (metres, degrees) bin.
+  // Absent in results written before vl-bench measured it.
+  std::optional<MotionErrors> motion;
 
   // The fraction within `threshold_m`, if it was one of the thresholds.
   std::optional<double> Within(double threshold_m) const;
@@ -84,10 +101,10 @@ struct ErrorSummary {
   std::optional<double> InBin(const AccuracyBin& bin) const;
 };
 
-// The summary of `metrics` computed with `options` (whose thresholds and bins
-// name the fractions).
-ErrorSummary SummarizeErrors(const ErrorMetrics& metrics,
-                             const ErrorMetricsOptions& options);
+// The summary of an evaluation made with `options` (whose thresholds and
+// bins name the fractions).
+ErrorSummary SummarizeEvaluation(const TrajectoryEvaluation& evaluation,
+                                 const ErrorMetricsOptions& options);
 
 // Files of a run. Relative paths are relative to the results' folder (the
 // folder holding results.json); others are absolute. Empty = none.

@@ -6,6 +6,7 @@
 
 #include "evaluation/results/metric_table.h"
 #include "evaluation/results/result_json.h"
+#include "localizer/base/error.h"
 
 namespace vl {
 namespace {
@@ -137,10 +138,41 @@ RunResult RunWithEveryFigure() {
   const ErrorMetricsOptions options;
   for (double t : options.position_thresholds_m) e.within.push_back({t, 0.6});
   for (const AccuracyBin& b : options.bins) e.bins.push_back({b, 0.4});
+  MotionErrors m;
+  m.rpe_m = {9, 0.03, 0.02, 0.03, 0.05, 0.06, 0.1, 0.035};
+  m.rpe_m_per_m = 0.12;
+  m.rpe_deg_per_m = 0.5;
+  m.rpe_m_per_s = 0.07;
+  m.rpe_deg_per_s = 0.3;
+  m.jitter_m = {9, 0.011, 0.01, 0.012, 0.02, 0.025, 0.04, 0.013};
+  m.jitter_deg = {9, 0.21, 0.2, 0.22, 0.3, 0.35, 0.5, 0.23};
+  e.motion = m;
   run.errors = e;
   run.raw = e;
   run.peer_ratio = PeerRatio{1.1, 0.2, 1.0};
   return run;
+}
+
+TEST(GateTest, BinsSetInTheScenarioAreGated) {
+  const Scenario s = ParseScenario(
+      "name: x\ndatasets:\n  - name: street\n    manifest: a.yaml\n"
+      "thresholds_m: [0.3]\nbins: [[0.3, 3], [2, 20]]\n"
+      "expect:\n  - {dataset: street, bin_0_3m_3deg: 0.8, within_0_3m: 0.5}\n",
+      "/tmp/x.yaml");
+  ASSERT_EQ(s.metrics.bins.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.metrics.bins[1].rotation_deg, 20.0);
+  ScenarioResult results;
+  RunResult run = RunWithEveryFigure();
+  run.errors->within = {{0.3, 0.6}};
+  run.errors->bins = {{{0.3, 3.0}, 0.7}, {{2.0, 20.0}, 0.9}};
+  results.runs = {run};
+  const auto failures = CheckExpectations(s, results);
+  ASSERT_EQ(failures.size(), 1u);
+  EXPECT_EQ(failures[0].figure, "bin_0_3m_3deg");
+  EXPECT_DOUBLE_EQ(failures[0].achieved, 0.7);
+  // A bin the scenario does not score is not a key.
+  EXPECT_THROW(WithExpectation("  - {dataset: street, bin_0_3m_3deg: 0.8}\n"),
+               FileError);
 }
 
 // Every entry of the table is an expect: key the parser reads, and the gate

@@ -7,7 +7,7 @@
 
 #include "evaluation/bench/jobs.h"
 #include "evaluation/bench/scenario.h"
-#include "evaluation/metrics/metrics.h"
+#include "evaluation/metrics/trajectory_evaluation.h"
 #include "evaluation/results/result_json.h"
 #include "localizer/base/cpu_affinity.h"
 #include "localizer/base/file_util.h"
@@ -66,12 +66,15 @@ TEST_F(RunnerTest, StatisticsAgreeWithTheTrajectoriesTheyName) {
     ASSERT_TRUE(run.errors && run.raw && run.timing && run.build);
     const Trajectory gt = ReadTum(run.files.ground_truth);
     const Trajectory est = ReadTum(options_.out_dir / run.files.trajectory);
-    const ErrorMetrics m = ComputeErrorMetrics(
-        Associate(gt, est, AssociationOptions()), ErrorMetricsOptions());
-    EXPECT_DOUBLE_EQ(run.errors->position_m.median, m.position_m.median);
-    EXPECT_DOUBLE_EQ(run.errors->position_m.p95, m.position_m.p95);
-    EXPECT_DOUBLE_EQ(run.errors->position_m.rmse, m.position_m.rmse);
+    const TrajectoryEvaluation m =
+        EvaluateTrajectory(gt, est, scenario_.Evaluation());
+    EXPECT_DOUBLE_EQ(run.errors->position_m.median, m.ape_m.median);
+    EXPECT_DOUBLE_EQ(run.errors->position_m.p95, m.ape_m.p95);
+    EXPECT_DOUBLE_EQ(run.errors->position_m.rmse, m.ape_m.rmse);
     EXPECT_DOUBLE_EQ(run.errors->coverage, m.coverage);
+    ASSERT_TRUE(run.errors->motion.has_value());
+    EXPECT_DOUBLE_EQ(run.errors->motion->rpe_m_per_m, m.rpe.translation_per_m);
+    EXPECT_DOUBLE_EQ(run.errors->motion->jitter_m.median, m.jitter_m.median);
     // And the fabricated errors are the known ones: 0.1 m (+0.02 per
     // min-frames above 1, +0.05 for mean descriptors), 1 degree, every 10th
     // frame missing; raw poses twice as far off.

@@ -75,6 +75,26 @@ TEST(ScenarioTest, DefaultsAreDocumentedValues) {
   EXPECT_DOUBLE_EQ(s.max_dt_s, 0.02);
   EXPECT_FALSE(s.datasets[0].leave_one_out);
   EXPECT_EQ(s.peer, "none");
+  EXPECT_FALSE(s.interpolate);
+  EXPECT_EQ(s.metrics.position_thresholds_m,
+            ErrorMetricsOptions().position_thresholds_m);
+  EXPECT_EQ(s.metrics.bins.size(), 3u);
+}
+
+TEST(ScenarioTest, ScoringKeysSetTheEvaluation) {
+  const Scenario s = ParseScenario(
+      "name: x\ndatasets:\n  - name: d\n    manifest: a.yaml\n"
+      "max_dt_s: 0.05\ninterpolate: true\nthresholds_m: [0.1, 2]\n"
+      "bins: [[0.1, 1], [1, 10]]\n",
+      kFile);
+  const TrajectoryEvaluationOptions e = s.Evaluation();
+  EXPECT_DOUBLE_EQ(e.max_dt_s, 0.05);
+  EXPECT_TRUE(e.interpolate);
+  EXPECT_EQ(e.recall.position_thresholds_m, (std::vector<double>{0.1, 2}));
+  ASSERT_EQ(e.recall.bins.size(), 2u);
+  EXPECT_DOUBLE_EQ(e.recall.bins[0].position_m, 0.1);
+  EXPECT_DOUBLE_EQ(e.recall.bins[1].rotation_deg, 10);
+  EXPECT_EQ(e.align, TrajectoryAlignment::kNone);
 }
 
 // The gate axis multiplies the runs; a run without one keeps its old id.
@@ -176,6 +196,15 @@ TEST(ScenarioTest, InvalidValuesAreRejected) {
   EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\nexpect:\n"
                            "  - {dataset: d, coverage: 1.5}\n")
                 .find("coverage"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\nbins: [[0.5]]\n")
+                .find("'bins[0]' must be [metres, degrees]"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\nbins: [[0.5, -1]]\n")
+                .find("positive"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\nthresholds_m: 0.5\n")
+                .find("'thresholds_m' must be a list"),
             std::string::npos);
   EXPECT_NE(ErrorOf("datasets: []\n").find("'name' is required"),
             std::string::npos);

@@ -246,8 +246,8 @@ TEST(StatisticsTest, ResultsAgreeWithTheFilesTheyName) {
   testing::WriteText(run_dir / "trajectory.txt", estimate_text);
   testing::WriteText(run_dir / "frames.csv", frames_text);
 
-  EvaluationOptions options;
-  options.association.max_dt_s = 0.02;
+  TrajectoryEvaluationOptions options;
+  options.max_dt_s = 0.02;
   const RunEvaluation evaluation =
       EvaluateRun(dir / "gt.txt", run_dir, options);
   // Checked in results.json's form.

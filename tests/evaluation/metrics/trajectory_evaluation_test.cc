@@ -303,6 +303,33 @@ TEST(EvaluateTrajectory, RecallOverAllGroundTruthPoses) {
   EXPECT_DOUBLE_EQ(e.within_m[0], 0.5);
 }
 
+TEST(EvaluateTrajectory, WithoutPairsCoverageAndRecallAreZero) {
+  const TrajectoryEvaluation e =
+      EvaluateTrajectory(Line(5), {}, TrajectoryEvaluationOptions{});
+  EXPECT_EQ(e.status, TrajectoryEvaluation::Status::kNoPairs);
+  EXPECT_EQ(e.gt_poses, 5);
+  EXPECT_EQ(e.coverage, 0.0);
+  EXPECT_EQ(e.ape_m.count, 0);
+  ASSERT_EQ(e.within_m.size(), 4u);
+  EXPECT_EQ(e.within_m[3], 0.0);
+  ASSERT_EQ(e.within_bin.size(), 3u);
+  EXPECT_EQ(e.within_bin[2], 0.0);
+}
+
+TEST(EvaluateTrajectory, PairsKeepTheGroundTruthsTime) {
+  const Trajectory gt = Line(3);
+  const Trajectory est = {At(1.004)};
+  const TrajectoryEvaluation e =
+      EvaluateTrajectory(gt, est, TrajectoryEvaluationOptions{});
+  ASSERT_EQ(e.pairs.size(), 1u);
+  EXPECT_DOUBLE_EQ(e.pairs[0].t, 1.004);
+  EXPECT_DOUBLE_EQ(e.pairs[0].gt_t, 1.0);
+  TrajectoryEvaluationOptions interpolated;
+  interpolated.interpolate = true;
+  EXPECT_DOUBLE_EQ(EvaluateTrajectory(gt, est, interpolated).pairs[0].gt_t,
+                   1.004);
+}
+
 TEST(TrajectoryEvaluationOptions, DefaultsPassAndBadValuesThrow) {
   EXPECT_NO_THROW(TrajectoryEvaluationOptions{}.Check());
   TrajectoryEvaluationOptions o;

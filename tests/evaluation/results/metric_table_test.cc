@@ -28,7 +28,15 @@ TEST(MetricTableTest, ThresholdAndBinEntriesFollowTheScoringOptions) {
                           "raw_median_m",
                           "raw_p95_m",
                           "peer_median_ratio",
-                          "peer_time_ratio"}) {
+                          "peer_time_ratio",
+                          "rpe_median_m",
+                          "rpe_m_per_m",
+                          "rpe_deg_per_m",
+                          "rpe_m_per_s",
+                          "rpe_deg_per_s",
+                          "jitter_median_m",
+                          "jitter_p95_m",
+                          "jitter_median_deg"}) {
     EXPECT_NE(FindMetric(defaults, key), nullptr) << key;
   }
   EXPECT_EQ(FindMetric(defaults, "within_0_25m")->label, "within 0.25m");
@@ -59,6 +67,15 @@ TEST(MetricTableTest, ThresholdAndBinEntriesFollowTheScoringOptions) {
   EXPECT_EQ(bin->value(run).value(), 0.5);
   EXPECT_FALSE(FindMetric(defaults, "within_0_25m")->value(run));
   EXPECT_FALSE(FindMetric(defaults, "median_m")->value(RunResult()));
+  // RPE and jitter come from the errors' motion, absent in older results.
+  EXPECT_FALSE(FindMetric(defaults, "rpe_m_per_m")->value(run));
+  run.errors->motion = MotionErrors();
+  run.errors->motion->rpe_m_per_m = 0.02;
+  EXPECT_EQ(FindMetric(defaults, "rpe_m_per_m")->value(run).value(), 0.02);
+  // Drift per metre and jitter are runs-table columns, the rest only keys.
+  EXPECT_TRUE(FindMetric(defaults, "rpe_m_per_m")->summary);
+  EXPECT_TRUE(FindMetric(defaults, "jitter_median_m")->summary);
+  EXPECT_FALSE(FindMetric(defaults, "rpe_m_per_s")->summary);
 }
 
 TEST(MetricTableTest, ErrorsAreUpperBoundsAndFractionsLower) {
