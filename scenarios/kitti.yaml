@@ -8,9 +8,12 @@
 # KITTI poses are relative to the first camera, so the model is aligned to
 # the survey ground truth. Every survey frame is used (frame_step 1): the car
 # pulls away from rest, and with every second survey frame (4 m apart at
-# speed) COLMAP's map of the first metres comes out distorted. `peer: colmap`
-# also localizes the query with COLMAP's own tools on the same survey frames
-# (scenarios/README.md), so the bounds compare vl with COLMAP in one run.
+# speed) COLMAP's map of the first metres comes out distorted. The method
+# `colmap` also localizes the query with COLMAP's own tools on the same survey
+# frames (scenarios/README.md), so the bounds compare vl with COLMAP in one
+# run. Trajectories of other systems are scored beside them with a file
+# method, e.g. `{name: orb-slam3, file: "../out/orb/{dataset}-{query}.txt"}`
+# (TUM; `format: kitti` with `times:` for KITTI pose files).
 name: kitti
 datasets:
   - name: kitti-07
@@ -22,7 +25,7 @@ sweep:
   cores: [2]
   mode: [offline]
   gate: [joint, per-component]  # both filter gates, side by side (gate.yaml)
-peer: colmap
+methods: [vl, colmap]
 expect:
   - {dataset: kitti-07, query: query, median_m: 0.25, coverage: 0.95,
      peer_median_ratio: 1.2, peer_time_ratio: 0.1}

@@ -75,6 +75,7 @@ class Collector {
                 RunResult* result) const;
   void AddBuild(const PlannedModel& model, RunResult* result) const;
   void AddPeer(const PlannedRun& run, RunResult* result);
+  void AddMethods(const PlannedRun& run, RunResult* result) const;
   const PeerResult& PeerOf(int index, const fs::path& ground_truth);
   fs::path Relative(const fs::path& p) const {
     return fs::relative(p, context_.bench_dir);
@@ -107,6 +108,7 @@ RunResult Collector::Collect(const PlannedRun& run) {
   } else {
     CollectLocalization(run, &result);
   }
+  if (result.ok()) AddMethods(run, &result);
   if (!result.ok()) spdlog::warn("run {} failed: {}", run.id, result.error);
   return result;
 }
@@ -241,6 +243,40 @@ void Collector::CollectLeaveOneOut(const PlannedRun& run, RunResult* result) {
     result->model_bytes = static_cast<std::int64_t>(Percentile(bytes, 0.5));
   }
   result->status = RunStatus::kOk;
+}
+
+// Each file method's trajectory of the run's query, scored against the
+// ground truth the run was scored against.
+void Collector::AddMethods(const PlannedRun& run, RunResult* result) const {
+  for (const ScenarioMethod& method : context_.scenario.methods) {
+    if (!method.IsFile()) continue;
+    MethodResult m;
+    m.name = method.name;
+    const TrajectoryFile file = method.For(result->dataset, result->query);
+    const fs::path errors_csv = RunDir(run) / (method.name + "-errors.csv");
+    try {
+      if (!fs::exists(file.path)) {
+        throw FileError(file.path.string(), "no such file");
+      }
+      const fs::path gt = context_.bench_dir / result->files.ground_truth;
+      m.errors = EvaluateTrajectoryFile(gt, file, evaluation_, errors_csv);
+      m.status = RunStatus::kOk;
+      m.files.trajectory = file.path;
+      m.files.ground_truth = result->files.ground_truth;
+      m.files.errors_csv = Relative(errors_csv);
+    } catch (const Error& e) {
+      m.error = e.what();
+      spdlog::warn("method {} on run {}: {}", method.name, run.id, m.error);
+    }
+    if (m.errors && result->errors && m.errors->position_m.median > 0) {
+      m.median_ratio =
+          result->errors->position_m.median / m.errors->position_m.median;
+    }
+    if (m.errors && result->errors && m.errors->coverage > 0) {
+      m.coverage_ratio = result->errors->coverage / m.errors->coverage;
+    }
+    result->methods.push_back(m);
+  }
 }
 
 const PeerResult& Collector::PeerOf(int index, const fs::path& ground_truth) {

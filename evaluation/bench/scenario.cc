@@ -214,8 +214,7 @@ ErrorMetricsOptions ReadScoring(const Reader& r, const YAML::Node& root) {
     options.bins.clear();
     for (std::size_t i = 0; i < bins.size(); ++i) {
       const std::string key = "bins[" + std::to_string(i) + "]";
-      const std::vector<double> pair =
-          r.List<double>(bins[i], key, "a number");
+      const std::vector<double> pair = r.List<double>(bins[i], key, "a number");
       if (pair.size() != 2) r.Fail(bins[i], key, "must be [metres, degrees]");
       options.bins.push_back({pair[0], pair[1]});
     }
@@ -228,7 +227,85 @@ ErrorMetricsOptions ReadScoring(const Reader& r, const YAML::Node& root) {
   return options;
 }
 
+std::string Replace(std::string text, const std::string& from,
+                    const std::string& to) {
+  for (std::size_t at = text.find(from); at != std::string::npos;
+       at = text.find(from, at + to.size())) {
+    text.replace(at, from.size(), to);
+  }
+  return text;
+}
+
+// A path pattern of a file method, absolute against the scenario's folder.
+std::string AbsolutePattern(const Reader& r, const std::string& pattern) {
+  if (pattern.empty()) return pattern;
+  const std::filesystem::path path = pattern;
+  return path.is_absolute()
+             ? pattern
+             : (std::filesystem::absolute(r.file()).parent_path() / path)
+                   .lexically_normal()
+                   .string();
+}
+
+ScenarioMethod ReadFileMethod(const Reader& r, const YAML::Node& node,
+                              const std::string& key, int i) {
+  r.CheckMap(node, key, {"name", "file", "format", "times"});
+  ScenarioMethod m;
+  m.name = "file-" + std::to_string(i + 1);
+  r.Optional(node, key, "name", "a string", &m.name);
+  if (!node["file"]) r.Fail(node, key + ".file", "is required");
+  r.Optional(node, key, "file", "a path pattern", &m.file);
+  std::string format = "tum";
+  r.Optional(node, key, "format", "tum, kitti, colmap or vlnet", &format);
+  try {
+    m.format = ParseTrajectoryFormat(format);
+  } catch (const ConfigError& e) {
+    r.Fail(node["format"], key + ".format", e.what());
+  }
+  r.Optional(node, key, "times", "a path pattern", &m.times);
+  m.file = AbsolutePattern(r, m.file);
+  m.times = AbsolutePattern(r, m.times);
+  if (m.name.empty() || m.name == "vl" || m.name == "colmap" ||
+      m.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRS"
+                               "TUVWXYZ0123456789_.-") != std::string::npos) {
+    r.Fail(node, key + ".name",
+           "must be a word of letters, digits, '_', '.' or '-', other than vl "
+           "and colmap");
+  }
+  return m;
+}
+
+// methods: [vl, colmap, {name: orb, file: runs/{dataset}/{query}.txt}].
+std::vector<ScenarioMethod> ReadMethods(const Reader& r,
+                                        const YAML::Node& node) {
+  if (!node.IsSequence() || node.size() == 0) {
+    r.Fail(node, "methods", "must be a non-empty list");
+  }
+  std::vector<ScenarioMethod> methods;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const std::string key = "methods[" + std::to_string(i) + "]";
+    if (node[i].IsMap()) {
+      methods.push_back(ReadFileMethod(r, node[i], key, static_cast<int>(i)));
+      continue;
+    }
+    const std::string name = r.As<std::string>(node[i], key, "a method");
+    if (name != "vl" && name != "colmap") {
+      r.Fail(node[i], key, "must be vl, colmap or {file: PATTERN}");
+    }
+    methods.emplace_back(name);
+  }
+  return methods;
+}
+
 }  // namespace
+
+TrajectoryFile ScenarioMethod::For(const std::string& dataset,
+                                   const std::string& query) const {
+  const auto expand = [&](const std::string& pattern) {
+    return Replace(Replace(pattern, "{dataset}", dataset), "{query}", query);
+  };
+  return {expand(file), format, times.empty() ? "" : expand(times)};
+}
 
 TrajectoryEvaluationOptions Scenario::Evaluation() const {
   TrajectoryEvaluationOptions options;
@@ -263,6 +340,13 @@ void Scenario::Check() const {
   CheckOption(max_dt_s >= 0.0, "max_dt_s must be >= 0");
   CheckOption(peer == "colmap" || peer == "none",
               "peer must be colmap or none");
+  std::set<std::string> method_names;
+  for (const ScenarioMethod& m : methods) {
+    CheckOption(method_names.insert(m.name).second,
+                "method '" + m.name + "' is listed twice");
+  }
+  CheckOption(!methods.empty() && methods[0].name == "vl",
+              "methods must start with vl");
   std::set<std::string> names;
   for (const ScenarioDataset& d : datasets) {
     CheckOption(names.insert(d.name).second,
@@ -293,10 +377,9 @@ Scenario ParseScenario(const std::string& text,
                       "line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
     }
   }();
-  r.CheckMap(
-      root, "",
-      {"name", "datasets", "build", "sweep", "expect", "max_dt_s", "peer",
-       "interpolate", "thresholds_m", "bins"});
+  r.CheckMap(root, "",
+             {"name", "datasets", "build", "sweep", "expect", "max_dt_s",
+              "peer", "interpolate", "thresholds_m", "bins", "methods"});
   Scenario s;
   s.file = std::filesystem::absolute(file);
   if (!root["name"]) r.Fail(root, "name", "is required");
@@ -334,6 +417,16 @@ Scenario ParseScenario(const std::string& text,
   if (s.peer != "colmap" && s.peer != "none") {
     r.Fail(root["peer"], "peer",
            "must be colmap or none, not '" + s.peer + "'");
+  }
+  if (const YAML::Node methods = root["methods"]) {
+    s.methods = ReadMethods(r, methods);
+  }
+  const auto colmap =
+      std::find_if(s.methods.begin(), s.methods.end(),
+                   [](const ScenarioMethod& m) { return m.name == "colmap"; });
+  if (colmap != s.methods.end()) s.peer = "colmap";
+  if (s.peer == "colmap" && colmap == s.methods.end()) {
+    s.methods.emplace_back("colmap");
   }
   try {
     s.Check();

@@ -4,11 +4,13 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "evaluation/metrics/metrics.h"
 #include "evaluation/metrics/trajectory_evaluation.h"
 #include "evaluation/results/run_result.h"
+#include "evaluation/scoring/trajectory_files.h"
 
 namespace vl {
 
@@ -53,6 +55,25 @@ struct Expectation {
   std::map<std::string, double> bounds;
 };
 
+// A system scored beside vl on every dataset and query (`methods:`): vl
+// itself, COLMAP's own localization (`colmap`, as `peer: colmap`), or a
+// trajectory made elsewhere (`file:`).
+struct ScenarioMethod {
+  explicit ScenarioMethod(std::string name = "") : name(std::move(name)) {}
+
+  std::string name;  // "vl", "colmap" or the file method's name.
+  // A file method's trajectory of each query: a path (absolute after parsing)
+  // in which {dataset} and {query} stand for their names. Empty otherwise.
+  std::string file;
+  TrajectoryFormat format = TrajectoryFormat::kTum;
+  std::string times;  // A KITTI file's times file, as `file`; empty = none.
+
+  bool IsFile() const { return !file.empty(); }
+  // The files of `dataset`'s `query`.
+  TrajectoryFile For(const std::string& dataset,
+                     const std::string& query) const;
+};
+
 struct Scenario {
   std::filesystem::path file;  // The scenario file (absolute).
   std::string name;
@@ -71,6 +92,8 @@ struct Scenario {
   // Also localize every query with this peer's own tools ("colmap"), or not
   // ("none"); leave-one-out datasets are left to vl.
   std::string peer = "none";
+  // vl first; "colmap" here and peer: colmap say the same.
+  std::vector<ScenarioMethod> methods = {ScenarioMethod("vl")};
 
   void Check() const;
   // How every trajectory of the sweep is scored (EvaluateRun).

@@ -31,8 +31,8 @@ std::optional<CsvTable> TryCsv(ReportCanvas* canvas, const fs::path& path) {
 
 // One line of an error CDF and its row in the figure's table.
 struct CdfSeries {
-  std::string setting;  // The run's setting; empty for the peer.
-  std::string kind;     // "filtered", "raw" or the peer's name.
+  std::string setting;  // The run's setting; empty for the peer and methods.
+  std::string kind;     // "filtered", "raw", the peer's or method's name.
   fs::path errors_csv;  // Per-frame errors (absolute).
   const ErrorSummary* errors = nullptr;
   const ErrorSummary* baseline = nullptr;  // The baseline's, if any.
@@ -41,13 +41,14 @@ struct CdfSeries {
 };
 
 // The series of a group: filtered and raw per run, the peer's once (the
-// group's runs share it; drawn in black).
+// group's runs share it; drawn in black) and the other methods' once (in
+// greys).
 std::vector<CdfSeries> CdfSeriesOf(ReportCanvas* canvas,
                                    const std::vector<const RunResult*>& runs,
                                    const Baseline& baseline) {
   std::vector<CdfSeries> series;
   int colour = 0;
-  bool peer_drawn = false;
+  bool peer_drawn = false, methods_drawn = false;
   for (const RunResult* run : runs) {
     const RunResult* base = baseline.Find(run->id);
     const std::string setting = SettingLabel(run->settings);
@@ -69,6 +70,18 @@ std::vector<CdfSeries> CdfSeriesOf(ReportCanvas* canvas,
            base && base->peer ? summary(base->peer->errors) : nullptr,
            "rgb 'black'", 1});
       peer_drawn = !peer.files.errors_csv.empty();
+    }
+    if (!methods_drawn && !run->methods.empty()) {
+      // Greys, dashed.
+      const char* greys[] = {"#404040", "#707070", "#a0a0a0"};
+      int i = 0;
+      for (const MethodResult& m : run->methods) {
+        series.push_back(
+            {"", m.name, canvas->RunFile(m.files.errors_csv), summary(m.errors),
+             nullptr, std::string("rgb '") + greys[i % 3] + "'", 3 + i % 3});
+        ++i;
+      }
+      methods_drawn = true;
     }
   }
   return series;

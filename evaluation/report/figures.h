@@ -16,8 +16,9 @@ namespace vl {
 // files it writes in the assets folder.
 
 // Position-error CDFs of the runs of one dataset and query: filtered and raw
-// per run (one colour per run), the peer's once, and the baseline's median,
-// p90 and p95 as points; with a table of the series (NAME.csv).
+// per run (one colour per run), the peer's and other methods' once, and the
+// baseline's median, p90 and p95 as points; with a table of the series
+// (NAME.csv).
 void ErrorCdfFigure(ReportCanvas* canvas, const std::string& name,
                     const std::string& group,
                     const std::vector<const RunResult*>& runs,

@@ -49,6 +49,19 @@ void PeerSection(ReportCanvas* canvas, const ScenarioResult& results,
   doc.Table("peer", table);
 }
 
+void MethodsSection(ReportCanvas* canvas, const ScenarioResult& results,
+                    const MetricTable& metrics) {
+  const ReportTable table = MethodsTable(results, metrics);
+  if (table.rows.empty()) return;
+  ReportDocument& doc = canvas->document();
+  doc.Heading("Other methods");
+  doc.Paragraph(
+      "Trajectories of the same queries made by other systems (the "
+      "scenario's methods: file entries), scored against the same ground "
+      "truth by the same evaluator. Ratios are vl / method.");
+  doc.Table("methods", table);
+}
+
 // Per dataset and query (finished runs, in run order): the CDFs of all its
 // runs, the trajectory and the error over time of its first.
 void AccuracySections(ReportCanvas* canvas, const ScenarioResult& results,
@@ -190,6 +203,7 @@ ReportOutput WriteReport(const ScenarioResult& results, const fs::path& dir,
                 " runs. Baseline: " + BaselineText(baseline) + ".");
   RunsSection(&canvas, results, baseline, metrics);
   PeerSection(&canvas, results, metrics);
+  MethodsSection(&canvas, results, metrics);
   AccuracySections(&canvas, results, baseline);
   ModelSection(&canvas, results, baseline);
   StorageSection(&canvas, results, baseline);

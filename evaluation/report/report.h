@@ -28,13 +28,14 @@ struct ReportOutput {
 
 // Renders `results` (as RunScenario writes them into `dir`; the run files
 // they name are relative to `dir`) into report.html and report.md: a table
-// of every run (the metric table's columns), the peer beside vl, per dataset
-// and query the error CDFs (raw and filtered), trajectory and error over
-// time, then model statistics, storage and timing, each with the numbers
-// behind it (DIR/report/*.csv, *.dat) and the change against the baseline.
-// Each figure and table is its own function (figures.h, tables.h). Plots
-// are drawn by gnuplot; a missing gnuplot or run file leaves the figure out
-// with a warning. Throws FileError if `dir` cannot be written.
+// of every run (the metric table's columns), the peer and the other methods
+// beside vl, per dataset and query the error CDFs (raw and filtered),
+// trajectory and error over time, then model statistics, storage and
+// timing, each with the numbers behind it (DIR/report/*.csv, *.dat) and the
+// change against the baseline. Each figure and table is its own function
+// (figures.h, tables.h). Plots are drawn by gnuplot; a missing gnuplot or
+// run file leaves the figure out with a warning. Throws FileError if `dir`
+// cannot be written.
 ReportOutput WriteReport(const ScenarioResult& results,
                          const std::filesystem::path& dir,
                          const ReportOptions& options);

@@ -53,6 +53,19 @@ Figure Stage(const RunResult& run, const std::string& stage,
   return it->second.*field;
 }
 
+// The metric table's entries a method is shown beside vl with.
+std::vector<const MetricDefinition*> MethodMetrics(const MetricTable& metrics) {
+  std::vector<const MetricDefinition*> shown;
+  for (const MetricDefinition& m : metrics) {
+    if (m.key == "median_m" || m.key == "p95_m" || m.key == "coverage" ||
+        m.key.rfind("bin_", 0) == 0 || m.key == "rpe_m_per_m" ||
+        m.key == "jitter_median_m") {
+      shown.push_back(&m);
+    }
+  }
+  return shown;
+}
+
 }  // namespace
 
 ReportTable RunsTable(const ScenarioResult& results, const Baseline& baseline,
@@ -104,6 +117,36 @@ ReportTable PeerTable(const ScenarioResult& results,
                       FormatNumber(peer.time_per_frame_ms, 1),
                       FormatNumber(time.value(run), time.digits),
                       StatusText(peer.status, peer.error)});
+  }
+  return t;
+}
+
+ReportTable MethodsTable(const ScenarioResult& results,
+                         const MetricTable& metrics) {
+  const std::vector<const MetricDefinition*> shown = MethodMetrics(metrics);
+  ReportTable t;
+  t.header = {"run", "method"};
+  for (const MetricDefinition* m : shown) {
+    t.header.push_back("vl " + m->label);
+    t.header.push_back("method " + m->label);
+  }
+  t.header.insert(t.header.end(),
+                  {"median ratio", "coverage ratio", "method status"});
+  for (const RunResult& run : results.runs) {
+    for (const MethodResult& method : run.methods) {
+      // The method's figures through the same metric table entries as vl's.
+      RunResult as_run;
+      as_run.errors = method.errors;
+      std::vector<std::string> row = {run.id, method.name};
+      for (const MetricDefinition* m : shown) {
+        row.push_back(FormatNumber(m->value(run), m->digits));
+        row.push_back(FormatNumber(m->value(as_run), m->digits));
+      }
+      row.push_back(FormatNumber(method.median_ratio, 2));
+      row.push_back(FormatNumber(method.coverage_ratio, 2));
+      row.push_back(StatusText(method.status, method.error));
+      t.rows.push_back(row);
+    }
   }
   return t;
 }

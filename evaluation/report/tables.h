@@ -24,6 +24,13 @@ ReportTable RunsTable(const ScenarioResult& results, const Baseline& baseline,
 ReportTable PeerTable(const ScenarioResult& results,
                       const MetricTable& metrics);
 
+// vl beside each other method of a run (a scenario's `methods:` file
+// entries), one row per run and method: the metric table's median, p95,
+// coverage, bins, RPE per metre and jitter of both, the ratios vl / method
+// and the method's status (no rows without methods).
+ReportTable MethodsTable(const ScenarioResult& results,
+                         const MetricTable& metrics);
+
 // Frames, poses/s, latency and per-stage milliseconds per run with timing.
 ReportTable TimingTable(const ScenarioResult& results,
                         const Baseline& baseline);

@@ -2,5 +2,5 @@
 # (results.json), the table of metric definitions and the one evaluator.
 vl_library(vl_results
   SOURCES run_result.cc result_json.cc metric_table.cc evaluate.cc
-  PUBLIC_LIBS vl_metrics vl_base nlohmann_json::nlohmann_json
+  PUBLIC_LIBS vl_scoring vl_metrics vl_base nlohmann_json::nlohmann_json
   PRIVATE_LIBS vl_geometry)

@@ -92,4 +92,14 @@ RunEvaluation EvaluateRun(const fs::path& ground_truth, const fs::path& run_dir,
   return e;
 }
 
+ErrorSummary EvaluateTrajectoryFile(const fs::path& ground_truth,
+                                    const TrajectoryFile& estimate,
+                                    const TrajectoryEvaluationOptions& options,
+                                    const fs::path& errors_csv) {
+  const LoadedTrajectory loaded = ReadTrajectoryFile(estimate);
+  TrajectoryEvaluationOptions keyed = options;
+  keyed.key = PairingKey(PoseKey::kTime, loaded.key, estimate.path);
+  return Score(ReadTum(ground_truth), loaded.poses, keyed, errors_csv);
+}
+
 }  // namespace vl

@@ -6,6 +6,7 @@
 #include "evaluation/metrics/trajectory_evaluation.h"
 #include "evaluation/metrics/timing.h"
 #include "evaluation/results/run_result.h"
+#include "evaluation/scoring/trajectory_files.h"
 
 namespace vl {
 
@@ -30,5 +31,15 @@ struct RunEvaluation {
 RunEvaluation EvaluateRun(const std::filesystem::path& ground_truth,
                           const std::filesystem::path& run_dir,
                           const TrajectoryEvaluationOptions& options);
+
+// Scores another system's trajectory file (any format vl-eval reads) against
+// the TUM `ground_truth` as EvaluateRun scores vl's, writing its per-frame
+// errors to `errors_csv`. Throws FileError / ConfigError for an unreadable
+// file or one whose poses cannot pair with the ground truth's (names against
+// times).
+ErrorSummary EvaluateTrajectoryFile(const std::filesystem::path& ground_truth,
+                                    const TrajectoryFile& estimate,
+                                    const TrajectoryEvaluationOptions& options,
+                                    const std::filesystem::path& errors_csv);
 
 }  // namespace vl

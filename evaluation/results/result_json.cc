@@ -281,7 +281,31 @@ RunStatus StatusFromJson(const json& j) {
   return j.value("status", "") == "ok" ? RunStatus::kOk : RunStatus::kFailed;
 }
 
-// The figures of a run beyond its identity: errors, timing, build, peer.
+json MethodJson(const MethodResult& m) {
+  json j = {{"name", m.name},
+            {"status", m.status == RunStatus::kOk ? "ok" : "failed"}};
+  if (!m.error.empty()) j["error"] = m.error;
+  if (m.errors) WriteErrors(*m.errors, &j);
+  Write(m.median_ratio, "median_ratio", &j);
+  Write(m.coverage_ratio, "coverage_ratio", &j);
+  j.update(FilesJson(m.files));
+  return j;
+}
+
+MethodResult MethodFromJson(const json& j) {
+  MethodResult m;
+  Read(j, "name", &m.name);
+  m.status = StatusFromJson(j);
+  Read(j, "error", &m.error);
+  m.errors = ErrorSummaryFromJson(j);
+  Read(j, "median_ratio", &m.median_ratio);
+  Read(j, "coverage_ratio", &m.coverage_ratio);
+  m.files = FilesFromJson(j);
+  return m;
+}
+
+// The figures of a run beyond its identity: errors, timing, build, peer,
+// methods.
 void WriteRunFigures(const RunResult& run, json* j) {
   if (run.errors) WriteErrors(*run.errors, j);
   if (run.raw) (*j)["raw"] = ToJson(*run.raw);
@@ -294,6 +318,11 @@ void WriteRunFigures(const RunResult& run, json* j) {
   Write(run.time_per_frame_ms, "time_per_frame_ms", j);
   if (run.peer) (*j)["peer"] = ToJson(*run.peer);
   if (run.peer_ratio) (*j)["peer_ratio"] = PeerRatioJson(*run.peer_ratio);
+  if (!run.methods.empty()) {
+    json methods = json::array();
+    for (const MethodResult& m : run.methods) methods.push_back(MethodJson(m));
+    (*j)["methods"] = methods;
+  }
   if (!run.folds.empty()) {
     json folds = json::array();
     for (const FoldResult& f : run.folds) folds.push_back(FoldJson(f));
@@ -320,6 +349,9 @@ void ReadRunFigures(const json& j, RunResult* run) {
   }
   if (const auto r = j.find("peer_ratio"); r != j.end() && r->is_object()) {
     run->peer_ratio = PeerRatioFromJson(*r);
+  }
+  for (const json& m : j.value("methods", json::array())) {
+    run->methods.push_back(MethodFromJson(m));
   }
   for (const json& f : j.value("folds", json::array())) {
     run->folds.push_back(FoldFromJson(f));

@@ -164,6 +164,20 @@ struct PeerRatio {
   std::optional<double> coverage;
 };
 
+// Another system's trajectory of a run's query, made elsewhere (a scenario's
+// `methods:` entry with `file:`), scored the same way (results.json
+// "methods").
+struct MethodResult {
+  std::string name;
+  RunStatus status = RunStatus::kFailed;
+  std::string error;  // Why it was not scored (no file, no pairs, ...).
+  std::optional<ErrorSummary> errors;
+  RunFiles files;  // trajectory, ground_truth, errors_csv.
+  // vl / method, when both have the figure.
+  std::optional<double> median_ratio;    // Of the median position error.
+  std::optional<double> coverage_ratio;  // Of the coverage.
+};
+
 enum class FoldStatus { kOk, kNoPose, kFailed };
 
 // One image of a leave-one-out run (results.json "folds").
@@ -212,6 +226,7 @@ struct RunResult {
   std::optional<double> time_per_frame_ms;
   std::optional<PeerResult> peer;
   std::optional<PeerRatio> peer_ratio;  // Set when the peer succeeded.
+  std::vector<MethodResult> methods;    // The scenario's file methods.
   std::vector<FoldResult> folds;        // Leave-one-out runs only.
 
   bool ok() const { return status == RunStatus::kOk; }

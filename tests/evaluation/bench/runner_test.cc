@@ -99,6 +99,51 @@ TEST_F(RunnerTest, StatisticsAgreeWithTheTrajectoriesTheyName) {
   EXPECT_EQ(CountLines(log_, "vl-localize"), 8);
 }
 
+TEST_F(RunnerTest, FileMethodsAreScoredBesideVl) {
+  const ScenarioResult first = RunScenario(scenario_, options_);
+  ASSERT_TRUE(first.runs[0].ok());
+  // Another system's same-day trajectory: the ground truth 0.05 m off.
+  Trajectory other;
+  for (const RunResult& run : first.runs) {
+    if (run.query != "same-day") continue;
+    other = ReadTum(run.files.ground_truth);
+    break;
+  }
+  ASSERT_FALSE(other.empty());
+  for (StampedPose& p : other) p.world_from_cam.translation.y() += 0.05;
+  WriteTum(dir_ / "other-street-same-day.txt", other);
+  testing::WriteText(dir_ / "fake.yaml",
+                     testing::FakeScenario() +
+                         "methods: [vl, {name: other, file: "
+                         "\"other-{dataset}-{query}.txt\"}]\n");
+  scenario_ = ReadScenario(dir_ / "fake.yaml");
+  fs::remove(log_);
+  const ScenarioResult results = RunScenario(scenario_, options_);
+  EXPECT_EQ(CountLines(log_, "vl-localize"), 0);  // Nothing redone.
+  ASSERT_EQ(results.runs.size(), 8u);
+  for (const RunResult& run : results.runs) {
+    SCOPED_TRACE(run.id);
+    ASSERT_EQ(run.methods.size(), 1u);
+    const MethodResult& m = run.methods[0];
+    EXPECT_EQ(m.name, "other");
+    if (run.query != "same-day") {
+      EXPECT_EQ(m.status, RunStatus::kFailed);
+      EXPECT_NE(m.error.find("no such file"), std::string::npos) << m.error;
+      continue;
+    }
+    ASSERT_EQ(m.status, RunStatus::kOk) << m.error;
+    ASSERT_TRUE(m.errors.has_value());
+    EXPECT_NEAR(m.errors->position_m.median, 0.05, 1e-6);
+    EXPECT_DOUBLE_EQ(m.errors->coverage, 1.0);
+    EXPECT_NEAR(m.median_ratio.value(), run.errors->position_m.median / 0.05,
+                1e-9);
+    EXPECT_TRUE(fs::exists(options_.out_dir / m.files.errors_csv));
+  }
+  const ScenarioResult on_disk =
+      ReadScenarioResult(options_.out_dir / "results.json");
+  EXPECT_EQ(ToJson(on_disk), ToJson(results));
+}
+
 TEST_F(RunnerTest, ResumesWithoutRedoingFinishedRuns) {
   RunScenario(scenario_, options_);
   // An interrupted sweep: one run's outputs are gone.

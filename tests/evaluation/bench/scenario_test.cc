@@ -81,6 +81,47 @@ TEST(ScenarioTest, DefaultsAreDocumentedValues) {
   EXPECT_EQ(s.metrics.bins.size(), 3u);
 }
 
+TEST(ScenarioTest, MethodsListVlColmapAndFiles) {
+  const Scenario s = ParseScenario(
+      "name: x\ndatasets:\n  - name: d\n    manifest: a.yaml\n"
+      "methods: [vl, colmap, {name: orb, file: \"orb/{dataset}_{query}.txt\"},"
+      " {file: \"/k/{query}.kitti\", format: kitti,"
+      " times: \"/k/{query}.times\"}]\n",
+      kFile);
+  ASSERT_EQ(s.methods.size(), 4u);
+  EXPECT_EQ(s.peer, "colmap");  // colmap in methods is peer: colmap.
+  EXPECT_FALSE(s.methods[1].IsFile());
+  EXPECT_EQ(s.methods[2].name, "orb");
+  const TrajectoryFile orb = s.methods[2].For("d", "same-day");
+  EXPECT_EQ(orb.path, "/tmp/scenarios/orb/d_same-day.txt");
+  EXPECT_EQ(orb.format, TrajectoryFormat::kTum);
+  EXPECT_EQ(s.methods[3].name, "file-4");
+  const TrajectoryFile kitti = s.methods[3].For("d", "q");
+  EXPECT_EQ(kitti.path, "/k/q.kitti");
+  EXPECT_EQ(kitti.times, "/k/q.times");
+  EXPECT_EQ(kitti.format, TrajectoryFormat::kKitti);
+  // peer: colmap alone is the method colmap.
+  const Scenario p = ParseScenario(
+      "name: x\ndatasets:\n  - name: d\n    manifest: a.yaml\npeer: colmap\n",
+      kFile);
+  ASSERT_EQ(p.methods.size(), 2u);
+  EXPECT_EQ(p.methods[1].name, "colmap");
+  const std::string base =
+      "name: x\ndatasets:\n  - name: d\n    manifest: a.yaml\n";
+  EXPECT_NE(ErrorOf(base + "methods: [vl, orb]\n").find("methods[1]"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(base + "methods: [colmap, vl]\n").find("start with vl"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(base + "methods: [vl, {name: vl, file: a.txt}]\n")
+                .find("other than vl"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(base + "methods: [vl, {file: a.txt, format: bag}]\n")
+                .find("methods[1].format"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(base + "methods: [vl, {name: a}]\n").find("file"),
+            std::string::npos);
+}
+
 TEST(ScenarioTest, ScoringKeysSetTheEvaluation) {
   const Scenario s = ParseScenario(
       "name: x\ndatasets:\n  - name: d\n    manifest: a.yaml\n"

@@ -62,6 +62,35 @@ TEST_F(ReportBrowserTest, EveryImageRendersWithoutScriptErrors) {
             "images=" + std::to_string(out.figures) + " broken=0 errors=0");
 }
 
+// methods: [vl, colmap, file: ...]: the peer's and a file method's series
+// beside vl's, every figure still renders.
+TEST_F(ReportBrowserTest, WithPeerAndFileMethodsEveryImageRenders) {
+  for (RunResult& run : results_.runs) {
+    PeerResult peer;
+    peer.peer = "colmap";
+    peer.status = RunStatus::kOk;
+    peer.errors = run.errors;
+    peer.files.errors_csv = run.files.errors_csv;
+    run.peer = peer;
+    for (const char* name : {"orb", "dso"}) {
+      MethodResult m;
+      m.name = name;
+      m.status = RunStatus::kOk;
+      m.errors = run.raw;
+      m.files.errors_csv = run.files.raw_errors_csv;
+      m.median_ratio = 0.5;
+      run.methods.push_back(m);
+    }
+  }
+  const ReportOutput out = Render();
+  ASSERT_GT(out.figures, 0);
+  const auto [status, text] = Check(out.html);
+  EXPECT_EQ(status, "ok") << text;
+  EXPECT_EQ(text,
+            "images=" + std::to_string(out.figures) + " broken=0 errors=0");
+  EXPECT_NE(ReadFile(out.html).find("Other methods"), std::string::npos);
+}
+
 TEST_F(ReportBrowserTest, BrokenImageIsCaught) {
   const ReportOutput out = Render();
   std::string html = ReadFile(out.html);

@@ -57,6 +57,58 @@ TEST_F(ReportTest, WritesSelfContainedHtmlAndMarkdown) {
   EXPECT_TRUE(fs::exists(dir_ / "out" / "report" / "storage.csv"));
 }
 
+// An other method's summary whose median is `median` m.
+MethodResult Method(const std::string& name, double median,
+                    const fs::path& errors_csv) {
+  MethodResult m;
+  m.name = name;
+  m.status = RunStatus::kOk;
+  m.errors = ErrorSummary();
+  m.errors->position_m.median = median;
+  m.errors->coverage = 0.625;
+  m.files.errors_csv = errors_csv;
+  return m;
+}
+
+TEST_F(ReportTest, FileMethodsTableAndCdfSeriesBesideVl) {
+  for (RunResult& run : results_.runs) {
+    MethodResult orb = Method("orb", 0.375, run.files.errors_csv);
+    orb.median_ratio = 0.25;
+    MethodResult hloc;
+    hloc.name = "hloc";
+    hloc.error = "no such file";
+    run.methods = {orb, hloc};
+  }
+  const ReportOutput out = Render();
+  // gnuplot drew every CDF with the methods' series (their colours parse).
+  EXPECT_TRUE(out.warnings.empty()) << out.warnings.front();
+  const std::string md = ReadFile(out.md);
+  EXPECT_NE(md.find("## Other methods"), std::string::npos);
+  EXPECT_NE(md.find("| vl median m | method median m |"), std::string::npos);
+  EXPECT_NE(md.find("| method rpe m/m |"), std::string::npos);
+  EXPECT_NE(md.find("| 0.375 |"), std::string::npos);
+  EXPECT_NE(md.find("| 0.25 |"), std::string::npos);
+  EXPECT_NE(md.find("failed: no such file"), std::string::npos);
+  // Two rows per run, the method's figures from its own summary.
+  const CsvTable methods = ReadCsv(dir_ / "out" / "report" / "methods.csv");
+  ASSERT_EQ(methods.size(), 2 * results_.runs.size());
+  const CsvRow& row = methods.rows()[0];
+  EXPECT_EQ(methods.Text(row, methods.Column("method")), "orb");
+  EXPECT_EQ(methods.Number(row, methods.Column("method median m")), 0.375);
+  EXPECT_EQ(methods.Number(row, methods.Column("method coverage")), 0.625);
+  EXPECT_NE(methods.Number(row, methods.Column("vl median m")), 0.375);
+  // Each CDF has the method's series once, beside vl's.
+  const std::string cdf = ReadFile(dir_ / "out" / "report" / "cdf_0.csv");
+  EXPECT_EQ(Count(cdf, ",orb,"), 1) << cdf;
+  EXPECT_EQ(Count(cdf, ",hloc,"), 0) << cdf;
+}
+
+TEST_F(ReportTest, NoMethodsNoMethodsSection) {
+  const ReportOutput out = Render();
+  EXPECT_EQ(ReadFile(out.md).find("Other methods"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "report" / "methods.csv"));
+}
+
 TEST_F(ReportTest, PeerColumnsAndCdfSeriesBesideVl) {
   for (RunResult& run : results_.runs) {
     run.time_per_frame_ms = 12.5;
