@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "evaluation/results/evaluate.h"
+#include "evaluation/results/provenance.h"
 #include "evaluation/results/result_json.h"
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
@@ -347,6 +348,7 @@ ScenarioResult CollectResults(const PlanContext& context, const BenchPlan& plan,
   ScenarioResult results;
   results.scenario = context.scenario.name;
   results.scenario_file = context.scenario.file;
+  results.provenance = CurrentProvenance(context.scenario.file.parent_path());
   Collector collector(context, plan, outcomes);
   for (const PlannedRun& run : plan.runs) {
     results.runs.push_back(collector.Collect(run));

@@ -33,29 +33,6 @@ std::string Base64(const std::string& bytes) {
   return out;
 }
 
-std::string Escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 // The table as CSV, "–" cells empty.
 CsvWriter CsvOf(const ReportTable& table) {
   CsvWriter csv(table.header);
@@ -93,6 +70,29 @@ constexpr char kStyle[] =
 
 }  // namespace
 
+std::string HtmlEscape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
 std::string FormatNumber(std::optional<double> value, int digits) {
   if (!value || !std::isfinite(*value)) return kNone;
   char buffer[64];
@@ -113,12 +113,12 @@ ReportDocument::ReportDocument(std::string title, fs::path assets)
 }
 
 void ReportDocument::Heading(const std::string& text) {
-  html_ << "<h2>" << Escape(text) << "</h2>\n";
+  html_ << "<h2>" << HtmlEscape(text) << "</h2>\n";
   md_ << "\n## " << text << "\n\n";
 }
 
 void ReportDocument::Paragraph(const std::string& text) {
-  html_ << "<p>" << Escape(text) << "</p>\n";
+  html_ << "<p>" << HtmlEscape(text) << "</p>\n";
   md_ << text << "\n\n";
 }
 
@@ -127,7 +127,7 @@ void ReportDocument::Table(const std::string& name, const ReportTable& table) {
   html_ << "<table><tr>";
   md_ << "|";
   for (const auto& h : table.header) {
-    html_ << "<th>" << Escape(h) << "</th>";
+    html_ << "<th>" << HtmlEscape(h) << "</th>";
     md_ << " " << h << " |";
   }
   html_ << "</tr>\n";
@@ -138,31 +138,31 @@ void ReportDocument::Table(const std::string& name, const ReportTable& table) {
     html_ << "<tr>";
     md_ << "|";
     for (const auto& cell : row) {
-      html_ << "<td>" << Escape(cell) << "</td>";
+      html_ << "<td>" << HtmlEscape(cell) << "</td>";
       md_ << " " << cell << " |";
     }
     html_ << "</tr>\n";
     md_ << "\n";
   }
-  html_ << "</table>\n<p class=\"csv\">Numbers: report/" << Escape(name)
+  html_ << "</table>\n<p class=\"csv\">Numbers: report/" << HtmlEscape(name)
         << ".csv</p>\n";
   md_ << "\nNumbers: [report/" << name << ".csv](report/" << name
       << ".csv)\n\n";
 }
 
 void ReportDocument::Figure(const fs::path& png, const std::string& title) {
-  html_ << "<figure><img alt=\"" << Escape(title)
+  html_ << "<figure><img alt=\"" << HtmlEscape(title)
         << "\" src=\"data:image/png;base64," << Base64(ReadFile(png))
-        << "\"><figcaption>" << Escape(title) << "</figcaption></figure>\n";
+        << "\"><figcaption>" << HtmlEscape(title) << "</figcaption></figure>\n";
   md_ << "![" << title << "](report/" << png.filename().string() << ")\n\n";
 }
 
 std::string ReportDocument::Html() const {
   std::ostringstream page;
   page << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\">\n<title>"
-       << Escape(title_) << "</title>\n<script>\n"
+       << HtmlEscape(title_) << "</title>\n<script>\n"
        << kCheckScript << "</script>\n<style>" << kStyle
-       << "</style>\n</head><body>\n<h1>" << Escape(title_) << "</h1>\n"
+       << "</style>\n</head><body>\n<h1>" << HtmlEscape(title_) << "</h1>\n"
        << html_.str()
        << "<pre id=\"vl-check\" data-status=\"pending\"></pre>\n"
           "</body></html>\n";

@@ -20,6 +20,9 @@ std::string FormatNumber(std::optional<double> value, int digits = 3);
 std::string FormatDelta(std::optional<double> now, std::optional<double> base,
                         int digits = 3);
 
+// `text` with &, <, > and " escaped, for HTML text and attribute values.
+std::string HtmlEscape(const std::string& text);
+
 // Writes one report as a self-contained HTML page and as Markdown, with its
 // tables saved as CSV and its images in `assets` (DIR/report/). Sections are
 // added in order; Html() and Markdown() give the documents.

@@ -372,6 +372,13 @@ ScenarioResult FromJson(const json& j) {
   ScenarioResult results;
   Read(j, "scenario", &results.scenario);
   Read(j, "scenario_file", &results.scenario_file);
+  if (const auto p = j.find("provenance"); p != j.end() && p->is_object()) {
+    Provenance provenance;
+    Read(*p, "commit", &provenance.commit);
+    Read(*p, "date", &provenance.date);
+    Read(*p, "machine", &provenance.machine);
+    results.provenance = provenance;
+  }
   for (const json& run : j.value("runs", json::array())) {
     results.runs.push_back(RunResultFromJson(run));
   }
@@ -523,10 +530,15 @@ RunResult RunResultFromJson(const json& j) {
 json ToJson(const ScenarioResult& results) {
   json runs = json::array();
   for (const RunResult& run : results.runs) runs.push_back(ToJson(run));
-  return {{"schema_version", kResultsSchemaVersion},
-          {"scenario", results.scenario},
-          {"scenario_file", results.scenario_file.string()},
-          {"runs", runs}};
+  json j = {{"schema_version", kResultsSchemaVersion},
+            {"scenario", results.scenario},
+            {"scenario_file", results.scenario_file.string()}};
+  if (const auto& p = results.provenance) {
+    j["provenance"] = {
+        {"commit", p->commit}, {"date", p->date}, {"machine", p->machine}};
+  }
+  j["runs"] = runs;
+  return j;
 }
 
 ScenarioResult ParseScenarioResult(const std::string& text,

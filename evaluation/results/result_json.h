@@ -12,7 +12,8 @@ namespace vl {
 
 // results.json, the JSON form of a ScenarioResult, is read and written here
 // and nowhere else:
-//   {"schema_version": 2, "scenario", "scenario_file", "runs": [RUN...]}
+//   {"schema_version": 2, "scenario", "scenario_file", "provenance": {commit,
+//    date, machine}, "runs": [RUN...]}
 // Each RUN keeps the keys outside readers use: "id", "dataset", "query",
 // "setting", "settings" {min_frames, descriptors, cores, mode, frame_step,
 // window, align[, leave_one_out]}, "status" ("ok" | "failed"), "error",
@@ -25,7 +26,10 @@ namespace vl {
 // timing ("timing_ms" {stage: {count, mean, median, p95, max}},
 // "poses_per_s", "latency_ms" {median, p95}, "frames", "frames_with_pose"),
 // "build" (vl-build's report), "model_bytes", "wall_s", "key", "model_hash",
-// "localizer_hash", "time_per_frame_ms", "peer", "peer_ratio" and "folds".
+// "localizer_hash", "time_per_frame_ms", "peer", "peer_ratio", "methods"
+// [{name, status, error, the error summary, median_ratio, coverage_ratio,
+// trajectory, ground_truth, errors_csv}] and "folds"; the error summaries
+// may hold "motion" (RPE and jitter).
 // Schema 1 is the unversioned form (no "schema_version"; a per-run
 // "version" and no "key"); it is read as well.
 inline constexpr int kResultsSchemaVersion = 2;

@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "evaluation/metrics/metrics.h"
-#include "evaluation/metrics/trajectory_evaluation.h"
 #include "evaluation/metrics/timing.h"
+#include "evaluation/metrics/trajectory_evaluation.h"
 #include "localizer/base/stats.h"
 
 namespace vl {
@@ -71,8 +71,8 @@ struct BinFraction {
 // "rpe" and "jitter"; docs/evaluation.md): the relative pose error of
 // consecutive poses and the frame-to-frame jitter of the error.
 struct MotionErrors {
-  SummaryStats rpe_m;    // Metres, per consecutive pair.
-  SummaryStats rpe_deg;  // Degrees, per consecutive pair with rotation.
+  SummaryStats rpe_m;          // Metres, per consecutive pair.
+  SummaryStats rpe_deg;        // Degrees, per consecutive pair with rotation.
   double rpe_m_per_m = 0.0;    // Summed error over ground-truth travel.
   double rpe_deg_per_m = 0.0;  // Degrees per metre travelled.
   double rpe_m_per_s = 0.0;    // Metres per second.
@@ -232,11 +232,20 @@ struct RunResult {
   bool ok() const { return status == RunStatus::kOk; }
 };
 
+// Where and when results were made (results.json "provenance"), so that
+// results of other machines and days can be merged and their trend shown.
+struct Provenance {
+  std::string commit;   // The source's git commit; empty if unknown.
+  std::string date;     // UTC, ISO 8601 ("2026-01-31T12:00:00Z").
+  std::string machine;  // Host name and CPU count, e.g. "ci-1 (2 cpus)".
+};
+
 // A sweep's results (results.json).
 struct ScenarioResult {
   std::string scenario;                 // The scenario's name.
   std::filesystem::path scenario_file;  // Absolute.
-  std::vector<RunResult> runs;          // In plan order.
+  std::optional<Provenance> provenance;
+  std::vector<RunResult> runs;  // In plan order.
 };
 
 // The thresholds and bins the runs were scored with (those of the first run

@@ -2,10 +2,13 @@
 // scenario's sweep with vl-synth, vl-build and vl-localize, writes
 // DIR/results.json, DIR/report.html and DIR/report.md, and exits 3 when an
 // expectation of the scenario fails.
+// vl-bench merge RESULTS.json... --out DIR: one report of separate runs.
+// vl-bench publish DIR... --out SITE_DIR: a static site of reports.
 #include <cstdio>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -13,8 +16,11 @@
 #include "evaluation/bench/runner.h"
 #include "evaluation/bench/scenario.h"
 #include "evaluation/report/report.h"
+#include "evaluation/report/site.h"
+#include "evaluation/results/merge.h"
 #include "evaluation/results/result_json.h"
 #include "localizer/base/command_line.h"
+#include "localizer/base/file_util.h"
 #include "localizer/base/tool_main.h"
 
 namespace {
@@ -129,7 +135,62 @@ bool GateFails(const vl::Scenario& scenario,
   return !failures.empty();
 }
 
+// vl-bench merge RESULTS.json... --out DIR.
+int Merge(int argc, char** argv) {
+  CLI::App app{
+      "Merges the results.json of separate vl-bench runs (other machines, "
+      "other days) into DIR/results.json and one report."};
+  app.name("vl-bench merge");
+  std::vector<std::string> inputs;
+  std::string out, baseline;
+  app.add_option("results", inputs, "results.json files")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--out", out, "Output folder")->required();
+  app.add_option("--baseline", baseline, "Baseline results.json to compare");
+  if (const auto exit_code = vl::ParseCommandLine(app, argc, argv)) {
+    return *exit_code;
+  }
+  const vl::ScenarioResult merged =
+      vl::MergeResults({inputs.begin(), inputs.end()});
+  vl::EnsureWritableDirectory(out);
+  vl::WriteScenarioResult(fs::path(out) / "results.json", merged);
+  vl::ReportOptions report;
+  report.baseline = baseline;
+  const vl::ReportOutput output = vl::WriteReport(merged, out, report);
+  for (const auto& w : output.warnings) {
+    std::fprintf(stderr, "vl-bench: report: %s\n", w.c_str());
+  }
+  std::printf("merged %zu runs of %zu results into %s\n", merged.runs.size(),
+              inputs.size(), (fs::path(out) / "results.json").c_str());
+  std::printf("report: %s (%d figures)\n", output.html.c_str(), output.figures);
+  return 0;
+}
+
+// vl-bench publish DIR... --out SITE_DIR.
+int Publish(int argc, char** argv) {
+  CLI::App app{
+      "Publishes vl-bench output folders as a static site: an index of the "
+      "reports with the trend of each scenario's key figures across commits."};
+  app.name("vl-bench publish");
+  std::vector<std::string> dirs;
+  std::string out;
+  app.add_option("dirs", dirs, "vl-bench output folders (with results.json)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  app.add_option("--out", out, "Site folder")->required();
+  if (const auto exit_code = vl::ParseCommandLine(app, argc, argv)) {
+    return *exit_code;
+  }
+  const vl::SiteOutput site = vl::PublishSite({dirs.begin(), dirs.end()}, out);
+  std::printf("site: %s (%d reports)\n", site.index.c_str(), site.reports);
+  return 0;
+}
+
 int Main(int argc, char** argv) {
+  const std::string command = argc > 1 ? argv[1] : "";
+  if (command == "merge") return Merge(argc - 1, argv + 1);
+  if (command == "publish") return Publish(argc - 1, argv + 1);
   CLI::App app{
       "Runs a benchmark scenario (every combination of its sweep), writes "
       "results.json, report.html and report.md, and checks its expectations "

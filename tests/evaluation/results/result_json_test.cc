@@ -37,6 +37,12 @@ RunResult FullRun() {
   e.matched_frames = 9;
   e.within = {{0.25, 0.5}, {0.5, 0.8}, {1.0, 0.9}, {5.0, 0.9}, {10.0, 0.9}};
   e.bins = {{{0.25, 2.0}, 0.5}};
+  MotionErrors motion;
+  motion.rpe_m = {9, 0.03, 0.02, 0.03, 0.05, 0.06, 0.1, 0.035};
+  motion.rpe_m_per_m = 0.12;
+  motion.rpe_deg_per_s = 0.4;
+  motion.jitter_m.median = 0.01;
+  e.motion = motion;
   run.errors = e;
   run.raw = e;
   TimingSummary t;
@@ -60,6 +66,16 @@ RunResult FullRun() {
   fold.status = FoldStatus::kNoPose;
   fold.model_bytes = 1234;
   run.folds = {fold};
+  MethodResult method;
+  method.name = "orb";
+  method.status = RunStatus::kOk;
+  method.errors = e;
+  method.median_ratio = 0.5;
+  method.files.trajectory = "/elsewhere/orb.txt";
+  MethodResult missing;
+  missing.name = "hloc";
+  missing.error = "/x.txt: no such file";
+  run.methods = {method, missing};
   return run;
 }
 
@@ -67,6 +83,7 @@ TEST(ResultJsonTest, RoundTripsEveryBlock) {
   ScenarioResult results;
   results.scenario = "ci";
   results.scenario_file = "/s/ci.yaml";
+  results.provenance = Provenance{"0123abcd", "2026-01-31T12:00:00Z", "m"};
   results.runs = {FullRun()};
   RunResult failed;
   failed.id = "b";
@@ -81,6 +98,12 @@ TEST(ResultJsonTest, RoundTripsEveryBlock) {
   EXPECT_EQ(back.runs[0].build->points.value(), 700);
   EXPECT_EQ(back.runs[0].build->alignment_rms_m.value(), 0.01);
   EXPECT_EQ(back.runs[0].folds[0].status, FoldStatus::kNoPose);
+  EXPECT_EQ(back.runs[0].errors->motion->rpe_m_per_m, 0.12);
+  ASSERT_EQ(back.runs[0].methods.size(), 2u);
+  EXPECT_EQ(back.runs[0].methods[0].median_ratio.value(), 0.5);
+  EXPECT_EQ(back.runs[0].methods[1].status, RunStatus::kFailed);
+  EXPECT_EQ(back.provenance->commit, "0123abcd");
+  EXPECT_EQ(j["provenance"]["date"], "2026-01-31T12:00:00Z");
   EXPECT_EQ(back.runs[1].status, RunStatus::kFailed);
   EXPECT_EQ(back.runs[1].error, failed.error);
   // Keys outside readers use, in their places.
