@@ -1,5 +1,6 @@
 #include "evaluation/results/evaluate.h"
 
+#include <cctype>
 #include <cmath>
 
 #include "localizer/base/csv.h"
@@ -100,6 +101,38 @@ ErrorSummary EvaluateTrajectoryFile(const fs::path& ground_truth,
   TrajectoryEvaluationOptions keyed = options;
   keyed.key = PairingKey(PoseKey::kTime, loaded.key, estimate.path);
   return Score(ReadTum(ground_truth), loaded.poses, keyed, errors_csv);
+}
+
+ScenarioResult ScoringResults(const ScoringResult& scored,
+                              const ErrorMetricsOptions& recall,
+                              const fs::path& dir) {
+  EnsureWritableDirectory(dir);
+  ScenarioResult results;
+  results.scenario = "vl-eval";
+  for (const ScoredEstimate& s : scored.estimates) {
+    RunResult run;
+    run.id = s.name;
+    for (char& c : run.id) {
+      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' &&
+          c != '_' && c != '.') {
+        c = '_';
+      }
+    }
+    run.dataset = scored.ground_truth.stem().string();
+    run.query = run.id;
+    run.files.trajectory = fs::absolute(s.file);
+    run.files.ground_truth = fs::absolute(scored.ground_truth);
+    if (s.evaluation.ok()) {
+      run.status = RunStatus::kOk;
+      run.errors = SummarizeEvaluation(s.evaluation, recall);
+      WriteErrorsCsv(dir / (run.id + "-errors.csv"), s.evaluation);
+      run.files.errors_csv = run.id + "-errors.csv";
+    } else {
+      run.error = s.evaluation.message;
+    }
+    results.runs.push_back(run);
+  }
+  return results;
 }
 
 }  // namespace vl

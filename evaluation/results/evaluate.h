@@ -3,9 +3,10 @@
 #include <filesystem>
 #include <optional>
 
-#include "evaluation/metrics/trajectory_evaluation.h"
 #include "evaluation/metrics/timing.h"
+#include "evaluation/metrics/trajectory_evaluation.h"
 #include "evaluation/results/run_result.h"
+#include "evaluation/scoring/scoring.h"
 #include "evaluation/scoring/trajectory_files.h"
 
 namespace vl {
@@ -41,5 +42,14 @@ ErrorSummary EvaluateTrajectoryFile(const std::filesystem::path& ground_truth,
                                     const TrajectoryFile& estimate,
                                     const TrajectoryEvaluationOptions& options,
                                     const std::filesystem::path& errors_csv);
+
+// vl-eval --report: each scored estimate as a run of results.json (id and
+// query its name made file-name safe, dataset the ground truth's file stem),
+// its per-frame errors written to DIR/<id>-errors.csv, so that vl-bench's
+// report renders vl-eval's figures. Throws FileError if DIR cannot be
+// written.
+ScenarioResult ScoringResults(const ScoringResult& scored,
+                              const ErrorMetricsOptions& recall,
+                              const std::filesystem::path& dir);
 
 }  // namespace vl

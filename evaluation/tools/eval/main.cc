@@ -1,6 +1,7 @@
 // vl-eval GROUND_TRUTH ESTIMATE...: scores trajectories made by any system
 // against ground truth with evo's definitions (docs/evaluation.md).
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -8,6 +9,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include "evaluation/report/report.h"
+#include "evaluation/results/evaluate.h"
+#include "evaluation/results/result_json.h"
 #include "evaluation/scoring/scoring.h"
 #include "localizer/base/command_line.h"
 #include "localizer/base/error.h"
@@ -27,8 +31,25 @@ struct Arguments {
   std::string delta_unit = "f";
   std::string bins;
   std::string json;
+  std::string report;
   std::string log_level = "warn";
 };
+
+// DIR/results.json, report.html and report.md of the scored estimates, as
+// vl-bench writes them.
+void WriteEvaluationReport(const vl::ScoringResult& result,
+                           const vl::TrajectoryEvaluationOptions& options,
+                           const std::string& dir) {
+  const vl::ScenarioResult runs =
+      vl::ScoringResults(result, options.recall, dir);
+  vl::WriteScenarioResult(std::filesystem::path(dir) / "results.json", runs);
+  const vl::ReportOutput output =
+      vl::WriteReport(runs, dir, vl::ReportOptions{});
+  for (const auto& w : output.warnings) {
+    std::fprintf(stderr, "vl-eval: report: %s\n", w.c_str());
+  }
+  std::printf("report: %s (%d figures)\n", output.html.c_str(), output.figures);
+}
 
 // "0.25:2,0.5:5" -> {{0.25, 2}, {0.5, 5}}.
 std::vector<vl::AccuracyBin> ParseBins(const std::string& text) {
@@ -78,7 +99,8 @@ vl::ScoringRequest MakeRequest(const Arguments& a,
   return request;
 }
 
-void AddOptions(CLI::App& app, Arguments& a, vl::TrajectoryEvaluationOptions& o) {
+void AddOptions(CLI::App& app, Arguments& a,
+                vl::TrajectoryEvaluationOptions& o) {
   app.add_option("ground_truth", a.ground_truth, "Ground-truth trajectory")
       ->required()
       ->check(CLI::ExistingFile);
@@ -121,6 +143,9 @@ void AddOptions(CLI::App& app, Arguments& a, vl::TrajectoryEvaluationOptions& o)
   app.add_option("--bins", a.bins,
                  "Recall bins METRES:DEGREES,... (default 0.25:2,0.5:5,5:10)");
   app.add_option("--json", a.json, "Write the figures as JSON");
+  app.add_option("--report", a.report,
+                 "Write results.json, report.html and report.md (vl-bench's "
+                 "report) into this folder");
   app.add_option("--log-level", a.log_level, "warn, info or debug")
       ->capture_default_str();
 }
@@ -150,6 +175,7 @@ int Main(int argc, char** argv) {
                         vl::ScoringJson(result, options).dump(2) + "\n");
   }
   std::cout << vl::ScoringTable(result);
+  if (!a.report.empty()) WriteEvaluationReport(result, options, a.report);
   for (const vl::ScoredEstimate& s : result.estimates) {
     if (!s.evaluation.ok()) {
       throw vl::Error(s.file.string() + ": " + s.evaluation.message);

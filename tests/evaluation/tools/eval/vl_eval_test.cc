@@ -100,6 +100,28 @@ TEST_F(VlEval, SideBySideJson) {
   EXPECT_GT(a["rpe"]["pairs"].get<int>(), 3);
 }
 
+TEST_F(VlEval, ReportAsVlBenchWritesIt) {
+  WriteTrajectory(P("gt.txt"), Path(40, 0), TrajectoryFormat::kTum);
+  WriteTrajectory(P("a.txt"), Path(40, 0.05), TrajectoryFormat::kTum);
+  WriteTrajectory(P("b.txt"), Path(20, 0.5), TrajectoryFormat::kTum);
+  ASSERT_EQ(Run(P("gt.txt") + " " + P("a.txt") + " " + P("b.txt") +
+                " --report " + P("report")),
+            0)
+      << err_;
+  EXPECT_TRUE(fs::exists(dir_ / "report" / "report.html"));
+  EXPECT_TRUE(fs::exists(dir_ / "report" / "report.md"));
+  const nlohmann::json j = Json("report/results.json");
+  ASSERT_EQ(j["runs"].size(), 2u);
+  EXPECT_EQ(j["runs"][0]["id"], "a");
+  EXPECT_EQ(j["runs"][0]["dataset"], "gt");
+  EXPECT_NEAR(j["runs"][0]["position_error_m"]["median"].get<double>(), 0.05,
+              1e-8);
+  EXPECT_NEAR(j["runs"][1]["coverage"].get<double>(), 0.5, 1e-12);
+  EXPECT_TRUE(fs::exists(dir_ / "report" / "b-errors.csv"));
+  const std::string md = ReadFile(dir_ / "report" / "report.md");
+  EXPECT_NE(md.find("0.050"), std::string::npos) << md;
+}
+
 TEST_F(VlEval, KittiByLineAndSim3) {
   // A KITTI estimate at half scale, paired line by line, aligned with Sim3.
   Trajectory est = Path(25, 0);
