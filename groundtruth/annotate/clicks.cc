@@ -13,6 +13,7 @@
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
 #include "localizer/base/stats.h"
+#include "localizer/dataset/landmark_passes.h"
 
 namespace vl::annotate {
 namespace {
@@ -285,20 +286,13 @@ void CheckIncreasing(const std::filesystem::path& path,
 }  // namespace
 
 std::vector<Click> ReadClicksCsv(const std::filesystem::path& path) {
-  const CsvTable table = ReadCsv(path);
-  table.RequireColumns({"t"});
-  const int t_col = table.Column("t");
-  const int c_col = table.Column("confidence");
   std::vector<Click> clicks;
-  std::vector<int> lines;
-  for (const auto& row : table.rows()) {
+  for (const ClickRow& row : ReadClickRows(path)) {
     Click c;
-    c.t = table.Number(row, t_col);
-    if (c_col >= 0) c.confidence = table.Number(row, c_col);
+    c.t = row.t;
+    c.confidence = row.confidence;
     clicks.push_back(c);
-    lines.push_back(row.line);
   }
-  CheckIncreasing(path, clicks, lines);
   return clicks;
 }
 

@@ -102,8 +102,8 @@ class Reader {
 
   Sequence ReadSequence(const YAML::Node& node, const std::string& key,
                         bool survey) const {
-    std::set<std::string> known = {"video",        "times", "fps",
-                                   "ground_truth", "gps",   "kind"};
+    std::set<std::string> known = {"video", "times", "fps",   "ground_truth",
+                                   "gps",   "kind",  "clicks"};
     if (!survey) known.insert("name");
     CheckMap(node, key, known);
     Sequence s;
@@ -117,6 +117,7 @@ class Reader {
     }
     s.ground_truth = OptionalPath(node, key, "ground_truth");
     s.gps = OptionalPath(node, key, "gps");
+    s.clicks = OptionalPath(node, key, "clicks");
     if (Has(node, "kind")) {
       s.kind = String(node, key, "kind");
       if (s.kind != "continuous" && s.kind != "intermittent") {
@@ -219,6 +220,8 @@ void EmitSequence(YAML::Emitter& out, const Sequence& s, const fs::path& dir,
   }
   if (!s.gps.empty())
     out << YAML::Key << "gps" << YAML::Value << Relative(s.gps, dir);
+  if (!s.clicks.empty())
+    out << YAML::Key << "clicks" << YAML::Value << Relative(s.clicks, dir);
   out << YAML::Key << "kind" << YAML::Value << s.kind;
   out << YAML::EndMap;
 }

@@ -18,7 +18,10 @@ struct Sequence {
   double fps = 0.0;  // Frames per second; 0 = take it from the video.
   std::filesystem::path ground_truth;  // TUM file; empty if none.
   std::filesystem::path gps;           // GPX track; empty if none.
-  std::string kind = "continuous";     // "continuous" or "intermittent".
+  // CLICKS.csv: the k-th click is the walker passing the k-th landmark of
+  // the manifest's landmarks; empty if none.
+  std::filesystem::path clicks;
+  std::string kind = "continuous";  // "continuous" or "intermittent".
 };
 
 struct MarksSurvey {

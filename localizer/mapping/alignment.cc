@@ -5,9 +5,48 @@
 #include <fstream>
 #include <sstream>
 
+#include "localizer/base/csv.h"
 #include "localizer/base/error.h"
 
 namespace vl {
+
+namespace {
+
+// "A,B,METRES" of --align distance:, into spec.
+void ParseDistance(const std::string& text, AlignSpec* spec) {
+  const std::string usage =
+      "--align distance:A,B,METRES (two landmark ids "
+      "and the taped distance between them), not '" +
+      text + "'";
+  const std::optional<std::vector<std::string>> fields =
+      SplitCsvRecord(text.substr(9));
+  if (!fields || fields->size() != 3 || (*fields)[0].empty() ||
+      (*fields)[1].empty()) {
+    throw UsageError(usage);
+  }
+  spec->landmark_a = (*fields)[0];
+  spec->landmark_b = (*fields)[1];
+  std::size_t used = 0;
+  try {
+    spec->distance_m = std::stod((*fields)[2], &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != (*fields)[2].size() ||
+      !std::isfinite(spec->distance_m)) {
+    throw UsageError(usage);
+  }
+  if (spec->distance_m <= 0.0) {
+    throw UsageError("--align distance: the distance must be positive, not " +
+                     (*fields)[2] + " m");
+  }
+  if (spec->landmark_a == spec->landmark_b) {
+    throw UsageError("--align distance: the two landmarks are the same (" +
+                     spec->landmark_a + ")");
+  }
+}
+
+}  // namespace
 
 AlignSpec AlignSpec::Parse(const std::string& text) {
   AlignSpec spec;
@@ -21,12 +60,27 @@ AlignSpec AlignSpec::Parse(const std::string& text) {
   } else if (text.rfind("gps:", 0) == 0 && text.size() > 4) {
     spec.method = Method::kGps;
     spec.file = text.substr(4);
+  } else if (text.rfind("distance:", 0) == 0) {
+    spec.method = Method::kDistance;
+    ParseDistance(text, &spec);
   } else {
     throw UsageError(
-        "--align must be survey-gt, none, control:FILE or gps:FILE, not '" +
+        "--align must be survey-gt, none, control:FILE, gps:FILE or "
+        "distance:A,B,METRES, not '" +
         text + "'");
   }
   return spec;
+}
+
+OrientSpec OrientSpec::Parse(const std::string& text) {
+  OrientSpec spec;
+  if (text.empty() || text == "none") return spec;
+  if (text.rfind("gps:", 0) == 0 && text.size() > 4) {
+    spec.gps = true;
+    spec.file = text.substr(4);
+    return spec;
+  }
+  throw UsageError("--orient must be none or gps:FILE, not '" + text + "'");
 }
 
 std::string AlignSpec::Name() const {
@@ -39,6 +93,8 @@ std::string AlignSpec::Name() const {
       return "control";
     case Method::kGps:
       return "gps";
+    case Method::kDistance:
+      return "distance";
   }
   return "none";
 }
@@ -69,6 +125,10 @@ void AlignmentOptions::Check() const {
   CheckOption(gps_huber_m > 0.0, "alignment: gps_huber_m must be > 0");
   CheckOption(gps_max_time_gap_s > 0.0,
               "alignment: gps_max_time_gap_s must be > 0");
+  CheckOption(landmark_max_time_gap_s > 0.0,
+              "alignment: landmark_max_time_gap_s must be > 0");
+  CheckOption(min_landmark_separation > 0.0,
+              "alignment: min_landmark_separation must be > 0");
   CheckOption(gps_offset_range_s >= 0.0,
               "alignment: gps_offset_range_s must be >= 0");
   CheckOption(gps_offset_coarse_s > 0.0 && gps_offset_fine_s > 0.0 &&
@@ -225,6 +285,72 @@ AlignmentResult AlignCentres(const std::vector<TimedCentre>& centres,
     fit.rms_m = std::sqrt(sum_sq / src.size());
   }
   return WithFrames(FromSim3(fit, method, used), std::move(frames));
+}
+
+namespace {
+
+// The time of landmark `id` among `passes`, or nullopt.
+std::optional<double> PassTime(const std::vector<LandmarkPass>& passes,
+                               const std::string& id) {
+  for (const LandmarkPass& p : passes) {
+    if (p.id == id) return p.t;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+AlignmentResult AlignDistance(const std::vector<TimedCentre>& centres,
+                              const std::vector<LandmarkPass>& passes,
+                              const AlignSpec& spec,
+                              const AlignmentOptions& options) {
+  AlignmentResult result;
+  result.method = "distance";
+  result.orientation = "none";
+  result.taped_distance_m = spec.distance_m;
+  Trajectory track;
+  Eigen::Vector3d low = Eigen::Vector3d::Constant(1e300), high = -low;
+  for (const TimedCentre& c : centres) {
+    StampedPose pose;
+    pose.t = c.t;
+    pose.world_from_cam.translation = c.centre;
+    pose.has_rotation = false;
+    track.push_back(pose);
+    low = low.cwiseMin(c.centre);
+    high = high.cwiseMax(c.centre);
+  }
+  std::sort(
+      track.begin(), track.end(),
+      [](const StampedPose& a, const StampedPose& b) { return a.t < b.t; });
+  Eigen::Vector3d position[2];
+  const std::string ids[2] = {spec.landmark_a, spec.landmark_b};
+  for (int i = 0; i < 2; ++i) {
+    const std::optional<double> t = PassTime(passes, ids[i]);
+    if (!t) {
+      result.message = "distance alignment: no landmark " + ids[i];
+      return result;
+    }
+    const auto p = PositionAt(track, *t, options.landmark_max_time_gap_s);
+    if (!p) {
+      result.message = "distance alignment: no mapped frame within " +
+                       FormatGeneral(options.landmark_max_time_gap_s, 3) +
+                       " s of landmark " + ids[i] + " (passed at " +
+                       FormatFixed(*t, 2) + " s)";
+      return result;
+    }
+    position[i] = *p;
+  }
+  result.model_distance = (position[1] - position[0]).norm();
+  const double extent = centres.empty() ? 0.0 : (high - low).norm();
+  if (!(result.model_distance > options.min_landmark_separation * extent)) {
+    result.message = "distance alignment: landmarks " + ids[0] + " and " +
+                     ids[1] + " are at the same place in the model";
+    return result;
+  }
+  result.ok = true;
+  result.points_used = 2;
+  result.world_from_model.scale = spec.distance_m / result.model_distance;
+  return result;
 }
 
 AlignmentResult AlignControlPoints(const std::vector<ControlPoint>& points,

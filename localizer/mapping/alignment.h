@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "localizer/dataset/landmark_passes.h"
 #include "localizer/geo/control_points.h"
 #include "localizer/geo/geodesy.h"
 #include "localizer/geometry/rigid3.h"
@@ -16,15 +17,33 @@
 
 namespace vl {
 
-// `--align` of vl-build: survey-gt | none | control:FILE | gps:FILE.
+// `--align` of vl-build: survey-gt | none | control:FILE | gps:FILE |
+// distance:A,B,METRES.
 struct AlignSpec {
-  enum class Method { kNone, kSurveyGt, kControl, kGps };
+  enum class Method { kNone, kSurveyGt, kControl, kGps, kDistance };
   Method method = Method::kSurveyGt;
   std::filesystem::path file;  // For control: and gps:.
+  // distance: the ids of two landmarks of the manifest and the taped
+  // distance between the points where the survey passed them (metres).
+  std::string landmark_a, landmark_b;
+  double distance_m = 0.0;
 
-  // Throws UsageError for anything else.
+  // Throws UsageError for anything else, and for a distance between one
+  // landmark and itself or one that is not a positive number.
   static AlignSpec Parse(const std::string& text);
-  std::string Name() const;  // "none", "survey-gt", "control", "gps".
+  // "none", "survey-gt", "control", "gps", "distance".
+  std::string Name() const;
+};
+
+// `--orient` of vl-build, for distance alignment: none (the scaled model
+// keeps the mapper's axes and origin) | gps:FILE (rotation and translation
+// fitted to the GPS track, the scale kept from the distance).
+struct OrientSpec {
+  bool gps = false;
+  std::filesystem::path file;  // For gps:.
+
+  // "" or "none", or gps:FILE; throws UsageError for anything else.
+  static OrientSpec Parse(const std::string& text);
 };
 
 // `--gps-offset` of vl-build: how the GPS track's clock is put on the
@@ -58,6 +77,13 @@ struct AlignmentOptions {
   double gps_offset_range_s = 30.0;
   double gps_offset_coarse_s = 0.25;
   double gps_offset_fine_s = 0.01;
+  // distance: a landmark's model position is the mapped camera centre at its
+  // pass, interpolated between mapped frames up to this far from it
+  // (seconds).
+  double landmark_max_time_gap_s = 1.0;
+  // distance: the landmarks' model positions must be at least this far
+  // apart, relative to the mapped centres' extent (unitless).
+  double min_landmark_separation = 1e-3;
   Sim3Options sim3;  // For survey-gt and control points.
 
   void Check() const;
@@ -85,6 +111,11 @@ struct AlignmentResult {
   // that came from: "first-fix", "creation-time", "flag" or "estimated".
   double gps_offset_s = 0.0;
   std::string gps_offset_from;
+  // distance: the landmarks' distance in the model frame (model units) and
+  // the taped one (metres); orientation "none" or "gps".
+  double model_distance = 0.0;
+  double taped_distance_m = 0.0;
+  std::string orientation;
 };
 
 // Position of `reference` at time t, interpolated between the bracketing
@@ -114,6 +145,17 @@ AlignmentResult AlignCentres(const std::vector<TimedCentre>& centres,
 // the same rules as PositionAt. nullopt for position-only references.
 std::optional<Rigid3d> PoseAt(const Trajectory& reference, double t,
                               double max_gap_s);
+
+// Scale from a taped distance: the model positions of the landmarks
+// spec.landmark_a and spec.landmark_b (at their passes, PositionAt over the
+// centres within options.landmark_max_time_gap_s) put spec.distance_m apart;
+// world_from_model is that scale alone. Fails (a status) when a landmark is
+// not among `passes`, is passed where no mapped frame is near, or the two
+// positions (nearly) coincide.
+AlignmentResult AlignDistance(const std::vector<TimedCentre>& centres,
+                              const std::vector<LandmarkPass>& passes,
+                              const AlignSpec& spec,
+                              const AlignmentOptions& options);
 
 // Fit of control points' model xyz to their WGS84 positions in ENU about
 // `origin` (as vl-annotate align does).

@@ -76,6 +76,7 @@ nlohmann::json WindowJson(const WindowSchedule& s,
 nlohmann::json SettingsJson(const BuildOptions& o) {
   return {{"dataset", o.dataset.string()},
           {"align", o.align},
+          {"orient", o.orient},
           {"priors", o.priors.string()},
           {"frame_step", o.selection.frame_step},
           {"black_mean", o.selection.black_mean},
@@ -124,7 +125,11 @@ BuildOptions BuildOptions::ForColmapComparison() {
 
 void BuildOptions::Check() const {
   CheckOption(!dataset.empty(), "build: a dataset manifest is required");
-  AlignSpec::Parse(align);
+  const AlignSpec spec = AlignSpec::Parse(align);
+  if (OrientSpec::Parse(orient).gps &&
+      spec.method != AlignSpec::Method::kDistance) {
+    throw UsageError("--orient is for --align distance:A,B,METRES");
+  }
   selection.Check();
   sift.Check();
   matching.Check();
@@ -427,9 +432,14 @@ std::string BuildReportJson(const BuildResult& r, const BuildOptions& options,
                     {"median_m", Percentile(r.alignment.residuals_m, 0.5)},
                     {"points_used", r.alignment.points_used},
                     {"scale", r.alignment.world_from_model.scale}};
-  if (r.alignment.method == "gps") {
+  if (!r.alignment.gps_offset_from.empty()) {
     j["alignment"]["gps_offset_s"] = r.alignment.gps_offset_s;
     j["alignment"]["gps_offset_from"] = r.alignment.gps_offset_from;
+  }
+  if (r.alignment.method == "distance") {
+    j["alignment"]["model_distance"] = r.alignment.model_distance;
+    j["alignment"]["taped_distance_m"] = r.alignment.taped_distance_m;
+    j["alignment"]["orientation"] = r.alignment.orientation;
   }
   j["priors"] = {{"used", r.priors_used},
                  {"file", options.priors.string()},

@@ -32,8 +32,10 @@ struct InitialPairSetting {
 // Everything vl-build does, as options. The tool maps its flags onto this.
 struct BuildOptions {
   std::filesystem::path dataset;  // dataset.yaml.
-  std::string align =
-      "survey-gt";  // survey-gt | none | control:FILE | gps:FILE.
+  // survey-gt | none | control:FILE | gps:FILE | distance:A,B,METRES.
+  std::string align = "survey-gt";
+  // distance: alignment's orientation (OrientSpec::Parse): none | gps:FILE.
+  std::string orient;
   // gps: alignment's clock offset (GpsOffsetSpec::Parse): empty (the survey
   // video's creation time, else its first fix), "auto" or seconds.
   std::string gps_offset;

@@ -145,7 +145,7 @@ TravelTrack ChooseTravelTrack(const BuildInputs& inputs) {
 // creation time against the track's first fix, else none.
 void StartGpsClock(BuildInputs* inputs) {
   if (inputs->gpx.points.empty()) {
-    throw FileError(inputs->align.file.string(), "GPX track has no points");
+    throw FileError(inputs->gps_file.string(), "GPX track has no points");
   }
   if (inputs->gps_offset.mode == GpsOffsetSpec::Mode::kGiven) {
     inputs->gps_start_offset_s = inputs->gps_offset.offset_s;
@@ -182,7 +182,7 @@ void CheckGpsOverlap(const BuildInputs& inputs,
                 "s) does not overlap the mapped survey frames (%.1f to %.1f "
                 "s); --gps-offset sets the clock offset",
                 gps_begin, gps_end, offset_s, begin, end);
-  throw FileError(inputs.align.file.string(), text);
+  throw FileError(inputs.gps_file.string(), text);
 }
 
 AlignmentResult AlignToGps(const BuildInputs& inputs,
@@ -198,7 +198,7 @@ AlignmentResult AlignToGps(const BuildInputs& inputs,
     const std::optional<double> found =
         EstimateGpsOffset(centres, inputs.gpx, origin, offset, sim3, options);
     if (!found) {
-      throw FileError(inputs.align.file.string(),
+      throw FileError(inputs.gps_file.string(),
                       "no GPS clock offset within " +
                           std::to_string(options.gps_offset_range_s) +
                           " s of the start fits the survey");
@@ -217,11 +217,52 @@ AlignmentResult AlignToGps(const BuildInputs& inputs,
   return result;
 }
 
+// distance: the survey's landmark passes, which must include both landmarks.
+void ReadDistanceInputs(BuildInputs* inputs) {
+  inputs->passes = ReadLandmarkPasses(inputs->manifest);
+  for (const std::string& id :
+       {inputs->align.landmark_a, inputs->align.landmark_b}) {
+    const bool found =
+        std::any_of(inputs->passes.begin(), inputs->passes.end(),
+                    [&](const LandmarkPass& p) { return p.id == id; });
+    if (!found) {
+      throw FileError(inputs->manifest.landmarks.string(),
+                      "no landmark '" + id + "' (--align distance)");
+    }
+  }
+}
+
+// distance: the scale from the taped distance, then, with --orient gps:, the
+// rotation and translation fitted to the GPS track at that scale.
+AlignmentResult AlignToDistance(const BuildInputs& inputs,
+                                const std::vector<TimedCentre>& centres,
+                                const AlignmentOptions& options) {
+  AlignmentResult scaled =
+      AlignDistance(centres, inputs.passes, inputs.align, options);
+  if (!scaled.ok || !inputs.orient.gps) return scaled;
+  const double scale = scaled.world_from_model.scale;
+  std::vector<TimedCentre> metric = centres;
+  for (TimedCentre& c : metric) c.centre *= scale;
+  AlignmentOptions rigid = options;
+  rigid.sim3.estimate_scale = false;
+  AlignmentResult oriented = AlignToGps(inputs, metric, rigid);
+  if (!oriented.ok) return oriented;
+  oriented.method = scaled.method;
+  oriented.orientation = "gps";
+  oriented.model_distance = scaled.model_distance;
+  oriented.taped_distance_m = scaled.taped_distance_m;
+  oriented.world_from_model =
+      oriented.world_from_model *
+      Sim3d(scale, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero());
+  return oriented;
+}
+
 }  // namespace
 
 BuildInputs ReadBuildInputs(const BuildOptions& options) {
   BuildInputs inputs;
   inputs.align = AlignSpec::Parse(options.align);
+  inputs.orient = OrientSpec::Parse(options.orient);
   const AlignSpec::Method method = inputs.align.method;
   inputs.manifest = ReadDatasetManifest(options.dataset);
   const DatasetManifest& manifest = inputs.manifest;
@@ -233,8 +274,8 @@ BuildInputs ReadBuildInputs(const BuildOptions& options) {
     }
     inputs.survey_gt = ReadTum(manifest.survey.ground_truth);
   }
-  if ((method == AlignSpec::Method::kControl ||
-       method == AlignSpec::Method::kGps) &&
+  const bool uses_gps = method == AlignSpec::Method::kGps || inputs.orient.gps;
+  if ((method == AlignSpec::Method::kControl || uses_gps) &&
       !manifest.geo_origin) {
     throw ConfigError("--align " + inputs.align.Name() + ": " +
                       manifest.file.string() +
@@ -243,9 +284,12 @@ BuildInputs ReadBuildInputs(const BuildOptions& options) {
   if (method == AlignSpec::Method::kControl) {
     inputs.control = ReadControlPoints(inputs.align.file);
   }
+  if (method == AlignSpec::Method::kDistance) ReadDistanceInputs(&inputs);
   inputs.gps_offset = GpsOffsetSpec::Parse(options.gps_offset);
-  if (method == AlignSpec::Method::kGps) {
-    inputs.gpx = ReadGpx(inputs.align.file);
+  if (uses_gps) {
+    inputs.gps_file =
+        inputs.orient.gps ? inputs.orient.file : inputs.align.file;
+    inputs.gpx = ReadGpx(inputs.gps_file);
     StartGpsClock(&inputs);
   }
   if (!options.priors.empty()) inputs.priors = ReadTum(options.priors);
@@ -475,6 +519,10 @@ AlignmentResult AlignToWorld(const BuildInputs& inputs,
     case AlignSpec::Method::kGps:
       alignment = AlignToGps(inputs, CameraCentres(reconstruction, frame_times),
                              options);
+      break;
+    case AlignSpec::Method::kDistance:
+      alignment = AlignToDistance(
+          inputs, CameraCentres(reconstruction, frame_times), options);
       break;
   }
   if (!alignment.ok) throw Error(alignment.message);

@@ -42,7 +42,10 @@ struct BuildInputs {
   AlignSpec align;                    // Parsed BuildOptions::align.
   Trajectory survey_gt;               // With survey-gt alignment.
   std::vector<ControlPoint> control;  // With control: alignment.
-  GpxTrack gpx;                       // With gps: alignment.
+  OrientSpec orient;                  // Parsed BuildOptions::orient.
+  std::vector<LandmarkPass> passes;   // With distance: alignment.
+  std::filesystem::path gps_file;     // The GPX of gps: or --orient gps:.
+  GpxTrack gpx;                       // Read from gps_file.
   GpsOffsetSpec gps_offset;           // Parsed BuildOptions::gps_offset.
   // gps: the offset to start from (seconds the video started after the
   // track's first fix) and where it came from (AlignmentResult).

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "localizer/base/csv.h"
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
 
@@ -276,6 +277,100 @@ TEST(AlignmentTest, GpsClockOffsetIsEstimated) {
   EXPECT_LT(found.rms_m, 1.5 * known.rms_m);
   EXPECT_GT(none.rms_m, 2.0 * known.rms_m);
   EXPECT_NEAR(found.world_from_model.scale, 3.0, 0.05);
+}
+
+TEST(AlignmentTest, ParsesDistanceSpecs) {
+  const AlignSpec d = AlignSpec::Parse("distance:P3,P7,10.25");
+  EXPECT_EQ(d.method, AlignSpec::Method::kDistance);
+  EXPECT_EQ(d.Name(), "distance");
+  EXPECT_EQ(d.landmark_a, "P3");
+  EXPECT_EQ(d.landmark_b, "P7");
+  EXPECT_DOUBLE_EQ(d.distance_m, 10.25);
+  for (const char* bad :
+       {"distance:", "distance:P3,P7", "distance:P3,P7,", "distance:,P7,10",
+        "distance:P3,P7,10,4", "distance:P3,P7,ten", "distance:P3,P7,10m",
+        "distance:P3,P3,10", "distance:P3,P7,0", "distance:P3,P7,-2",
+        "distance:P3,P7,inf"}) {
+    EXPECT_THROW(AlignSpec::Parse(bad), UsageError) << bad;
+  }
+  EXPECT_FALSE(OrientSpec::Parse("").gps);
+  EXPECT_FALSE(OrientSpec::Parse("none").gps);
+  const OrientSpec o = OrientSpec::Parse("gps:a.gpx");
+  EXPECT_TRUE(o.gps);
+  EXPECT_EQ(o.file, "a.gpx");
+  EXPECT_THROW(OrientSpec::Parse("gps:"), UsageError);
+  EXPECT_THROW(OrientSpec::Parse("north"), UsageError);
+}
+
+// A curving walk in the world mapped every 0.2 s in a model frame of unknown
+// scale (kWorldFromModel), centres with millimetres of noise; landmarks P0
+// and P1 passed about 10 m apart.
+struct DistanceWorld {
+  std::vector<TimedCentre> centres;
+  std::vector<LandmarkPass> passes;
+  double taped_m = 0.0;  // The world distance between the passes.
+};
+
+DistanceWorld MakeDistanceWorld() {
+  const auto world_at = [](double t) {
+    const double s = 1.4 * t + 3.0 * std::sin(t / 5.0);
+    return Eigen::Vector3d(20.0 * std::sin(s / 20.0),
+                           20.0 * (1.0 - std::cos(s / 20.0)), 1.6);
+  };
+  DistanceWorld w;
+  const Sim3d model_from_world = kWorldFromModel.Inverse();
+  for (int i = 0; i <= 150; ++i) {
+    const double t = 0.2 * i;
+    const Eigen::Vector3d noise(0.003 * std::sin(1.7 * i),
+                                0.003 * std::cos(2.3 * i), 0.0);
+    w.centres.push_back(TimedCentre{i, t,
+                                    model_from_world * (world_at(t) + noise),
+                                    Eigen::Quaterniond::Identity()});
+  }
+  w.passes = {{"P0", 4.13}, {"P1", 11.37}, {"P2", 20.0}};
+  w.taped_m = (world_at(11.37) - world_at(4.13)).norm();
+  return w;
+}
+
+TEST(AlignmentTest, DistanceRecoversTheScale) {
+  const DistanceWorld w = MakeDistanceWorld();
+  ASSERT_NEAR(w.taped_m, 10.0, 1.0);
+  const AlignSpec spec =
+      AlignSpec::Parse("distance:P0,P1," + FormatGeneral(w.taped_m, 12));
+  const AlignmentResult r =
+      AlignDistance(w.centres, w.passes, spec, AlignmentOptions{});
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_EQ(r.method, "distance");
+  EXPECT_EQ(r.orientation, "none");
+  EXPECT_EQ(r.points_used, 2);
+  // kWorldFromModel's scale is 3: within 0.5%.
+  EXPECT_NEAR(r.world_from_model.scale, 3.0, 0.005 * 3.0);
+  EXPECT_NEAR(r.model_distance * 3.0, w.taped_m, 0.005 * w.taped_m);
+  EXPECT_NEAR(r.taped_distance_m, w.taped_m, 1e-9);
+  // The model stays local: no rotation, no translation.
+  EXPECT_NEAR(r.world_from_model.rotation.angularDistance(
+                  Eigen::Quaterniond::Identity()),
+              0.0, 1e-12);
+  EXPECT_EQ(r.world_from_model.translation, Eigen::Vector3d::Zero());
+}
+
+TEST(AlignmentTest, DistanceFailuresAreAStatus) {
+  DistanceWorld w = MakeDistanceWorld();
+  const AlignmentOptions options;
+  const auto fails = [&](const std::string& spec, const std::string& text) {
+    const AlignmentResult r =
+        AlignDistance(w.centres, w.passes, AlignSpec::Parse(spec), options);
+    EXPECT_FALSE(r.ok) << spec;
+    EXPECT_NE(r.message.find(text), std::string::npos) << r.message;
+  };
+  fails("distance:P0,P9,10", "no landmark P9");
+  w.passes.push_back({"late", 45.0});  // After the last mapped frame.
+  fails("distance:P0,late,10", "no mapped frame within");
+  w.passes.push_back({"same", 4.13});  // Where P0 is.
+  fails("distance:P0,same,10", "at the same place");
+  EXPECT_FALSE(
+      AlignDistance({}, w.passes, AlignSpec::Parse("distance:P0,P1,1"), options)
+          .ok);
 }
 
 }  // namespace

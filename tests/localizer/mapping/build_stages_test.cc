@@ -1,9 +1,14 @@
 #include "localizer/mapping/build_stages.h"
 
+#include <cmath>
+#include <map>
+#include <string>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "localizer/base/error.h"
+#include "localizer/geo/geodesy.h"
 
 namespace vl {
 namespace {
@@ -100,6 +105,84 @@ TEST(BuildStagesTest, UnreadableDatasetIsAFileError) {
   BuildOptions options;
   options.dataset = "/nonexistent/dataset.yaml";
   EXPECT_THROW(ReadBuildInputs(options), FileError);
+}
+
+// A walk curving through 90 degrees, mapped every 0.25 s in a model frame
+// 0.4 times the world's, rotated and shifted; 1 Hz GPS fixes with
+// decimetres of noise; landmarks P0 and P1 passed about 10 m apart.
+struct DistanceSurvey {
+  BuildInputs inputs;
+  Reconstruction reconstruction;
+  std::map<int, double> frame_times;
+  Sim3d world_from_model;
+  double taped_m = 0.0;
+};
+
+DistanceSurvey MakeDistanceSurvey() {
+  const auto world_at = [](double t) {
+    const double s = 1.3 * t + 2.0 * std::sin(t / 4.0);
+    return Eigen::Vector3d(25.0 * std::sin(s / 25.0),
+                           25.0 * (1.0 - std::cos(s / 25.0)), 1.5);
+  };
+  DistanceSurvey d;
+  d.world_from_model = Sim3d(
+      2.5, Eigen::Quaterniond(Eigen::AngleAxisd(1.1, Eigen::Vector3d::UnitZ())),
+      Eigen::Vector3d(4, -3, 0.5));
+  const Sim3d model_from_world = d.world_from_model.Inverse();
+  for (int i = 0; i <= 160; ++i) {
+    const double t = 0.25 * i;
+    const Eigen::Vector3d centre = model_from_world * world_at(t);
+    d.reconstruction.images[i] = ReconstructedImage{
+        i, Rigid3d(Eigen::Quaterniond::Identity(), centre).Inverse()};
+    d.frame_times[i] = t;
+  }
+  BuildInputs& in = d.inputs;
+  in.manifest.geo_origin = GeoPoint{41.8708, -87.6505, 181.0};
+  const EnuFrame enu(*in.manifest.geo_origin);
+  for (int k = 0; k <= 40; ++k) {
+    Eigen::Vector3d p = world_at(k);
+    p.x() += 0.3 * std::sin(1.7 * k);
+    p.y() += 0.3 * std::cos(2.3 * k);
+    in.gpx.points.push_back(GpxPoint{enu.ToGeo(p), 1.7e9 + k});
+  }
+  in.gps_file = "survey.gpx";
+  in.gps_start_offset_from = "first-fix";
+  in.passes = {{"P0", 6.3}, {"P1", 13.9}};
+  d.taped_m = (world_at(13.9) - world_at(6.3)).norm();
+  in.align = AlignSpec::Parse("distance:P0,P1," + std::to_string(d.taped_m));
+  return d;
+}
+
+TEST(BuildStagesTest, DistanceAlignmentScalesAndLeavesTheModelLocal) {
+  const DistanceSurvey d = MakeDistanceSurvey();
+  const AlignmentResult r = AlignToWorld(d.inputs, d.reconstruction,
+                                         d.frame_times, AlignmentOptions{});
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_EQ(r.orientation, "none");
+  EXPECT_NEAR(r.world_from_model.scale, 2.5, 0.005 * 2.5);
+  EXPECT_EQ(r.world_from_model.translation, Eigen::Vector3d::Zero());
+}
+
+TEST(BuildStagesTest, DistanceAlignmentOrientedFromGpsKeepsItsScale) {
+  DistanceSurvey d = MakeDistanceSurvey();
+  d.inputs.orient = OrientSpec::Parse("gps:survey.gpx");
+  const AlignmentResult r = AlignToWorld(d.inputs, d.reconstruction,
+                                         d.frame_times, AlignmentOptions{});
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_EQ(r.method, "distance");
+  EXPECT_EQ(r.orientation, "gps");
+  EXPECT_EQ(r.gps_offset_from, "first-fix");
+  // The scale is the distance's, not the GPS fit's.
+  EXPECT_NEAR(r.world_from_model.scale, 2.5, 0.005 * 2.5);
+  EXPECT_NEAR(
+      r.world_from_model.rotation.angularDistance(d.world_from_model.rotation),
+      0.0, 0.02);
+  for (const auto& [frame, image] : d.reconstruction.images) {
+    const Eigen::Vector3d centre = image.cam_from_world.Inverse().translation;
+    EXPECT_LT(
+        (r.world_from_model * centre - d.world_from_model * centre).norm(),
+        0.3);
+  }
 }
 
 }  // namespace
