@@ -1,5 +1,9 @@
 #include "evaluation/bench/slurm.h"
 
+#include <poll.h>
+#include <sys/inotify.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -28,8 +32,9 @@ namespace {
 // controller), so that vl-bench never waits forever; --resume takes them
 // over again.
 constexpr int kMaxQueueFailures = 40;
-// Looks at the queue after a job ended before its missing record makes it a
-// failure (a shared filesystem may show the file late).
+// Looks at the queue after a job ended, spanning at least the poll interval,
+// before its missing record makes it a failure (a shared filesystem may show
+// the file late).
 constexpr int kRecordGracePolls = 3;
 // The kernel's limit on a "#!" line, less room for the newline (Linux).
 constexpr std::size_t kMaxShebang = 250;
@@ -107,6 +112,44 @@ std::string AccountedState(const std::string& id) {
   return Trimmed(r.stdout_text.substr(0, r.stdout_text.find('\n')));
 }
 
+// Wakes vl-bench when a job's Slurm log is closed, which is when the job's
+// process ended, so that its end is seen at once rather than at the next
+// look at the queue. Where the filesystem does not report it (another node's
+// writes to a network filesystem, or no inotify) Wait just sleeps.
+class LogWatch {
+ public:
+  explicit LogWatch(const fs::path& logs)
+      : fd_(inotify_init1(IN_NONBLOCK | IN_CLOEXEC)) {
+    if (fd_ >= 0 && inotify_add_watch(fd_, logs.c_str(), IN_CLOSE_WRITE) < 0) {
+      close(fd_);
+      fd_ = -1;
+    }
+    if (fd_ < 0) spdlog::debug("no inotify on {}: polling only", logs.string());
+  }
+  ~LogWatch() {
+    if (fd_ >= 0) close(fd_);
+  }
+  LogWatch(const LogWatch&) = delete;
+  LogWatch& operator=(const LogWatch&) = delete;
+
+  // Blocks until a log is closed or `timeout` passes.
+  void Wait(std::chrono::duration<double> timeout) {
+    if (fd_ < 0) {
+      std::this_thread::sleep_for(timeout);
+      return;
+    }
+    pollfd p = {fd_, POLLIN, 0};
+    const auto ms = std::chrono::ceil<std::chrono::milliseconds>(timeout);
+    if (poll(&p, 1, static_cast<int>(ms.count())) <= 0) return;
+    alignas(inotify_event) char events[4096];
+    while (read(fd_, events, sizeof(events)) > 0) {
+    }
+  }
+
+ private:
+  int fd_;
+};
+
 // DIR/slurm/submitted.json: the Slurm job id of each job key submitted on
 // DIR, rewritten atomically after every submission.
 class SubmissionLog {
@@ -156,6 +199,8 @@ class SlurmSweep {
     std::string id;      // Slurm job id; empty = not submitted.
     int pass = 0;        // The pass that submitted it.
     int unrecorded = 0;  // Looks since it ended without a record.
+    // When it was first seen ended without a record.
+    std::chrono::steady_clock::time_point ended;
   };
 
   void TakeOverEarlierJobs();
@@ -207,13 +252,14 @@ std::vector<JobOutcome> SlurmSweep::Run() {
   TakeOverEarlierJobs();
   QueueSnapshot queue;
   int queue_failures = 0;
+  LogWatch watch(bench_dir_ / "slurm" / "logs");
   auto wait = std::chrono::duration<double>(std::min(1.0, options_.poll_s));
   for (pass_ = 1;; ++pass_) {
     const bool changed = Step(queue);
     Report(queue);
     if (AllResolved()) break;
     if (!changed) {
-      std::this_thread::sleep_for(wait);
+      watch.Wait(wait);
       wait =
           std::min(wait * 1.5, std::chrono::duration<double>(options_.poll_s));
     }
@@ -258,7 +304,7 @@ void SlurmSweep::TakeOverEarlierJobs() {
       live.push_back(id);
       continue;
     }
-    tracked_[i] = {id, 0, 0};
+    tracked_[i] = {id, 0, 0, {}};
     if (log_.IdOf(jobs_[i].key) != id) log_.Set(jobs_[i], id);
     spdlog::info("taking over slurm job {} ({})", id, jobs_[i].name);
   }
@@ -326,6 +372,13 @@ bool SlurmSweep::StepJob(std::size_t i, const QueueSnapshot& queue) {
     Submit(i);
     return true;
   }
+  // Its record is the last thing a job writes, and the one it left before
+  // was removed when it was submitted: a job with a record has ended,
+  // whatever the queue says yet.
+  if (auto recorded = RecordedOutcome(job)) {
+    Resolve(i, std::move(*recorded));
+    return true;
+  }
   // Not in this snapshot yet; or a dependency's end is not known, which
   // decides whether this job failed or was skipped.
   if (tracked_[i].pass >= pass_ || waiting_on_slurm) return false;
@@ -344,7 +397,13 @@ bool SlurmSweep::StepJob(std::size_t i, const QueueSnapshot& queue) {
 std::optional<JobOutcome> SlurmSweep::Ended(std::size_t i,
                                             const QueueEntry* entry) {
   if (auto recorded = RecordedOutcome(jobs_[i])) return recorded;
-  if (++tracked_[i].unrecorded < kRecordGracePolls) return std::nullopt;
+  const auto now = std::chrono::steady_clock::now();
+  if (tracked_[i].unrecorded++ == 0) tracked_[i].ended = now;
+  if (tracked_[i].unrecorded < kRecordGracePolls ||
+      now - tracked_[i].ended <
+          std::chrono::duration<double>(options_.poll_s)) {
+    return std::nullopt;
+  }
   std::string state = entry ? entry->state : AccountedState(tracked_[i].id);
   if (state.empty()) state = "(no longer known to squeue or sacct)";
   JobOutcome failed;
@@ -379,7 +438,7 @@ void SlurmSweep::Submit(std::size_t i) {
     Resolve(i, failed);
     return;
   }
-  tracked_[i] = {id, pass_, 0};
+  tracked_[i] = {id, pass_, 0, {}};
   log_.Set(job, id);
   spdlog::info("submitted {} as slurm job {}", job.name, id);
 }

@@ -55,6 +55,12 @@ wait_for() {
   return 1
 }
 
+# Scheduling latency: a submitted job starts at the controller's next main
+# scheduling pass (sched_interval, the shortest is 1 s). A job that ends
+# frees its CPUs for the next one at once only when its node reports an
+# epilog: without one, a job waiting for those CPUs (or for the ended job,
+# --dependency=afterok) waits for the next pass too, up to 1 s after the end,
+# so an Epilog that does nothing is configured.
 write_conf() {
   local node_line ctld_port slurmd_port host
   # "NodeName=vm CPUs=2 ... RealMemory=24104": this machine as slurmd sees it,
@@ -85,6 +91,7 @@ SelectType=select/cons_tres
 SelectTypeParameters=CR_Core_Memory
 SchedulerType=sched/backfill
 SchedulerParameters=sched_interval=1
+Epilog=/bin/true
 MinJobAge=3600
 ReturnToService=2
 MpiDefault=none
