@@ -49,6 +49,7 @@ class SlurmExecutorTest : public ::testing::Test {
     ::setenv("PATH", path_.c_str(), 1);
     ::unsetenv("VL_FAKE_SLURM");
     ::unsetenv("VL_FAKE_SLURM_KILL");
+    ::unsetenv("VL_FAKE_SLURM_COMPLETING");
     fs::remove_all(dir_);
   }
 
@@ -115,6 +116,21 @@ TEST_F(SlurmExecutorTest, GivesTheLocalExecutorsResults) {
   // Everything done is found done: nothing is submitted again.
   RunScenario(scenario_, options_);
   EXPECT_EQ(Submitted().size(), 11u);
+}
+
+// A job's record is the last thing it writes: the job is done when its record
+// is there, though the queue still lists it as ending.
+TEST_F(SlurmExecutorTest, AJobIsDoneWhenItsRecordIsThere) {
+  ::setenv("VL_FAKE_SLURM_COMPLETING", "200", 1);
+  const ScenarioResult results = RunScenario(scenario_, options_);
+  for (const RunResult& r : results.runs) EXPECT_TRUE(r.ok()) << r.id;
+  const std::map<int, std::string> submitted = Submitted();
+  ASSERT_EQ(submitted.size(), 11u);
+  for (const auto& [id, args] : submitted) {
+    const fs::path completing = queue_ / (std::to_string(id) + ".completing");
+    ASSERT_TRUE(fs::exists(completing)) << "job " << id;
+    EXPECT_GT(std::stoi(ReadFile(completing)), 0) << "job " << id;
+  }
 }
 
 TEST_F(SlurmExecutorTest, PassesSiteSettingsThrough) {
