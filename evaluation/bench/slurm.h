@@ -23,7 +23,9 @@ struct SlurmOptions {
   // are planned with the CPUs vl-bench may use as their thread count;
   // 0 = that count.
   int default_cpus = 0;
-  double poll_s = 5.0;  // Longest wait between two looks at the queue, s.
+  // Longest wait between two looks at the queue, s; a job's end is seen at
+  // once where the filesystem reports its Slurm log closed (inotify).
+  double poll_s = 5.0;
   // Take over the jobs an earlier vl-bench on the same folder left queued or
   // running instead of refusing to start beside them.
   bool resume = false;
@@ -40,8 +42,9 @@ struct SlurmOptions {
 // needs (--dependency=afterok, cancelled when one fails). The job's script is
 // its JobSpec, run by vl-bench-job on the node, which leaves the same job.json
 // record a local run does (with the node and CPU model), so outcomes are read
-// from the shared output folder. In-process jobs (the COLMAP peer's) run here
-// once their dependencies are done.
+// from the shared output folder: a job with its record is done, whatever the
+// queue lists yet. In-process jobs (the COLMAP peer's) run here once their
+// dependencies are done.
 //
 // A job that ends without a successful record is a failed job naming its
 // Slurm log; one whose dependency failed is skipped. Submitted job ids are

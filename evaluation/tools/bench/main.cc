@@ -65,7 +65,8 @@ void AddSlurmFlags(CLI::App* app, vl::SlurmOptions* s) {
       ->capture_default_str()
       ->group(group);
   app->add_option("--poll", s->poll_s,
-                  "Longest wait between two looks at the queue, seconds")
+                  "Longest wait between two looks at the queue, seconds (a job "
+                  "whose Slurm log is closed is looked at at once)")
       ->capture_default_str()
       ->group(group);
 }

@@ -13,6 +13,7 @@
 // dataset made through Slurm is compared with the local executor's too.
 #include <signal.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -223,11 +224,14 @@ TEST_F(SlurmSweep, GivesTheLocalExecutorsResults) {
       !seeded_local.empty() &&
       JobRecords(Work() / "local" / "cache" / "datasets") == seeded_local &&
       JobRecords(Work() / "slurm" / "cache" / "datasets") == seeded_slurm;
+  const int jobs = EntriesIn(Work() / "slurm" / "slurm" / "submitted.json");
   std::printf(
       "CI scenario from %s: local executor %.1f s, slurm executor %.1f s "
-      "wall: slurm/local %.2fx (target <= 1.2x); results %s\n",
+      "wall: slurm/local %.2fx (target <= 1.2x), %+.2f s per slurm job (%d "
+      "jobs); results %s\n",
       reused ? "cached datasets (models and runs made)" : "cold caches",
       local.wall_s, slurm.wall_s, slurm.wall_s / local.wall_s,
+      (slurm.wall_s - local.wall_s) / std::max(jobs, 1), jobs,
       diffs.empty() ? "IDENTICAL" : "DIFFERENT");
 }
 
