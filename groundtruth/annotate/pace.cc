@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include <spdlog/spdlog.h>
@@ -206,6 +207,41 @@ PaceGroundTruth InterpolateConstantPace(const std::vector<double>& click_times,
   }
   result.ok = true;
   return result;
+}
+
+PaceGroundTruth ClickGroundTruth(const std::vector<double>& click_times,
+                                 const std::vector<double>& frame_times,
+                                 const std::filesystem::path& landmarks_file,
+                                 const std::filesystem::path& path_file,
+                                 const PaceOptions& options, double height_m) {
+  std::optional<Polyline> path;
+  if (!path_file.empty()) path = ReadPathCsv(path_file);
+  const Landmarks landmarks = ReadLandmarks(landmarks_file, path);
+  PaceGroundTruth gt =
+      InterpolateConstantPace(click_times, landmarks, frame_times, options);
+  if (!gt.ok) {
+    throw Error(landmarks_file.string() +
+                ": clicks do not match the landmarks: " + gt.error);
+  }
+  for (auto& p : gt.positions) p.world_from_cam.translation.z() += height_m;
+  return gt;
+}
+
+std::string ClickGroundTruthHeader(const std::string& video,
+                                   const PaceGroundTruth& gt) {
+  std::string header =
+      "vl-annotate clicks: position-only ground truth at constant pace "
+      "between clicks (" +
+      video + ")";
+  for (const MissedClick& m : gt.missed) {
+    char note[160];
+    std::snprintf(
+        note, sizeof(note),
+        "\nmissed click: landmark %s (about t=%.2f s), interpolated across",
+        m.id.c_str(), m.t);
+    header += note;
+  }
+  return header;
 }
 
 }  // namespace vl::annotate

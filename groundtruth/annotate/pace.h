@@ -56,4 +56,20 @@ PaceGroundTruth InterpolateConstantPace(const std::vector<double>& click_times,
                                         const std::vector<double>& frame_times,
                                         const PaceOptions& options);
 
+// vl-annotate clicks --landmarks: constant-pace ground truth at
+// `frame_times` between `click_times` at the landmarks of `landmarks_file`
+// (along `path_file` unless it is empty), raised by height_m (metres).
+// Throws Error naming the landmarks file when the clicks do not match them.
+PaceGroundTruth ClickGroundTruth(const std::vector<double>& click_times,
+                                 const std::vector<double>& frame_times,
+                                 const std::filesystem::path& landmarks_file,
+                                 const std::filesystem::path& path_file,
+                                 const PaceOptions& options,
+                                 double height_m = 0.0);
+
+// The comment of such a ground-truth file: what it is (of `video`), and each
+// missed click.
+std::string ClickGroundTruthHeader(const std::string& video,
+                                   const PaceGroundTruth& gt);
+
 }  // namespace vl::annotate

@@ -81,39 +81,12 @@ std::vector<Click> CollectClicks(const ClicksArgs& a, int* merged) {
 // by --height-m.
 PaceGroundTruth PaceGroundTruthOf(const ClicksArgs& a,
                                   const std::vector<Click>& clicks) {
-  std::optional<Polyline> path;
-  if (!a.path.empty()) path = ReadPathCsv(a.path);
-  const Landmarks landmarks = ReadLandmarks(a.landmarks, path);
   std::vector<double> times;
   for (const Click& c : clicks) times.push_back(c.t);
   PaceOptions pace;
   pace.first_landmark = a.first_landmark;
-  PaceGroundTruth gt = InterpolateConstantPace(
-      times, landmarks, vl::ProbeVideoFile(a.video).frame_times, pace);
-  if (!gt.ok) {
-    throw Error(a.landmarks +
-                ": clicks do not match the landmarks: " + gt.error);
-  }
-  for (auto& p : gt.positions) p.world_from_cam.translation.z() += a.height_m;
-  return gt;
-}
-
-// The ground-truth file's comment: what it is, and each missed click.
-std::string GroundTruthHeader(const std::string& video,
-                              const PaceGroundTruth& gt) {
-  std::string header =
-      "vl-annotate clicks: position-only ground truth at constant pace "
-      "between clicks (" +
-      video + ")";
-  for (const MissedClick& m : gt.missed) {
-    char note[160];
-    std::snprintf(
-        note, sizeof(note),
-        "\nmissed click: landmark %s (about t=%.2f s), interpolated across",
-        m.id.c_str(), m.t);
-    header += note;
-  }
-  return header;
+  return ClickGroundTruth(times, vl::ProbeVideoFile(a.video).frame_times,
+                          a.landmarks, a.path, pace, a.height_m);
 }
 
 int RunClicks(const ClicksArgs& a) {
@@ -130,7 +103,8 @@ int RunClicks(const ClicksArgs& a) {
   } else {
     std::fputs(ClicksCsv(clicks).c_str(), stdout);
   }
-  if (gt) WriteTum(a.gt_out, gt->positions, GroundTruthHeader(a.video, *gt));
+  if (gt)
+    WriteTum(a.gt_out, gt->positions, ClickGroundTruthHeader(a.video, *gt));
   std::fprintf(stderr, "%zu clicks (%d double presses merged)", clicks.size(),
                merged);
   if (gt) {
