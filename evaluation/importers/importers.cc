@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "evaluation/importers/import_files.h"
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
 #include "localizer/dataset/frame_source.h"
@@ -125,18 +126,6 @@ fs::path PrepareFolder(const fs::path& out, const std::string& name,
   return folder;
 }
 
-void LinkOrCopy(const fs::path& source, const fs::path& target, bool copy) {
-  std::error_code ec;
-  if (copy) {
-    fs::copy_file(source, target, fs::copy_options::overwrite_existing, ec);
-  } else {
-    fs::create_symlink(fs::absolute(source), target, ec);
-  }
-  if (ec)
-    throw FileError(target.string(), "cannot create from " + source.string() +
-                                         ": " + ec.message());
-}
-
 struct SequenceWriter {
   const fs::path& out;
   const ImportOptions& options;
@@ -232,6 +221,20 @@ ImportResult Finish(const fs::path& out, const std::string& name,
 }
 
 }  // namespace
+
+void LinkOrCopy(const fs::path& source, const fs::path& target, bool copy) {
+  std::error_code ec;
+  if (copy && fs::is_directory(source)) {
+    fs::copy(source, target, fs::copy_options::recursive, ec);
+  } else if (copy) {
+    fs::copy_file(source, target, fs::copy_options::overwrite_existing, ec);
+  } else {
+    fs::create_symlink(fs::absolute(source), target, ec);
+  }
+  if (ec)
+    throw FileError(target.string(), "cannot create from " + source.string() +
+                                         ": " + ec.message());
+}
 
 FrameRange ParseFrameRange(const std::string& text) {
   FrameRange r;

@@ -1,12 +1,15 @@
 // vl-data import kitti|strecha|tum ROOT [SEQUENCE] --out DIR: converts a real
 // dataset with ground truth into vl's layout (dataset.yaml, camera.yaml,
-// image-folder sequences, TUM ground truth).
+// image-folder sequences, TUM ground truth). vl-data import video
+// SURVEY_VIDEO --out DIR ...: a user's own recordings as a dataset.
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "evaluation/importers/importers.h"
+#include "evaluation/importers/video_import.h"
 #include "localizer/base/command_line.h"
 #include "localizer/base/error.h"
 #include "localizer/base/tool_main.h"
@@ -15,36 +18,71 @@ namespace {
 
 struct Flags {
   std::string kind, root, sequence, out;
-  std::string survey_range, query_range;  // "A:B"; both or neither.
+  std::string survey_range;          // "A:B"; with one --query C:D.
+  std::vector<std::string> queries;  // video: NAME=VIDEO; else one C:D.
   std::string camera;
   std::string log_level = "warn";
   vl::ImportOptions options;  // The options set by flags directly.
+  vl::VideoImportOptions video;
 };
 
-void AddFlags(CLI::App* app, Flags* f) {
-  CLI::App* import =
-      app->add_subcommand("import",
-                          "Imports a real dataset: kitti ROOT [SEQUENCE] "
-                          "(KITTI odometry, default sequence 07), "
-                          "strecha ROOT [SET] (a Strecha multi-view set, "
-                          "ROOT/SET or ROOT itself), tum ROOT "
-                          "[SEQUENCE] (a TUM RGB-D sequence folder, "
-                          "ROOT/SEQUENCE or ROOT itself).");
-  import->add_option("kind", f->kind, "kitti, strecha or tum")
-      ->required()
-      ->check(CLI::IsMember({"kitti", "strecha", "tum"}));
-  import->add_option("root", f->root, "Dataset root folder")
-      ->required()
+void AddVideoFlags(CLI::App* import, Flags* f) {
+  vl::VideoImportOptions& v = f->video;
+  import->add_option("--gpx", v.gpx, "video: the survey's GPS track (GPX)")
+      ->check(CLI::ExistingFile);
+  import
+      ->add_option("--calibration", v.calibration,
+                   "video: calibration video or photo folder of --board "
+                   "(instead of --camera)")
+      ->check(CLI::ExistingPath);
+  import->add_option("--board", v.board,
+                     "video: the calibration board, as vl-calibrate's");
+  import
+      ->add_option("--landmarks", v.landmarks,
+                   "video: landmarks passed (id,x,y,z or id,distance_m), "
+                   "clicked on the survey's audio track")
+      ->check(CLI::ExistingFile);
+  import
+      ->add_option("--height-m", v.height_m,
+                   "video: camera height above the landmarks' points, metres")
+      ->capture_default_str();
+  import->add_option("--marks", v.marks, "video: chalk-mark photo folder")
       ->check(CLI::ExistingDirectory);
+  import
+      ->add_option("--path", v.path,
+                   "video: the walked path (x,y,z CSV) the marks, and "
+                   "landmarks given as distances, lie along")
+      ->check(CLI::ExistingFile);
+  import
+      ->add_option("--spacing-m", v.mark_spacing_m,
+                   "video: chalk-mark spacing, metres")
+      ->capture_default_str();
+}
+
+void AddFlags(CLI::App* app, Flags* f) {
+  CLI::App* import = app->add_subcommand(
+      "import",
+      "Imports a real dataset: kitti ROOT [SEQUENCE] (KITTI odometry, default "
+      "sequence 07), strecha ROOT [SET] (a Strecha multi-view set, ROOT/SET "
+      "or ROOT itself), tum ROOT [SEQUENCE] (a TUM RGB-D sequence folder, "
+      "ROOT/SEQUENCE or ROOT itself), video SURVEY_VIDEO (your own "
+      "recordings).");
+  import->add_option("kind", f->kind, "kitti, strecha, tum or video")
+      ->required()
+      ->check(CLI::IsMember({"kitti", "strecha", "tum", "video"}));
+  import->add_option("root", f->root, "Dataset root folder, or survey video")
+      ->required()
+      ->check(CLI::ExistingPath);
   import->add_option("sequence", f->sequence, "Sequence or set inside ROOT");
   import->add_option("--out", f->out, "Output folder")->required();
   import->add_option(
       "--survey", f->survey_range,
       "Survey frames A:B (frames A to B-1); with --query. Default: even frames "
       "(kitti, tum)");
-  import->add_option(
-      "--query", f->query_range,
-      "Query frames C:D; with --survey. Default: odd frames (kitti, tum)");
+  import->add_option("--query", f->queries,
+                     "video: a query video NAME=VIDEO (repeatable); kitti, "
+                     "tum: query frames C:D, with --survey (default: odd "
+                     "frames)");
   import
       ->add_option("--max-size", f->options.max_size,
                    "strecha: downscale so the longest side is at most N pixels "
@@ -56,10 +94,13 @@ void AddFlags(CLI::App* app, Flags* f) {
       ->check(CLI::PositiveNumber);
   import
       ->add_option("--camera", f->camera,
-                   "tum: camera.yaml to use instead of known intrinsics")
+                   "tum: camera.yaml to use instead of known intrinsics; "
+                   "video: the camera")
       ->check(CLI::ExistingFile);
+  AddVideoFlags(import, f);
   import->add_flag("--copy", f->options.copy,
-                   "Copy images instead of symlinking them");
+                   "Copy images (video: videos, photos) instead of symlinking "
+                   "them");
   import->add_flag("--force", f->options.force,
                    "Replace the image folders of an earlier import");
   app->add_option("--log-level", f->log_level, "warn, info or debug");
@@ -67,15 +108,33 @@ void AddFlags(CLI::App* app, Flags* f) {
 
 // The import options the flags give.
 vl::ImportOptions ImportOptionsOf(const Flags& f) {
-  if (f.survey_range.empty() != f.query_range.empty()) {
+  if (f.queries.size() > 1) {
+    throw vl::UsageError("give one --query C:D with --survey A:B");
+  }
+  if (f.survey_range.empty() != f.queries.empty()) {
     throw vl::UsageError("give --survey and --query together");
   }
   vl::ImportOptions options = f.options;
   if (!f.survey_range.empty()) {
     options.survey = vl::ParseFrameRange(f.survey_range);
-    options.query = vl::ParseFrameRange(f.query_range);
+    options.query = vl::ParseFrameRange(f.queries.front());
   }
   options.camera = f.camera;
+  options.progress = vl::ConsoleProgress();
+  return options;
+}
+
+vl::VideoImportOptions VideoOptionsOf(const Flags& f) {
+  if (!f.sequence.empty() || !f.survey_range.empty()) {
+    throw vl::UsageError("import video takes one survey video, no --survey");
+  }
+  vl::VideoImportOptions options = f.video;
+  for (const std::string& q : f.queries) {
+    options.queries.push_back(vl::ParseQueryVideo(q));
+  }
+  options.camera = f.camera;
+  options.copy = f.options.copy;
+  options.force = f.options.force;
   options.progress = vl::ConsoleProgress();
   return options;
 }
@@ -90,8 +149,10 @@ int Main(int argc, char** argv) {
   }
   vl::SetLogLevel(flags.log_level);
   const vl::ImportResult result =
-      vl::ImportDataset(flags.kind, flags.root, flags.sequence, flags.out,
-                        ImportOptionsOf(flags));
+      flags.kind == "video"
+          ? vl::ImportVideo(flags.root, flags.out, VideoOptionsOf(flags))
+          : vl::ImportDataset(flags.kind, flags.root, flags.sequence, flags.out,
+                              ImportOptionsOf(flags));
   for (const vl::ImportedSequence& s : result.sequences) {
     std::printf("%s: %d frames, %d with ground truth\n", s.name.c_str(),
                 s.frames, s.frames_with_ground_truth);
