@@ -36,6 +36,21 @@ class BoundedQueue {
     return true;
   }
 
+  // Non-blocking, for a producer that keeps the newest items: when full, the
+  // oldest item makes room and is returned. Returns `item` itself if closed.
+  std::optional<T> PushEvictingOldest(T item) {
+    std::lock_guard lock(mutex_);
+    if (closed_) return item;
+    std::optional<T> evicted;
+    if (items_.size() >= capacity_) {
+      evicted = std::move(items_.front());
+      items_.pop_front();
+    }
+    items_.push_back(std::move(item));
+    not_empty_.notify_one();
+    return evicted;
+  }
+
   std::optional<T> Pop() {
     std::unique_lock lock(mutex_);
     not_empty_.wait(lock, [&] { return closed_ || !items_.empty(); });

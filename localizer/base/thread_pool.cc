@@ -4,11 +4,13 @@
 #include <atomic>
 #include <exception>
 
+#include "localizer/base/cpu_affinity.h"
+
 namespace vl {
 
 int ResolveThreadCount(int requested) {
   if (requested > 0) return requested;
-  return std::max(1u, std::thread::hardware_concurrency());
+  return AllowedCpuCount();
 }
 
 ThreadPool::ThreadPool(int num_threads) {

@@ -16,7 +16,8 @@ namespace vl {
 // tool (sized by --threads) and handed to every stage that needs parallelism.
 class ThreadPool {
  public:
-  // num_threads <= 0 means one per hardware thread.
+  // num_threads <= 0 means one per CPU the process may run on (its affinity
+  // mask, see AllowedCpuCount).
   explicit ThreadPool(int num_threads);
   ~ThreadPool();
   ThreadPool(const ThreadPool&) = delete;
@@ -51,7 +52,8 @@ class ThreadPool {
   bool stopping_ = false;
 };
 
-// Worker count for a --threads value: <= 0 means all hardware threads.
+// Worker count for a --threads value: <= 0 means one per CPU of the affinity
+// mask (a --cores budget or `taskset`), not per CPU of the machine.
 int ResolveThreadCount(int requested);
 
 }  // namespace vl

@@ -195,4 +195,6 @@ void SetOpenCvThreads(int num_threads) {
   cv::setNumThreads(std::max(1, num_threads));
 }
 
+int OpenCvThreads() { return cv::getNumThreads(); }
+
 }  // namespace vl

@@ -41,5 +41,7 @@ FrameFeatures ExtractSift(const Image& image, const SiftOptions& options,
 // Tools call this once with their --threads value so that OpenCV honours it
 // too; 1 when extraction already runs on vl's pool across tiles or frames.
 void SetOpenCvThreads(int num_threads);
+// The threads OpenCV's parallel calls may use now.
+int OpenCvThreads();
 
 }  // namespace vl

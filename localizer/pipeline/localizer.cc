@@ -123,6 +123,22 @@ std::vector<int> InliersInSet(const std::vector<TrackedPoint>& set,
   return inliers;
 }
 
+// Where each point's model point projects with `cam_from_world`: the tracker's
+// starting guesses. A point that does not project in front of the camera
+// keeps its current position.
+std::vector<Eigen::Vector2d> ProjectedPositions(
+    const std::vector<TrackedPoint>& points, const Camera& camera,
+    const Rigid3d& cam_from_world) {
+  std::vector<Eigen::Vector2d> guesses;
+  guesses.reserve(points.size());
+  for (const TrackedPoint& p : points) {
+    const std::optional<Eigen::Vector2d> uv =
+        camera.Project(cam_from_world * p.xyz);
+    guesses.push_back(uv && uv->allFinite() ? *uv : p.xy);
+  }
+  return guesses;
+}
+
 // The name of the location nearest to `position`; empty if there is none.
 std::string NearestLocation(const std::vector<NamedLocation>& locations,
                             const Eigen::Vector3d& position) {
@@ -161,6 +177,7 @@ void LocalizerOptions::ApplyMode(Pacing pacing, QueryKind kind) {
   stills = kind == QueryKind::kStills;
   asynchronous = pacing == Pacing::kRealtime && !stills;
   match_scale = pacing == Pacing::kRealtime ? 0.5 : 1.0;
+  predict_tracking = asynchronous;
 }
 
 void LocalizerOptions::Check() const {
@@ -177,6 +194,7 @@ void LocalizerOptions::Check() const {
   CheckOption(match_every >= 1, "localizer match_every must be >= 1");
   CheckOption(rematch_below >= 0, "localizer rematch_below must be >= 0");
   CheckOption(buffer_frames >= 1, "localizer buffer_frames must be >= 1");
+  CheckOption(carry_hop_s >= 0.0, "localizer carry_hop_s must be >= 0");
   CheckOption(max_tracked >= selection.top_k,
               "localizer max_tracked must be >= selection top_k");
   CheckOption(lost_after_frames >= 1,
@@ -299,6 +317,37 @@ void Localizer::Merge(std::vector<TrackedPoint> points) {
   set_ = std::move(merged);
 }
 
+void Localizer::Hop(MatchJob* job, const Buffered& to) const {
+  if (options_.predict_tracking && to.cam_from_world) {
+    job->points = TrackPoints(job->at, to.frame, job->points, options_.tracker,
+                              ProjectedPositions(job->points, camera_,
+                                                 *to.cam_from_world))
+                      .points;
+  } else {
+    job->points =
+        TrackPoints(job->at, to.frame, job->points, options_.tracker).points;
+  }
+  job->at = to.frame;
+  job->at_frame = to.index;
+  job->at_t = to.t;
+}
+
+void Localizer::CarryThrough(MatchJob* job,
+                             const std::vector<Buffered>& frames) const {
+  // Each hop goes as far as carry_hop_s allows (at least one frame): the
+  // frames in between cost tracking and add nothing.
+  for (std::size_t i = 0; i < frames.size() && !job->points.empty();) {
+    std::size_t to = i;
+    while (to + 1 < frames.size() &&
+           frames[to + 1].t - job->at_t <= options_.carry_hop_s) {
+      ++to;
+    }
+    Hop(job, frames[to]);
+    needed_from_ = job->at_frame;  // The frames before it can go.
+    i = to + 1;
+  }
+}
+
 void Localizer::CarryForward(MatchJob* job) const {
   // Rounds, as the processing thread buffers more frames meanwhile; bounded,
   // in case this worker is slower than the video.
@@ -318,28 +367,23 @@ void Localizer::CarryForward(MatchJob* job) const {
       spdlog::debug("localizer: matches of frame {} fell behind the buffer",
                     job->frame_index);
       job->points.clear();
+      job->fell_behind = true;
       break;
     }
     if (newer.empty()) break;
-    for (const Buffered& b : newer) {
-      job->points =
-          TrackPoints(job->at, b.frame, job->points, options_.tracker).points;
-      job->at = b.frame;
-      job->at_frame = b.index;
-      if (job->points.empty()) break;
-    }
+    CarryThrough(job, newer);
   }
 }
 
-Localizer::MatchStep Localizer::Join(MatchJob job, const TrackingFrame& current,
-                                     int current_index) {
+Localizer::MatchStep Localizer::Join(MatchJob job, const Buffered& current) {
   MatchStep step;
   step.extract_ms = job.extract_ms;
   step.match_ms = job.match_ms;
   step.matched_frame = job.frame_index;
   const auto start = std::chrono::steady_clock::now();
-  std::vector<TrackedPoint> points = std::move(job.points);
-  if (job.at_frame != current_index && !points.empty()) {
+  if (job.frame_index != current.index) ++late_matches_.count;
+  if (job.fell_behind) ++late_matches_.discarded;
+  if (job.at_frame != current.index && !job.points.empty()) {
     // Only this thread writes the buffer: reading it needs no lock.
     auto it = std::find_if(
         buffer_.begin(), buffer_.end(),
@@ -347,22 +391,17 @@ Localizer::MatchStep Localizer::Join(MatchJob job, const TrackingFrame& current,
     if (it == buffer_.end()) {
       spdlog::debug("localizer: matches of frame {} arrived too late",
                     job.frame_index);
+      ++late_matches_.discarded;
       return step;
     }
-    // Track through the buffered frames after it, then onto the current one.
-    TrackingFrame at = job.at;
-    for (auto next = std::next(it); next != buffer_.end() && !points.empty();
-         ++next) {
-      points = TrackPoints(at, next->frame, points, options_.tracker).points;
-      at = next->frame;
-    }
-    if (!points.empty()) {
-      points = TrackPoints(at, current, points, options_.tracker).points;
-    }
+    // Through the buffered frames after it, then onto the current one.
+    std::vector<Buffered> frames(std::next(it), buffer_.end());
+    frames.push_back(current);
+    CarryThrough(&job, frames);
   }
   step.track_ms = MsSince(start);
-  step.joined = static_cast<int>(points.size());
-  Merge(std::move(points));
+  step.joined = static_cast<int>(job.points.size());
+  Merge(std::move(job.points));
   return step;
 }
 
@@ -384,10 +423,16 @@ void Localizer::ForgetPreviousFrames() {
   filter_.Reset();
 }
 
-void Localizer::Track(const TrackingFrame& current) {
-  if (have_previous_ && !set_.empty()) {
-    set_ = TrackPoints(buffer_.back().frame, current, set_, options_.tracker)
-               .points;
+void Localizer::Track(const Buffered& current) {
+  if (!have_previous_ || set_.empty()) return;
+  const TrackingFrame& previous = buffer_.back().frame;
+  if (options_.predict_tracking && current.cam_from_world) {
+    set_ =
+        TrackPoints(previous, current.frame, set_, options_.tracker,
+                    ProjectedPositions(set_, camera_, *current.cam_from_world))
+            .points;
+  } else {
+    set_ = TrackPoints(previous, current.frame, set_, options_.tracker).points;
   }
 }
 
@@ -403,36 +448,40 @@ std::optional<Localizer::MatchJob> Localizer::TakeFinishedJob() {
   }
   MatchJob job = in_flight_->get();
   in_flight_.reset();
+  // Join still needs the buffer from job.at_frame: nothing is released
+  // until this frame is buffered, after the join.
+  needed_from_ = std::numeric_limits<int>::max();
   return job;
 }
 
-void Localizer::StartMatchingJob(const Frame& frame,
-                                 const TrackingFrame& current) {
+void Localizer::StartMatchingJob(const Frame& frame, const Buffered& current) {
   ThreadPool* match_pool = options_.async_match_parallel ? pool_ : nullptr;
-  auto job = [this, index = frame.index, image = frame.image, current,
-              match_pool] {
+  auto job = [this, index = frame.index, image = frame.image,
+              at = current.frame, at_t = current.t, match_pool] {
     MatchJob done = Match(index, image, match_pool);
-    done.at = current;
+    done.at = at;
+    done.at_t = at_t;
     CarryForward(&done);
     ++jobs_done_;
     jobs_done_.notify_all();
     return done;
   };
+  needed_from_ = frame.index;
   in_flight_ = pool_ ? pool_->Submit(job) : std::async(std::launch::async, job);
 }
 
 Localizer::MatchStep Localizer::MergeMatches(const Frame& frame,
-                                             const TrackingFrame& current) {
+                                             const Buffered& current) {
   MatchStep step;
   if (options_.asynchronous) {
     // Late results of the worker join now; the worker sees only the frames
     // it can keep up with.
     if (std::optional<MatchJob> job = TakeFinishedJob()) {
-      step = Join(std::move(*job), current, frame.index);
+      step = Join(std::move(*job), current);
     }
     if (!in_flight_) StartMatchingJob(frame, current);
   } else if (MatchDue(frame.index)) {
-    step = Join(Match(frame.index, frame.image, pool_), current, frame.index);
+    step = Join(Match(frame.index, frame.image, pool_), current);
   }
   return step;
 }
@@ -470,12 +519,42 @@ void Localizer::UpdateTrackingState(bool posed, int frame_index) {
   }
 }
 
-void Localizer::BufferFrame(int frame_index, const TrackingFrame& current) {
+void Localizer::BufferFrame(Buffered current) {
   std::lock_guard lock(buffer_mutex_);
-  buffer_.push_back({frame_index, current});
-  // Only late (asynchronous) matches need older frames.
-  const int keep = options_.asynchronous ? options_.buffer_frames : 1;
-  while (static_cast<int>(buffer_.size()) > keep) buffer_.pop_front();
+  const int frame_index = current.index;
+  buffer_.push_back(std::move(current));
+  // Only late (asynchronous) matches need older frames: those from the one
+  // the job in flight has reached, up to the memory bound.
+  const int needed = options_.asynchronous ? needed_from_.load() : frame_index;
+  while (buffer_.size() > 1 &&
+         (buffer_.front().index < needed ||
+          static_cast<int>(buffer_.size()) > options_.buffer_frames)) {
+    buffer_.pop_front();
+  }
+}
+
+std::optional<Rigid3d> Localizer::PredictedPose(double ahead_s) const {
+  if (options_.stills) return std::nullopt;
+  return filter_.PredictedPose(std::max(0.0, ahead_s));
+}
+
+void Localizer::Pose(int frame_index,
+                     const std::optional<Rigid3d>& predicted_cam_from_world,
+                     FrameResult* result) {
+  PnpOptions pnp = options_.pnp;
+  pnp.seed = options_.seed + static_cast<uint64_t>(frame_index);
+  const PoseStep pose =
+      EstimateGatedPose(AsCorrespondences(set_), camera_,
+                        predicted_cam_from_world, options_.selection, pnp);
+  result->gated = static_cast<int>(pose.chosen.size());
+  result->status = ToString(pose.estimate.status);
+  last_inliers_.clear();
+  if (pose.estimate.ok()) {
+    result->inliers = static_cast<int>(pose.estimate.inliers.size());
+    result->raw_world_from_cam = pose.estimate.cam_from_world.Inverse();
+    set_ = WithoutRejected(set_, pose);
+    last_inliers_ = InliersInSet(set_, pose);
+  }
 }
 
 FrameResult Localizer::Process(const Frame& frame) {
@@ -484,11 +563,19 @@ FrameResult Localizer::Process(const Frame& frame) {
   result.index = frame.index;
   result.t = frame.timestamp;
   if (options_.stills) ForgetPreviousFrames();
+  const double dt =
+      have_previous_ ? std::max(0.0, frame.timestamp - previous_t_) : 0.0;
+  // The filter's prediction for this frame: seeds tracking (real time) and
+  // gates the correspondences.
+  Buffered current{frame.index, frame.timestamp, {}, std::nullopt};
+  if (const auto predicted = filter_.PredictedPose(dt)) {
+    current.cam_from_world = predicted->Inverse();
+  }
 
   // Track the set onto this frame (its pyramid is built once, here, and
   // serves as the previous frame next time), then merge in new matches.
   auto start = std::chrono::steady_clock::now();
-  const TrackingFrame current(frame.image, options_.tracker);
+  current.frame = TrackingFrame(frame.image, options_.tracker);
   Track(current);
   result.ms.track = MsSince(start);
   const MatchStep matches = MergeMatches(frame, current);
@@ -501,27 +588,8 @@ FrameResult Localizer::Process(const Frame& frame) {
 
   // Gate against the filter's prediction, keep the best, RANSAC PnP.
   start = std::chrono::steady_clock::now();
-  const double dt =
-      have_previous_ ? std::max(0.0, frame.timestamp - previous_t_) : 0.0;
-  std::optional<Rigid3d> predicted_cam_from_world;
-  if (const auto predicted = filter_.PredictedPose(dt)) {
-    predicted_cam_from_world = predicted->Inverse();
-  }
-  PnpOptions pnp = options_.pnp;
-  pnp.seed = options_.seed + static_cast<uint64_t>(frame.index);
-  const PoseStep pose =
-      EstimateGatedPose(AsCorrespondences(set_), camera_,
-                        predicted_cam_from_world, options_.selection, pnp);
-  result.gated = static_cast<int>(pose.chosen.size());
+  Pose(frame.index, current.cam_from_world, &result);
   result.ms.pose = MsSince(start);
-  result.status = ToString(pose.estimate.status);
-  last_inliers_.clear();
-  if (pose.estimate.ok()) {
-    result.inliers = static_cast<int>(pose.estimate.inliers.size());
-    result.raw_world_from_cam = pose.estimate.cam_from_world.Inverse();
-    set_ = WithoutRejected(set_, pose);
-    last_inliers_ = InliersInSet(set_, pose);
-  }
 
   start = std::chrono::steady_clock::now();
   const FilterStep filtered =
@@ -535,7 +603,12 @@ FrameResult Localizer::Process(const Frame& frame) {
     result.nearest_location = NearestLocation(
         model_.locations, result.filtered_world_from_cam->translation);
   }
-  BufferFrame(frame.index, current);
+  // Kept with the pose it was given, to seed late matches' hops onto it.
+  current.cam_from_world = std::nullopt;
+  if (result.filtered_world_from_cam) {
+    current.cam_from_world = result.filtered_world_from_cam->Inverse();
+  }
+  BufferFrame(std::move(current));
   have_previous_ = true;
   previous_t_ = frame.timestamp;
   return result;

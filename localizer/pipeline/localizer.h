@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <deque>
 #include <future>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -58,7 +59,19 @@ struct LocalizerOptions {
   // over the pool. Off: it keeps to its one worker, leaving the other cores to
   // tracking and the pose (on 2 cores, splitting starved them).
   bool async_match_parallel = false;
-  int buffer_frames = 30;  // Recent frames kept to carry late matches forward.
+  // Most frames kept to carry late matches forward (a memory bound: about
+  // 6 MB each at 1280x720). The buffer keeps every frame processed since
+  // the frame the matching worker has reached, so a match is lost only when
+  // it lags by more than this.
+  int buffer_frames = 120;
+  // Late matches are carried forward to the current frame in hops of at
+  // most this much video time, skipping the buffered frames in between
+  // (seconds; 0 visits every buffered frame).
+  double carry_hop_s = 0.2;
+  // Each point's tracking search starts where its model point projects with
+  // the frame's predicted pose (a late match's hop: that frame's estimate),
+  // so that a slow device's large steps between frames stay trackable.
+  bool predict_tracking = false;
   // Tracking set cap (best descriptor distance kept); 3x the PnP's top k
   // leaves room for gating and PnP outliers at half the tracking cost of 600.
   int max_tracked = 300;
@@ -74,7 +87,8 @@ struct LocalizerOptions {
   static LocalizerOptions ForMode(Pacing pacing, QueryKind kind);
   // Sets the fields a mode decides, leaving the others as they are:
   // - a real-time video matches asynchronously on a pool worker (late matches
-  //   are tracked forward), at half scale so that SIFT keeps up;
+  //   are tracked forward), at half scale so that SIFT keeps up, and seeds
+  //   tracking by the predicted pose;
   // - stills are matched synchronously, each on its own: with nothing to
   //   track between arrivals, a match finishing after the next still arrives
   //   is of no use (in real time, stills arriving meanwhile drop); real-time
@@ -88,6 +102,7 @@ struct LocalizerOptions {
 // Wall-clock milliseconds of each localizer stage for one frame (0 if not
 // run).
 struct FrameStageMs {
+  double read = 0.0;  // Reading (decoding) the frame, on the reader.
   double extract = 0.0;
   double match = 0.0;
   double track = 0.0;
@@ -111,11 +126,22 @@ struct FrameResult {
   std::optional<Rigid3d> filtered_world_from_cam;  // Kalman filter pose.
   int matched_frame =
       -1;  // Frame whose matches joined on this frame; -1 if none.
-  // Frame arrival to pose: by the wall clock in real-time runs, from reading
-  // the frame otherwise.
+  // Frame arrival to pose: on the emulated device clock in real-time runs
+  // (wall clock times the slowdown), from reading the frame otherwise.
   double latency_ms = 0.0;
+  // Real time: device-clock seconds from the video start at which the pose
+  // was published; NaN offline or without a pose.
+  double published_t = std::numeric_limits<double>::quiet_NaN();
+  std::optional<Rigid3d> published_world_from_cam;  // The pose published.
   std::string
       nearest_location;  // Model's nearest named location; empty if none.
+};
+
+// Asynchronous matches (real time) joined after the frame they were computed
+// on, and those of them lost because that frame had left the buffer.
+struct LateMatches {
+  int count = 0;
+  int discarded = 0;
 };
 
 // The per-frame localizer: tracks a set of 2D-3D correspondences from frame
@@ -140,6 +166,13 @@ class Localizer {
   int matching_jobs_completed() const { return jobs_done_.load(); }
   void WaitForMatchingJobs(int count) const;
 
+  // The filter's pose `ahead_s` seconds after the last processed frame (its
+  // own pose for stills, which are not filtered); nullopt without a pose.
+  std::optional<Rigid3d> PredictedPose(double ahead_s) const;
+  const LateMatches& late_matches() const { return late_matches_; }
+  // Workers of the pool handed in (0 without one).
+  int pool_threads() const { return pool_ ? pool_->num_threads() : 0; }
+
   const std::vector<TrackedPoint>& tracking_set() const { return set_; }
   const std::vector<int>& last_inliers() const {
     return last_inliers_;
@@ -153,10 +186,17 @@ class Localizer {
     std::vector<TrackedPoint> points;  // At at_frame.
     double extract_ms = 0.0;
     double match_ms = 0.0;
+    double at_t = 0.0;         // Seconds from the video start of at_frame.
+    bool fell_behind = false;  // at_frame left the buffer while carrying.
   };
+  // A processed frame, kept for the next frame's tracking and late matches.
   struct Buffered {
     int index = 0;
+    double t = 0.0;  // Seconds from the video start.
     TrackingFrame frame;
+    // The pose estimated on it (predicted, for the frame being processed);
+    // none if none.
+    std::optional<Rigid3d> cam_from_world;
   };
   // What the merge-matches step brought into the tracking set on one frame.
   struct MatchStep {
@@ -177,10 +217,15 @@ class Localizer {
   // Stills: nothing carries over from one frame to the next.
   void ForgetPreviousFrames();
   // Track: the set from the previous frame onto `current`.
-  void Track(const TrackingFrame& current);
+  void Track(const Buffered& current);
   // Merge-matches: in asynchronous mode, joins the worker's finished job and
   // hands it this frame when idle; otherwise matches this frame when due.
-  MatchStep MergeMatches(const Frame& frame, const TrackingFrame& current);
+  MatchStep MergeMatches(const Frame& frame, const Buffered& current);
+  // Gate and pose: RANSAC PnP on the set's best correspondences near the
+  // prediction; drops PnP's outliers from the set.
+  void Pose(int frame_index,
+            const std::optional<Rigid3d>& predicted_cam_from_world,
+            FrameResult* result);
   // Filter: the PnP pose (if any) through the Kalman filter, `dt` seconds
   // after the previous frame (stills pass it through unfiltered).
   FilterStep Filter(const std::optional<Rigid3d>& raw_world_from_cam, double dt,
@@ -188,21 +233,26 @@ class Localizer {
   // Tracking loss and re-localisation, from whether PnP gave a pose.
   void UpdateTrackingState(bool posed, int frame_index);
   // Keeps the frame's pyramid for the next frame (and late matches).
-  void BufferFrame(int frame_index, const TrackingFrame& current);
+  void BufferFrame(Buffered current);
 
   // Matching jobs.
   bool MatchDue(int frame_index) const;
   MatchJob Match(int frame_index, const Image& image, ThreadPool* pool) const;
   // Hands `frame` to a pool worker (asynchronous mode, none in flight).
-  void StartMatchingJob(const Frame& frame, const TrackingFrame& current);
+  void StartMatchingJob(const Frame& frame, const Buffered& current);
   // The job in flight, if it has finished.
   std::optional<MatchJob> TakeFinishedJob();
+  // Tracks a job's points onto `to` (seeded by its pose, if predicting).
+  void Hop(MatchJob* job, const Buffered& to) const;
+  // Tracks a job's points onto the last of `frames` (newer than its frame,
+  // in order), in hops of at most carry_hop_s.
+  void CarryThrough(MatchJob* job, const std::vector<Buffered>& frames) const;
   // On the worker: tracks a job's points through the frames buffered since,
   // until it has caught up with the processing thread.
   void CarryForward(MatchJob* job) const;
   // Carries a job's points forward through the buffer to `current` and
   // merges them into the set.
-  MatchStep Join(MatchJob job, const TrackingFrame& current, int current_index);
+  MatchStep Join(MatchJob job, const Buffered& current);
   void Merge(std::vector<TrackedPoint> points);
 
   const Model& model_;
@@ -220,6 +270,10 @@ class Localizer {
   mutable std::mutex buffer_mutex_;
   std::deque<Buffered> buffer_;
   std::optional<std::future<MatchJob>> in_flight_;
+  // The oldest frame the job in flight still needs (the one its points have
+  // reached); no buffered frame at or after it is released.
+  mutable std::atomic<int> needed_from_{std::numeric_limits<int>::max()};
+  LateMatches late_matches_;
   mutable std::atomic<int> jobs_done_{0};
   bool have_previous_ = false;
   double previous_t_ = 0.0;

@@ -13,13 +13,34 @@
 
 namespace vl {
 
+// Which pose a real-time run publishes for a processed frame.
+enum class Publish {
+  kEstimate,   // The filter's estimate at the frame's time.
+  kPredicted,  // That estimate predicted by the filter to the publish time.
+};
+// "estimate" or "predicted"; ParsePublish throws ConfigError for others.
+std::string ToString(Publish publish);
+Publish ParsePublish(const std::string& name);
+
 struct RunOptions {
   // Frames arrive at the video's rate by the wall clock; a frame that finds
   // the input queue full is dropped (status "dropped").
   bool realtime = false;
-  double clock_scale =
-      1.0;               // Real-time clock speed-up (2 = twice as fast), > 0.
+  // Emulated device slowdown (>= 1, real time): the clock runs this many
+  // times faster, so every stage's cost relative to the frame interval grows
+  // by this factor, as on a device this many times slower than this machine.
+  double slowdown = 1.0;
   int queue_frames = 2;  // Input queue capacity in real-time mode, frames.
+  // A frame arriving at a full queue: evicts the oldest queued frame (the
+  // localizer always works on the newest), or else is dropped itself.
+  bool drop_stale = false;
+  Publish publish = Publish::kEstimate;  // What a real-time run publishes.
+  // Frames decoded, as grey images, before the real-time clock starts: a
+  // device's camera hands frames over decoded, and decoding them here, at up
+  // to `slowdown` times the video's rate, would spend the emulated device's
+  // CPUs. Frames after these (a long video; 1800 grey 1280x720 frames are
+  // 1.6 GB) are decoded live, on the device's budget. 0 decodes all live.
+  int preload_frames = 1800;
 
   // The defaults with the pacing's preset applied (see ApplyMode).
   static RunOptions ForMode(Pacing pacing);
@@ -32,6 +53,14 @@ struct RunSummary {
   std::vector<FrameResult> frames;  // Every frame of the source, in order.
   // Wall-clock seconds from the start to the last frame's result.
   double wall_s = 0.0;
+  bool realtime = false;     // Frames were played by the (sped-up) wall clock.
+  double slowdown = 1.0;     // Device slowdown emulated (1 offline).
+  LateMatches late_matches;  // Asynchronous matches joined late / discarded.
+  // The compute budget the run had: CPUs in the affinity mask, the
+  // localizer's pool workers and OpenCV's threads.
+  int cpus = 0;
+  int threads = 0;
+  int opencv_threads = 0;
 };
 
 // Feeds every frame of `source` to `localizer` (deterministically, or by the
@@ -49,10 +78,13 @@ RunSummary RunLocalizer(FrameSource& source, Localizer& localizer,
 // names), each pose is named after its frame.
 Trajectory FilteredTrajectory(const RunSummary& run,
                               const std::vector<std::string>& frame_names = {});
-// TIMING.json per docs/outputs.md: frames, frames_with_pose, poses_per_s,
-// latency_ms {median, p95}, stages {extract|match|track|pose|filter: {count,
-// mean_ms, median_ms, p95_ms, max_ms}}, plus realtime and dropped frames.
-std::string TimingJson(const RunSummary& run, bool realtime);
+// TIMING.json per docs/outputs.md: frames, frames_with_pose, poses_per_s
+// (wall clock), device_poses_per_s, slowdown, latency_ms {median, p95} in
+// device milliseconds, stages {read|extract|match|track|pose|filter: {count,
+// mean_ms, median_ms, p95_ms, max_ms}} in this machine's milliseconds,
+// late_matches {count, discarded}, the budget (cpus, threads,
+// opencv_threads), plus realtime and dropped frames.
+std::string TimingJson(const RunSummary& run);
 // One CSV line per frame (see the header written), atomically.
 void WriteDiagnosticsCsv(const std::filesystem::path& path,
                          const RunSummary& run);
@@ -73,6 +105,6 @@ struct RunOutputPaths {
 };
 // Writes each output atomically; `comment` heads the trajectory.
 void WriteRunOutputs(const RunSummary& run, const RunOutputPaths& paths,
-                     bool realtime, const std::string& comment);
+                     const std::string& comment);
 
 }  // namespace vl

@@ -65,10 +65,14 @@ TrackingFrame::TrackingFrame(const Image& image,
 int TrackingFrame::width() const { return impl_ ? impl_->size.width : 0; }
 int TrackingFrame::height() const { return impl_ ? impl_->size.height : 0; }
 
-TrackResult TrackPoints(const TrackingFrame& previous,
-                        const TrackingFrame& next,
-                        const std::vector<TrackedPoint>& points,
-                        const TrackerOptions& options) {
+namespace {
+
+// Forward (from `guesses`, when given) and backward LK with the
+// forward-backward check.
+TrackResult Track(const TrackingFrame& previous, const TrackingFrame& next,
+                  const std::vector<TrackedPoint>& points,
+                  const TrackerOptions& options,
+                  const std::vector<Eigen::Vector2d>* guesses) {
   options.Check();
   TrackResult result;
   if (points.empty()) return result;
@@ -77,13 +81,21 @@ TrackResult TrackPoints(const TrackingFrame& previous,
   CheckOption(
       previous.width() == next.width() && previous.height() == next.height(),
       "TrackPoints: images differ in size");
+  CheckOption(!guesses || guesses->size() == points.size(),
+              "TrackPoints: one guess per point");
   const cv::Size size = next.impl().size;
 
-  std::vector<cv::Point2f> start;
+  std::vector<cv::Point2f> start, forward, backward;
   start.reserve(points.size());
   for (const TrackedPoint& p : points) {
     start.emplace_back(static_cast<float>(p.xy.x()),
                        static_cast<float>(p.xy.y()));
+  }
+  if (guesses) {
+    for (const Eigen::Vector2d& g : *guesses) {
+      forward.emplace_back(static_cast<float>(g.x()),
+                           static_cast<float>(g.y()));
+    }
   }
   const cv::Size window(options.window_px, options.window_px);
   const cv::TermCriteria criteria(
@@ -93,11 +105,12 @@ TrackResult TrackPoints(const TrackingFrame& previous,
   const std::vector<cv::Mat>& pyramid_b = next.impl().pyramid;
   const int levels = std::min(previous.impl().levels, next.impl().levels);
 
-  std::vector<cv::Point2f> forward, backward;
   std::vector<uchar> status_f, status_b;
   std::vector<float> err;
   cv::calcOpticalFlowPyrLK(pyramid_a, pyramid_b, start, forward, status_f, err,
-                           window, levels, criteria, 0, options.min_eigenvalue);
+                           window, levels, criteria,
+                           guesses ? cv::OPTFLOW_USE_INITIAL_FLOW : 0,
+                           options.min_eigenvalue);
   backward = start;  // Initial guess for the backward pass.
   cv::calcOpticalFlowPyrLK(
       pyramid_b, pyramid_a, forward, backward, status_b, err, window, levels,
@@ -120,6 +133,23 @@ TrackResult TrackPoints(const TrackingFrame& previous,
     result.points.push_back(moved);
   }
   return result;
+}
+
+}  // namespace
+
+TrackResult TrackPoints(const TrackingFrame& previous,
+                        const TrackingFrame& next,
+                        const std::vector<TrackedPoint>& points,
+                        const TrackerOptions& options) {
+  return Track(previous, next, points, options, nullptr);
+}
+
+TrackResult TrackPoints(const TrackingFrame& previous,
+                        const TrackingFrame& next,
+                        const std::vector<TrackedPoint>& points,
+                        const TrackerOptions& options,
+                        const std::vector<Eigen::Vector2d>& guesses) {
+  return Track(previous, next, points, options, &guesses);
 }
 
 TrackResult TrackPoints(const Image& previous, const Image& next,

@@ -69,6 +69,15 @@ TrackResult TrackPoints(const TrackingFrame& previous,
                         const TrackingFrame& next,
                         const std::vector<TrackedPoint>& points,
                         const TrackerOptions& options);
+// The same, with each point's search in `next` starting at `guesses[i]` (its
+// predicted position there, one per point) instead of where it was in
+// `previous`: across large motion, a good guess keeps the point within the
+// pyramid's reach. The forward-backward check is unchanged.
+TrackResult TrackPoints(const TrackingFrame& previous,
+                        const TrackingFrame& next,
+                        const std::vector<TrackedPoint>& points,
+                        const TrackerOptions& options,
+                        const std::vector<Eigen::Vector2d>& guesses);
 // The same from images (grey or BGR), building both pyramids.
 TrackResult TrackPoints(const Image& previous, const Image& next,
                         const std::vector<TrackedPoint>& points,

@@ -1,5 +1,5 @@
 // vl-localize: camera poses of a query video against a localization model
-// (docs/command_line.md).
+// (docs/command_line.md; docs/realtime.md for real-time runs).
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -36,8 +36,10 @@ struct Command {
   int threads = 0, cores = 0;
   double fps = 0.0;
   bool realtime = false;
+  std::string publish = vl::ToString(vl::Publish::kEstimate);
   // Unset: the mode's preset (LocalizerOptions::ApplyMode).
   std::optional<double> match_scale;
+  std::optional<bool> predict_tracking;
   vl::LocalizerOptions options;
   vl::RunOptions run_options;
 
@@ -76,13 +78,8 @@ void AddFlags(CLI::App* app, Command* c) {
                   "vlnet (stills, by image name; docs/trajectory.md)")
       ->capture_default_str()
       ->check(CLI::IsMember({"tum", "kitti", "vlnet"}));
-  app->add_flag(
-      "--realtime", c->realtime,
-      "Frames arrive by the wall clock; matching runs asynchronously");
-  app->add_option("--clock-scale", c->run_options.clock_scale,
-                  "Real-time clock speed-up (2 = twice the frame rate)")
-      ->capture_default_str();
-  app->add_option("--threads", c->threads, "Worker threads (0 = all cores)")
+  app->add_option("--threads", c->threads,
+                  "Worker threads (0 = one per CPU allowed, after --cores)")
       ->capture_default_str();
   app->add_option("--cores", c->cores,
                   "Pin the process to this many CPUs (0 = no pinning)")
@@ -90,6 +87,45 @@ void AddFlags(CLI::App* app, Command* c) {
   app->add_option("--diagnostics", c->outputs.diagnostics, "Per-frame CSV");
   app->add_option("--timing", c->outputs.timing, "Timing summary (JSON)");
   app->add_option("--overlay", c->overlay, "Overlay video (.mp4)");
+  app->add_option("--fps", c->fps,
+                  "Frame rate of an image folder without times (0 = source's)")
+      ->capture_default_str();
+  app->add_option("--log-level", c->log_level, "warn | info | debug")
+      ->capture_default_str();
+}
+
+void AddRealtimeFlags(CLI::App* app, Command* c) {
+  vl::RunOptions& r = c->run_options;
+  app->add_flag(
+      "--realtime", c->realtime,
+      "Frames arrive by the wall clock; matching runs asynchronously");
+  app->add_option("--slowdown,--clock-scale", r.slowdown,
+                  "Emulate a device this many times slower (>= 1, with "
+                  "--realtime): the clock runs this many times faster")
+      ->capture_default_str();
+  app->add_option("--publish", c->publish,
+                  "Pose a real-time run publishes: estimate (the frame's) or "
+                  "predicted (to the publish time)")
+      ->capture_default_str();
+  app->add_option("--queue-frames", r.queue_frames,
+                  "Real-time input queue, frames")
+      ->capture_default_str();
+  app->add_option("--drop-stale", r.drop_stale,
+                  "A frame finding the queue full evicts the oldest queued "
+                  "one (else it is dropped itself)")
+      ->capture_default_str();
+  app->add_option("--buffer-frames", c->options.buffer_frames,
+                  "Most frames kept to carry late matches forward")
+      ->capture_default_str();
+  app->add_option("--carry-hop-s", c->options.carry_hop_s,
+                  "Longest hop carrying late matches forward, video seconds")
+      ->capture_default_str();
+  app->add_option("--predict-tracking", c->predict_tracking,
+                  "Seed tracking by the predicted pose (default: in real "
+                  "time)");
+}
+
+void AddLocalizerFlags(CLI::App* app, Command* c) {
   vl::LocalizerOptions& o = c->options;
   app->add_option("--match-every", o.match_every,
                   "Match every N-th frame (deterministic mode)")
@@ -107,11 +143,6 @@ void AddFlags(CLI::App* app, Command* c) {
   app->add_option("--klt-window", o.tracker.window_px,
                   "Lucas-Kanade window side, pixels (odd)")
       ->capture_default_str();
-  app->add_option("--fps", c->fps,
-                  "Frame rate of an image folder without times (0 = source's)")
-      ->capture_default_str();
-  app->add_option("--log-level", c->log_level, "warn | info | debug")
-      ->capture_default_str();
 }
 
 // The checks CLI11 cannot make, then the settings every run needs before its
@@ -128,9 +159,14 @@ void CheckAndPrepare(Command* c) {
     throw vl::UsageError("give either --model or --catalogue");
   if (c->threads < 0) throw vl::UsageError("--threads must be >= 0");
   if (c->cores < 0) throw vl::UsageError("--cores must be >= 0");
+  if (!c->realtime && c->run_options.slowdown != 1.0) {
+    throw vl::UsageError("--slowdown needs --realtime");
+  }
   vl::SetLogLevel(c->log_level);
+  // Before any thread starts, so that every one inherits the budget.
   if (c->cores > 0) vl::PinToFirstCpus(c->cores);
   c->run_options.ApplyMode(c->pacing());
+  c->run_options.publish = vl::ParsePublish(c->publish);
   c->run_options.Check();
   for (const std::filesystem::path& path :
        {c->outputs.trajectory, c->outputs.diagnostics, c->outputs.timing,
@@ -150,6 +186,7 @@ vl::Query ResolveQuery(Command* c) {
   c->options.ApplyMode(c->pacing(), query.kind);
   if (c->match_scale) c->options.match_scale = *c->match_scale;
   c->options.filter.gate = vl::ParseFilterGate(c->gate);
+  if (c->predict_tracking) c->options.predict_tracking = *c->predict_tracking;
   c->options.Check();
   c->outputs.trajectory_format = vl::ParseTrajectoryFormat(c->format);
   c->outputs.frame_names = vl::QueryFrameNames(query);
@@ -214,7 +251,7 @@ int Localize(Command* c) {
         if (overlay) overlay->Add(frame, result, localizer);
       });
   vl::WriteRunOutputs(
-      run, c->outputs, c->run_options.realtime,
+      run, c->outputs,
       "vl-localize " + c->model + " " + query.source + ": world_from_cam");
   if (overlay) overlay->Commit();
   const std::size_t with_pose = vl::FilteredTrajectory(run).size();
@@ -237,6 +274,8 @@ int main(int argc, char** argv) {
     CLI::App app{"Localizes a query video (or stills) against a model (.vlm)."};
     Command command;
     AddFlags(&app, &command);
+    AddRealtimeFlags(&app, &command);
+    AddLocalizerFlags(&app, &command);
     if (const auto exit_code = vl::ParseCommandLine(app, argc, argv)) {
       return *exit_code;
     }

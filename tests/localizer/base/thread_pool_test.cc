@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "localizer/base/bounded_queue.h"
+#include "localizer/base/cpu_affinity.h"
 
 namespace vl {
 namespace {
@@ -60,6 +61,38 @@ TEST(BoundedQueue, TryPushFailsWhenFull) {
   EXPECT_FALSE(queue.TryPush(2));
   EXPECT_EQ(*queue.TryPop(), 1);
   EXPECT_FALSE(queue.TryPop().has_value());
+}
+
+TEST(BoundedQueue, PushEvictingOldestKeepsTheNewest) {
+  BoundedQueue<int> queue(2);
+  EXPECT_FALSE(queue.PushEvictingOldest(1).has_value());
+  EXPECT_FALSE(queue.PushEvictingOldest(2).has_value());
+  EXPECT_EQ(queue.PushEvictingOldest(3), 1);
+  EXPECT_EQ(*queue.TryPop(), 2);
+  EXPECT_EQ(*queue.TryPop(), 3);
+  queue.Close();
+  EXPECT_EQ(queue.PushEvictingOldest(4), 4);  // Closed: handed back.
+}
+
+// A pool sized by default follows the affinity mask (a --cores budget,
+// `taskset`), not the machine's CPU count.
+TEST(ThreadPool, DefaultSizeIsTheAffinityMask) {
+  if (AllowedCpuCount() < 2) {
+    GTEST_SKIP() << "one CPU allowed: a mask narrower than the machine "
+                    "cannot be told apart";
+  }
+  int resolved = 0, workers = 0, allowed = 0;
+  std::thread([&] {
+    PinToFirstCpus(1);  // This thread only; the pool's inherit it.
+    allowed = AllowedCpuCount();
+    resolved = ResolveThreadCount(0);
+    workers = ThreadPool(0).num_threads();
+  }).join();
+  EXPECT_EQ(allowed, 1);
+  EXPECT_EQ(resolved, 1);
+  EXPECT_EQ(workers, 1);
+  EXPECT_EQ(ResolveThreadCount(0), AllowedCpuCount());
+  EXPECT_EQ(ResolveThreadCount(3), 3);
 }
 
 }  // namespace

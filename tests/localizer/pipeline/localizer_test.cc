@@ -87,9 +87,16 @@ TEST(LocalizerOptions, RejectsBadValues) {
   EXPECT_THROW(options.Check(), ConfigError);
   options.match_scale = 1.5;
   EXPECT_THROW(options.Check(), ConfigError);
-  RunOptions run;
-  run.clock_scale = 0.0;
+  RunOptions run = RunOptions::ForMode(Pacing::kRealtime);
+  run.slowdown = 0.5;  // A device faster than this machine is not emulated.
   EXPECT_THROW(run.Check(), ConfigError);
+  run.slowdown = 10.0;
+  EXPECT_NO_THROW(run.Check());
+  run.realtime = false;  // Offline has no clock to slow down.
+  EXPECT_THROW(run.Check(), ConfigError);
+  EXPECT_EQ(ParsePublish("predicted"), Publish::kPredicted);
+  EXPECT_EQ(ToString(ParsePublish("estimate")), "estimate");
+  EXPECT_THROW(ParsePublish("latest"), ConfigError);
 }
 
 class PipelineTest : public ::testing::Test {
@@ -226,7 +233,7 @@ TEST_F(PipelineTest, FrameOfTheWrongSizeIsAConfigError) {
 
 TEST_F(PipelineTest, TimingAndDiagnosticsFollowTheSpec) {
   const RunSummary run = Run({});
-  const nlohmann::json j = nlohmann::json::parse(TimingJson(run, false));
+  const nlohmann::json j = nlohmann::json::parse(TimingJson(run));
   EXPECT_EQ(j["frames"], run.frames.size());
   EXPECT_EQ(j["frames_with_pose"], run.frames.size());
   EXPECT_GT(j["poses_per_s"].get<double>(), 0.0);

@@ -96,12 +96,12 @@ TEST(RunOutputs, WritesTheGivenFilesOnly) {
   RunOutputPaths paths;
   paths.trajectory = dir / "trajectory.txt";
   paths.timing = dir / "timing.json";
-  WriteRunOutputs(run, paths, false, "test run");
+  WriteRunOutputs(run, paths, "test run");
   EXPECT_EQ(ReadTum(paths.trajectory).size(), 1u);
   EXPECT_TRUE(fs::exists(paths.timing));
   EXPECT_FALSE(fs::exists(dir / "diagnostics.csv"));
   paths.diagnostics = dir / "diagnostics.csv";
-  WriteRunOutputs(run, paths, false, "test run");
+  WriteRunOutputs(run, paths, "test run");
   std::ifstream csv(paths.diagnostics);
   std::string line;
   int lines = 0;

@@ -1,4 +1,7 @@
+#include <cmath>
+
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "localizer/features/sift.h"
 #include "localizer/pipeline/localizer.h"
@@ -33,8 +36,11 @@ TEST(RealtimePipeline, RunsThreadsAndAccountsForEveryFrame) {
     if (index >= 3) localizer.WaitForMatchingJobs(1);
   });
   RunOptions run_options = RunOptions::ForMode(Pacing::kRealtime);
-  run_options.clock_scale = 4.0;
+  run_options.slowdown = 4.0;
   run_options.queue_frames = 64;  // Room for every frame, so none is dropped.
+  run_options.publish = Publish::kPredicted;
+  // The source waits for the localizer: it must be read live, not before.
+  run_options.preload_frames = 0;
   int callbacks = 0;
   const RunSummary run =
       RunLocalizer(source, localizer, run_options, nullptr,
@@ -48,9 +54,22 @@ TEST(RealtimePipeline, RunsThreadsAndAccountsForEveryFrame) {
     EXPECT_NE(r.status, "dropped");
     EXPECT_GE(r.latency_ms, 0.0);
     if (r.matched_frame >= 0 && r.matched_frame < r.index) ++late_joins;
-    if (!r.filtered_world_from_cam) continue;
+    if (!r.filtered_world_from_cam) {
+      EXPECT_FALSE(std::isfinite(r.published_t));
+      continue;
+    }
     ++with_pose;
     EXPECT_TRUE(r.filtered_world_from_cam->translation.allFinite());
+    // Published on the device clock after the frame arrived, predicted to
+    // then: the frame's pose moved on by at most what the camera's speed
+    // (0.8 m/s, twice that allowed for the filter's velocity) covers in the
+    // delay, however long a loaded machine makes the delay.
+    EXPECT_GE(r.published_t, r.t);
+    ASSERT_TRUE(r.published_world_from_cam);
+    EXPECT_LT((r.published_world_from_cam->translation -
+               r.filtered_world_from_cam->translation)
+                  .norm(),
+              0.1 + 1.6 * (r.published_t - r.t));
     if (r.raw_world_from_cam) {
       EXPECT_LT((r.raw_world_from_cam->translation -
                  scene.world_from_cam[i].translation)
@@ -61,6 +80,14 @@ TEST(RealtimePipeline, RunsThreadsAndAccountsForEveryFrame) {
   // The first frame's matches arrive on a later frame and are tracked forward.
   EXPECT_GE(late_joins, 1);
   EXPECT_GE(localizer.matching_jobs_completed(), 1);
+  EXPECT_GE(run.late_matches.count, late_joins);
+  EXPECT_EQ(run.late_matches.discarded, 0);  // The buffer keeps what is needed.
+  const nlohmann::json timing = nlohmann::json::parse(TimingJson(run));
+  EXPECT_EQ(timing["slowdown"], 4.0);
+  EXPECT_EQ(timing["late_matches"]["count"], run.late_matches.count);
+  EXPECT_GT(timing["device_poses_per_s"].get<double>(), 0.0);
+  EXPECT_EQ(timing["stages"]["read"]["count"],
+            static_cast<int>(run.frames.size()));
   EXPECT_GE(with_pose, static_cast<int>(run.frames.size()) / 2);
 }
 
@@ -72,7 +99,7 @@ TEST(RealtimePipeline, SmallQueueDropsInsteadOfBlocking) {
   Localizer localizer(scene.model, scene.camera, options, &pool);
   testing::PlanarSource source(scene);
   RunOptions run_options = RunOptions::ForMode(Pacing::kRealtime);
-  run_options.clock_scale = 1000.0;  // Frames arrive far faster than processed.
+  run_options.slowdown = 1000.0;  // Frames arrive far faster than processed.
   run_options.queue_frames = 1;
   const RunSummary run = RunLocalizer(source, localizer, run_options, nullptr);
   ASSERT_EQ(run.frames.size(), scene.world_from_cam.size());

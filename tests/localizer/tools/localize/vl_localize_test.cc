@@ -9,8 +9,10 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "localizer/base/cpu_affinity.h"
 #include "localizer/base/file_util.h"
 #include "localizer/base/process.h"
 #include "localizer/geometry/camera.h"
@@ -152,16 +154,51 @@ TEST_F(VlLocalizeTool, RealtimeModeRuns) {
   // By the wall clock, whether the first match lands before the clip ends
   // depends on the machine: "no frame localized" (exit 1) is a valid outcome,
   // a crash is not; the timing report is written either way.
-  const int code = Localize(
-      {"--model", P("model.vlm"), "--video", P("frames"), "--camera",
-       P("camera.yaml"), "--fps", "10", "--realtime", "--clock-scale", "2",
-       "--out", P("traj_rt.txt"), "--timing", P("timing_rt.json")});
+  const int code = LocalizeLine(
+      "--model " + P("model.vlm") + " --video " + P("frames") + " --camera " +
+      P("camera.yaml") + " --fps 10 --realtime --slowdown 2 --out " +
+      P("traj_rt.txt") + " --timing " + P("timing_rt.json") +
+      " --diagnostics " + P("frames_rt.csv"));
   EXPECT_TRUE(code == 0 || code == 1) << code;
-  std::ifstream timing(P("timing_rt.json"));
-  std::stringstream text;
-  text << timing.rdbuf();
-  EXPECT_NE(text.str().find("\"frames\": 15"), std::string::npos) << text.str();
-  EXPECT_NE(text.str().find("\"realtime\": true"), std::string::npos);
+  const nlohmann::json timing =
+      nlohmann::json::parse(ReadAll(P("timing_rt.json")));
+  EXPECT_EQ(timing["frames"], 15);
+  EXPECT_EQ(timing["realtime"], true);
+  EXPECT_EQ(timing["slowdown"], 2.0);
+  EXPECT_TRUE(timing.contains("device_poses_per_s"));
+  EXPECT_TRUE(timing["late_matches"].contains("count"));
+  EXPECT_TRUE(timing["late_matches"].contains("discarded"));
+  EXPECT_NE(ReadAll(P("frames_rt.csv")).find(",published_t,"),
+            std::string::npos);
+  // --clock-scale is the older name of --slowdown.
+  EXPECT_NE(LocalizeLine("--model " + P("model.vlm") + " --video " +
+                         P("frames") + " --camera " + P("camera.yaml") +
+                         " --fps 10 --realtime --clock-scale 2 --out " +
+                         P("traj_cs.txt")),
+            2);
+  // A slowdown needs the real-time clock, and is at least 1.
+  EXPECT_EQ(LocalizeLine("--model " + P("model.vlm") + " --video " +
+                         P("frames") + " --camera " + P("camera.yaml") +
+                         " --fps 10 --slowdown 2 --out " + P("traj_sd.txt")),
+            2);
+}
+
+// A --cores budget binds: the process may run on that many CPUs, and its
+// pool and OpenCV's threads are sized from the mask, not from the machine.
+TEST_F(VlLocalizeTool, CoreBudgetSizesThreadsFromTheAffinityMask) {
+  if (AllowedCpuCount() < 2) {
+    GTEST_SKIP() << "one CPU allowed: a 1-core budget cannot be told apart";
+  }
+  ASSERT_EQ(LocalizeLine("--model " + P("model.vlm") + " --video " +
+                         P("frames") + " --camera " + P("camera.yaml") +
+                         " --fps 10 --cores 1 --out " + P("traj_c1.txt") +
+                         " --timing " + P("timing_c1.json")),
+            0);
+  const nlohmann::json timing =
+      nlohmann::json::parse(ReadAll(P("timing_c1.json")));
+  EXPECT_EQ(timing["cpus"], 1);
+  EXPECT_EQ(timing["threads"], 1);
+  EXPECT_EQ(timing["opencv_threads"], 1);
 }
 
 // Stills have nothing to track between arrivals: in real time each is
