@@ -41,6 +41,13 @@ sweep:
   cores: [2, 1]           # CPU cores per run (affinity, --threads, --cores)
   mode: [offline, realtime]   # realtime = vl-localize --realtime
   gate: [joint, per-component]  # vl-localize --gate (default: its default)
+  # Real-time runs only: the emulated device is this many times slower
+  # (vl-localize --slowdown; docs/realtime.md). Offline runs are made once.
+  slowdown: [1, 10]
+
+# Real-time settings run this many times, repeat r with --seed r (default 1);
+# the report shows min / median / max and the gate checks the median.
+repeat: 1
 
 # Seconds: an estimated pose is paired with the ground-truth frame nearest in
 # time within this tolerance (default 0.02).
@@ -54,8 +61,10 @@ interpolate: false
 thresholds_m: [0.25, 0.5, 1, 5]
 bins: [[0.25, 2], [0.5, 5], [5, 10]]
 
-# The CI gate: every run of `dataset` (and `query`, if given) must meet every
-# bound listed, else vl-bench exits 3 naming the run, figure and shortfall.
+# The CI gate: every run of `dataset` (and `query`, `mode`, `slowdown`,
+# `cores`, if given) must meet every bound listed, else vl-bench exits 3
+# naming the run, figure and shortfall; the repeats of a real-time setting
+# are gated by their median.
 # Upper bounds: median_m p68_m p90_m p95_m max_m rmse_m (metres, filtered
 #   trajectory), raw_median_m raw_p95_m (metres, the unfiltered poses of the
 #   diagnostics' raw_* columns),
@@ -70,5 +79,11 @@ bins: [[0.25, 2], [0.5, 5], [5, 10]]
 #   and bins).
 # With a peer (peer: colmap), upper bounds on vl / peer ratios:
 #   peer_median_ratio, peer_time_ratio.
+# Real-time runs (docs/realtime.md): upper bounds live_median_m live_p95_m
+#   (metres, the pose published by each ground-truth time), age_median_ms
+#   age_p95_ms latency_median_ms (device milliseconds), late_matches_lost
+#   (fraction of late matches lost); lower bounds availability (fraction of
+#   ground-truth times with a published pose younger than 0.5 s) and
+#   device_poses_per_s (poses per emulated device second).
 expect:
   - {dataset: street, query: same-day, median_m: 0.15, coverage: 0.95}

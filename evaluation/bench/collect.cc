@@ -120,6 +120,7 @@ void Collector::Evaluate(const fs::path& ground_truth, const fs::path& dir,
   result->errors = e.errors;
   result->raw = e.raw;
   result->timing = e.timing;
+  result->live = e.live;
   result->files.ground_truth = e.files.ground_truth;
   for (const auto& [from, to] :
        {std::pair{&e.files.trajectory, &result->files.trajectory},

@@ -22,8 +22,10 @@ struct GateFailure {
   std::string Describe() const;
 };
 
-// Checks every run of `results` against the scenario's expectations, each
-// figure as its entry of RunMetricTable(scenario.metrics) defines it.
+// Checks the runs of `results` each expectation selects (dataset, query,
+// mode, slowdown, cores) against it, each figure as its entry of
+// RunMetricTable(scenario.metrics) defines it; the repeats of a setting are
+// gated by the median of their figures.
 std::vector<GateFailure> CheckExpectations(const Scenario& scenario,
                                            const ScenarioResult& results);
 

@@ -140,6 +140,14 @@ Job LocalizeJob(const std::string& name, const DatasetInput& dataset,
   if (settings.mode == "realtime") args.push_back("--realtime");
   if (!settings.gate.empty())
     args.insert(args.end(), {"--gate", settings.gate});
+  // Only when set, so that the commands (and cache keys) of runs at
+  // slowdown 1 and of the first repeat stay those they had without them.
+  if (settings.slowdown != 1.0) {
+    args.insert(args.end(), {"--slowdown", FormatThreshold(settings.slowdown)});
+  }
+  if (settings.repeat > 0) {
+    args.insert(args.end(), {"--seed", std::to_string(settings.repeat)});
+  }
   Job job =
       CommandJob("run " + name, JobKind::kLocalize, localize, std::move(args),
                  settings.cores, {dataset.hash, model.key});

@@ -122,7 +122,7 @@ void SweepPlanner::AddRuns(int di) {
   for (const std::string& q : queries) {
     for (const RunSettings& s :
          ExpandSweep(context_.scenario.sweep, context_.scenario.build,
-                     d.leave_one_out)) {
+                     d.leave_one_out, context_.scenario.repeat)) {
       PlannedRun run;
       run.dataset = di;
       run.query = q;
@@ -302,7 +302,7 @@ std::vector<PreparedDataset> PrepareDatasets(
 
 std::vector<RunSettings> ExpandSweep(const Sweep& sweep,
                                      const BuildSettings& build,
-                                     bool leave_one_out) {
+                                     bool leave_one_out, int repeat) {
   RunSettings base;
   base.build = build;
   base.leave_one_out = leave_one_out;
@@ -311,15 +311,35 @@ std::vector<RunSettings> ExpandSweep(const Sweep& sweep,
   Multiply(&settings, sweep.cores, &RunSettings::cores);
   Multiply(&settings, sweep.mode, &RunSettings::mode);
   Multiply(&settings, sweep.gate, &RunSettings::gate);
-  return settings;
+  // Slowdown and repeats apply to real-time runs only: offline runs are
+  // made once, at slowdown 1.
+  std::vector<RunSettings> expanded;
+  for (const RunSettings& s : settings) {
+    if (s.mode != "realtime") {
+      expanded.push_back(s);
+      continue;
+    }
+    for (double slowdown : sweep.slowdown) {
+      for (int r = 0; r < repeat; ++r) {
+        expanded.push_back(s);
+        expanded.back().slowdown = slowdown;
+        expanded.back().repeat = r;
+      }
+    }
+  }
+  return expanded;
 }
 
 std::string RunId(const std::string& dataset, const std::string& query,
                   const RunSettings& settings) {
-  return SafeName(dataset + "_" + query + "_" +
-                  CompressionName(settings.compression) + "_c" +
-                  std::to_string(settings.cores) + "_" + settings.mode +
-                  (settings.gate.empty() ? "" : "_" + settings.gate));
+  std::string id = dataset + "_" + query + "_" +
+                   CompressionName(settings.compression) + "_c" +
+                   std::to_string(settings.cores) + "_" + settings.mode;
+  if (!settings.gate.empty()) id += "_" + settings.gate;
+  // Slowdown 1 and the first repeat keep the ids runs had before either.
+  if (settings.slowdown != 1.0) id += "_x" + FormatThreshold(settings.slowdown);
+  if (settings.repeat > 0) id += "_r" + std::to_string(settings.repeat);
+  return SafeName(id);
 }
 
 BenchPlan PlanSweep(const PlanContext& context,

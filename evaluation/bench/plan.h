@@ -87,12 +87,14 @@ struct BenchPlan {
 };
 
 // Every combination of the sweep's axes, in a stable order (compression,
-// then cores, then mode). A new axis is one line here.
+// then cores, then mode, then gate, then, for real-time runs, slowdown and
+// `repeat` repeats). A new axis is one line here.
 std::vector<RunSettings> ExpandSweep(const Sweep& sweep,
                                      const BuildSettings& build,
-                                     bool leave_one_out);
+                                     bool leave_one_out, int repeat = 1);
 
-// "street_same-day_mf0-all_c2_offline": unique per run, file-name safe.
+// "street_same-day_mf0-all_c2_offline", "..._c1_realtime_x10_r2": unique per
+// run, file-name safe.
 std::string RunId(const std::string& dataset, const std::string& query,
                   const RunSettings& settings);
 

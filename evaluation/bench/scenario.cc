@@ -1,6 +1,7 @@
 #include "evaluation/bench/scenario.h"
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 #include <yaml-cpp/yaml.h>
@@ -145,7 +146,8 @@ ScenarioDataset ReadDataset(const Reader& r, const YAML::Node& node, int i) {
 // The sweep's axes; each a list, defaults kept for those not given.
 Sweep ReadSweep(const Reader& r, const YAML::Node& sweep) {
   Sweep s;
-  r.CheckMap(sweep, "sweep", {"compression", "cores", "mode", "gate"});
+  r.CheckMap(sweep, "sweep",
+             {"compression", "cores", "mode", "gate", "slowdown"});
   if (const YAML::Node list = sweep["compression"]) {
     if (!list.IsSequence() || list.size() == 0) {
       r.Fail(list, "sweep.compression", "must be a non-empty list");
@@ -171,6 +173,10 @@ Sweep ReadSweep(const Reader& r, const YAML::Node& sweep) {
     s.gate = r.List<std::string>(sweep["gate"], "sweep.gate",
                                  "joint or per-component");
   }
+  if (sweep["slowdown"]) {
+    s.slowdown =
+        r.List<double>(sweep["slowdown"], "sweep.slowdown", "a number >= 1");
+  }
   return s;
 }
 
@@ -178,7 +184,8 @@ Sweep ReadSweep(const Reader& r, const YAML::Node& sweep) {
 Expectation ReadExpectation(const Reader& r, const YAML::Node& node, int i,
                             const MetricTable& metrics) {
   const std::string key = "expect[" + std::to_string(i) + "]";
-  std::set<std::string> allowed = {"dataset", "query"};
+  std::set<std::string> allowed = {"dataset", "query", "mode", "slowdown",
+                                   "cores"};
   for (const MetricDefinition& m : metrics) allowed.insert(m.key);
   r.CheckMap(node, key, allowed);
   Expectation e;
@@ -186,6 +193,9 @@ Expectation ReadExpectation(const Reader& r, const YAML::Node& node, int i,
   if (!node["dataset"]) r.Fail(node, key + ".dataset", "is required");
   r.Optional(node, key, "dataset", "a string", &e.dataset);
   r.Optional(node, key, "query", "a string", &e.query);
+  r.Optional(node, key, "mode", "offline or realtime", &e.mode);
+  r.Optional(node, key, "slowdown", "a number >= 1", &e.slowdown);
+  r.Optional(node, key, "cores", "an integer", &e.cores);
   for (const MetricDefinition& m : metrics) {
     const YAML::Node value = node[m.key];
     if (!value) continue;
@@ -329,6 +339,11 @@ void Scenario::Check() const {
                 "sweep.compression descriptors must be all or mean");
   }
   for (int c : sweep.cores) CheckOption(c >= 1, "sweep.cores must be >= 1");
+  CheckOption(!sweep.slowdown.empty(), "sweep lists must not be empty");
+  for (double d : sweep.slowdown) {
+    CheckOption(std::isfinite(d) && d >= 1.0, "sweep.slowdown must be >= 1");
+  }
+  CheckOption(repeat >= 1, "repeat must be >= 1");
   for (const std::string& m : sweep.mode) {
     CheckOption(m == "offline" || m == "realtime",
                 "sweep.mode must be offline or realtime");
@@ -358,6 +373,8 @@ void Scenario::Check() const {
     const std::string where = "expectation on line " + std::to_string(e.line);
     CheckOption(names.count(e.dataset),
                 where + " names unknown dataset '" + e.dataset + "'");
+    CheckOption(!e.mode || *e.mode == "offline" || *e.mode == "realtime",
+                where + ": mode must be offline or realtime");
     for (const auto& [key, bound] : e.bounds) {
       CheckOption(FindMetric(table, key) != nullptr,
                   where + " bounds unknown figure '" + key + "'");
@@ -377,9 +394,10 @@ Scenario ParseScenario(const std::string& text,
                       "line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
     }
   }();
-  r.CheckMap(root, "",
-             {"name", "datasets", "build", "sweep", "expect", "max_dt_s",
-              "peer", "interpolate", "thresholds_m", "bins", "methods"});
+  r.CheckMap(
+      root, "",
+      {"name", "datasets", "build", "sweep", "expect", "repeat", "max_dt_s",
+       "peer", "interpolate", "thresholds_m", "bins", "methods"});
   Scenario s;
   s.file = std::filesystem::absolute(file);
   if (!root["name"]) r.Fail(root, "name", "is required");
@@ -411,6 +429,7 @@ Scenario ParseScenario(const std::string& text,
                                          RunMetricTable(s.metrics)));
     }
   }
+  r.Optional(root, "", "repeat", "an integer >= 1", &s.repeat);
   r.Optional(root, "", "max_dt_s", "a number (seconds)", &s.max_dt_s);
   r.Optional(root, "", "interpolate", "true or false", &s.interpolate);
   r.Optional(root, "", "peer", "colmap or none", &s.peer);

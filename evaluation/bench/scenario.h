@@ -42,14 +42,23 @@ struct Sweep {
   std::vector<std::string> mode = {"offline"};  // "offline" or "realtime".
   // vl-localize --gate: "joint" or "per-component"; "" = the tool's default.
   std::vector<std::string> gate = {""};
+  // Emulated device slowdowns (>= 1) of the real-time runs; offline runs
+  // are made once, at 1.
+  std::vector<double> slowdown = {1.0};
 };
 
 // The CI gate: every run of `dataset` (and `query`, when given) must meet each
 // bound that is set.
+// The bounds of a real-time setting gate the median of its repeats.
 struct Expectation {
   std::string dataset;
   std::string query;  // Empty = every query.
-  int line = 0;       // Line in the scenario file, for messages.
+  // Selectors: only runs of this mode, slowdown and core budget; unset =
+  // any.
+  std::optional<std::string> mode;
+  std::optional<double> slowdown;
+  std::optional<int> cores;
+  int line = 0;  // Line in the scenario file, for messages.
   // Metric key (RunMetricTable: "median_m", "coverage", ...) -> bound: an
   // upper bound for errors and ratios, a lower one for fractions.
   std::map<std::string, double> bounds;
@@ -81,6 +90,9 @@ struct Scenario {
   BuildSettings build;
   Sweep sweep;
   std::vector<Expectation> expect;
+  // Runs of each real-time setting, each with its own seed (offline runs
+  // are deterministic and made once).
+  int repeat = 1;
   double max_dt_s = 0.02;  // Seconds: trajectory association tolerance.
   // Score against the ground truth interpolated at each pose's time
   // (position linear, rotation slerp) instead of its nearest sample.

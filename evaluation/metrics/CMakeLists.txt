@@ -1,4 +1,4 @@
 vl_library(vl_metrics
-  SOURCES metrics.cc trajectory_evaluation.cc timing.cc
-  PUBLIC_LIBS vl_geometry vl_base
+  SOURCES live.cc metrics.cc trajectory_evaluation.cc timing.cc
+  PUBLIC_LIBS vl_geometry vl_base Eigen3::Eigen
   PRIVATE_LIBS nlohmann_json::nlohmann_json)

@@ -28,6 +28,14 @@ TimingSummary ParseTiming(const std::string& text, const std::string& source) {
       Get(*latency, "median", &summary.latency_median_ms);
       Get(*latency, "p95", &summary.latency_p95_ms);
     }
+    Get(j, "realtime", &summary.realtime);
+    Get(j, "slowdown", &summary.slowdown);
+    Get(j, "device_poses_per_s", &summary.device_poses_per_s);
+    Get(j, "frames_dropped", &summary.frames_dropped);
+    if (const auto late = j.find("late_matches"); late != j.end()) {
+      Get(*late, "count", &summary.late_matches);
+      Get(*late, "discarded", &summary.late_matches_discarded);
+    }
     if (const auto stages = j.find("stages"); stages != j.end()) {
       for (const auto& [name, s] : stages->items()) {
         StageTiming stage;

@@ -22,6 +22,13 @@ struct TimingSummary {
   double latency_median_ms = 0.0;  // Frame arrival to pose, milliseconds.
   double latency_p95_ms = 0.0;     // Milliseconds.
   std::map<std::string, StageTiming> stages;  // By stage name.
+  // Real-time runs (docs/realtime.md); offline: false, 1 and 0.
+  bool realtime = false;
+  double slowdown = 1.0;            // Device slowdown emulated.
+  double device_poses_per_s = 0.0;  // Per emulated device second.
+  int frames_dropped = 0;
+  int late_matches = 0;            // Matches joined after their frame.
+  int late_matches_discarded = 0;  // Of them lost: their frame had gone.
 };
 
 // Parses TIMING.json text; `source` names it in errors. Keys beyond

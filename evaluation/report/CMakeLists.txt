@@ -3,6 +3,6 @@
 # the static site of published reports.
 vl_library(vl_report
   SOURCES document.cc plotter.cc canvas.cc baseline.cc tables.cc figures.cc
-    report.cc site.cc
+    feasibility.cc report.cc site.cc
   PUBLIC_LIBS vl_results
   PRIVATE_LIBS vl_metrics vl_base spdlog::spdlog)

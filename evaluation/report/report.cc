@@ -7,6 +7,7 @@
 #include "evaluation/report/baseline.h"
 #include "evaluation/report/canvas.h"
 #include "evaluation/report/document.h"
+#include "evaluation/report/feasibility.h"
 #include "evaluation/report/figures.h"
 #include "evaluation/report/plotter.h"
 #include "evaluation/report/tables.h"
@@ -173,6 +174,48 @@ void CpuModelWarnings(ReportCanvas* canvas, const ScenarioResult& results) {
   }
 }
 
+// How real-time runs emulate a device and are scored (docs/realtime.md).
+constexpr const char* kEmulation =
+    "Real-time runs play the query by the clock. Slowdown S emulates a "
+    "device S times slower than this machine by running the clock S times "
+    "faster, so that every stage's cost relative to the frame interval grows "
+    "by S; poses per second and milliseconds are on the device's clock. "
+    "Frames are decoded before the clock starts (a device's camera hands "
+    "them over decoded), and --cores N pins the run to N CPUs, its thread "
+    "pools sized from that affinity mask. The emulation scales compute "
+    "only: memory bandwidth, caches and video decoding are this machine's, "
+    "and a device's thermal throttling and other load are not modelled. "
+    "Live scoring takes, at every ground-truth time t, the pose the device "
+    "had published by t on its own clock, against the ground truth at t; "
+    "availability is the fraction of ground-truth times with a published "
+    "pose younger than 0.5 s. Each figure is the median over the setting's "
+    "repeats (min and max in feasibility.csv); the reference work's phone "
+    "estimate, 4 poses/s at 10x, is drawn as a point.";
+
+// Per dataset and query, the real-time runs against slowdown, and the table
+// of all of them (nothing without real-time runs).
+void FeasibilitySection(ReportCanvas* canvas, const ScenarioResult& results,
+                        const MetricTable& metrics) {
+  const std::vector<FeasibilitySetting> settings = FeasibilitySettings(results);
+  if (settings.empty()) return;
+  ReportDocument& doc = canvas->document();
+  doc.Heading("Feasibility: live accuracy and pose rate against slowdown");
+  doc.Paragraph(kEmulation);
+  std::map<std::string, std::vector<const FeasibilitySetting*>> groups;
+  std::vector<std::string> order;
+  for (const FeasibilitySetting& s : settings) {
+    const std::string group = s.dataset + " / " + s.query;
+    if (!groups.count(group)) order.push_back(group);
+    groups[group].push_back(&s);
+  }
+  for (const std::string& group : order) {
+    FeasibilityFigure(canvas,
+                      "feasibility_" + std::to_string(canvas->figures()), group,
+                      groups[group], metrics);
+  }
+  doc.Table("feasibility", FeasibilityTable(settings, metrics));
+}
+
 std::string BaselineText(const Baseline& baseline) {
   if (baseline.file.empty()) return "none";
   return baseline.file.string() + " (" + std::to_string(baseline.runs.size()) +
@@ -209,6 +252,7 @@ ReportOutput WriteReport(const ScenarioResult& results, const fs::path& dir,
   StorageSection(&canvas, results, baseline);
   TimingSection(&canvas, results, baseline);
   CpuModelWarnings(&canvas, results);
+  FeasibilitySection(&canvas, results, metrics);
   if (!canvas.warnings().empty()) {
     doc.Heading("Warnings");
     for (const std::string& w : canvas.warnings()) doc.Paragraph(w);

@@ -53,6 +53,31 @@ std::optional<Trajectory> RawTrajectory(const CsvTable& diagnostics) {
   return raw;
 }
 
+// The poses a real-time run published (frames.csv published_t, t,
+// pub_tx..pub_tz), when it has the columns; rows without one are skipped.
+std::optional<std::vector<PublishedPose>> PublishedPoses(
+    const CsvTable& diagnostics) {
+  const char* kColumns[] = {"published_t", "t", "pub_tx", "pub_ty", "pub_tz"};
+  for (const char* c : kColumns) {
+    if (!diagnostics.Has(c)) return std::nullopt;
+  }
+  std::vector<PublishedPose> poses;
+  for (int i = 0; i < diagnostics.size(); ++i) {
+    double v[5];
+    bool ok = true;
+    for (int k = 0; k < 5; ++k) {
+      v[k] = diagnostics.Values(kColumns[k])[i];
+      ok = ok && std::isfinite(v[k]);
+    }
+    if (ok) poses.push_back({v[0], v[1], Eigen::Vector3d(v[2], v[3], v[4])});
+  }
+  return poses;
+}
+
+LiveSummary SummarizeLive(const LiveMetrics& m) {
+  return {m.position_m, m.age_ms, m.availability};
+}
+
 // Scores `estimate` and writes its per-frame errors to `errors_csv`.
 ErrorSummary Score(const Trajectory& gt, const Trajectory& estimate,
                    const TrajectoryEvaluationOptions& options,
@@ -65,8 +90,10 @@ ErrorSummary Score(const Trajectory& gt, const Trajectory& estimate,
 }  // namespace
 
 RunEvaluation EvaluateRun(const fs::path& ground_truth, const fs::path& run_dir,
-                          const TrajectoryEvaluationOptions& options) {
+                          const TrajectoryEvaluationOptions& options,
+                          const LiveOptions& live) {
   options.Check();
+  live.Check();
   RunEvaluation e;
   const Trajectory gt = ReadTum(ground_truth);
   const fs::path trajectory = run_dir / "trajectory.txt";
@@ -76,19 +103,24 @@ RunEvaluation EvaluateRun(const fs::path& ground_truth, const fs::path& run_dir,
   e.files.trajectory = "trajectory.txt";
   e.files.ground_truth = fs::absolute(ground_truth);
   e.files.errors_csv = "errors.csv";
-  const fs::path diagnostics = run_dir / "frames.csv";
-  if (fs::exists(diagnostics)) {
-    e.files.diagnostics = "frames.csv";
-    if (const auto raw =
-            RawTrajectory(ReadCsv(diagnostics, {.allow_short_rows = true}))) {
-      e.raw = Score(gt, *raw, options, run_dir / "errors_raw.csv");
-      e.files.raw_errors_csv = "errors_raw.csv";
-    }
-  }
   const fs::path timing = run_dir / "timing.json";
   if (fs::exists(timing)) {
     e.timing = ReadTiming(timing);
     e.files.timing_file = "timing.json";
+  }
+  const fs::path diagnostics = run_dir / "frames.csv";
+  if (!fs::exists(diagnostics)) return e;
+  e.files.diagnostics = "frames.csv";
+  const CsvTable frames = ReadCsv(diagnostics, {.allow_short_rows = true});
+  if (const auto raw = RawTrajectory(frames)) {
+    e.raw = Score(gt, *raw, options, run_dir / "errors_raw.csv");
+    e.files.raw_errors_csv = "errors_raw.csv";
+  }
+  if (e.timing && e.timing->realtime) {
+    if (auto published = PublishedPoses(frames)) {
+      e.live =
+          SummarizeLive(ComputeLiveMetrics(gt, std::move(*published), live));
+    }
   }
   return e;
 }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "localizer/base/stats.h"
+
 namespace vl {
 namespace {
 
@@ -28,6 +30,22 @@ Value PeerRatioOf(std::optional<double> PeerRatio::*field) {
   return [field](const RunResult& run) -> std::optional<double> {
     if (!run.peer_ratio) return std::nullopt;
     return (*run.peer_ratio).*field;
+  };
+}
+
+// A live (real-time) figure of the run.
+Value Live(double (*field)(const LiveSummary&)) {
+  return [field](const RunResult& run) -> std::optional<double> {
+    if (!run.live) return std::nullopt;
+    return field(*run.live);
+  };
+}
+
+// A real-time figure of the run's timing.
+Value Realtime(double (*field)(const TimingSummary&)) {
+  return [field](const RunResult& run) -> std::optional<double> {
+    if (!run.timing || !run.timing->realtime) return std::nullopt;
+    return field(*run.timing);
   };
 }
 
@@ -119,6 +137,42 @@ void AddThresholdsAndBins(const ErrorMetricsOptions& options,
   }
 }
 
+// Live scoring and device-time figures of real-time runs
+// (docs/realtime.md); absent offline. The report's feasibility table shows
+// them (not the runs table).
+void AddRealtime(MetricTable* table) {
+  using L = const LiveSummary&;
+  using T = const TimingSummary&;
+  using U = MetricUnit;
+  using B = MetricBound;
+  const auto add = [table](std::string key, std::string label, U unit, B bound,
+                           int digits, Value value) {
+    table->push_back({std::move(key), std::move(label), unit, bound, digits,
+                      false, false, std::move(value)});
+  };
+  add("live_median_m", "live median m", U::kMetres, B::kUpper, 3,
+      Live([](L l) { return l.position_m.median; }));
+  add("live_p95_m", "live p95 m", U::kMetres, B::kUpper, 3,
+      Live([](L l) { return l.position_m.p95; }));
+  add("availability", "availability", U::kFraction, B::kLower, 3,
+      Live([](L l) { return l.availability; }));
+  add("age_median_ms", "age median ms", U::kMilliseconds, B::kUpper, 0,
+      Live([](L l) { return l.age_ms.median; }));
+  add("age_p95_ms", "age p95 ms", U::kMilliseconds, B::kUpper, 0,
+      Live([](L l) { return l.age_ms.p95; }));
+  add("device_poses_per_s", "device poses/s", U::kPosesPerSecond, B::kLower, 1,
+      Realtime([](T t) { return t.device_poses_per_s; }));
+  add("latency_median_ms", "latency median ms", U::kMilliseconds, B::kUpper, 0,
+      Realtime([](T t) { return t.latency_median_ms; }));
+  add("late_matches_lost", "late matches lost", U::kFraction, B::kUpper, 3,
+      Realtime([](T t) {
+        return t.late_matches > 0
+                   ? static_cast<double>(t.late_matches_discarded) /
+                         t.late_matches
+                   : 0.0;
+      }));
+}
+
 }  // namespace
 
 MetricTable RunMetricTable(const ErrorMetricsOptions& options) {
@@ -149,6 +203,7 @@ MetricTable RunMetricTable(const ErrorMetricsOptions& options) {
                     false));
   t.push_back(Metre("raw_p95_m", "raw p95 m",
                     Errors([](E e) { return e.position_m.p95; }, true), false));
+  AddRealtime(&t);
   t.push_back({"peer_median_ratio", "median ratio", MetricUnit::kRatio,
                MetricBound::kUpper, 2, false, false,
                PeerRatioOf(&PeerRatio::median)});
@@ -166,6 +221,19 @@ const MetricDefinition* FindMetric(const MetricTable& table,
   return nullptr;
 }
 
+std::optional<Spread> SpreadOf(const MetricDefinition& metric,
+                               const std::vector<const RunResult*>& runs) {
+  std::vector<double> values;
+  for (const RunResult* run : runs) {
+    if (const std::optional<double> v = metric.value(*run)) {
+      values.push_back(*v);
+    }
+  }
+  if (values.empty()) return std::nullopt;
+  const auto [min, max] = std::minmax_element(values.begin(), values.end());
+  return Spread{*min, Percentile(values, 0.5), *max};
+}
+
 std::string UnitDescription(MetricUnit unit) {
   switch (unit) {
     case MetricUnit::kMetres:
@@ -176,6 +244,10 @@ std::string UnitDescription(MetricUnit unit) {
       return "a fraction in [0, 1]";
     case MetricUnit::kRate:
       return "a number (per metre or per second travelled)";
+    case MetricUnit::kMilliseconds:
+      return "a number (milliseconds)";
+    case MetricUnit::kPosesPerSecond:
+      return "a number (poses per second)";
     case MetricUnit::kRatio:
       break;
   }

@@ -16,6 +16,8 @@ enum class MetricUnit {
   kFraction,
   kRatio,  // vl / peer.
   kRate,   // Metres or degrees per metre or second.
+  kMilliseconds,
+  kPosesPerSecond,
 };
 
 // Which side of an expectation's bound a figure must be on.
@@ -51,6 +53,18 @@ MetricTable RunMetricTable(const ErrorMetricsOptions& options);
 // The entry with `key`, or nullptr.
 const MetricDefinition* FindMetric(const MetricTable& table,
                                    const std::string& key);
+
+// A figure over the repeats of a setting.
+struct Spread {
+  double min = 0.0;
+  double median = 0.0;
+  double max = 0.0;
+};
+
+// The spread of `metric` over the `runs` that have it; nullopt when none
+// has it.
+std::optional<Spread> SpreadOf(const MetricDefinition& metric,
+                               const std::vector<const RunResult*>& runs);
 
 // What a value of the unit is, for messages: "a number (metres)", "a
 // fraction in [0, 1]", ...

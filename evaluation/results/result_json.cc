@@ -162,6 +162,11 @@ void WriteTiming(const TimingSummary& t, json* j) {
                         {"p95", t.latency_p95_ms}};
   (*j)["frames"] = t.frames;
   (*j)["frames_with_pose"] = t.frames_with_pose;
+  if (!t.realtime) return;
+  (*j)["device_poses_per_s"] = t.device_poses_per_s;
+  (*j)["frames_dropped"] = t.frames_dropped;
+  (*j)["late_matches"] = {{"count", t.late_matches},
+                          {"discarded", t.late_matches_discarded}};
 }
 
 std::optional<TimingSummary> TimingFromJson(const json& j) {
@@ -182,6 +187,13 @@ std::optional<TimingSummary> TimingFromJson(const json& j) {
   }
   Read(j, "frames", &t.frames);
   Read(j, "frames_with_pose", &t.frames_with_pose);
+  if (const auto late = j.find("late_matches"); late != j.end()) {
+    t.realtime = true;
+    Read(*late, "count", &t.late_matches);
+    Read(*late, "discarded", &t.late_matches_discarded);
+    Read(j, "device_poses_per_s", &t.device_poses_per_s);
+    Read(j, "frames_dropped", &t.frames_dropped);
+  }
   return t;
 }
 
@@ -190,6 +202,8 @@ json SettingsJson(const RunSettings& s) {
             {"descriptors", s.compression.descriptors},
             {"cores", s.cores},
             {"mode", s.mode},
+            {"slowdown", s.slowdown},
+            {"repeat", s.repeat},
             {"frame_step", s.build.frame_step},
             {"window", s.build.window},
             {"align", s.build.align}};
@@ -205,6 +219,8 @@ RunSettings SettingsFromJson(const json& j) {
   Read(j, "cores", &s.cores);
   Read(j, "mode", &s.mode);
   Read(j, "gate", &s.gate);
+  Read(j, "slowdown", &s.slowdown);
+  Read(j, "repeat", &s.repeat);
   Read(j, "frame_step", &s.build.frame_step);
   Read(j, "window", &s.build.window);
   Read(j, "align", &s.build.align);
@@ -304,12 +320,33 @@ MethodResult MethodFromJson(const json& j) {
   return m;
 }
 
+// results.json "live" (docs/realtime.md): position_error_m and age_ms with
+// the keys of every summary, and availability.
+json LiveJson(const LiveSummary& live) {
+  return {{"position_error_m", StatsJson(live.position_m)},
+          {"age_ms", StatsJson(live.age_ms)},
+          {"availability", live.availability}};
+}
+
+LiveSummary LiveFromJson(const json& j) {
+  LiveSummary live;
+  if (const auto p = j.find("position_error_m"); p != j.end()) {
+    live.position_m = StatsFromJson(*p);
+  }
+  if (const auto a = j.find("age_ms"); a != j.end()) {
+    live.age_ms = StatsFromJson(*a);
+  }
+  Read(j, "availability", &live.availability);
+  return live;
+}
+
 // The figures of a run beyond its identity: errors, timing, build, peer,
-// methods.
+// methods, live.
 void WriteRunFigures(const RunResult& run, json* j) {
   if (run.errors) WriteErrors(*run.errors, j);
   if (run.raw) (*j)["raw"] = ToJson(*run.raw);
   if (run.timing) WriteTiming(*run.timing, j);
+  if (run.live) (*j)["live"] = LiveJson(*run.live);
   if (run.build) (*j)["build"] = run.build->report;
   Write(run.model_bytes, "model_bytes", j);
   Write(run.wall_s, "wall_s", j);
@@ -336,6 +373,9 @@ void ReadRunFigures(const json& j, RunResult* run) {
     run->raw = ErrorSummaryFromJson(*raw);
   }
   run->timing = TimingFromJson(j);
+  if (const auto live = j.find("live"); live != j.end() && live->is_object()) {
+    run->live = LiveFromJson(*live);
+  }
   if (const auto build = j.find("build"); build != j.end()) {
     run->build = SummarizeBuild(*build);
   }

@@ -1,5 +1,6 @@
 #include "evaluation/results/run_result.h"
 
+#include <algorithm>
 #include <sstream>
 
 namespace vl {
@@ -10,9 +11,21 @@ std::string CompressionName(const Compression& compression) {
 }
 
 std::string SettingLabel(const RunSettings& settings) {
-  return CompressionName(settings.compression) + " c" +
-         std::to_string(settings.cores) + " " + settings.mode +
-         (settings.gate.empty() ? "" : " " + settings.gate);
+  std::string label = CompressionName(settings.compression) + " c" +
+                      std::to_string(settings.cores) + " " + settings.mode;
+  if (!settings.gate.empty()) label += " " + settings.gate;
+  if (settings.slowdown != 1.0)
+    label += " x" + FormatThreshold(settings.slowdown);
+  return label;
+}
+
+bool SameSetting(const RunSettings& a, const RunSettings& b) {
+  return a.compression.min_frames == b.compression.min_frames &&
+         a.compression.descriptors == b.compression.descriptors &&
+         a.cores == b.cores && a.mode == b.mode && a.gate == b.gate &&
+         a.slowdown == b.slowdown && a.build.frame_step == b.build.frame_step &&
+         a.build.window == b.build.window && a.build.align == b.build.align &&
+         a.leave_one_out == b.leave_one_out;
 }
 
 std::string FormatThreshold(double value) {
@@ -74,6 +87,24 @@ ErrorMetricsOptions ScoringOptions(const ScenarioResult& results) {
     return options;
   }
   return ErrorMetricsOptions();
+}
+
+std::vector<std::vector<const RunResult*>> RepeatGroups(
+    const std::vector<const RunResult*>& runs) {
+  std::vector<std::vector<const RunResult*>> groups;
+  for (const RunResult* run : runs) {
+    const auto same = [run](const std::vector<const RunResult*>& g) {
+      return g[0]->dataset == run->dataset && g[0]->query == run->query &&
+             SameSetting(g[0]->settings, run->settings);
+    };
+    const auto it = std::find_if(groups.begin(), groups.end(), same);
+    if (it == groups.end()) {
+      groups.push_back({run});
+    } else {
+      it->push_back(run);
+    }
+  }
+  return groups;
 }
 
 }  // namespace vl

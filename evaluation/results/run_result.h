@@ -43,13 +43,19 @@ struct RunSettings {
   int cores = 2;                 // CPU cores of the run (affinity, threads).
   std::string mode = "offline";  // "offline" or "realtime".
   std::string gate;              // vl-localize --gate; "" = the tool's default.
+  // Emulated device slowdown (real time; 1 offline): vl-localize --slowdown.
+  double slowdown = 1.0;
+  int repeat = 0;  // Which repeat of a real-time setting (0-based; seeds it).
   BuildSettings build;
   bool leave_one_out = false;  // One model per survey image (image sets).
 };
 
-// "mf0-all c2 offline": the settings that tell a dataset and query's runs
-// apart, for tables and plot legends.
+// "mf0-all c2 offline", "mf0-all c1 realtime x10": the settings that tell a
+// dataset and query's runs apart, for tables and plot legends (repeats
+// share a label).
 std::string SettingLabel(const RunSettings& settings);
+// Whether `a` and `b` are repeats of one setting (equal but for `repeat`).
+bool SameSetting(const RunSettings& a, const RunSettings& b);
 
 // A number as thresholds are named in results.json and metric keys: the
 // shortest form ("0.25", "1", "5").
@@ -129,6 +135,14 @@ struct BuildSummary {
   std::optional<double> alignment_rms_m;  // Metres.
   // Entry k: points seen in k frames, before filtering (may be empty).
   std::vector<double> observations_histogram;
+};
+
+// Live scoring of a real-time run (results.json "live", docs/realtime.md):
+// at every ground-truth time, the pose the device had published by then.
+struct LiveSummary {
+  SummaryStats position_m;    // Metres, over ground-truth times with a pose.
+  SummaryStats age_ms;        // Device milliseconds since the pose's frame.
+  double availability = 0.0;  // Fraction with a pose younger than 0.5 s.
 };
 
 // Reads the figures of a BUILD.json document.
@@ -220,6 +234,7 @@ struct RunResult {
   std::optional<ErrorSummary> errors;  // Filtered trajectory.
   std::optional<ErrorSummary> raw;     // Unfiltered poses (raw_* columns).
   std::optional<TimingSummary> timing;
+  std::optional<LiveSummary> live;  // Real-time runs.
   std::optional<BuildSummary> build;
   std::optional<std::int64_t> model_bytes;  // Bytes of the model file.
   // Localizer wall clock per query frame, ms (set with a peer).
@@ -251,5 +266,11 @@ struct ScenarioResult {
 // The thresholds and bins the runs were scored with (those of the first run
 // with an error summary; the defaults when none has one).
 ErrorMetricsOptions ScoringOptions(const ScenarioResult& results);
+
+// `runs` grouped by dataset, query and setting (SameSetting), groups and
+// their members in run order: the repeats of a real-time setting are one
+// group, any other run a group of its own.
+std::vector<std::vector<const RunResult*>> RepeatGroups(
+    const std::vector<const RunResult*>& runs);
 
 }  // namespace vl

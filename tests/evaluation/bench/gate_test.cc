@@ -124,6 +124,49 @@ TEST(GateTest, MissingRunsFiguresAndFailedRunsFail) {
   EXPECT_NE(f[0].Describe().find("vl-localize failed"), std::string::npos);
 }
 
+// Runs are selected by mode, slowdown and core budget; the repeats of a
+// real-time setting are gated by their median, so one slow repeat does not
+// fail a bound its setting meets.
+TEST(GateTest, SelectorsAndTheMedianOfRepeats) {
+  const auto run = [](const char* id, int cores, double slowdown, int repeat,
+                      double availability) {
+    return json{{"id", id},
+                {"dataset", "street"},
+                {"query", "same-day"},
+                {"status", "ok"},
+                {"settings",
+                 {{"mode", "realtime"},
+                  {"cores", cores},
+                  {"slowdown", slowdown},
+                  {"repeat", repeat}}},
+                {"live", {{"availability", availability}}}};
+  };
+  const json results = {
+      {"runs",
+       {run("x10", 2, 10, 0, 0.95), run("x10_r1", 2, 10, 1, 0.5),
+        run("x10_r2", 2, 10, 2, 0.93), run("c1", 1, 10, 0, 0.2),
+        run("x1", 2, 1, 0, 0.99)}}};
+  EXPECT_TRUE(CheckExpectations(
+                  WithExpectation("  - {dataset: street, slowdown: 10, cores: "
+                                  "2, mode: realtime, availability: 0.9}\n"),
+                  Typed(results))
+                  .empty());
+  const auto failures = CheckExpectations(
+      WithExpectation("  - {dataset: street, slowdown: 10, availability: "
+                      "0.94}\n"),
+      Typed(results));
+  ASSERT_EQ(failures.size(), 2u);  // The median 0.93 and the 1-core run.
+  EXPECT_EQ(failures[0].run_id, "x10 (median of 3 repeats)");
+  EXPECT_DOUBLE_EQ(failures[0].achieved, 0.93);
+  EXPECT_EQ(failures[1].run_id, "c1");
+  const auto none = CheckExpectations(
+      WithExpectation("  - {dataset: street, slowdown: 5}\n"), Typed(results));
+  ASSERT_EQ(none.size(), 1u);
+  EXPECT_NE(none[0].Describe().find("slowdown 5"), std::string::npos);
+  EXPECT_THROW(WithExpectation("  - {dataset: street, mode: fast}\n"),
+               FileError);
+}
+
 // A run with every figure of the metric table: the scored fractions of
 // each default threshold and bin, raw errors and peer ratios.
 RunResult RunWithEveryFigure() {
@@ -150,6 +193,15 @@ RunResult RunWithEveryFigure() {
   run.errors = e;
   run.raw = e;
   run.peer_ratio = PeerRatio{1.1, 0.2, 1.0};
+  run.live = LiveSummary{
+      e.position_m, {10, 150, 120, 140, 200, 260, 400, 100, 160}, 0.9};
+  TimingSummary timing;
+  timing.realtime = true;
+  timing.device_poses_per_s = 8.5;
+  timing.latency_median_ms = 90;
+  timing.late_matches = 10;
+  timing.late_matches_discarded = 1;
+  run.timing = timing;
   return run;
 }
 

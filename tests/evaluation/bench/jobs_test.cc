@@ -1,8 +1,11 @@
 #include "evaluation/bench/jobs.h"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "evaluation/bench/executor.h"
+#include "evaluation/bench/plan.h"
 #include "localizer/base/file_util.h"
 #include "tests/evaluation/bench/fake_bench.h"
 
@@ -34,6 +37,34 @@ TEST(JobKeyTest, AFlagAddedToACommandChangesItsKey) {
   const Job b = Localize("/tmp/bench", realtime);
   EXPECT_EQ(std::count(b.argv.begin(), b.argv.end(), "--realtime"), 1);
   EXPECT_NE(a.key, b.key);
+}
+
+// Slowdown and repeats multiply the real-time runs only; slowdown 1 and
+// the first repeat keep the ids and commands runs had without them.
+TEST(SweepTest, SlowdownAndRepeatsOfRealTimeRuns) {
+  Sweep sweep;
+  sweep.mode = {"offline", "realtime"};
+  sweep.slowdown = {1, 10};
+  const std::vector<RunSettings> runs = ExpandSweep(sweep, {}, false, 2);
+  ASSERT_EQ(runs.size(), 5u);  // Offline once; real time 2 slowdowns x 2.
+  EXPECT_EQ(runs[0].mode, "offline");
+  EXPECT_EQ(runs[0].slowdown, 1.0);
+  EXPECT_EQ(RunId("s", "q", runs[0]), "s_q_mf0-all_c2_offline");
+  EXPECT_EQ(RunId("s", "q", runs[1]), "s_q_mf0-all_c2_realtime");
+  EXPECT_EQ(RunId("s", "q", runs[2]), "s_q_mf0-all_c2_realtime_r1");
+  EXPECT_EQ(RunId("s", "q", runs[4]), "s_q_mf0-all_c2_realtime_x10_r1");
+  EXPECT_EQ(SettingLabel(runs[4]), "mf0-all c2 realtime x10");
+  EXPECT_TRUE(SameSetting(runs[3], runs[4]));
+  EXPECT_FALSE(SameSetting(runs[2], runs[4]));
+  const Job plain = Localize("/tmp/bench", runs[1]);
+  EXPECT_EQ(std::count(plain.argv.begin(), plain.argv.end(), "--slowdown"), 0);
+  EXPECT_EQ(std::count(plain.argv.begin(), plain.argv.end(), "--seed"), 0);
+  const Job slow = Localize("/tmp/bench", runs[4]);
+  const auto flag = std::find(slow.argv.begin(), slow.argv.end(), "--slowdown");
+  ASSERT_NE(flag, slow.argv.end());
+  EXPECT_EQ(*std::next(flag), "10");
+  EXPECT_EQ(std::count(slow.argv.begin(), slow.argv.end(), "--seed"), 1);
+  EXPECT_NE(Localize("/tmp/bench", runs[3]).key, slow.key);
 }
 
 TEST(JobKeyTest, ToolInputsAndCoresChangeTheKey) {

@@ -153,6 +153,34 @@ TEST(ScenarioTest, GateAxisNamesItsRuns) {
   EXPECT_EQ(SettingLabel(runs[1]), "mf0-all c2 offline per-component");
 }
 
+TEST(ScenarioTest, SlowdownAxisRepeatsAndSelectors) {
+  const Scenario s = ParseScenario(
+      "name: x\ndatasets:\n  - name: d\n    manifest: a.yaml\n"
+      "sweep: {mode: [offline, realtime], slowdown: [1, 2.5, 10]}\n"
+      "repeat: 3\nexpect:\n"
+      "  - {dataset: d, mode: realtime, slowdown: 10, cores: 1,\n"
+      "     availability: 0.9, device_poses_per_s: 8}\n",
+      kFile);
+  EXPECT_EQ(s.sweep.slowdown, (std::vector<double>{1, 2.5, 10}));
+  EXPECT_EQ(s.repeat, 3);
+  ASSERT_EQ(s.expect.size(), 1u);
+  EXPECT_EQ(s.expect[0].mode, "realtime");
+  EXPECT_EQ(s.expect[0].slowdown, 10.0);
+  EXPECT_EQ(s.expect[0].cores, 1);
+  EXPECT_DOUBLE_EQ(s.expect[0].bounds.at("device_poses_per_s"), 8.0);
+  EXPECT_EQ(ParseScenario("name: x\ndatasets:\n  - name: d\n    manifest: "
+                          "a.yaml\n",
+                          kFile)
+                .repeat,
+            1);
+  const std::string base =
+      "name: x\ndatasets:\n  - name: d\n    manifest: "
+      "a.yaml\n";
+  EXPECT_NE(ErrorOf(base + "sweep: {slowdown: [0.5]}\n").find("slowdown"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(base + "repeat: 0\n").find("repeat"), std::string::npos);
+}
+
 TEST(ScenarioTest, LeaveOneOutAndPeerKeys) {
   const Scenario s = ParseScenario(
       "name: x\ndatasets:\n  - name: d\n    manifest: a.yaml\n"

@@ -1,3 +1,4 @@
 vl_test(metrics_test
-  SOURCES metrics_test.cc trajectory_evaluation_test.cc evo_data_test.cc timing_test.cc
+  SOURCES live_test.cc metrics_test.cc trajectory_evaluation_test.cc evo_data_test.cc
+    timing_test.cc
   LIBS vl_metrics)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <regex>
+#include <set>
 
 #include "evaluation/report/tables.h"
 #include "evaluation/results/metric_table.h"
@@ -107,6 +108,46 @@ TEST_F(ReportTest, NoMethodsNoMethodsSection) {
   const ReportOutput out = Render();
   EXPECT_EQ(ReadFile(out.md).find("Other methods"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir_ / "out" / "report" / "methods.csv"));
+}
+
+// Real-time runs add the feasibility section: one figure per dataset and
+// query against slowdown, with its numbers in feasibility.csv.
+TEST_F(ReportTest, FeasibilityFigureOfRealTimeRuns) {
+  std::vector<RunResult> runs;
+  std::set<std::string> groups;
+  for (const RunResult& run : results_.runs) {
+    groups.insert(run.dataset + "/" + run.query);
+    for (double slowdown : {1.0, 10.0}) {
+      RunResult rt = run;
+      rt.id += "_x" + FormatThreshold(slowdown);
+      rt.settings.mode = "realtime";
+      rt.settings.slowdown = slowdown;
+      LiveSummary live;
+      live.position_m.median = 0.1 * slowdown;
+      live.position_m.p95 = 0.3 * slowdown;
+      live.age_ms.median = 50 * slowdown;
+      live.availability = 1.0 - 0.05 * slowdown;
+      rt.live = live;
+      if (!rt.timing) rt.timing = TimingSummary();
+      rt.timing->realtime = true;
+      rt.timing->slowdown = slowdown;
+      rt.timing->device_poses_per_s = 30 / slowdown;
+      rt.timing->late_matches = 10;
+      runs.push_back(rt);
+    }
+  }
+  results_.runs = runs;
+  const ReportOutput out = Render();
+  EXPECT_TRUE(out.warnings.empty()) << out.warnings.front();
+  const std::string md = ReadFile(out.md);
+  EXPECT_NE(md.find("## Feasibility"), std::string::npos);
+  // One row per setting: each run at both slowdowns.
+  EXPECT_EQ(Count(md, "](report/feasibility_"),
+            static_cast<int>(groups.size()));
+  const CsvTable csv = ReadCsv(dir_ / "out" / "report" / "feasibility.csv");
+  EXPECT_EQ(csv.size(), static_cast<int>(runs.size()));
+  EXPECT_EQ(csv.Values("device poses/s")[1], 3.0);
+  EXPECT_EQ(csv.Values("live median m")[1], 1.0);
 }
 
 TEST_F(ReportTest, PeerColumnsAndCdfSeriesBesideVl) {

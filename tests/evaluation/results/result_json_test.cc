@@ -21,6 +21,8 @@ RunResult FullRun() {
   run.query = "same-day";
   run.settings.cores = 1;
   run.settings.mode = "realtime";
+  run.settings.slowdown = 10;
+  run.settings.repeat = 1;
   run.status = RunStatus::kOk;
   run.key = "k";
   run.model_hash = "m";
@@ -50,7 +52,14 @@ RunResult FullRun() {
   t.frames_with_pose = 9;
   t.poses_per_s = 28.5;
   t.stages["extract"] = {10, 1.0, 2.0, 3.0, 4.0};
+  t.realtime = true;
+  t.device_poses_per_s = 2.85;
+  t.frames_dropped = 1;
+  t.late_matches = 4;
+  t.late_matches_discarded = 1;
   run.timing = t;
+  run.live = LiveSummary{
+      e.position_m, {9, 120, 100, 110, 150, 190, 300, 90, 130}, 0.8};
   run.build = SummarizeBuild(
       json{{"points", 700}, {"alignment", {{"rms_m", 0.01}}}, {"x", "y"}});
   run.model_bytes = 441590;
@@ -118,7 +127,12 @@ TEST(ResultJsonTest, RoundTripsEveryBlock) {
   }
   EXPECT_EQ(run["within_m"]["0.25"], 0.5);
   EXPECT_EQ(run["settings"]["mode"], "realtime");
-  EXPECT_EQ(run["setting"], "mf0-all c1 realtime");
+  EXPECT_EQ(run["setting"], "mf0-all c1 realtime x10");
+  EXPECT_EQ(run["settings"]["slowdown"], 10.0);
+  EXPECT_EQ(run["settings"]["repeat"], 1);
+  EXPECT_EQ(run["late_matches"]["discarded"], 1);
+  EXPECT_EQ(run["live"]["availability"], 0.8);
+  EXPECT_EQ(run["live"]["age_ms"]["median"], 100.0);
   EXPECT_EQ(run["build"]["x"], "y");  // The build report is kept whole.
 }
 
