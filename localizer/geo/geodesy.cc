@@ -114,6 +114,37 @@ GeoPoint EnuFrame::ToGeo(const Eigen::Vector3d& enu) const {
   return p;
 }
 
+namespace {
+
+// The element's local name: after any namespace prefix.
+std::string LocalName(const pugi::xml_node& node) {
+  const std::string name = node.name();
+  const auto colon = name.rfind(':');
+  return colon == std::string::npos ? name : name.substr(colon + 1);
+}
+
+// A fix's <hdop> and <extensions> accuracy (`accuracy` or `hacc`, metres),
+// each only where present; not a positive number is an error.
+void ReadGpxAccuracy(const std::string& file, const std::string& where,
+                     const pugi::xml_node& pt, GpxPoint* point) {
+  auto read = [&](const pugi::xml_node& node, double* value) {
+    if (!ParseNumber(node.child_value(), value) || !(*value > 0.0)) {
+      throw FileError(file, where + ": <" + node.name() + "> '" +
+                                node.child_value() +
+                                "' is not a positive number");
+    }
+  };
+  if (const pugi::xml_node hdop = pt.child("hdop")) read(hdop, &point->hdop);
+  const pugi::xml_node accuracy =
+      pt.child("extensions").find_node([](const pugi::xml_node& node) {
+        const std::string name = LocalName(node);
+        return name == "accuracy" || name == "hacc";
+      });
+  if (accuracy) read(accuracy, &point->accuracy_m);
+}
+
+}  // namespace
+
 GpxTrack ReadGpx(const std::filesystem::path& path) {
   const std::string file = path.string();
   const std::string text = ReadFile(path);
@@ -155,6 +186,7 @@ GpxTrack ReadGpx(const std::filesystem::path& path) {
                                     "' is not a number");
         }
       }
+      ReadGpxAccuracy(file, where, pt, &point);
       const pugi::xml_node time = pt.child("time");
       if (!time) throw FileError(file, where + ": missing <time>");
       if (!ParseIsoTime(time.child_value(), &point.t)) {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -33,6 +34,11 @@ class EnuFrame {
 struct GpxPoint {
   GeoPoint position;
   double t = 0.0;  // Seconds since the Unix epoch (UTC), fractional.
+  // The fix's reported accuracy, where the file has it; NaN otherwise.
+  double hdop = std::numeric_limits<double>::quiet_NaN();  // <hdop>, unitless.
+  // Horizontal accuracy, metres: an <extensions> element named `accuracy`
+  // or `hacc` (any namespace prefix), as phone loggers write it.
+  double accuracy_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct GpxTrack {
@@ -40,8 +46,9 @@ struct GpxTrack {
   std::vector<GpxPoint> points;
 };
 
-// GPX 1.1 track (trk/trkseg/trkpt with lat, lon, ele, time). Read accepts
-// every trkseg of the first trk; errors name the file and the element.
+// GPX 1.1 track (trk/trkseg/trkpt with lat, lon, ele, time, and optional
+// hdop and accuracy extension). Read accepts every trkseg of the first trk;
+// errors name the file and the element. Write writes neither accuracy.
 GpxTrack ReadGpx(const std::filesystem::path& path);
 void WriteGpx(const std::filesystem::path& path, const GpxTrack& track);
 

@@ -3,8 +3,8 @@
 # features -> matching -> database -> COLMAP mapping -> priors -> alignment ->
 # compression -> model -> provenance.
 vl_library(vl_mapping
-  SOURCES frame_selection.cc alignment.cc travel.cc model_checks.cc build_stages.cc
-    build_pipeline.cc
+  SOURCES frame_selection.cc alignment.cc travel.cc priors.cc model_checks.cc model_repair.cc
+    build_stages.cc build_pipeline.cc
   PUBLIC_LIBS vl_model vl_sfm vl_matching vl_features vl_geo vl_geometry vl_dataset vl_base
               Eigen3::Eigen
   PRIVATE_LIBS ${OpenCV_LIBS} spdlog::spdlog nlohmann_json::nlohmann_json)

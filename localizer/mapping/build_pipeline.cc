@@ -148,6 +148,10 @@ void BuildOptions::Check() const {
   alignment.Check();
   compression.Check();
   checks.Check();
+  repair.Check();
+  CheckOption(prior_sigma_m >= 0.0,
+              "build: prior_sigma_m must be >= 0 (0: by source)");
+  prior_sources.Check();
 }
 
 void SetMapperInitialPairs(const std::string& text, BuildOptions* options) {
@@ -177,6 +181,9 @@ void SetMapperInitialPairs(const std::string& text, BuildOptions* options) {
 }
 
 const BuildResult::MapperAttempt* BuildResult::KeptMapperAttempt() const {
+  for (const RepairAttempt& r : repairs) {
+    if (r.kept) return &r.mapper;
+  }
   for (const MapperAttempt& a : mapper_attempts) {
     if (a.kept) return &a;
   }
@@ -212,6 +219,17 @@ std::string MapperAttemptsSummary(const BuildResult& result) {
         a.registered_frames > 0 ? a.consistency.Summary().c_str() : "no model",
         a.seconds, a.kept ? " [kept]" : "");
     text += line;
+  }
+  for (const BuildResult::RepairAttempt& r : result.repairs) {
+    text += "  repair (" + r.action + "): " + r.detail + "; " + r.outcome;
+    if (r.mapped) {
+      char figures[160];
+      std::snprintf(figures, sizeof(figures),
+                    "; %d frames, alignment rms %.3g m",
+                    r.mapper.registered_frames, r.alignment_rms_m);
+      text += figures;
+    }
+    text += r.kept ? " [kept]\n" : "\n";
   }
   return text;
 }
@@ -262,12 +280,10 @@ namespace {
 // (result->schedule, ->travel_source).
 MatchingResult MatchInWindow(const BuildOptions& options,
                              const BuildInputs& inputs,
+                             const std::vector<SurveyPlace>& places,
                              const std::vector<FrameFeatures>& features,
                              ThreadPool* pool, const ProgressCallback& progress,
                              BuildResult* result) {
-  const std::vector<SurveyPlace> places =
-      SurveyPlaces(result->selected_frames, result->frame_times, inputs.travel,
-                   options.travel);
   MatchingOptions matching_options = options.matching;
   matching_options.schedule =
       ScheduleForPlaces(options.matching.schedule, places);
@@ -278,15 +294,224 @@ MatchingResult MatchInWindow(const BuildOptions& options,
 }
 
 // The model's checks into result->judgement, logged when one fails.
-void JudgeBuiltModel(const BuildOptions& options, BuildResult* result) {
+void JudgeBuiltModel(const BuildOptions& options,
+                     const ModelCheck& segment_scale, BuildResult* result) {
   result->judgement = JudgeModel(
       result->KeptMapperAttempt()->consistency, options.consistency,
-      result->alignment, static_cast<long>(result->model.points.size()),
+      result->alignment, segment_scale,
+      static_cast<long>(result->model.points.size()),
       static_cast<long>(result->model.descriptors.rows()), options.checks);
   if (!result->judgement.passed()) {
     spdlog::warn("build: the model fails its checks: {}",
                  result->judgement.Failures());
   }
+}
+
+// The survey as matched and written for COLMAP, for a repair to map again
+// without some of its pairs.
+struct MatchedSurvey {
+  const BuildInputs* inputs = nullptr;
+  const std::vector<SurveyPlace>* places = nullptr;
+  const std::vector<FrameFeatures>* features = nullptr;
+  const std::vector<PairResult>* pairs = nullptr;
+  const std::vector<int>* selected_frames = nullptr;
+  const std::map<int, double>* frame_times = nullptr;
+  std::filesystem::path database;
+  std::filesystem::path scratch;
+  bool ordered = true;  // False: an unordered image set, no window.
+};
+
+// Round `round` of a repair: `plan` applied to `pairs` (its kept pairs
+// written to the database), the survey mapped with `setting` and placed in
+// the world. The repaired placement, if the mapper gave a model that could
+// be placed, goes to *repaired.
+BuildResult::RepairAttempt TryRepair(const BuildOptions& options,
+                                     const MatchedSurvey& survey,
+                                     const InitialPairSetting& setting,
+                                     const RepairPlan& plan,
+                                     const std::vector<PairResult>& pairs,
+                                     int round, ThreadPool* pool,
+                                     std::optional<PlacedModel>* repaired) {
+  BuildResult::RepairAttempt attempt;
+  attempt.action = plan.ActionName();
+  attempt.detail = plan.detail;
+  attempt.disagreeing_pairs = plan.disagreeing_pairs;
+  attempt.dropped_pairs = plan.dropped_pairs;
+  attempt.pairs_left = static_cast<int>(pairs.size());
+  attempt.window_narrowed = plan.action == RepairPlan::Action::kNarrowWindow;
+  attempt.window = plan.window;
+  WriteSurveyDatabase(survey.database, survey.inputs->camera,
+                      *survey.selected_frames, *survey.features, pairs);
+  MapperRun run = RunMapperAttempt(
+      options, setting, survey.database,
+      survey.scratch / ("mapper-repair" + std::to_string(round)),
+      *survey.selected_frames, pairs, pool);
+  attempt.mapper = run.attempt;
+  if (!run.failure.empty()) {
+    attempt.outcome = "discarded: " + run.failure;
+    return attempt;
+  }
+  // A repaired model that cannot be placed is discarded like one that
+  // fails its checks; the model it was to replace stands.
+  try {
+    *repaired = PlaceModel(std::move(run.mapped.reconstruction), *survey.inputs,
+                           *survey.frame_times, options, pool);
+  } catch (const Error& e) {
+    attempt.outcome = std::string("discarded: ") + e.what();
+    return attempt;
+  }
+  attempt.mapped = true;
+  const AlignmentResult& alignment = (*repaired)->alignment;
+  attempt.alignment_rms_m = alignment.rms_m;
+  attempt.alignment_median_m = Percentile(alignment.residuals_m, 0.5);
+  attempt.judgement =
+      JudgeMappedModel(attempt.mapper.consistency, options.consistency,
+                       alignment, (*repaired)->segment_scale, options.checks);
+  attempt.kept = attempt.judgement.passed();
+  attempt.outcome = attempt.kept ? "kept: the repaired model passes its checks"
+                                 : "discarded: " + attempt.judgement.Failures();
+  return attempt;
+}
+
+// Repairs of a model failing its checks before compression, up to
+// options.repair.max_rounds, each from the last repaired model; the first
+// that passes replaces *placed (and becomes the kept mapper run). Each is
+// recorded in result->repairs.
+void RepairModel(const BuildOptions& options, const MatchedSurvey& survey,
+                 ThreadPool* pool, const ProgressCallback& progress,
+                 PlacedModel* placed, BuildResult* result) {
+  const InitialPairSetting setting = result->KeptMapperAttempt()->setting;
+  TwoViewConsistency consistency = result->KeptMapperAttempt()->consistency;
+  AlignmentResult alignment = placed->alignment;
+  ModelCheck segment_scale = placed->segment_scale;
+  std::vector<PairResult> pairs = *survey.pairs;
+  WindowSchedule schedule = result->schedule;
+  for (int round = 1; round <= options.repair.max_rounds; ++round) {
+    const ModelJudgement judgement =
+        JudgeMappedModel(consistency, options.consistency, alignment,
+                         segment_scale, options.checks);
+    if (judgement.passed()) return;
+    const RepairPlan plan =
+        PlanRepair(pairs, consistency.disagreeing, *survey.places, schedule,
+                   survey.ordered);
+    if (plan.action == RepairPlan::Action::kNone) {
+      BuildResult::RepairAttempt none;
+      none.action = plan.ActionName();
+      none.trigger = judgement.Failures();
+      none.detail = plan.detail;
+      none.outcome = "not repaired: " + plan.detail;
+      result->repairs.push_back(none);
+      return;
+    }
+    spdlog::warn("build: the model fails its checks ({}); repairing it: {}",
+                 judgement.Failures(), plan.detail);
+    if (progress) progress(Progress{"COLMAP mapper, repair", 0, 0, 0.0, 0.0});
+    pairs = KeptPairs(pairs, plan);
+    if (plan.action == RepairPlan::Action::kNarrowWindow)
+      schedule = plan.window;
+    std::optional<PlacedModel> repaired;
+    BuildResult::RepairAttempt attempt = TryRepair(
+        options, survey, setting, plan, pairs, round, pool, &repaired);
+    attempt.trigger = judgement.Failures();
+    spdlog::info("build: repair {}: {}", round, attempt.outcome);
+    result->repairs.push_back(attempt);
+    if (attempt.kept) {
+      for (BuildResult::MapperAttempt& a : result->mapper_attempts) {
+        a.kept = false;
+      }
+      result->repairs.back().mapper.kept = true;
+      *placed = std::move(*repaired);
+      return;
+    }
+    if (!attempt.mapped) return;
+    consistency = attempt.mapper.consistency;
+    alignment = repaired->alignment;
+    segment_scale = repaired->segment_scale;
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// Records each stage's wall seconds in result->stages_s, in order.
+class StageClock {
+ public:
+  explicit StageClock(BuildResult* result) : result_(result) {}
+  // The stage since the last Done (or Restart) ends now.
+  void Done(const std::string& name) {
+    Add(name, Seconds(since_));
+    since_ = Clock::now();
+  }
+  void Add(const std::string& name, double seconds) {
+    result_->stages_s.emplace_back(name, seconds);
+    spdlog::info("build: {} took {:.1f} s", name, seconds);
+  }
+  void Restart() { since_ = Clock::now(); }
+
+ private:
+  BuildResult* result_;
+  Clock::time_point since_ = Clock::now();
+};
+
+// Database, mapping (with its retries), priors, alignment and repairs: the
+// kept model, placed in the world (result: the mapper runs, repairs and the
+// figures of the kept model).
+PlacedModel MapAndPlace(const BuildOptions& options, const BuildInputs& inputs,
+                        const std::vector<SurveyPlace>& places,
+                        const std::vector<FrameFeatures>& features,
+                        const MatchingResult& matching, ThreadPool* pool,
+                        const ProgressCallback& progress, StageClock* clock,
+                        BuildResult* result) {
+  // Database and mapping are timed as one stage, "mapper".
+  const ScratchDir scratch(options.work_dir, options.keep_work_dir);
+  const MatchedSurvey survey{&inputs,
+                             &places,
+                             &features,
+                             &matching.pairs,
+                             &result->selected_frames,
+                             &result->frame_times,
+                             scratch.path() / "database.db",
+                             scratch.path(),
+                             !options.matching.unordered &&
+                                 inputs.manifest.survey.kind != "intermittent"};
+  WriteSurveyDatabase(survey.database, inputs.camera, result->selected_frames,
+                      features, matching.pairs);
+  MappingResult mapping =
+      MapWithRetries(options, survey.database, scratch.path(),
+                     result->selected_frames, matching.pairs, pool, progress);
+  result->mapper_attempts = std::move(mapping.attempts);
+  clock->Done("mapper");
+
+  PlacedModel placed = PlaceModel(std::move(mapping.reconstruction), inputs,
+                                  result->frame_times, options, pool);
+  if (placed.priors_used) clock->Add("priors", placed.priors_s);
+  clock->Add("align", placed.align_s);
+  clock->Restart();
+  RepairModel(options, survey, pool, progress, &placed, result);
+  if (!result->repairs.empty()) clock->Done("repair");
+  result->registered_frames =
+      static_cast<int>(placed.reconstruction.images.size());
+  result->reconstruction_stats = placed.mapped_stats;
+  result->priors_used = placed.priors_used;
+  if (!inputs.priors.empty()) {
+    result->prior_source = inputs.priors.source;
+    result->prior_fallback_sigma_m = PriorFallbackSigma(options, inputs.priors);
+    result->prior_own_sigmas = inputs.priors.OwnSigmas();
+  }
+  result->prior_bundle = std::move(placed.prior_bundle);
+  result->alignment = placed.alignment;
+  return placed;
+}
+
+// Every mapper run, the repairs' after the others.
+std::vector<BuildResult::MapperAttempt> AllMapperRuns(
+    const BuildResult& result) {
+  std::vector<BuildResult::MapperAttempt> runs = result.mapper_attempts;
+  for (const BuildResult::RepairAttempt& r : result.repairs) {
+    if (r.action != "none") runs.push_back(r.mapper);
+  }
+  return runs;
 }
 
 }  // namespace
@@ -296,13 +521,7 @@ BuildResult BuildModel(const BuildOptions& options, ThreadPool* pool,
   options.Check();
   const Clock::time_point start = Clock::now();
   BuildResult result;
-  Clock::time_point t = Clock::now();
-  auto stage_done = [&](const std::string& name) {
-    result.stages_s.emplace_back(name, Seconds(t));
-    spdlog::info("build: {} took {:.1f} s", name,
-                 result.stages_s.back().second);
-    t = Clock::now();
-  };
+  StageClock clock(&result);
 
   // Inputs are read and checked before any long stage (timed with the
   // selection).
@@ -311,56 +530,36 @@ BuildResult BuildModel(const BuildOptions& options, ThreadPool* pool,
   SurveySelection selection =
       SelectSurveyFrames(inputs.manifest, options.selection, progress);
   RecordSelection(selection, options.keep_images, &result);
-  stage_done("select");
+  clock.Done("select");
 
   std::vector<FrameFeatures> features =
       ExtractSurveyFeatures(selection.images, options.sift, pool, progress);
   selection.images.clear();
-  stage_done("features");
+  clock.Done("features");
 
+  const std::vector<SurveyPlace> places =
+      SurveyPlaces(result.selected_frames, result.frame_times, inputs.travel,
+                   options.travel);
   const MatchingResult matching =
-      MatchInWindow(options, inputs, features, pool, progress, &result);
+      MatchInWindow(options, inputs, places, features, pool, progress, &result);
   result.matched_pairs = static_cast<int>(matching.pairs.size());
   result.verified_pairs = matching.pairs_verified;
-  stage_done("matching");
+  clock.Done("matching");
 
-  // Database and mapping are timed as one stage, "mapper".
-  const ScratchDir scratch(options.work_dir, options.keep_work_dir);
-  const std::filesystem::path database = scratch.path() / "database.db";
-  WriteSurveyDatabase(database, inputs.camera, result.selected_frames, features,
-                      matching.pairs);
-  MappingResult mapping =
-      MapWithRetries(options, database, scratch.path(), result.selected_frames,
-                     matching.pairs, pool, progress);
-  result.mapper_attempts = std::move(mapping.attempts);
-  stage_done("mapper");
-  Reconstruction reconstruction = std::move(mapping.reconstruction);
-  result.registered_frames = static_cast<int>(reconstruction.images.size());
-  result.reconstruction_stats = ComputeStats(reconstruction);
+  const PlacedModel placed =
+      MapAndPlace(options, inputs, places, features, matching, pool, progress,
+                  &clock, &result);
+  result.compression =
+      CompressSurvey(placed.reconstruction, result.selected_frames,
+                     std::move(features), options.compression);
+  clock.Done("compress");
 
-  if (!inputs.priors.empty()) {
-    result.prior_bundle =
-        AdjustWithPriors(reconstruction, inputs.priors, result.frame_times,
-                         options.alignment, options.prior_bundle, pool);
-    reconstruction = std::move(result.prior_bundle.reconstruction);
-    result.prior_bundle.reconstruction = {};
-    result.priors_used = true;
-    stage_done("priors");
-  }
-
-  result.alignment = AlignToWorld(inputs, reconstruction, result.frame_times,
-                                  options.alignment);
-  stage_done("align");
-
-  result.compression = CompressSurvey(reconstruction, result.selected_frames,
-                                      std::move(features), options.compression);
-  stage_done("compress");
-
-  result.model = AssembleModel(reconstruction, inputs, result.frame_times,
-                               result.alignment, &result.compression);
+  result.model =
+      AssembleModel(placed.reconstruction, inputs, result.frame_times,
+                    result.alignment, &result.compression);
   result.model.provenance =
-      BuildProvenance(options, inputs.manifest, result.mapper_attempts);
-  JudgeBuiltModel(options, &result);
+      BuildProvenance(options, inputs.manifest, AllMapperRuns(result));
+  JudgeBuiltModel(options, placed.segment_scale, &result);
   result.total_s = Seconds(start);
   return result;
 }
@@ -375,16 +574,20 @@ std::string BuildRefusal(const BuildResult& result,
            judgement.Failures();
   }
   if (options.force) return "";
+  std::string repaired;
+  if (!result.repairs.empty()) {
+    const BuildResult::RepairAttempt& last = result.repairs.back();
+    repaired = last.action == "none"
+                   ? " (no repair: " + last.detail + ")"
+                   : " (repair " + last.action + ": " + last.outcome + ")";
+  }
   return "the model fails its checks, so it is not written: " +
-         judgement.Failures() + " (--force writes it anyway)";
+         judgement.Failures() + repaired + " (--force writes it anyway)";
 }
 
 namespace {
 
-// The report's "checks": each check, whether all passed, whether the model
-// was written.
-nlohmann::json ChecksJson(const ModelJudgement& judgement, bool force,
-                          bool written) {
+nlohmann::json CheckListJson(const ModelJudgement& judgement) {
   nlohmann::json checks = nlohmann::json::array();
   for (const ModelCheck& c : judgement.checks) {
     checks.push_back({{"name", c.name},
@@ -393,10 +596,68 @@ nlohmann::json ChecksJson(const ModelJudgement& judgement, bool force,
                       {"limit", c.limit},
                       {"detail", c.detail}});
   }
+  return checks;
+}
+
+// The report's "checks": each check, whether all passed, whether a repair
+// was kept, whether the model was written.
+nlohmann::json ChecksJson(const BuildResult& r, bool force, bool written) {
+  const ModelJudgement& judgement = r.judgement;
+  const bool repaired =
+      std::any_of(r.repairs.begin(), r.repairs.end(),
+                  [](const BuildResult::RepairAttempt& a) { return a.kept; });
   return {{"passed", judgement.passed()},
+          {"repaired", repaired},
           {"forced", force && written && !judgement.passed()},
           {"model_written", written},
-          {"checks", checks}};
+          {"checks", CheckListJson(judgement)}};
+}
+
+nlohmann::json ConsistencyJson(const TwoViewConsistency& c) {
+  return {{"pairs", c.pairs},
+          {"disagreeing_pairs", c.disagreeing_pairs},
+          {"rotation_median_deg", c.rotation_median_deg},
+          {"rotation_p90_deg", c.rotation_p90_deg},
+          {"direction_median_deg", c.direction_median_deg},
+          {"direction_p90_deg", c.direction_p90_deg},
+          {"consistent", c.consistent}};
+}
+
+nlohmann::json MapperAttemptJson(const BuildResult::MapperAttempt& a) {
+  return {{"init_max_forward_motion", a.setting.max_forward_motion},
+          {"init_min_tri_angle_deg", a.setting.min_tri_angle_deg},
+          {"registered_frames", a.registered_frames},
+          {"sub_models", a.sub_models},
+          {"two_view_consistency", ConsistencyJson(a.consistency)},
+          {"seconds", a.seconds},
+          {"kept", a.kept}};
+}
+
+// The report's "repairs": each repair tried, what it dropped, its mapper
+// run, alignment and checks, and whether it was kept.
+nlohmann::json RepairsJson(const BuildResult& r) {
+  nlohmann::json repairs = nlohmann::json::array();
+  for (const BuildResult::RepairAttempt& a : r.repairs) {
+    nlohmann::json j = {{"action", a.action},
+                        {"trigger", a.trigger},
+                        {"detail", a.detail},
+                        {"disagreeing_pairs", a.disagreeing_pairs},
+                        {"dropped_pairs", a.dropped_pairs},
+                        {"pairs_left", a.pairs_left},
+                        {"window", a.window_narrowed ? WindowJson(a.window)
+                                                     : nlohmann::json(nullptr)},
+                        {"mapped", a.mapped},
+                        {"kept", a.kept},
+                        {"outcome", a.outcome}};
+    if (a.action != "none") j["mapper"] = MapperAttemptJson(a.mapper);
+    if (a.mapped) {
+      j["alignment"] = {{"rms_m", a.alignment_rms_m},
+                        {"median_m", a.alignment_median_m}};
+      j["checks"] = CheckListJson(a.judgement);
+    }
+    repairs.push_back(j);
+  }
+  return repairs;
 }
 
 }  // namespace
@@ -443,7 +704,9 @@ std::string BuildReportJson(const BuildResult& r, const BuildOptions& options,
   }
   j["priors"] = {{"used", r.priors_used},
                  {"file", options.priors.string()},
-                 {"sigma_m", options.prior_bundle.prior_sigma_m}};
+                 {"source", r.prior_source},
+                 {"sigma_m", r.prior_fallback_sigma_m},
+                 {"own_sigmas", r.prior_own_sigmas}};
   if (r.priors_used) {
     j["priors"]["priors_matched"] = r.prior_bundle.priors_used;
     j["priors"]["rms_before_m"] = r.prior_bundle.prior_rms_before_m;
@@ -457,32 +720,17 @@ std::string BuildReportJson(const BuildResult& r, const BuildOptions& options,
        {RowJson(table.all_all), RowJson(table.min_all),
         RowJson(table.min_mean)}},
       {"compression_ratio", table.CompressionRatio()}};
-  auto consistency_json = [](const TwoViewConsistency& c) {
-    return nlohmann::json{{"pairs", c.pairs},
-                          {"disagreeing_pairs", c.disagreeing_pairs},
-                          {"rotation_median_deg", c.rotation_median_deg},
-                          {"rotation_p90_deg", c.rotation_p90_deg},
-                          {"direction_median_deg", c.direction_median_deg},
-                          {"direction_p90_deg", c.direction_p90_deg},
-                          {"consistent", c.consistent}};
-  };
   const BuildResult::MapperAttempt* kept = r.KeptMapperAttempt();
   j["two_view_consistency"] =
-      consistency_json(kept ? kept->consistency : TwoViewConsistency{});
+      ConsistencyJson(kept ? kept->consistency : TwoViewConsistency{});
   nlohmann::json attempts = nlohmann::json::array();
   for (const BuildResult::MapperAttempt& a : r.mapper_attempts) {
-    attempts.push_back(
-        {{"init_max_forward_motion", a.setting.max_forward_motion},
-         {"init_min_tri_angle_deg", a.setting.min_tri_angle_deg},
-         {"registered_frames", a.registered_frames},
-         {"sub_models", a.sub_models},
-         {"two_view_consistency", consistency_json(a.consistency)},
-         {"seconds", a.seconds},
-         {"kept", a.kept}});
+    attempts.push_back(MapperAttemptJson(a));
   }
   j["mapper_attempts"] = attempts;
   j["observations_histogram"] = r.compression.observation_histogram;
-  j["checks"] = ChecksJson(r.judgement, options.force, model_bytes > 0);
+  j["repairs"] = RepairsJson(r);
+  j["checks"] = ChecksJson(r, options.force, model_bytes > 0);
   nlohmann::json stages = nlohmann::json::object();
   for (const auto& [name, seconds] : r.stages_s) stages[name] = seconds;
   j["stages_s"] = stages;

@@ -11,6 +11,8 @@
 #include "localizer/mapping/alignment.h"
 #include "localizer/mapping/frame_selection.h"
 #include "localizer/mapping/model_checks.h"
+#include "localizer/mapping/model_repair.h"
+#include "localizer/mapping/priors.h"
 #include "localizer/mapping/travel.h"
 #include "localizer/matching/matching.h"
 #include "localizer/model/compression.h"
@@ -39,7 +41,13 @@ struct BuildOptions {
   // gps: alignment's clock offset (GpsOffsetSpec::Parse): empty (the survey
   // video's creation time, else its first fix), "auto" or seconds.
   std::string gps_offset;
-  std::filesystem::path priors;     // TUM positions for prior BA; empty: none.
+  // Positions for prior BA, a TUM file (with an optional sigma column) or
+  // a GPX track (localizer/mapping/priors.h); empty: none.
+  std::filesystem::path priors;
+  // Sigma of the priors without their own, metres; 0: their source's
+  // default (prior_sources).
+  double prior_sigma_m = 0.0;
+  PriorOptions prior_sources;
   std::filesystem::path locations;  // CSV id,name,x,y,z (world); empty: none.
   // Scratch folder for COLMAP (database, mapper output and log); empty: a
   // fresh folder under the system temp dir, removed afterwards.
@@ -70,6 +78,9 @@ struct BuildOptions {
   // what compression left) before it is written; one that fails is not
   // written unless `force`, and an empty one never (BuildRefusal).
   ModelCheckOptions checks;
+  // A model failing its checks before compression is repaired first
+  // (localizer/mapping/model_repair.h); refused only if the repair fails.
+  RepairOptions repair;
   bool force = false;  // Write a model that fails its checks anyway.
 
   // vl-build-bench's settings, for comparing vl's build with COLMAP's own
@@ -109,9 +120,34 @@ struct BuildResult {
     bool kept = false;
   };
   std::vector<MapperAttempt> mapper_attempts;
-  // The run whose model was kept; nullptr before mapping.
+  // Each repair of a model failing its checks (BuildOptions::repair), in
+  // order: what was dropped, the survey mapped again without it, and the
+  // repaired model's checks; at most one is kept (its mapper run then is
+  // the kept one, and no run of mapper_attempts is).
+  struct RepairAttempt {
+    std::string action;   // RepairPlan::ActionName().
+    std::string trigger;  // The failing checks (ModelJudgement::Failures).
+    std::string detail;   // RepairPlan::detail.
+    int disagreeing_pairs = 0;
+    int dropped_pairs = 0;
+    int pairs_left = 0;
+    bool window_narrowed = false;
+    WindowSchedule window;  // The narrowed window, if window_narrowed.
+    bool mapped = false;    // The mapper gave a model (and it was aligned).
+    MapperAttempt mapper;
+    double alignment_rms_m = 0.0;     // Metres.
+    double alignment_median_m = 0.0;  // Metres.
+    ModelJudgement judgement;         // The repaired model's checks.
+    bool kept = false;                // It passed and replaced the model.
+    std::string outcome;              // One line: what became of it.
+  };
+  std::vector<RepairAttempt> repairs;
+  // The run whose model was kept (a kept repair's); nullptr before mapping.
   const MapperAttempt* KeptMapperAttempt() const;
   bool priors_used = false;
+  std::string prior_source;             // PriorTrack::source.
+  double prior_fallback_sigma_m = 0.0;  // For priors without their own, m.
+  int prior_own_sigmas = 0;        // Priors in the file with their own (count).
   PriorBundleResult prior_bundle;  // Its reconstruction is cleared.
   AlignmentResult alignment;
   CompressionResult compression;  // Its point/descriptor arrays are moved out.

@@ -2,12 +2,16 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <memory>
 #include <optional>
 #include <string>
+#include <tuple>
+#include <utility>
 
 #include <spdlog/spdlog.h>
 #include <nlohmann/json.hpp>
@@ -69,12 +73,7 @@ std::string SelectionFailure(const FrameSelection& selection) {
          " static); at least 2 are needed";
 }
 
-// One mapper run with `setting`, and its model's consistency with the pairs.
-struct MapperRun {
-  MapperResult mapped;
-  BuildResult::MapperAttempt attempt;
-  std::string failure;  // Why there is no model; empty if there is one.
-};
+}  // namespace
 
 MapperRun RunMapperAttempt(const BuildOptions& options,
                            const InitialPairSetting& setting,
@@ -117,6 +116,8 @@ MapperRun RunMapperAttempt(const BuildOptions& options,
   return run;
 }
 
+namespace {
+
 // The survey ground truth (read here if the alignment did not), else the
 // priors, else the GPS track, in ENU about the geo origin (or the first fix).
 TravelTrack ChooseTravelTrack(const BuildInputs& inputs) {
@@ -127,7 +128,7 @@ TravelTrack ChooseTravelTrack(const BuildInputs& inputs) {
   } else if (!survey.ground_truth.empty()) {
     travel = {ReadTum(survey.ground_truth), "survey ground truth", false};
   } else if (!inputs.priors.empty()) {
-    travel = {inputs.priors, "priors", false};
+    travel = {inputs.priors.positions, "priors", inputs.priors.source == "gpx"};
   } else {
     const GpxTrack gpx = !inputs.gpx.points.empty() ? inputs.gpx
                          : !survey.gps.empty()      ? ReadGpx(survey.gps)
@@ -141,25 +142,48 @@ TravelTrack ChooseTravelTrack(const BuildInputs& inputs) {
   return travel;
 }
 
-// The GPS clock offset to start from: the flag's, else the survey video's
-// creation time against the track's first fix, else none.
+// The GPS clock offset to start from (seconds the video started after the
+// track's first fix) and where it came from: the flag's, else the survey
+// video's creation time against the track's first fix, else none.
+std::pair<double, std::string> GpsClockStart(
+    const GpxTrack& gpx, const GpsOffsetSpec& spec,
+    const std::filesystem::path& video) {
+  if (spec.mode == GpsOffsetSpec::Mode::kGiven) return {spec.offset_s, "flag"};
+  if (!std::filesystem::is_regular_file(video)) return {0.0, "first-fix"};
+  const VideoFileInfo info = ProbeVideoFile(video);
+  if (!info.creation_time_s) return {0.0, "first-fix"};
+  return {*info.creation_time_s - gpx.points.front().t, "creation-time"};
+}
+
 void StartGpsClock(BuildInputs* inputs) {
   if (inputs->gpx.points.empty()) {
     throw FileError(inputs->gps_file.string(), "GPX track has no points");
   }
-  if (inputs->gps_offset.mode == GpsOffsetSpec::Mode::kGiven) {
-    inputs->gps_start_offset_s = inputs->gps_offset.offset_s;
-    inputs->gps_start_offset_from = "flag";
-    return;
+  std::tie(inputs->gps_start_offset_s, inputs->gps_start_offset_from) =
+      GpsClockStart(inputs->gpx, inputs->gps_offset,
+                    inputs->manifest.survey.video);
+}
+
+// --priors: a TUM file, or a GPX track (by its extension) on the video's
+// clock as the gps: alignment's starts (GpsClockStart; not estimated).
+PriorTrack ReadPriors(const BuildOptions& options, const BuildInputs& inputs) {
+  std::string extension = options.priors.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  if (extension != ".gpx") return ReadTumPriors(options.priors);
+  if (!inputs.manifest.geo_origin) {
+    throw ConfigError("--priors " + options.priors.string() + ": " +
+                      inputs.manifest.file.string() +
+                      " has no geo_origin to place a GPX track about");
   }
-  inputs->gps_start_offset_from = "first-fix";
-  const std::filesystem::path& video = inputs->manifest.survey.video;
-  if (!std::filesystem::is_regular_file(video)) return;
-  const VideoFileInfo info = ProbeVideoFile(video);
-  if (!info.creation_time_s) return;
-  inputs->gps_start_offset_s =
-      *info.creation_time_s - inputs->gpx.points.front().t;
-  inputs->gps_start_offset_from = "creation-time";
+  const GpxTrack gpx = ReadGpx(options.priors);
+  if (gpx.points.empty()) {
+    throw FileError(options.priors.string(), "GPX track has no points");
+  }
+  const double offset_s =
+      GpsClockStart(gpx, inputs.gps_offset, inputs.manifest.survey.video).first;
+  return GpxPriors(gpx, *inputs.manifest.geo_origin, offset_s,
+                   options.prior_sources);
 }
 
 // Fails naming the GPX file when its fixes, on the video's clock, miss the
@@ -292,7 +316,7 @@ BuildInputs ReadBuildInputs(const BuildOptions& options) {
     inputs.gpx = ReadGpx(inputs.gps_file);
     StartGpsClock(&inputs);
   }
-  if (!options.priors.empty()) inputs.priors = ReadTum(options.priors);
+  if (!options.priors.empty()) inputs.priors = ReadPriors(options, inputs);
   if (!options.locations.empty()) {
     inputs.locations = ReadLocations(options.locations);
   }
@@ -475,23 +499,33 @@ MappingResult MapWithRetries(const BuildOptions& options,
 }
 
 PriorBundleResult AdjustWithPriors(const Reconstruction& reconstruction,
-                                   const Trajectory& priors,
+                                   const PriorTrack& priors,
+                                   double fallback_sigma_m,
                                    const std::map<int, double>& frame_times,
                                    const AlignmentOptions& alignment,
                                    const PriorBundleOptions& options,
                                    ThreadPool* pool) {
+  // GPS fixes come once a second and err by metres: matched as far and
+  // fitted as robustly as the gps: alignment's.
+  const bool gps = priors.source == "gpx";
+  Sim3Options sim3 = alignment.sim3;
+  if (gps) {
+    sim3.robust = true;
+    sim3.huber_m = alignment.gps_huber_m;
+  }
+  const double max_gap_s =
+      gps ? alignment.gps_max_time_gap_s : alignment.max_time_gap_s;
   const AlignmentResult fit =
-      AlignCentres(CameraCentres(reconstruction, frame_times), priors,
-                   alignment.sim3, alignment.max_time_gap_s, "priors");
+      AlignCentres(CameraCentres(reconstruction, frame_times), priors.positions,
+                   sim3, max_gap_s, "priors");
   if (!fit.ok) throw Error("--priors: " + fit.message);
-  std::vector<StampedPose> sorted = priors;
-  std::sort(
-      sorted.begin(), sorted.end(),
-      [](const StampedPose& a, const StampedPose& b) { return a.t < b.t; });
   std::vector<PositionPrior> position_priors;
   for (const auto& [frame, time] : frame_times) {
-    const auto p = PositionAt(sorted, time, alignment.max_time_gap_s);
-    if (p) position_priors.push_back(PositionPrior{frame, *p});
+    const auto p = PositionAt(priors.positions, time, max_gap_s);
+    if (p) {
+      position_priors.push_back(PositionPrior{
+          frame, *p, PriorSigmaAt(priors, time, fallback_sigma_m)});
+    }
   }
   return BundleAdjustWithPriors(reconstruction, position_priors,
                                 fit.world_from_model, options, pool);
@@ -527,6 +561,79 @@ AlignmentResult AlignToWorld(const BuildInputs& inputs,
   }
   if (!alignment.ok) throw Error(alignment.message);
   return alignment;
+}
+
+double PriorFallbackSigma(const BuildOptions& options,
+                          const PriorTrack& priors) {
+  return options.prior_sigma_m > 0.0
+             ? options.prior_sigma_m
+             : DefaultPriorSigma(priors, options.prior_sources);
+}
+
+ModelCheck CheckPlacedScale(const Reconstruction& reconstruction,
+                            const AlignmentResult& alignment,
+                            const BuildInputs& inputs,
+                            const std::map<int, double>& frame_times,
+                            const BuildOptions& options) {
+  Trajectory reference;
+  double segment_m = options.checks.scale_segment_m;
+  double max_gap_s = options.alignment.max_time_gap_s;
+  if (inputs.align.method == AlignSpec::Method::kSurveyGt) {
+    reference = inputs.survey_gt;
+  } else if (inputs.align.method == AlignSpec::Method::kGps) {
+    reference = GpsTrajectory(inputs.gpx, *inputs.manifest.geo_origin,
+                              alignment.gps_offset_s);
+    segment_m = options.checks.gps_scale_segment_m;
+    max_gap_s = options.alignment.gps_max_time_gap_s;
+  } else {
+    return UncheckedSegmentScale("no reference track (alignment " +
+                                 alignment.method + ")");
+  }
+  std::sort(
+      reference.begin(), reference.end(),
+      [](const StampedPose& a, const StampedPose& b) { return a.t < b.t; });
+  std::vector<TimedCentre> centres = CameraCentres(reconstruction, frame_times);
+  std::sort(
+      centres.begin(), centres.end(),
+      [](const TimedCentre& a, const TimedCentre& b) { return a.t < b.t; });
+  std::vector<Eigen::Vector3d> aligned, positions;
+  for (const TimedCentre& c : centres) {
+    const std::optional<Eigen::Vector3d> p =
+        PositionAt(reference, c.t, max_gap_s);
+    if (!p) continue;
+    aligned.push_back(alignment.world_from_model * c.centre);
+    positions.push_back(*p);
+  }
+  return CheckSegmentScale(aligned, positions, segment_m, options.checks);
+}
+
+PlacedModel PlaceModel(Reconstruction mapped, const BuildInputs& inputs,
+                       const std::map<int, double>& frame_times,
+                       const BuildOptions& options, ThreadPool* pool) {
+  using Clock = std::chrono::steady_clock;
+  const auto seconds_since = [](Clock::time_point since) {
+    return std::chrono::duration<double>(Clock::now() - since).count();
+  };
+  PlacedModel placed;
+  placed.mapped_stats = ComputeStats(mapped);
+  Clock::time_point start = Clock::now();
+  if (!inputs.priors.empty()) {
+    placed.prior_bundle = AdjustWithPriors(
+        mapped, inputs.priors, PriorFallbackSigma(options, inputs.priors),
+        frame_times, options.alignment, options.prior_bundle, pool);
+    mapped = std::move(placed.prior_bundle.reconstruction);
+    placed.prior_bundle.reconstruction = {};
+    placed.priors_used = true;
+    placed.priors_s = seconds_since(start);
+    start = Clock::now();
+  }
+  placed.alignment =
+      AlignToWorld(inputs, mapped, frame_times, options.alignment);
+  placed.segment_scale =
+      CheckPlacedScale(mapped, placed.alignment, inputs, frame_times, options);
+  placed.reconstruction = std::move(mapped);
+  placed.align_s = seconds_since(start);
+  return placed;
 }
 
 CompressionResult CompressSurvey(const Reconstruction& reconstruction,

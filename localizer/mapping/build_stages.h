@@ -25,6 +25,7 @@
 #include "localizer/mapping/alignment.h"
 #include "localizer/mapping/build_pipeline.h"
 #include "localizer/mapping/frame_selection.h"
+#include "localizer/mapping/priors.h"
 #include "localizer/mapping/travel.h"
 #include "localizer/matching/matching.h"
 #include "localizer/model/compression.h"
@@ -51,7 +52,7 @@ struct BuildInputs {
   // track's first fix) and where it came from (AlignmentResult).
   double gps_start_offset_s = 0.0;
   std::string gps_start_offset_from;
-  Trajectory priors;                     // BuildOptions::priors; empty: none.
+  PriorTrack priors;                     // BuildOptions::priors; empty: none.
   std::vector<NamedLocation> locations;  // BuildOptions::locations.
   // What the matching window's metres are measured on: the survey's ground
   // truth, else the priors, else its GPS (the alignment's or the manifest's).
@@ -103,6 +104,22 @@ void WriteSurveyDatabase(const std::filesystem::path& path,
                          const std::vector<FrameFeatures>& features,
                          const std::vector<PairResult>& pairs);
 
+// One mapper run with `setting` (options.mapper's other settings) in
+// `work_dir`, and its model's consistency with the pairs; no model is a
+// status (`failure`).
+struct MapperRun {
+  MapperResult mapped;
+  BuildResult::MapperAttempt attempt;
+  std::string failure;  // Why there is no model; empty if there is one.
+};
+MapperRun RunMapperAttempt(const BuildOptions& options,
+                           const InitialPairSetting& setting,
+                           const std::filesystem::path& database,
+                           const std::filesystem::path& work_dir,
+                           const std::vector<int>& selected_frames,
+                           const std::vector<PairResult>& pairs,
+                           ThreadPool* pool);
+
 // Mapping: COLMAP's mapper with options.mapper's initial-pair settings, then
 // with each of options.mapper_retries while the model fails the two-view
 // check or misses frames (BuildOptions). Every run is recorded; exactly one
@@ -128,14 +145,21 @@ std::size_t BestMapperAttempt(
     const std::vector<BuildResult::MapperAttempt>& attempts);
 
 // Priors: bundle adjustment in the priors' frame (fitted first by a Sim3 of
-// the camera centres); the result holds the adjusted reconstruction. A fit
+// the camera centres: robust, and matching fixes 1.5 s away, for a GPX
+// track); each prior weighed by its sigma (PriorSigmaAt, else
+// fallback_sigma_m). The result holds the adjusted reconstruction. A fit
 // that fails is an error.
 PriorBundleResult AdjustWithPriors(const Reconstruction& reconstruction,
-                                   const Trajectory& priors,
+                                   const PriorTrack& priors,
+                                   double fallback_sigma_m,
                                    const std::map<int, double>& frame_times,
                                    const AlignmentOptions& alignment,
                                    const PriorBundleOptions& options,
                                    ThreadPool* pool);
+// The sigma of priors without their own: --prior-sigma-m, else the
+// source's default (metres).
+double PriorFallbackSigma(const BuildOptions& options,
+                          const PriorTrack& priors);
 
 // Alignment: the reconstruction into the world by inputs.align; a failed
 // alignment is an error.
@@ -143,6 +167,32 @@ AlignmentResult AlignToWorld(const BuildInputs& inputs,
                              const Reconstruction& reconstruction,
                              const std::map<int, double>& frame_times,
                              const AlignmentOptions& options);
+
+// Priors and alignment as one step: a mapped model bundle-adjusted to the
+// priors (when inputs has any), then aligned to the world; failures throw
+// as AdjustWithPriors and AlignToWorld do.
+struct PlacedModel {
+  Reconstruction reconstruction;     // In the priors' frame when priors_used.
+  ReconstructionStats mapped_stats;  // As mapped, before the priors.
+  bool priors_used = false;
+  PriorBundleResult prior_bundle;  // Its reconstruction is cleared.
+  AlignmentResult alignment;
+  // The aligned centres' scale along the route against the survey ground
+  // truth (survey-gt) or GPS (gps) alignment's reference; unchecked with
+  // other alignments.
+  ModelCheck segment_scale;
+  double priors_s = 0.0;  // Wall seconds of the priors' adjustment.
+  double align_s = 0.0;   // Wall seconds of the alignment.
+};
+// The segment-scale check of an aligned reconstruction (PlacedModel).
+ModelCheck CheckPlacedScale(const Reconstruction& reconstruction,
+                            const AlignmentResult& alignment,
+                            const BuildInputs& inputs,
+                            const std::map<int, double>& frame_times,
+                            const BuildOptions& options);
+PlacedModel PlaceModel(Reconstruction mapped, const BuildInputs& inputs,
+                       const std::map<int, double>& frame_times,
+                       const BuildOptions& options, ThreadPool* pool);
 
 // Compression: points seen in few frames dropped, descriptors per point
 // reduced (features[i] belongs to selected_frames[i]).

@@ -1,6 +1,7 @@
 #include "localizer/mapping/model_checks.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "localizer/base/error.h"
@@ -32,6 +33,10 @@ void ModelCheckOptions::Check() const {
               "checks min_failing_alignment_rms_m must be >= 0");
   CheckOption(min_points >= 1, "checks min_points must be >= 1");
   CheckOption(min_descriptors >= 1, "checks min_descriptors must be >= 1");
+  CheckOption(scale_segment_m > 0.0 && gps_scale_segment_m > 0.0,
+              "checks scale segments must be > 0 m");
+  CheckOption(max_segment_scale_deviation > 0.0,
+              "checks max_segment_scale_deviation must be > 0");
 }
 
 bool ModelJudgement::passed() const {
@@ -91,6 +96,87 @@ ModelCheck CheckAlignmentResiduals(const AlignmentResult& alignment,
   return check;
 }
 
+namespace {
+
+// A segment of the route: its first and last pair and its scale.
+struct Segment {
+  std::size_t first = 0;
+  std::size_t last = 0;
+  double scale = 0.0;
+  double start_m = 0.0;  // Reference travel at its start, metres.
+};
+
+std::vector<Segment> CutSegments(const std::vector<Eigen::Vector3d>& aligned,
+                                 const std::vector<Eigen::Vector3d>& reference,
+                                 double segment_m) {
+  std::vector<Segment> segments;
+  double travelled = 0.0, segment_start = 0.0;
+  std::size_t first = 0;
+  for (std::size_t i = 1; i < reference.size(); ++i) {
+    travelled += (reference[i] - reference[i - 1]).norm();
+    if (travelled - segment_start < segment_m) continue;
+    const double chord = (reference[i] - reference[first]).norm();
+    if (chord >= 0.5 * segment_m) {
+      segments.push_back(Segment{first, i,
+                                 (aligned[i] - aligned[first]).norm() / chord,
+                                 segment_start});
+    }
+    first = i;
+    segment_start = travelled;
+  }
+  return segments;
+}
+
+}  // namespace
+
+ModelCheck UncheckedSegmentScale(const std::string& why) {
+  ModelCheck check;
+  check.name = "segment_scale";
+  check.detail = why;
+  return check;
+}
+
+ModelCheck CheckSegmentScale(const std::vector<Eigen::Vector3d>& aligned,
+                             const std::vector<Eigen::Vector3d>& reference,
+                             double segment_m,
+                             const ModelCheckOptions& options) {
+  CheckOption(aligned.size() == reference.size(),
+              "segment scale: aligned and reference centres must pair up");
+  ModelCheck check = UncheckedSegmentScale("");
+  check.limit = options.max_segment_scale_deviation;
+  const std::vector<Segment> segments =
+      CutSegments(aligned, reference, segment_m);
+  char detail[240];
+  if (segments.size() < 2) {
+    std::snprintf(detail, sizeof(detail),
+                  "%zu segments of %.3g m of reference travel: too few to "
+                  "compare",
+                  segments.size(), segment_m);
+    check.detail = detail;
+    return check;
+  }
+  std::vector<double> scales;
+  for (const Segment& s : segments) scales.push_back(s.scale);
+  const double median = Median(scales);
+  int failing = 0;
+  const Segment* worst = &segments.front();
+  for (const Segment& s : segments) {
+    const double deviation = std::abs(s.scale / median - 1.0);
+    if (deviation > check.limit) ++failing;
+    if (deviation >= std::abs(worst->scale / median - 1.0)) worst = &s;
+  }
+  check.value = std::abs(worst->scale / median - 1.0);
+  check.passed = failing == 0;
+  std::snprintf(detail, sizeof(detail),
+                "%d of %zu segments of %.3g m depart from the median scale by "
+                "more than %.0f%%; the worst, from %.0f m, by %.0f%% (%.3g "
+                "against %.3g)",
+                failing, segments.size(), segment_m, 100.0 * check.limit,
+                worst->start_m, 100.0 * check.value, worst->scale, median);
+  check.detail = detail;
+  return check;
+}
+
 ModelCheck CheckCompressedModel(long points, long descriptors,
                                 const ModelCheckOptions& options) {
   ModelCheck check;
@@ -107,14 +193,27 @@ ModelCheck CheckCompressedModel(long points, long descriptors,
   return check;
 }
 
-ModelJudgement JudgeModel(const TwoViewConsistency& consistency,
-                          const TwoViewConsistencyOptions& consistency_options,
-                          const AlignmentResult& alignment, long points,
-                          long descriptors, const ModelCheckOptions& options) {
+ModelJudgement JudgeMappedModel(
+    const TwoViewConsistency& consistency,
+    const TwoViewConsistencyOptions& consistency_options,
+    const AlignmentResult& alignment, const ModelCheck& segment_scale,
+    const ModelCheckOptions& options) {
   ModelJudgement judgement;
   judgement.checks = {CheckTwoViewConsistency(consistency, consistency_options),
                       CheckAlignmentResiduals(alignment, options),
-                      CheckCompressedModel(points, descriptors, options)};
+                      segment_scale};
+  return judgement;
+}
+
+ModelJudgement JudgeModel(const TwoViewConsistency& consistency,
+                          const TwoViewConsistencyOptions& consistency_options,
+                          const AlignmentResult& alignment,
+                          const ModelCheck& segment_scale, long points,
+                          long descriptors, const ModelCheckOptions& options) {
+  ModelJudgement judgement = JudgeMappedModel(
+      consistency, consistency_options, alignment, segment_scale, options);
+  judgement.checks.push_back(
+      CheckCompressedModel(points, descriptors, options));
   return judgement;
 }
 

@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "localizer/mapping/alignment.h"
 #include "localizer/sfm/two_view_consistency.h"
 
@@ -25,6 +27,18 @@ struct ModelCheckOptions {
   // localized (counts, >= 1).
   long min_points = 1;
   long min_descriptors = 1;
+  // Scale along the route: the aligned camera centres' spacing against the
+  // reference's (survey ground truth or GPS), segment by segment. A model
+  // bent by wrong matches keeps one scale in one stretch and another in the
+  // next, which a single similarity cannot fit. A segment spans this much
+  // reference travel (metres, > 0)...
+  double scale_segment_m = 20.0;
+  // ...and with a GPS reference, which errs by metres, this much (metres,
+  // > 0).
+  double gps_scale_segment_m = 100.0;
+  // A segment fails when its scale (aligned chord / reference chord) departs
+  // from the segments' median by more than this fraction of it (> 0).
+  double max_segment_scale_deviation = 0.25;
 
   void Check() const;
 };
@@ -60,15 +74,38 @@ ModelCheck CheckTwoViewConsistency(const TwoViewConsistency& consistency,
 // residuals (none, or one control point per residual) passes.
 ModelCheck CheckAlignmentResiduals(const AlignmentResult& alignment,
                                    const ModelCheckOptions& options);
+// Segment scale: `aligned` and `reference` are the mapped frames' aligned
+// centres and their reference positions, paired, in route order. The route
+// is cut where the reference has travelled `segment_m`; each segment's scale
+// is its aligned chord over its reference chord (segments whose chord is
+// under half of segment_m, a turn on the spot, are skipped). Passes with
+// fewer than two segments. Pure.
+ModelCheck CheckSegmentScale(const std::vector<Eigen::Vector3d>& aligned,
+                             const std::vector<Eigen::Vector3d>& reference,
+                             double segment_m,
+                             const ModelCheckOptions& options);
+// A pass without a reference to measure against ("no reference track").
+ModelCheck UncheckedSegmentScale(const std::string& why);
+
 // What compression left: the model's points and descriptors. Not
 // forceable: an empty model is never written.
 ModelCheck CheckCompressedModel(long points, long descriptors,
                                 const ModelCheckOptions& options);
 
-// Every check of a built model (pure).
+// The checks of a mapped and aligned model, before compression: those a
+// repair can answer (pure).
+ModelJudgement JudgeMappedModel(
+    const TwoViewConsistency& consistency,
+    const TwoViewConsistencyOptions& consistency_options,
+    const AlignmentResult& alignment, const ModelCheck& segment_scale,
+    const ModelCheckOptions& options);
+
+// Every check of a built model: JudgeMappedModel's, then what compression
+// left (pure).
 ModelJudgement JudgeModel(const TwoViewConsistency& consistency,
                           const TwoViewConsistencyOptions& consistency_options,
-                          const AlignmentResult& alignment, long points,
+                          const AlignmentResult& alignment,
+                          const ModelCheck& segment_scale, long points,
                           long descriptors, const ModelCheckOptions& options);
 
 }  // namespace vl

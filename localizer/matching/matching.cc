@@ -1,6 +1,7 @@
 #include "localizer/matching/matching.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -271,6 +272,18 @@ GapVerdict JudgeGap(double gap, double window, double full, bool whole_frames) {
   return v;
 }
 
+// The verdicts of the frames, seconds and metres limits on a pair.
+std::array<GapVerdict, 3> JudgeGaps(const WindowSchedule& schedule,
+                                    const SurveyPlace& a,
+                                    const SurveyPlace& b) {
+  return {JudgeGap(std::abs(b.frame - a.frame), schedule.window,
+                   schedule.full_gap_frames, true),
+          JudgeGap(std::abs(b.t_s - a.t_s), schedule.window_s,
+                   schedule.full_gap_s, false),
+          JudgeGap(std::abs(b.travelled_m - a.travelled_m), schedule.window_m,
+                   schedule.full_gap_m, false)};
+}
+
 // The pair's verdict under every limit, and the budget they give.
 struct PairVerdict {
   int budget = 0;
@@ -279,13 +292,7 @@ struct PairVerdict {
 
 PairVerdict JudgePair(const WindowSchedule& schedule, const SurveyPlace& a,
                       const SurveyPlace& b) {
-  const GapVerdict verdicts[] = {
-      JudgeGap(std::abs(b.frame - a.frame), schedule.window,
-               schedule.full_gap_frames, true),
-      JudgeGap(std::abs(b.t_s - a.t_s), schedule.window_s, schedule.full_gap_s,
-               false),
-      JudgeGap(std::abs(b.travelled_m - a.travelled_m), schedule.window_m,
-               schedule.full_gap_m, false)};
+  const std::array<GapVerdict, 3> verdicts = JudgeGaps(schedule, a, b);
   PairVerdict pair;
   bool used = false, full = true;
   double fraction = 0.0;
@@ -313,6 +320,16 @@ PairVerdict JudgePair(const WindowSchedule& schedule, const SurveyPlace& a,
 int MatchBudget(const WindowSchedule& schedule, const SurveyPlace& a,
                 const SurveyPlace& b) {
   return JudgePair(schedule, a, b).budget;
+}
+
+double WindowReach(const WindowSchedule& schedule, const SurveyPlace& a,
+                   const SurveyPlace& b) {
+  const std::array<GapVerdict, 3> verdicts = JudgeGaps(schedule, a, b);
+  double reach = 0.0;
+  for (const GapVerdict& v : verdicts) {
+    if (v.used) reach = std::max(reach, v.reach);
+  }
+  return reach;
 }
 
 std::vector<FramePair> SchedulePairs(const std::vector<SurveyPlace>& places,

@@ -126,6 +126,12 @@ struct WindowSchedule {
 int MatchBudget(const WindowSchedule& schedule, const SurveyPlace& a,
                 const SurveyPlace& b);
 
+// How far into the window a pair lies: its largest gap / window over the
+// used limits (1 at the window's edge, above 1 beyond it); 0 when no limit
+// can judge the pair.
+double WindowReach(const WindowSchedule& schedule, const SurveyPlace& a,
+                   const SurveyPlace& b);
+
 struct FramePair {
   int image1 = 0;  // Positions in the frame list, image1 < image2.
   int image2 = 0;

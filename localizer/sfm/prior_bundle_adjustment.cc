@@ -154,7 +154,9 @@ void AddResiduals(const std::vector<PositionPrior>& priors,
     if (it == poses->end()) continue;
     problem->AddResidualBlock(
         new ceres::AutoDiffCostFunction<CentrePriorCost, 3, 4, 3>(
-            new CentrePriorCost(prior.position, options.prior_sigma_m)),
+            new CentrePriorCost(prior.position, prior.sigma_m > 0.0
+                                                    ? prior.sigma_m
+                                                    : options.prior_sigma_m)),
         prior_loss, it->second.q, it->second.t);
   }
   for (auto& [frame, pose] : *poses) {

@@ -18,10 +18,13 @@ namespace vl {
 struct PositionPrior {
   int frame_index = 0;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // Prior frame, metres.
+  // Std. dev. of this prior, metres; <= 0: PriorBundleOptions::prior_sigma_m.
+  double sigma_m = 0.0;
 };
 
 struct PriorBundleOptions {
-  double prior_sigma_m = 1.0;          // Std. dev. of each prior, metres.
+  // Std. dev. of each prior without its own (PositionPrior::sigma_m), metres.
+  double prior_sigma_m = 1.0;
   double prior_loss_sigmas = 3.0;      // Huber threshold of priors, in sigmas.
   double reprojection_loss_px = 2.0;   // Cauchy scale of image residuals, px.
   double reprojection_sigma_px = 1.0;  // Std. dev. of image residuals, px.

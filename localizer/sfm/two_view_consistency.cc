@@ -50,7 +50,8 @@ TwoViewConsistency MeasureTwoViewConsistency(
           : 0;
   std::vector<double> rotations, directions;
   TwoViewConsistency result;
-  for (const PairResult& pair : pairs) {
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const PairResult& pair = pairs[i];
     if (!has_inliers(pair, min_inliers)) continue;
     const auto image1 =
         reconstruction.images.find(frame_indices.at(pair.image1));
@@ -81,6 +82,7 @@ TwoViewConsistency MeasureTwoViewConsistency(
     if (rotation > options.max_rotation_deg ||
         direction > options.max_direction_deg) {
       ++result.disagreeing_pairs;
+      result.disagreeing.push_back(static_cast<int>(i));
     }
   }
   result.pairs = static_cast<int>(rotations.size());

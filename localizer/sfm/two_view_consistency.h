@@ -43,6 +43,8 @@ struct TwoViewConsistency {
   // At most max_disagreeing_fraction of the pairs disagree (and at least one
   // pair was compared).
   bool consistent = false;
+  // The disagreeing pairs, as indices into the measured pairs, ascending.
+  std::vector<int> disagreeing;
 
   double DisagreeingFraction() const {
     return pairs > 0 ? static_cast<double>(disagreeing_pairs) / pairs : 0.0;

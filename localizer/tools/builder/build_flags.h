@@ -22,7 +22,7 @@ struct BuildFlagValues {
 
 // --frame-step, the window (--window, --window-s, --window-m) and its budget
 // schedule, --max-features, --sift-tile-px, --sift-contrast, --mapper-init,
-// --max-disagreeing-fraction and --prior-sigma-m.
+// --max-disagreeing-fraction, --prior-sigma-m and --repair-rounds.
 inline void AddBuildFlags(CLI::App* app, BuildOptions* options,
                           BuildFlagValues* given) {
   WindowSchedule& schedule = options->matching.schedule;
@@ -73,14 +73,21 @@ inline void AddBuildFlags(CLI::App* app, BuildOptions* options,
          "motion:init_min_tri_angle, degrees), tried in order until a model "
          "agrees with the frame pairs' own geometry")
       ->capture_default_str();
-  app->add_option("--prior-sigma-m", options->prior_bundle.prior_sigma_m,
-                  "Standard deviation of each --priors position, metres "
-                  "(survey ground truth: centimetres; consumer GPS: metres)")
-      ->capture_default_str();
+  app->add_option("--prior-sigma-m", options->prior_sigma_m,
+                  "Standard deviation of each --priors position without its "
+                  "own (a TUM sigma column, a GPX fix's accuracy or hdop), "
+                  "metres; default by source: TUM 0.05 (survey-grade), GPX 5 "
+                  "(consumer GPS)");
   app->add_option("--max-disagreeing-fraction",
                   options->consistency.max_disagreeing_fraction,
                   "A model agrees when at most this fraction of its frame "
                   "pairs disagree with their two-view poses")
+      ->capture_default_str();
+  app->add_option("--repair-rounds", options->repair.max_rounds,
+                  "A model failing its checks is mapped again this many times "
+                  "at most, without the pairs that disagree with it (or with "
+                  "the window narrowed short of them), before it is refused "
+                  "(0: refused at once)")
       ->capture_default_str();
 }
 

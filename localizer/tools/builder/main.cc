@@ -42,7 +42,8 @@ void AddFlags(CLI::App* app, Command* c) {
                   "or auto (estimated by the alignment); default: the video's "
                   "creation time, else the first fix");
   app->add_option("--priors", o.priors,
-                  "TUM positions for prior bundle adjustment");
+                  "Positions for prior bundle adjustment: TUM (optional last "
+                  "column: sigma, metres) or GPX (.gpx)");
   app->add_option("--min-frames", o.compression.min_frames,
                   "Drop points seen in fewer frames")
       ->capture_default_str();

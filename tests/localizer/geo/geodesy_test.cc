@@ -1,6 +1,7 @@
 #include "localizer/geo/geodesy.h"
 #include "localizer/geo/lat_lon_argument.h"
 
+#include <cmath>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -103,6 +104,40 @@ TEST(Gpx, ReadsOtherWritersTimesAndSegments) {
   EXPECT_DOUBLE_EQ(track.points[0].position.alt, 10.0);
   EXPECT_DOUBLE_EQ(track.points[1].t, 10.5);
   EXPECT_DOUBLE_EQ(track.points[1].position.alt, 0.0);
+}
+
+// A fix's accuracy where the writer reports it: <hdop>, and an accuracy in
+// metres among its extensions, whatever the namespace.
+TEST(Gpx, ReadsReportedAccuracy) {
+  const fs::path dir = testing_util::TempDir("vl_gpx");
+  std::ofstream(dir / "a.gpx") << R"(<?xml version="1.0"?>
+<gpx version="1.1" creator="phone" xmlns="http://www.topografix.com/GPX/1/1"
+     xmlns:x="urn:x">
+ <trk><trkseg>
+  <trkpt lat="1.5" lon="2.5"><time>1970-01-01T00:00:10Z</time><hdop>1.2</hdop></trkpt>
+  <trkpt lat="1.5" lon="2.5"><time>1970-01-01T00:00:11Z</time>
+   <extensions><x:fix><x:accuracy>3.5</x:accuracy></x:fix></extensions></trkpt>
+  <trkpt lat="1.5" lon="2.5"><time>1970-01-01T00:00:12Z</time></trkpt>
+ </trkseg></trk>
+</gpx>)";
+  const GpxTrack track = ReadGpx(dir / "a.gpx");
+  ASSERT_EQ(track.points.size(), 3u);
+  EXPECT_DOUBLE_EQ(track.points[0].hdop, 1.2);
+  EXPECT_TRUE(std::isnan(track.points[0].accuracy_m));
+  EXPECT_TRUE(std::isnan(track.points[1].hdop));
+  EXPECT_DOUBLE_EQ(track.points[1].accuracy_m, 3.5);
+  EXPECT_TRUE(std::isnan(track.points[2].hdop));
+  EXPECT_TRUE(std::isnan(track.points[2].accuracy_m));
+  std::ofstream(dir / "bad.gpx")
+      << "<gpx><trk><trkseg><trkpt lat=\"1\" lon=\"1\"><hdop>-1</hdop>"
+         "<time>2020-01-01T00:00:00Z</time></trkpt></trkseg></trk></gpx>";
+  try {
+    ReadGpx(dir / "bad.gpx");
+    ADD_FAILURE() << "a negative hdop was read";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("<hdop>"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Gpx, MalformedFilesNameFileAndElement) {

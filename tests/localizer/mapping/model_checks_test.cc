@@ -21,6 +21,8 @@ AlignmentResult AlignmentWith(std::vector<double> residuals) {
   return a;
 }
 
+ModelCheck NoScale() { return UncheckedSegmentScale("no reference track"); }
+
 TwoViewConsistency Consistent() {
   TwoViewConsistency c;
   c.pairs = 100;
@@ -60,17 +62,17 @@ TEST(ModelChecksTest, SmallRmsPassesWhateverTheRatio) {
 }
 
 TEST(ModelChecksTest, EmptyModelFails) {
-  const ModelJudgement empty =
-      JudgeModel(Consistent(), TwoViewConsistencyOptions(),
-                 AlignmentWith({0.1, 0.1, 0.1}), 0, 0, ModelCheckOptions());
+  const ModelJudgement empty = JudgeModel(
+      Consistent(), TwoViewConsistencyOptions(), AlignmentWith({0.1, 0.1, 0.1}),
+      NoScale(), 0, 0, ModelCheckOptions());
   EXPECT_FALSE(empty.passed());
   EXPECT_EQ(empty.Failures().rfind("points_after_compression: 0 points", 0), 0u)
       << empty.Failures();
-  const ModelJudgement full =
-      JudgeModel(Consistent(), TwoViewConsistencyOptions(),
-                 AlignmentWith({0.1, 0.1, 0.1}), 500, 600, ModelCheckOptions());
+  const ModelJudgement full = JudgeModel(
+      Consistent(), TwoViewConsistencyOptions(), AlignmentWith({0.1, 0.1, 0.1}),
+      NoScale(), 500, 600, ModelCheckOptions());
   EXPECT_TRUE(full.passed()) << full.Failures();
-  EXPECT_EQ(full.checks.size(), 3u);
+  EXPECT_EQ(full.checks.size(), 4u);
   EXPECT_EQ(full.Failures(), "");
 }
 
@@ -79,7 +81,7 @@ TEST(ModelChecksTest, EmptyModelIsRefusedEvenForced) {
   BuildResult result;
   result.judgement =
       JudgeModel(Consistent(), TwoViewConsistencyOptions(),
-                 AlignmentWith({0.1}), 0, 0, ModelCheckOptions());
+                 AlignmentWith({0.1}), NoScale(), 0, 0, ModelCheckOptions());
   EXPECT_FALSE(result.judgement.forceable());
   BuildOptions options;
   options.force = true;
@@ -94,8 +96,8 @@ TEST(ModelChecksTest, EmptyModelIsRefusedEvenForced) {
   bent.disagreeing_pairs = 30;
   bent.consistent = false;
   result.judgement =
-      JudgeModel(bent, TwoViewConsistencyOptions(), AlignmentWith({0.1}), 0, 0,
-                 ModelCheckOptions());
+      JudgeModel(bent, TwoViewConsistencyOptions(), AlignmentWith({0.1}),
+                 NoScale(), 0, 0, ModelCheckOptions());
   const std::string both = result.judgement.Failures();
   EXPECT_EQ(both.rfind("points_after_compression: 0 points", 0), 0u) << both;
   EXPECT_NE(both.find("; two_view_consistency: 30/100"), std::string::npos)
@@ -105,7 +107,7 @@ TEST(ModelChecksTest, EmptyModelIsRefusedEvenForced) {
   // Points but no descriptors: as empty.
   result.judgement =
       JudgeModel(Consistent(), TwoViewConsistencyOptions(),
-                 AlignmentWith({0.1}), 500, 0, ModelCheckOptions());
+                 AlignmentWith({0.1}), NoScale(), 500, 0, ModelCheckOptions());
   EXPECT_NE(BuildRefusal(result, options), "");
 }
 
@@ -126,17 +128,17 @@ TEST(ModelChecksTest, RefusalUnlessForced) {
   bent.consistent = false;
   BuildResult result;
   result.judgement =
-      JudgeModel(bent, TwoViewConsistencyOptions(), AlignmentWith({0.1}), 500,
-                 600, ModelCheckOptions());
+      JudgeModel(bent, TwoViewConsistencyOptions(), AlignmentWith({0.1}),
+                 NoScale(), 500, 600, ModelCheckOptions());
   BuildOptions options;
   EXPECT_NE(BuildRefusal(result, options).find("two_view_consistency"),
             std::string::npos);
   options.force = true;
   EXPECT_EQ(BuildRefusal(result, options), "");
   options.force = false;
-  result.judgement =
-      JudgeModel(Consistent(), TwoViewConsistencyOptions(),
-                 AlignmentWith({0.1}), 500, 600, ModelCheckOptions());
+  result.judgement = JudgeModel(Consistent(), TwoViewConsistencyOptions(),
+                                AlignmentWith({0.1}), NoScale(), 500, 600,
+                                ModelCheckOptions());
   EXPECT_EQ(BuildRefusal(result, options), "");
   EXPECT_THROW(
       [] {
@@ -145,6 +147,45 @@ TEST(ModelChecksTest, RefusalUnlessForced) {
         bad.Check();
       }(),
       ConfigError);
+}
+
+// A route whose second half is mapped at 1.5 times the first's scale fails;
+// the same route at one scale (any scale) passes.
+TEST(ModelChecksTest, SegmentScaleFlagsAStretchAtAnotherScale) {
+  std::vector<Eigen::Vector3d> reference, aligned, uniform;
+  Eigen::Vector3d at = Eigen::Vector3d::Zero();
+  for (int i = 0; i <= 100; ++i) {
+    reference.push_back(Eigen::Vector3d(i, 0.1 * (i % 3), 0));
+    uniform.push_back(2.0 * reference.back());
+    if (i > 0) at += (i > 60 ? 1.5 : 1.0) * (reference[i] - reference[i - 1]);
+    aligned.push_back(at);
+  }
+  ModelCheckOptions options;
+  const ModelCheck bent = CheckSegmentScale(aligned, reference, 20.0, options);
+  EXPECT_EQ(bent.name, "segment_scale");
+  EXPECT_FALSE(bent.passed) << bent.detail;
+  EXPECT_NEAR(bent.value, 0.5, 0.05);
+  EXPECT_DOUBLE_EQ(bent.limit, 0.25);
+  EXPECT_NE(bent.detail.find("of 5 segments of 20 m"), std::string::npos)
+      << bent.detail;
+  const ModelCheck sound = CheckSegmentScale(uniform, reference, 20.0, options);
+  EXPECT_TRUE(sound.passed) << sound.detail;
+  EXPECT_NEAR(sound.value, 0.0, 0.01);
+  // The tolerance is the option's.
+  options.max_segment_scale_deviation = 0.6;
+  EXPECT_TRUE(CheckSegmentScale(aligned, reference, 20.0, options).passed);
+  // Too short a route to compare segments passes, saying so.
+  const ModelCheck short_route =
+      CheckSegmentScale(aligned, reference, 60.0, ModelCheckOptions());
+  EXPECT_TRUE(short_route.passed);
+  EXPECT_NE(short_route.detail.find("too few"), std::string::npos)
+      << short_route.detail;
+  // A failing scale fails the judgement.
+  EXPECT_FALSE(JudgeMappedModel(Consistent(), TwoViewConsistencyOptions(),
+                                AlignmentWith({0.1}), bent, ModelCheckOptions())
+                   .passed());
+  options.max_segment_scale_deviation = 0.0;
+  EXPECT_THROW(options.Check(), ConfigError);
 }
 
 }  // namespace

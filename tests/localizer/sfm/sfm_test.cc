@@ -560,5 +560,46 @@ TEST(PriorBundleAdjustment, PullsDriftedPathTowardPriors) {
   EXPECT_LT(ComputeStats(r.reconstruction).mean_reprojection_error_px, 1.0);
 }
 
+// Each prior's own sigma weighs it: one prior 2 m off the true path pulls its
+// camera to it when it claims a millimetre, and is outweighed by the others
+// (and the images) when it claims 10 m.
+TEST(PriorBundleAdjustment, EachPriorsSigmaIsHonoured) {
+  const testing::SyntheticScene scene =
+      testing::MakeSyntheticScene(15, 2, 1.0, 5);
+  const Sim3d model_from_world(
+      0.5, Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ())),
+      Eigen::Vector3d(3, -1, 2));
+  const Reconstruction drifted = DriftedReconstruction(scene, model_from_world);
+  const std::size_t odd = 7;
+  const Eigen::Vector3d offset(0.0, 2.0, 0.0);
+  auto adjusted_offset = [&](double odd_sigma_m) {
+    std::vector<PositionPrior> priors;
+    for (size_t f = 0; f < scene.frame_indices.size(); ++f) {
+      PositionPrior prior{scene.frame_indices[f],
+                          scene.world_from_cam[f].translation, 0.0};
+      if (f == odd) {
+        prior.position += offset;
+        prior.sigma_m = odd_sigma_m;
+      }
+      priors.push_back(prior);
+    }
+    PriorBundleOptions options;
+    options.prior_sigma_m = 0.05;  // The priors without their own.
+    ThreadPool pool(2);
+    const PriorBundleResult r = BundleAdjustWithPriors(
+        drifted, priors, model_from_world.Inverse(), options, &pool);
+    EXPECT_EQ(r.priors_used, 15);
+    const Eigen::Vector3d centre =
+        r.reconstruction.images.at(scene.frame_indices[odd])
+            .cam_from_world.Inverse()
+            .translation;
+    return (centre - scene.world_from_cam[odd].translation).norm();
+  };
+  const double loose = adjusted_offset(10.0);
+  const double tight = adjusted_offset(0.001);
+  EXPECT_LT(loose, 0.3);
+  EXPECT_GT(tight, 1.5);
+}
+
 }  // namespace
 }  // namespace vl

@@ -133,6 +133,9 @@ TEST(TwoViewConsistency, ABaselineInTheWrongDirectionDisagrees) {
       MeasureTwoViewConsistency(model, FrameIndices(truth), pairs, o);
   EXPECT_EQ(c.pairs, 11);
   EXPECT_EQ(c.disagreeing_pairs, 2);  // 40-50 and 50-60.
+  ASSERT_EQ(c.disagreeing.size(), 2u);
+  EXPECT_EQ(pairs[c.disagreeing[0]].image2, 5);
+  EXPECT_EQ(pairs[c.disagreeing[1]].image1, 5);
   EXPECT_NEAR(c.rotation_p90_deg, 0.0, 1e-9);
   EXPECT_TRUE(c.consistent);
 }

@@ -204,9 +204,11 @@ TEST_F(BuildToolTest, RetriesTheMapperUntilTheModelAgrees) {
   const nlohmann::json& attempts = report["mapper_attempts"];
   ASSERT_GE(attempts.size(), 1u);
   ASSERT_LE(attempts.size(), 2u);
+  // One run is kept: a mapper run, or a repair's run that passed.
   int kept = 0;
   for (const auto& a : attempts) kept += a["kept"].get<bool>() ? 1 : 0;
-  EXPECT_EQ(kept, 1);
+  for (const auto& r : report["repairs"]) kept += r["kept"].get<bool>() ? 1 : 0;
+  EXPECT_EQ(kept, 1) << report.dump(2);
   EXPECT_DOUBLE_EQ(attempts[0]["init_min_tri_angle_deg"].get<double>(), 16.0);
   const std::string log = ReadFile(dir_ / "log");
   if (attempts[0]["two_view_consistency"]["disagreeing_pairs"].get<int>() > 0) {
@@ -217,6 +219,8 @@ TEST_F(BuildToolTest, RetriesTheMapperUntilTheModelAgrees) {
   // the console and the report say.
   const bool consistent = report["two_view_consistency"]["consistent"];
   const bool passed = report["checks"]["passed"];
+  EXPECT_EQ(report["checks"]["repaired"].get<bool>(),
+            !report["repairs"].empty() && report["repairs"].back()["kept"]);
   EXPECT_EQ(report["checks"]["forced"].get<bool>(), !passed);
   EXPECT_EQ(report["checks"]["model_written"], true);
   if (!consistent) {
@@ -270,6 +274,69 @@ TEST_F(BuildToolTest, EmptyModelIsNeverWritten) {
   report = nlohmann::json::parse(ReadFile(dir_ / "b.json"));
   EXPECT_EQ(report["checks"]["forced"], false);
   EXPECT_EQ(report["checks"]["model_written"], false);
+}
+
+// A model whose pairs disagree with it (none may, here) is repaired: the
+// survey mapped again without the disagreeing pairs, or with the window
+// narrowed short of them. Kept if it passes (exit 0), else refused (exit 1,
+// one line naming the repair, no model); the report records the repair.
+TEST_F(BuildToolTest, FailingModelIsRepairedOrRefused) {
+  if (!MakeKitti(40))
+    GTEST_SKIP() << "KITTI data not found under " << DataDir();
+  if (!ColmapAvailable()) GTEST_SKIP() << "colmap not installed";
+  const int code =
+      RunBuild({"--dataset", (dir_ / "dataset.yaml").string(), "--out",
+                (dir_ / "m.vlm").string(), "--report",
+                (dir_ / "b.json").string(), "--frame-step", "2", "--threads",
+                "2", "--window", "40", "--full-gap-frames", "6",
+                "--mapper-init", "0.95:16", "--max-disagreeing-fraction", "0"},
+               dir_ / "log");
+  const std::string log = ReadFile(dir_ / "log");
+  ASSERT_TRUE(code == 0 || code == 1) << log;
+  const nlohmann::json report =
+      nlohmann::json::parse(ReadFile(dir_ / "b.json"));
+  const nlohmann::json& first = report["mapper_attempts"].at(0);
+  const int disagreeing =
+      first["two_view_consistency"]["disagreeing_pairs"].get<int>();
+  if (disagreeing == 0) {
+    // Nothing to repair: the model passed as mapped.
+    EXPECT_EQ(code, 0) << log;
+    EXPECT_TRUE(report["repairs"].empty()) << report.dump(2);
+    return;
+  }
+  ASSERT_EQ(report["repairs"].size(), 1u) << report.dump(2);
+  const nlohmann::json& repair = report["repairs"][0];
+  const std::string action = repair["action"];
+  EXPECT_TRUE(action == "drop_pairs" || action == "narrow_window") << action;
+  EXPECT_EQ(repair["disagreeing_pairs"].get<int>(), disagreeing);
+  EXPECT_GE(repair["dropped_pairs"].get<int>(), disagreeing);
+  EXPECT_EQ(
+      repair["pairs_left"].get<int>() + repair["dropped_pairs"].get<int>(),
+      report["matched_pairs"].get<int>());
+  EXPECT_EQ(repair["window"].is_null(), action == "drop_pairs");
+  EXPECT_NE(repair["trigger"].get<std::string>().find("two_view_consistency"),
+            std::string::npos);
+  EXPECT_TRUE(report["stages_s"].contains("repair"));
+  if (code == 0) {
+    EXPECT_EQ(repair["kept"], true) << report.dump(2);
+    EXPECT_EQ(report["checks"]["passed"], true);
+    EXPECT_EQ(report["checks"]["repaired"], true);
+    EXPECT_EQ(first["kept"], false);
+    EXPECT_EQ(report["two_view_consistency"]["disagreeing_pairs"], 0);
+    EXPECT_TRUE(fs::exists(dir_ / "m.vlm"));
+    EXPECT_NE(log.find("repair (" + action + ")"), std::string::npos) << log;
+  } else {
+    EXPECT_EQ(repair["kept"], false) << report.dump(2);
+    EXPECT_EQ(report["checks"]["passed"], false);
+    EXPECT_EQ(report["checks"]["model_written"], false);
+    EXPECT_FALSE(fs::exists(dir_ / "m.vlm"));
+    EXPECT_NE(log.find("vl-build: error: the model fails its checks"),
+              std::string::npos)
+        << log;
+    EXPECT_NE(log.find("(repair " + action + ": discarded: "),
+              std::string::npos)
+        << log;
+  }
 }
 
 TEST_F(BuildToolTest, BadMapperInitIsAUsageError) {
