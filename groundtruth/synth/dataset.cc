@@ -436,6 +436,7 @@ DatasetResult Generator::Run() {
   wo.type = o_.world;
   wo.seed = o_.seed;
   wo.length_m = o_.length_m;
+  wo.aliased = o_.aliased;
   world_ = MakeWorld(wo);
   renderer_.emplace(*world_, o_.render);
   const double fx = 0.5 * o_.width / std::tan(0.5 * o_.hfov_deg * kDegToRad);
@@ -512,6 +513,8 @@ void DatasetOptions::Check() const {
       "synthetic dataset: the size must be even, from 16x16 to 7680x4320");
   CheckOption(fps > 0.0 && fps <= 120.0,
               "synthetic dataset: fps must be in (0, 120]");
+  CheckOption(!aliased || world == WorldType::kStreet,
+              "synthetic dataset: only the street can be aliased");
   CheckOption(hfov_deg > 10.0 && hfov_deg < 150.0,
               "synthetic dataset: hfov_deg must be in (10, 150)");
   CheckOption(crf >= 0 && crf <= 51,

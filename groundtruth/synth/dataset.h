@@ -27,7 +27,10 @@ struct DatasetOptions {
   double fps = 30.0;       // Video frame rate, frames per second.
   double hfov_deg = 64.0;  // Horizontal field of view, degrees.
   bool vehicle = false;    // Drive (about 10 m/s) instead of walking.
-  bool force = false;      // Overwrite an existing dataset in the folder.
+  // Street only: the aliased street (WorldOptions::aliased), its facades
+  // repeating every 10 m.
+  bool aliased = false;
+  bool force = false;  // Overwrite an existing dataset in the folder.
   // Only the survey (video, ground truth, GPS) and the static files, for
   // checks of the survey alone; its frames equal those of a full run.
   bool survey_only = false;

@@ -167,6 +167,31 @@ void AddStreetGround(double x_begin, double x_end, Builder* b) {
   }
 }
 
+// A building front's door: the facade's top corner nearest the street's
+// start, its axis along the street, its height, and the door along it.
+struct Door {
+  Vector3d origin;
+  Vector3d u;
+  double h = 0.0;
+  double a = 0.0, w = 0.0, door_h = 0.0;  // Metres.
+};
+
+// The door's four corners as control points, for the first twelve corners
+// of doors on the street (`on_street`).
+void AddDoorControlPoints(const Door& d, bool on_street, int* door_count,
+                          World* world) {
+  if (!on_street || *door_count >= 12) return;
+  const std::string id = "door" + std::to_string(*door_count / 4 + 1);
+  auto at = [&](double a, double z) {
+    return Vector3d(d.origin + a * d.u + Vector3d(0, 0, z - d.h));
+  };
+  world->control_points.push_back({id + "_bl", at(d.a, 0.0)});
+  world->control_points.push_back({id + "_br", at(d.a + d.w, 0.0)});
+  world->control_points.push_back({id + "_tl", at(d.a, d.door_h)});
+  world->control_points.push_back({id + "_tr", at(d.a + d.w, d.door_h)});
+  *door_count += 4;
+}
+
 // One building front of a street side: its facade, the four corners of its
 // door as control points (the first twelve along the route), posters beside
 // the door and the exposed side wall where the roof height steps.
@@ -193,17 +218,8 @@ void AddStreetBuilding(const StreetBuilding& bldg, double length, Rng& rng,
   const Vector3d u = side > 0 ? kX : -kX;
   const Vector3d origin(side > 0 ? x : x + w, side * kFacadeY, h);
   b->AddQuad(origin, u, -kZ, w, h, t);
-  if (x + w > 0 && x < length && *door_count < 12) {
-    const std::string id = "door" + std::to_string(*door_count / 4 + 1);
-    auto at = [&](double a, double z) {
-      return Vector3d(origin + a * u + Vector3d(0, 0, z - h));
-    };
-    world->control_points.push_back({id + "_bl", at(door_a, 0.0)});
-    world->control_points.push_back({id + "_br", at(door_a + door_w, 0.0)});
-    world->control_points.push_back({id + "_tl", at(door_a, door_h)});
-    world->control_points.push_back({id + "_tr", at(door_a + door_w, door_h)});
-    *door_count += 4;
-  }
+  AddDoorControlPoints({origin, u, h, door_a, door_w, door_h},
+                       x + w > 0 && x < length, door_count, world);
   // Posters beside the door on the ground floor.
   const Vector3d toward_street(0, -side * 0.015, 0);
   for (double a = 0.4; a + 1.0 < w - 0.3; a += Uniform(rng, 2.5, 5.0)) {
@@ -250,6 +266,42 @@ void AddStreetFacades(double x_begin, double x_end, double length, Rng& rng,
       canyon.spans.emplace_back(x, x + bldg.w, bldg.h);
       bldg.previous_h = bldg.h;
       bldg.x = x + bldg.w;
+    }
+    b->scene().canyon.push_back(canyon);
+  }
+}
+
+// The aliased street's fronts: on each side one building (its facade
+// texture drawn once) repeated every kAliasPeriodM metres at one height, no
+// posters; the first twelve door corners are control points as on the
+// street.
+void AddAliasedFacades(double x_begin, double x_end, double length, Rng& rng,
+                       World* world, Builder* b) {
+  const double tpm = b->tpm();
+  const double w = kAliasPeriodM;
+  int door_count = 0;
+  for (int side : {1, -1}) {
+    CanyonSide canyon;
+    canyon.y = side * kFacadeY;
+    canyon.outward = side;
+    const double h = Uniform(rng, 9.0, 13.0);
+    const double door_w = Uniform(rng, 1.0, 1.4),
+                 door_h = Uniform(rng, 2.2, 2.6);
+    const double door_a = Uniform(rng, 0.6, w - door_w - 0.6);
+    const int tw = b->Texels(w), th = b->Texels(h);
+    const cv::Rect door(b->Texels(door_a), th - b->Texels(door_h),
+                        b->Texels(door_w), b->Texels(door_h));
+    const int t = b->AddTexture([tw, th, tpm, brick = side > 0, door](Rng& r) {
+      return tex::Facade(tw, th, tpm, brick, door, r);
+    });
+    const Vector3d u = side > 0 ? kX : -kX;
+    // Whole periods: the last front may reach past the end wall, unseen.
+    for (double x = x_begin; x < x_end - 1e-6; x += w) {
+      const Vector3d origin(side > 0 ? x : x + w, side * kFacadeY, h);
+      b->AddQuad(origin, u, -kZ, w, h, t);
+      AddDoorControlPoints({origin, u, h, door_a, door_w, door_h},
+                           x + w > 0 && x < length, &door_count, world);
+      canyon.spans.emplace_back(x, x + w, h);
     }
     b->scene().canyon.push_back(canyon);
   }
@@ -331,7 +383,11 @@ void BuildStreet(const WorldOptions& options, World* world, Builder* b) {
   scene.sun = 1.0;
 
   AddStreetGround(x_begin, x_end, b);
-  AddStreetFacades(x_begin, x_end, length, rng, world, b);
+  if (options.aliased) {
+    AddAliasedFacades(x_begin, x_end, length, rng, world, b);
+  } else {
+    AddStreetFacades(x_begin, x_end, length, rng, world, b);
+  }
   AddStreetEndWalls(x_begin, x_end, b);
   AddLightPoles(length, world, b);
   AddStreetAlternates(length, b);
@@ -558,6 +614,8 @@ void WorldOptions::Check() const {
               "world length_m must be in [10, 2000] metres");
   CheckOption(std::isfinite(texel_m) && texel_m >= 0.002 && texel_m <= 0.1,
               "world texel_m must be in [0.002, 0.1] metres");
+  CheckOption(!aliased || type == WorldType::kStreet,
+              "only the street world can be aliased");
   for (const TestMarker& m : markers) {
     CheckOption(m.position.allFinite() && m.normal.allFinite() &&
                     m.normal.norm() > 1e-9,
@@ -579,7 +637,7 @@ World MakeWorld(const WorldOptions& options, ThreadPool* pool) {
   world.type = options.type;
   Builder builder(options.seed, options.texel_m);
   if (options.type == WorldType::kStreet) {
-    world.name = "street";
+    world.name = options.aliased ? "street-aliased" : "street";
     BuildStreet(options, &world, &builder);
   } else {
     world.name = "cafe";

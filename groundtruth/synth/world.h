@@ -25,13 +25,20 @@ struct TestMarker {
   double radius_m = 0.05;                  // Disc radius, metres.
 };
 
+// The aliased street's repeat, metres along the street.
+inline constexpr double kAliasPeriodM = 10.0;
+
 struct WorldOptions {
   WorldType type = WorldType::kStreet;
   uint64_t seed = 1;       // Everything procedural derives from it.
   double length_m = 60.0;  // Street length, or cafe room length (metres).
   double texel_m = 0.01;   // Texture resolution at mip level 0 (metres/texel).
   std::vector<TestMarker> markers;  // Extra test targets (normally none).
-  void Check() const;               // Throws ConfigError.
+  // Street only: an aliased street, each side one building front repeated
+  // every kAliasPeriodM metres (no posters), so that frames a period apart
+  // see the same facades and match wrongly.
+  bool aliased = false;
+  void Check() const;  // Throws ConfigError.
 };
 
 // A named point used by the annotation tools.

@@ -43,6 +43,7 @@ int Main(int argc, char** argv) {
   std::string size;
   double fps = 0.0;
   bool vehicle = false;
+  bool aliased = false;
   bool force = false;
   bool survey_only = false;
   int threads = 0;
@@ -56,6 +57,9 @@ int Main(int argc, char** argv) {
   app.add_option("--fps", fps, "Frame rate (default 30)");
   app.add_flag("--vehicle", vehicle,
                "Drive at about 10 m/s instead of walking");
+  app.add_flag("--aliased", aliased,
+               "Street only: one building front per side repeated every 10 m, "
+               "so that distant frames match wrongly");
   app.add_flag("--force", force, "Overwrite an existing dataset in --out");
   app.add_flag("--survey-only", survey_only,
                "Only the survey video, its ground truth and GPS (no queries)");
@@ -70,6 +74,7 @@ int Main(int argc, char** argv) {
   options.world = vl::synth::ParseWorldType(world);
   options.seed = seed;
   options.vehicle = vehicle;
+  options.aliased = aliased;
   options.force = force;
   options.survey_only = survey_only;
   if (quick) vl::synth::ApplyQuickPreset(&options);

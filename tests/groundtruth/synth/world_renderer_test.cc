@@ -130,6 +130,38 @@ TEST(SynthWorld, StreetHasRouteLandmarksAndControlPoints) {
   EXPECT_GT(WorldBytes(world), 1000000u);
 }
 
+// The aliased street's facades repeat every period: two views of the north
+// side two periods apart (the light poles repeat every 20 m) are all but
+// the same image, where the street's differ, and a view half a period on
+// differs from both.
+TEST(SynthWorld, AliasedStreetRepeatsItsFacades) {
+  WorldOptions o = SmallStreet();
+  o.length_m = 60.0;
+  const World street = MakeWorld(o);
+  o.aliased = true;
+  const World aliased = MakeWorld(o);
+  EXPECT_EQ(aliased.name, "street-aliased");
+  EXPECT_GE(aliased.control_points.size(), 4u);
+  const Camera camera = SmallCamera();
+  // On the route, looking at the north facades, tilted up off the ground.
+  auto view = [&](const World& world, double x) {
+    return RenderStill(world, camera,
+                       LookingAlong({x, -5.0, 1.6}, {0.0, 1.0, 0.35}), Quiet());
+  };
+  const double period = kAliasPeriodM;
+  const double aliased_same =
+      MeanAbsDiff(view(aliased, 15.0), view(aliased, 15.0 + 2 * period));
+  const double aliased_half =
+      MeanAbsDiff(view(aliased, 15.0), view(aliased, 15.0 + 0.5 * period));
+  const double street_same =
+      MeanAbsDiff(view(street, 15.0), view(street, 15.0 + 2 * period));
+  EXPECT_LT(aliased_same, 2.0);
+  EXPECT_GT(street_same, 5.0 * aliased_same);
+  EXPECT_GT(aliased_half, 5.0 * aliased_same);
+  o.type = WorldType::kCafe;
+  EXPECT_THROW(o.Check(), ConfigError);
+}
+
 TEST(SynthRender, MarkerProjectsWhereTheCameraSaysItShould) {
   WorldOptions o = SmallStreet();
   const std::vector<Eigen::Vector3d> centers = {
