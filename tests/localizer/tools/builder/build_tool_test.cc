@@ -1,6 +1,7 @@
 // End-to-end tests of the vl-build binary: a small KITTI survey (the first 40
-// frames of sequence 07, every 2nd) through COLMAP to a model, and the exit
-// codes and no-partial-output guarantees on bad input.
+// frames of sequence 07, every 2nd) through COLMAP to a model, the aliased
+// synthetic street repaired or refused, and the exit codes and
+// no-partial-output guarantees on bad input.
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -336,6 +337,60 @@ TEST_F(BuildToolTest, FailingModelIsRepairedOrRefused) {
     EXPECT_NE(log.find("(repair " + action + ": discarded: "),
               std::string::npos)
         << log;
+  }
+}
+
+// The aliased street (vl-synth --aliased) reproduces wrong distant matches
+// without real data: with a window over the whole survey, pairs about one
+// facade period (10 m, 55-70 video frames of the walk) apart disagree with
+// the model. Held to 2% of the pairs, the model fails, is repaired without
+// them and passes (exit 0), or is refused (exit 1, no model); either way
+// the repair is in the report.
+TEST_F(BuildToolTest, AliasedStreetIsRepairedOrRefused) {
+  if (!ColmapAvailable()) GTEST_SKIP() << "colmap not installed";
+  ProcessOptions synth;
+  synth.argv = {(fs::path(VL_BINARY_DIR) / "bin" / "vl-synth").string(),
+                "--world",
+                "street",
+                "--aliased",
+                "--quick",
+                "--length-m",
+                "40",
+                "--survey-only",
+                "--threads",
+                "2",
+                "--out",
+                (dir_ / "aliased").string()};
+  synth.log_file = dir_ / "synth.log";
+  ASSERT_TRUE(RunProcess(synth).ok()) << ReadFile(dir_ / "synth.log");
+  const int code = RunBuild(
+      {"--dataset", (dir_ / "aliased" / "dataset.yaml").string(), "--out",
+       (dir_ / "m.vlm").string(), "--report", (dir_ / "b.json").string(),
+       "--frame-step", "5", "--window", "300", "--mapper-init", "0.95:8",
+       "--max-disagreeing-fraction", "0.02", "--threads", "2"},
+      dir_ / "log");
+  const std::string log = ReadFile(dir_ / "log");
+  ASSERT_TRUE(code == 0 || code == 1) << log;
+  const nlohmann::json report =
+      nlohmann::json::parse(ReadFile(dir_ / "b.json"));
+  const nlohmann::json& first =
+      report["mapper_attempts"].at(0)["two_view_consistency"];
+  // Wrong distant matches: more than the 2% allowed disagree.
+  ASSERT_GT(first["disagreeing_pairs"].get<double>(),
+            0.02 * first["pairs"].get<double>())
+      << report.dump(2);
+  ASSERT_EQ(report["repairs"].size(), 1u) << report.dump(2);
+  const nlohmann::json& repair = report["repairs"][0];
+  EXPECT_NE(repair["action"], "none");
+  EXPECT_EQ(repair["disagreeing_pairs"], first["disagreeing_pairs"]);
+  EXPECT_EQ(repair["kept"].get<bool>(), code == 0) << report.dump(2);
+  EXPECT_EQ(fs::exists(dir_ / "m.vlm"), code == 0);
+  EXPECT_EQ(report["checks"]["passed"].get<bool>(), code == 0);
+  if (code == 1) {
+    EXPECT_NE(log.find("(repair "), std::string::npos) << log;
+  } else {
+    EXPECT_LE(report["two_view_consistency"]["disagreeing_pairs"].get<double>(),
+              0.02 * report["two_view_consistency"]["pairs"].get<double>());
   }
 }
 
