@@ -9,6 +9,7 @@
 
 #include "localizer/base/error.h"
 #include "localizer/geo/geodesy.h"
+#include "tests/localizer/sfm/synthetic_scene.h"
 
 namespace vl {
 namespace {
@@ -183,6 +184,73 @@ TEST(BuildStagesTest, DistanceAlignmentOrientedFromGpsKeepsItsScale) {
         (r.world_from_model * centre - d.world_from_model * centre).norm(),
         0.3);
   }
+}
+
+// The scene's reconstruction (world frame) with exact tracks and a camera
+// path drifted off the straight true one (a sideways bow), as SfM leaves
+// it for priors to correct.
+Reconstruction DriftedReconstruction(const testing::SyntheticScene& scene) {
+  Reconstruction rec;
+  rec.camera = scene.camera;
+  for (std::size_t f = 0; f < scene.frame_indices.size(); ++f) {
+    Rigid3d world_from_cam = scene.world_from_cam[f];
+    const double along = world_from_cam.translation.x();
+    world_from_cam.translation +=
+        Eigen::Vector3d(0.08 * along, 0.02 * along * along, 0.3);
+    rec.images[scene.frame_indices[f]] =
+        ReconstructedImage{scene.frame_indices[f], world_from_cam.Inverse()};
+  }
+  std::map<int, ReconstructedPoint> points;
+  for (std::size_t f = 0; f < scene.features.size(); ++f) {
+    for (std::size_t k = 0; k < scene.point_ids[f].size(); ++k) {
+      points[scene.point_ids[f][k]].track.push_back(
+          {scene.frame_indices[f], static_cast<int>(k),
+           scene.features[f].keypoints[k].xy});
+    }
+  }
+  for (auto& [id, p] : points) {
+    if (p.track.size() < 2) continue;
+    p.xyz = scene.points[id] + Eigen::Vector3d(0.1, 0.2, -0.1);
+    rec.points.push_back(p);
+  }
+  return rec;
+}
+
+// A priors file's per-line sigma reaches the adjustment: a line 2 m off the
+// path pulls its camera to it when it claims a millimetre, and not when it
+// claims 10 m; lines without their own take the fallback.
+TEST(BuildStagesTest, PriorsWeighEachLineBySigma) {
+  const testing::SyntheticScene scene =
+      testing::MakeSyntheticScene(15, 2, 1.0, 5);
+  const Reconstruction drifted = DriftedReconstruction(scene);
+  std::map<int, double> frame_times;
+  for (const int frame : scene.frame_indices) frame_times[frame] = 0.1 * frame;
+  const std::size_t odd = 7;
+  auto adjusted_offset = [&](double odd_sigma_m) {
+    PriorTrack priors;
+    priors.source = "tum";
+    for (std::size_t f = 0; f < scene.frame_indices.size(); ++f) {
+      StampedPose pose;
+      pose.t = frame_times.at(scene.frame_indices[f]);
+      pose.world_from_cam = scene.world_from_cam[f];
+      pose.has_rotation = false;  // Positions, as priors are.
+      if (f == odd) pose.world_from_cam.translation.y() += 2.0;
+      priors.positions.push_back(pose);
+      priors.sigma_m.push_back(f == odd ? odd_sigma_m : 0.0);
+    }
+    ThreadPool pool(2);
+    const PriorBundleResult r =
+        AdjustWithPriors(drifted, priors, 0.05, frame_times, AlignmentOptions(),
+                         PriorBundleOptions(), &pool);
+    EXPECT_EQ(r.priors_used, 15);
+    const Eigen::Vector3d centre =
+        r.reconstruction.images.at(scene.frame_indices[odd])
+            .cam_from_world.Inverse()
+            .translation;
+    return (centre - scene.world_from_cam[odd].translation).norm();
+  };
+  EXPECT_LT(adjusted_offset(10.0), 0.3);
+  EXPECT_GT(adjusted_offset(0.001), 1.5);
 }
 
 }  // namespace
