@@ -3,13 +3,16 @@
 // synthetic street, the cafe and KITTI 07 from a query's position.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <Eigen/Core>
 
 #include "localizer/base/file_util.h"
 #include "localizer/base/process.h"
@@ -226,39 +229,49 @@ TEST_F(VlCatalogueTool, TwoWritersAtOnceLoseNothing) {
 
 // The model a survey's ground truth implies: what vl-build --align survey-gt
 // maps, up to its millimetres of error (every 10th frame, as the builder
-// samples), with the dataset's geo origin.
-Model ModelFromSurvey(const DatasetManifest& manifest) {
+// samples), about `origin` with its world turned into local ENU by
+// `enu_from_world`.
+Model ModelFromSurvey(
+    const DatasetManifest& manifest, const GeoPoint& origin,
+    const Eigen::Matrix3d& enu_from_world = Eigen::Matrix3d::Identity()) {
   const Trajectory survey = ReadTum(manifest.survey.ground_truth);
   std::vector<Eigen::Vector3d> centres;
   for (std::size_t i = 0; i < survey.size(); i += 10)
-    centres.push_back(survey[i].world_from_cam.translation);
-  return ModelAlong(manifest.geo_origin, centres, 4);
+    centres.push_back(enu_from_world * survey[i].world_from_cam.translation);
+  return ModelAlong(origin, centres, 4);
 }
 
-// The first ground-truth position of the dataset's first query, WGS84.
-GeoPoint QueryStart(const DatasetManifest& manifest) {
+// The first ground-truth position of the dataset's first query, WGS84 (as
+// ModelFromSurvey places the world).
+GeoPoint QueryStart(
+    const DatasetManifest& manifest, const GeoPoint& origin,
+    const Eigen::Matrix3d& enu_from_world = Eigen::Matrix3d::Identity()) {
   const Trajectory query = ReadTum(manifest.queries.at(0).ground_truth);
-  return EnuFrame(*manifest.geo_origin)
-      .ToGeo(query.front().world_from_cam.translation);
+  return EnuFrame(origin).ToGeo(enu_from_world *
+                                query.front().world_from_cam.translation);
 }
 
 // The street and the cafe (vl-synth, quick) and KITTI 07 (vl-data import):
-// each synthetic query's start picks its own world's model. KITTI's odometry
-// poses come without GPS, so its import has no geo origin: the catalogue
-// lists it and finds it by name, never by place (nor does it hide the
-// others).
-TEST_F(VlCatalogueTool, ChoosesStreetOrCafeFromTheQueryPosition) {
+// each query's start picks its own dataset's model, and only that one.
+// KITTI's odometry poses come without GPS (its import has no geo origin), so
+// the test places the drive itself: its first camera 1.5 km north of the
+// street's origin (the cafe is 2.2 km from the street), its camera frame
+// (x right, y down, z forward) turned into east, north, up.
+TEST_F(VlCatalogueTool, ChoosesStreetCafeOrKittiFromTheQueryPosition) {
   std::vector<std::string> add = {"add", P("cat")};
-  std::vector<DatasetManifest> synthetic;
+  std::vector<std::pair<std::string, GeoPoint>> queries;  // Expected, where.
   for (const std::string world : {"street", "cafe"}) {
     const ProcessResult synth = RunTool(
         "vl-synth",
         {"--world", world, "--quick", "--out", P(world), "--seed", "2"});
     ASSERT_TRUE(synth.ok()) << synth.stderr_text;
-    synthetic.push_back(ReadDatasetManifest(dir_ / world / "dataset.yaml"));
-    ASSERT_TRUE(synthetic.back().geo_origin.has_value()) << world;
-    SaveModel(dir_ / (world + ".vlm"), ModelFromSurvey(synthetic.back()));
+    const DatasetManifest manifest =
+        ReadDatasetManifest(dir_ / world / "dataset.yaml");
+    ASSERT_TRUE(manifest.geo_origin.has_value()) << world;
+    SaveModel(dir_ / (world + ".vlm"),
+              ModelFromSurvey(manifest, *manifest.geo_origin));
     add.push_back(P(world + ".vlm"));
+    queries.emplace_back(world, QueryStart(manifest, *manifest.geo_origin));
   }
   const fs::path kitti = DataDir() / "kitti";
   const bool have_kitti = fs::exists(kitti / "sequences" / "07");
@@ -270,30 +283,33 @@ TEST_F(VlCatalogueTool, ChoosesStreetOrCafeFromTheQueryPosition) {
     const DatasetManifest manifest =
         ReadDatasetManifest(dir_ / "kitti-07" / "dataset.yaml");
     EXPECT_FALSE(manifest.geo_origin.has_value());
-    SaveModel(dir_ / "kitti-07.vlm", ModelFromSurvey(manifest));
+    const GeoPoint origin = EnuFrame(kOrigin).ToGeo({0.0, 1500.0, 0.0});
+    Eigen::Matrix3d enu_from_kitti;
+    enu_from_kitti << 1, 0, 0,  //
+        0, 0, 1,                //
+        0, -1, 0;
+    SaveModel(dir_ / "kitti-07.vlm",
+              ModelFromSurvey(manifest, origin, enu_from_kitti));
     add.push_back(P("kitti-07.vlm"));
+    queries.emplace_back("kitti-07",
+                         QueryStart(manifest, origin, enu_from_kitti));
   }
   ASSERT_TRUE(Catalogue(add).ok());
-  for (std::size_t i = 0; i < synthetic.size(); ++i) {
-    const std::string expected = i == 0 ? "street" : "cafe";
-    const ProcessResult found = Catalogue(
-        {"find", P("cat"), "--near", LatLon(QueryStart(synthetic[i]))});
-    ASSERT_TRUE(found.ok()) << found.stderr_text;
+  for (const auto& [expected, where] : queries) {
+    const ProcessResult found =
+        Catalogue({"find", P("cat"), "--near", LatLon(where)});
+    ASSERT_TRUE(found.ok()) << expected << ": " << found.stderr_text;
     EXPECT_EQ(
         std::count(found.stdout_text.begin(), found.stdout_text.end(), '\n'), 1)
-        << found.stdout_text;
+        << expected << ": " << found.stdout_text;
     EXPECT_NE(found.stdout_text.find(" m\t" + expected + "\t"),
               std::string::npos)
-        << found.stdout_text;
+        << expected << ": " << found.stdout_text;
   }
   if (!have_kitti) {
     GTEST_SKIP() << "KITTI data not found under " << DataDir()
                  << ": street and cafe chosen; KITTI 07 not tried";
   }
-  const ProcessResult by_name =
-      Catalogue({"find", P("cat"), "--name", "kitti-07"});
-  ASSERT_TRUE(by_name.ok());
-  EXPECT_NE(by_name.stdout_text.find("no coverage area"), std::string::npos);
 }
 
 }  // namespace
