@@ -23,8 +23,9 @@ datasets:
     synthetic: {world: street, seed: 1, quick: true}
     queries: [same-day, different-day, marks]
 
-# vl-build settings shared by every model (defaults shown).
-build: {frame_step: 10, window: 300, align: survey-gt}
+# vl-build settings shared by every model (defaults shown). force: true passes
+# --force, writing a model that fails vl-build's checks (kitti.yaml).
+build: {frame_step: 10, window: 300, align: survey-gt, force: false}
 
 # Every combination of these lists is one run (defaults: one compression
 # {min_frames: 0, descriptors: all}, cores [2], mode [offline]). A model is

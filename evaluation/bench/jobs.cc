@@ -113,6 +113,7 @@ Job BuildJob(const std::string& name, const DatasetInput& dataset,
       "--descriptors", compression.descriptors,
       "--report",      kOut + "/build.json",
       "--threads",     std::to_string(threads)};
+  if (build.force) args.push_back("--force");
   const std::string setting = CompressionName(compression);
   Job job = CommandJob("model " + name + " " + setting, JobKind::kModel,
                        vl_build, std::move(args), 0, {dataset.hash});

@@ -415,10 +415,11 @@ Scenario ParseScenario(const std::string& text,
     s.datasets.push_back(ReadDataset(r, datasets[i], static_cast<int>(i)));
   }
   if (const YAML::Node build = root["build"]) {
-    r.CheckMap(build, "build", {"frame_step", "window", "align"});
+    r.CheckMap(build, "build", {"frame_step", "window", "align", "force"});
     r.Optional(build, "build", "frame_step", "an integer", &s.build.frame_step);
     r.Optional(build, "build", "window", "an integer", &s.build.window);
     r.Optional(build, "build", "align", "a string", &s.build.align);
+    r.Optional(build, "build", "force", "true or false", &s.build.force);
   }
   if (const YAML::Node sweep = root["sweep"]) s.sweep = ReadSweep(r, sweep);
   s.metrics = ReadScoring(r, root);

@@ -208,6 +208,7 @@ json SettingsJson(const RunSettings& s) {
             {"window", s.build.window},
             {"align", s.build.align}};
   if (!s.gate.empty()) j["gate"] = s.gate;
+  if (s.build.force) j["force"] = true;
   if (s.leave_one_out) j["leave_one_out"] = true;
   return j;
 }
@@ -224,6 +225,7 @@ RunSettings SettingsFromJson(const json& j) {
   Read(j, "frame_step", &s.build.frame_step);
   Read(j, "window", &s.build.window);
   Read(j, "align", &s.build.align);
+  Read(j, "force", &s.build.force);
   Read(j, "leave_one_out", &s.leave_one_out);
   return s;
 }

@@ -24,6 +24,7 @@ struct BuildSettings {
   int frame_step = 10;              // Survey frames between selected frames.
   int window = 300;                 // Frames of the matching window.
   std::string align = "survey-gt";  // vl-build --align value.
+  bool force = false;  // vl-build --force: keep a model failing its checks.
 };
 
 // One model-compression setting (vl-build --min-frames, --descriptors).

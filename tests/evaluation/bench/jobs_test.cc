@@ -67,6 +67,22 @@ TEST(SweepTest, SlowdownAndRepeatsOfRealTimeRuns) {
   EXPECT_NE(Localize("/tmp/bench", runs[3]).key, slow.key);
 }
 
+// A scenario's build.force is vl-build --force, and a model of its own.
+TEST(JobKeyTest, ForcedBuildPassesForceAndHasItsOwnKey) {
+  BuildSettings build;
+  const DatasetInput dataset{"/tmp/bench/cache/datasets/d-1/dataset.yaml",
+                             "aaaa"};
+  const Job plain =
+      BuildJob("d", dataset, build, Compression{}, 2, kBuild, "/tmp/bench");
+  build.force = true;
+  const Job forced =
+      BuildJob("d", dataset, build, Compression{}, 2, kBuild, "/tmp/bench");
+  EXPECT_EQ(std::count(plain.argv.begin(), plain.argv.end(), "--force"), 0);
+  EXPECT_EQ(std::count(forced.argv.begin(), forced.argv.end(), "--force"), 1);
+  EXPECT_NE(plain.key, forced.key);
+  EXPECT_NE(plain.output, forced.output);
+}
+
 TEST(JobKeyTest, ToolInputsAndCoresChangeTheKey) {
   RunSettings s;
   const Job base = Localize("/tmp/bench", s);

@@ -37,6 +37,7 @@ TEST(ScenarioTest, ExampleParsesWithAllKeys) {
   EXPECT_EQ(s.sweep.cores, (std::vector<int>{2, 1}));
   EXPECT_EQ(s.sweep.mode.size(), 2u);
   EXPECT_EQ(s.sweep.gate, (std::vector<std::string>{"joint", "per-component"}));
+  EXPECT_FALSE(s.build.force);
   ASSERT_EQ(s.expect.size(), 1u);
   EXPECT_EQ(s.expect[0].query, "same-day");
   EXPECT_DOUBLE_EQ(s.expect[0].bounds.at("median_m"), 0.15);
@@ -64,6 +65,7 @@ TEST(ScenarioTest, DefaultsAreDocumentedValues) {
   EXPECT_EQ(s.build.frame_step, 10);
   EXPECT_EQ(s.build.window, 300);
   EXPECT_EQ(s.build.align, "survey-gt");
+  EXPECT_FALSE(s.build.force);
   ASSERT_EQ(s.sweep.compression.size(), 1u);
   EXPECT_EQ(s.sweep.compression[0].min_frames, 0);
   EXPECT_EQ(s.sweep.compression[0].descriptors, "all");
@@ -259,6 +261,12 @@ TEST(ScenarioTest, InvalidValuesAreRejected) {
   EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\nsweep: {gate: [sideways]}\n")
                 .find("sweep.gate"),
             std::string::npos);
+  EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\nbuild: {force: maybe}\n")
+                .find("build.force"),
+            std::string::npos);
+  EXPECT_TRUE(ParseScenario(
+                  base + "    manifest: a.yaml\nbuild: {force: true}\n", kFile)
+                  .build.force);
   EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\nexpect:\n  - {dataset: e}\n")
                 .find("unknown dataset 'e'"),
             std::string::npos);

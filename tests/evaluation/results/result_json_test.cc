@@ -146,6 +146,17 @@ TEST(ResultJsonTest, GateRoundTrips) {
   EXPECT_EQ(RunResultFromJson(j).settings.gate, "per-component");
 }
 
+// A forced build is written only when set, and read back.
+TEST(ResultJsonTest, ForcedBuildRoundTrips) {
+  RunResult run = FullRun();
+  EXPECT_FALSE(ToJson(run)["settings"].contains("force"));
+  EXPECT_FALSE(RunResultFromJson(ToJson(run)).settings.build.force);
+  run.settings.build.force = true;
+  const json j = ToJson(run);
+  EXPECT_EQ(j["settings"]["force"], true);
+  EXPECT_TRUE(RunResultFromJson(j).settings.build.force);
+}
+
 TEST(ResultJsonTest, ReadsTheUnversionedForm) {
   const fs::path baseline = fs::path(VL_SOURCE_DIR) / "reports" / "baseline";
   for (const fs::path& file :
