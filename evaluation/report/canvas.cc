@@ -17,6 +17,7 @@ bool ReportCanvas::AddPlot(const std::string& name, const std::string& title,
     Warn(warning);
     return false;
   }
+  if (!warning.empty()) Warn(warning);
   document_.Figure(*png, title);
   ++figures_;
   return true;
@@ -25,6 +26,12 @@ bool ReportCanvas::AddPlot(const std::string& name, const std::string& title,
 void ReportCanvas::Warn(const std::string& text) {
   spdlog::warn("report: {}", text);
   warnings_.push_back(text);
+}
+
+void ReportCanvas::Absorb(const ReportCanvas& other) {
+  warnings_.insert(warnings_.end(), other.warnings_.begin(),
+                   other.warnings_.end());
+  absorbed_figures_ += other.figures_ + other.absorbed_figures_;
 }
 
 fs::path ReportCanvas::RunFile(const fs::path& file) const {

@@ -25,6 +25,9 @@ class ReportCanvas {
   bool AddPlot(const std::string& name, const std::string& title,
                const std::string& script);
   void Warn(const std::string& text);
+  // Takes the warnings of a canvas drawn beside this one (a run's page) and
+  // counts its figures in absorbed_figures().
+  void Absorb(const ReportCanvas& other);
 
   // A run file as an absolute path (empty stays empty).
   std::filesystem::path RunFile(const std::filesystem::path& file) const;
@@ -32,6 +35,7 @@ class ReportCanvas {
   std::string Shown(const std::filesystem::path& file) const;
 
   int figures() const { return figures_; }
+  int absorbed_figures() const { return absorbed_figures_; }
   const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:
@@ -39,6 +43,7 @@ class ReportCanvas {
   const GnuplotPlotter& plotter_;
   std::filesystem::path dir_;
   int figures_ = 0;
+  int absorbed_figures_ = 0;
   std::vector<std::string> warnings_;
 };
 

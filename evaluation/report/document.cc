@@ -150,6 +150,18 @@ void ReportDocument::Table(const std::string& name, const ReportTable& table) {
       << ".csv)\n\n";
 }
 
+void ReportDocument::Links(
+    const std::vector<std::pair<std::string, std::string>>& links) {
+  html_ << "<ul>\n";
+  for (const auto& [href, text] : links) {
+    html_ << "<li><a href=\"" << HtmlEscape(href) << "\">" << HtmlEscape(text)
+          << "</a></li>\n";
+    md_ << "- [" << text << "](" << href << ")\n";
+  }
+  html_ << "</ul>\n";
+  md_ << "\n";
+}
+
 void ReportDocument::Figure(const fs::path& png, const std::string& title) {
   html_ << "<figure><img alt=\"" << HtmlEscape(title)
         << "\" src=\"data:image/png;base64," << Base64(ReadFile(png))

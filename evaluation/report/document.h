@@ -4,6 +4,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace vl {
@@ -34,6 +35,8 @@ class ReportDocument {
   void Paragraph(const std::string& text);
   // Shows the table and saves it as assets/NAME.csv ("–" cells empty).
   void Table(const std::string& name, const ReportTable& table);
+  // A list of links (HREF, TEXT) to pages beside this one.
+  void Links(const std::vector<std::pair<std::string, std::string>>& links);
   // Embeds the PNG (base64 in the page, linked from the Markdown).
   void Figure(const std::filesystem::path& png, const std::string& title);
 

@@ -10,6 +10,7 @@
 #include "evaluation/metrics/metrics.h"
 #include "localizer/base/csv.h"
 #include "localizer/base/error.h"
+#include "localizer/base/stats.h"
 
 namespace vl {
 namespace fs = std::filesystem;
@@ -168,11 +169,12 @@ bool TrajectoryFigure(ReportCanvas* canvas, const std::string& name,
           GnuplotQuote("Ground truth vs estimate (top-down): " + run.id) +
           " noenhanced\nset xlabel 'x east (m)'\nset ylabel 'y north (m)'\n"
           "set size ratio -1\nset datafile separator ','\nset key noenhanced\n"
-          "set grid\nplot " +
+          "set grid\nset palette rgbformulae 33,13,10\n"
+          "set cblabel 'position error (m)'\nset cbrange [0:*]\nplot " +
           GnuplotQuote(errors.string()) +
           " using 2:3 with lines lw 2 lc rgb 'black' title 'ground truth', "
-          "'' using 5:6 with points pt 7 ps 0.4 lc rgb 'red' title "
-          "'estimate'\n");
+          "'' using 5:6:8 with points pt 7 ps 0.5 lc palette title "
+          "'estimate (colour: position error)'\n");
   ReportDocument& doc = canvas->document();
   doc.Paragraph("Numbers: " + canvas->Shown(errors) +
                 " (t, ground truth and estimated positions, errors).");
@@ -211,7 +213,8 @@ void ErrorOverTimeFigure(ReportCanvas* canvas, const std::string& name,
   std::string script =
       "set title " + GnuplotQuote("Error and tracking over time: " + run.id) +
       " noenhanced\nset xlabel 't (s)'\nset ylabel 'position error (m)'\n"
-      "set datafile separator ','\nset key noenhanced\nset grid\n";
+      "set yrange [0:*]\nset datafile separator ','\nset key noenhanced\n"
+      "set grid\n";
   std::string plot =
       "plot " + GnuplotQuote(errors.string()) +
       " using 1:8 with linespoints pt 7 ps 0.3 lw 1 title 'position error (m)'";
@@ -242,6 +245,273 @@ void ErrorOverTimeFigure(ReportCanvas* canvas, const std::string& name,
     canvas->document().Paragraph("Numbers: " + canvas->Shown(diag) +
                                  " (vl-localize diagnostics).");
   }
+}
+
+void HeightOverTimeFigure(ReportCanvas* canvas, const std::string& name,
+                          const RunResult& run) {
+  const fs::path errors = canvas->RunFile(run.files.errors_csv);
+  const auto table = TryCsv(canvas, errors);
+  if (!table) return;
+  // The range of both heights, at least 1 m (a flat route stays readable).
+  double low = INFINITY, high = -INFINITY;
+  for (const char* column : {"gt_z", "est_z"}) {
+    for (double z : table->Values(column)) {
+      if (!std::isfinite(z)) continue;
+      low = std::min(low, z);
+      high = std::max(high, z);
+    }
+  }
+  if (!(low <= high)) low = high = 0.0;
+  const double pad = std::max(0.05 * (high - low), 0.5);
+  canvas->AddPlot(
+      name, "Height over time, " + run.id,
+      "set title " + GnuplotQuote("Height over time: " + run.id) +
+          " noenhanced\nset xlabel 't (s)'\nset ylabel 'z (m)'\nset yrange [" +
+          FormatGeneral(low - pad, 9) + ":" + FormatGeneral(high + pad, 9) +
+          "]\n"
+          "set datafile separator ','\nset key noenhanced\nset grid\nplot " +
+          GnuplotQuote(errors.string()) +
+          " using 1:4 with lines lw 2 lc rgb 'black' title 'ground truth', "
+          "'' using 1:7 with points pt 7 ps 0.4 lc rgb 'red' title "
+          "'estimate'\n");
+  canvas->document().Paragraph("Numbers: " + canvas->Shown(errors) +
+                               " (t, gt_z, est_z).");
+}
+
+void LatencyHistogramFigure(ReportCanvas* canvas, const std::string& name,
+                            const RunResult& run) {
+  const auto diagnostics =
+      TryCsv(canvas, canvas->RunFile(run.files.diagnostics));
+  if (!diagnostics || !diagnostics->Has("latency_ms")) return;
+  std::vector<double> latency;
+  for (double v : diagnostics->Values("latency_ms")) {
+    if (std::isfinite(v)) latency.push_back(v);
+  }
+  if (latency.empty()) return;
+  const auto [low, high] = std::minmax_element(latency.begin(), latency.end());
+  // 20 bins over the range, at least 1 ms wide, starting on a whole ms.
+  const double start = std::floor(*low);
+  const double width = std::max(1.0, std::ceil((*high - start) / 20.0));
+  const int bins = static_cast<int>((*high - start) / width) + 1;
+  std::vector<int> count(bins, 0);
+  for (double v : latency) ++count[static_cast<int>((v - start) / width)];
+  CsvWriter csv({"from_ms", "to_ms", "frames"});
+  std::ostringstream data;
+  data << "# bin_centre_ms frames\n";
+  for (int i = 0; i < bins; ++i) {
+    const double from = start + i * width;
+    csv.AddRow({FormatGeneral(from, 9), FormatGeneral(from + width, 9),
+                std::to_string(count[i])});
+    data << from + width / 2 << ' ' << count[i] << '\n';
+  }
+  csv.Write(canvas->document().assets() / (name + ".csv"));
+  canvas->AddPlot(
+      name, "Latency histogram, " + run.id,
+      "set title " +
+          GnuplotQuote("Latency (frame arrival to pose): " + run.id) +
+          " noenhanced\nset xlabel 'latency (ms)'\nset ylabel 'frames'\n"
+          "set style fill solid 0.6\nset boxwidth " +
+          FormatGeneral(width, 9) + "\nset yrange [0:*]\nset grid\nplot " +
+          GnuplotQuote(canvas->plotter().WriteData(name + ".dat", data.str())) +
+          " using 1:2 with boxes lc rgb '#4060a0' notitle\n");
+  canvas->document().Paragraph("Numbers: report/" + name + ".csv (" +
+                               std::to_string(latency.size()) +
+                               " frames with a latency).");
+}
+
+void RotationCdfFigure(ReportCanvas* canvas, const std::string& name,
+                       const std::string& group,
+                       const std::vector<const RunResult*>& runs) {
+  std::ostringstream plots;
+  ReportTable t;
+  t.header = {"run", "frames", "median deg", "p90 deg", "p95 deg"};
+  int line = 0;
+  for (const RunResult* run : runs) {
+    const auto table = TryCsv(canvas, canvas->RunFile(run->files.errors_csv));
+    if (!table || !run->errors || !table->Has("rotation_deg")) continue;
+    std::vector<double> errors;
+    for (double v : table->Values("rotation_deg")) {
+      if (std::isfinite(v)) errors.push_back(v);
+    }
+    if (errors.empty()) continue;
+    const int total = std::max<int>(run->errors->gt_frames, table->size());
+    std::ostringstream data;
+    data << "# rotation_deg fraction_of_gt_frames\n0 0\n";
+    for (const auto& [e, f] : ErrorCdf(errors, total)) {
+      data << e << ' ' << f << '\n';
+    }
+    const std::string id = name + "_" + std::to_string(line);
+    plots << (line ? kNextPlot : "plot ")
+          << GnuplotQuote(canvas->plotter().WriteData(id + ".dat", data.str()))
+          << " using 1:2 with steps lw 2 lc " << line + 1 << " title "
+          << GnuplotQuote(SettingLabel(run->settings));
+    const SummaryStats s = Summarize(errors);
+    t.rows.push_back({run->id, std::to_string(errors.size()),
+                      FormatNumber(s.median, 2), FormatNumber(s.p90, 2),
+                      FormatNumber(s.p95, 2)});
+    ++line;
+  }
+  if (line == 0) return canvas->Warn("no rotation errors for " + group);
+  canvas->AddPlot(name, "Rotation error CDF, " + group,
+                  "set title " + GnuplotQuote("Rotation error CDF: " + group) +
+                      " noenhanced\nset xlabel 'rotation error (deg)'\n"
+                      "set ylabel 'fraction of ground-truth frames'\n"
+                      "set key bottom right noenhanced\nset yrange [0:1]\n"
+                      "set grid\n" +
+                      plots.str() + "\n");
+  canvas->document().Table(name, t);
+}
+
+namespace {
+
+// Position thresholds of the recall curves: 1 cm to 10 m, four a decade,
+// and the runs' own thresholds and bins' metres.
+std::vector<double> RecallThresholds(
+    const std::vector<const RunResult*>& runs) {
+  std::set<double> thresholds;
+  for (int k = 0; k <= 12; ++k) thresholds.insert(0.01 * std::pow(10, k / 4.0));
+  for (const RunResult* run : runs) {
+    if (!run->errors) continue;
+    for (const ThresholdFraction& w : run->errors->within) {
+      thresholds.insert(w.threshold_m);
+    }
+    for (const BinFraction& b : run->errors->bins) {
+      thresholds.insert(b.bin.position_m);
+    }
+  }
+  return {thresholds.begin(), thresholds.end()};
+}
+
+}  // namespace
+
+void RecallFigure(ReportCanvas* canvas, const std::string& name,
+                  const std::string& group,
+                  const std::vector<const RunResult*>& runs) {
+  const std::vector<double> thresholds = RecallThresholds(runs);
+  std::vector<std::string> header = {"threshold_m"};
+  std::vector<std::vector<double>> recall;  // Per run, per threshold.
+  std::ostringstream plots;
+  for (const RunResult* run : runs) {
+    const auto table = TryCsv(canvas, canvas->RunFile(run->files.errors_csv));
+    if (!table || !run->errors) continue;
+    const std::vector<double>& errors = table->Values("position_m");
+    const int total = std::max<int>(run->errors->gt_frames, table->size());
+    std::vector<double> fractions;
+    for (double m : thresholds) {
+      const auto within = std::count_if(errors.begin(), errors.end(),
+                                        [m](double e) { return e <= m; });
+      fractions.push_back(total > 0 ? double(within) / total : 0.0);
+    }
+    const int line = static_cast<int>(recall.size());
+    const std::string id = name + "_" + std::to_string(line);
+    std::ostringstream curve, bins;
+    curve << "# threshold_m fraction_of_gt_frames\n";
+    for (std::size_t i = 0; i < thresholds.size(); ++i) {
+      curve << thresholds[i] << ' ' << fractions[i] << '\n';
+    }
+    bins << "# bin_m bin_deg fraction_of_gt_frames\n";
+    for (const BinFraction& b : run->errors->bins) {
+      bins << b.bin.position_m << ' ' << b.bin.rotation_deg << ' ' << b.fraction
+           << '\n';
+    }
+    const std::string label = SettingLabel(run->settings);
+    plots << (line ? kNextPlot : "plot ")
+          << GnuplotQuote(canvas->plotter().WriteData(id + ".dat", curve.str()))
+          << " using 1:2 with linespoints pt 7 ps 0.6 lw 2 lc " << line + 1
+          << " title " << GnuplotQuote(label);
+    if (!run->errors->bins.empty()) {
+      plots << kNextPlot
+            << GnuplotQuote(
+                   canvas->plotter().WriteData(id + "_bins.dat", bins.str()))
+            << " using 1:3 with points pt 6 ps 1.8 lc " << line + 1 << " title "
+            << GnuplotQuote(label + " m/deg bins");
+    }
+    header.push_back(run->id);
+    recall.push_back(std::move(fractions));
+  }
+  if (recall.empty()) return canvas->Warn("no per-frame errors for " + group);
+  CsvWriter csv(header);
+  for (std::size_t i = 0; i < thresholds.size(); ++i) {
+    std::vector<std::string> row = {FormatGeneral(thresholds[i], 9)};
+    for (const auto& r : recall) row.push_back(FormatGeneral(r[i], 9));
+    csv.AddRow(row);
+  }
+  csv.Write(canvas->document().assets() / (name + ".csv"));
+  canvas->AddPlot(name, "Recall against threshold, " + group,
+                  "set title " +
+                      GnuplotQuote("Recall against threshold: " + group) +
+                      " noenhanced\nset xlabel 'position threshold (m)'\n"
+                      "set ylabel 'fraction of ground-truth frames'\n"
+                      "set key top left noenhanced\nset logscale x\n"
+                      "set yrange [0:1]\nset grid\n" +
+                      plots.str() + "\n");
+  canvas->document().Paragraph(
+      "Numbers: report/" + name +
+      ".csv (fraction of ground-truth frames within each threshold, a column "
+      "per run); circles: the (metres, degrees) bins, position and rotation "
+      "both within.");
+}
+
+void SettingsBoxFigure(ReportCanvas* canvas, const std::string& name,
+                       const std::string& group,
+                       const std::vector<const RunResult*>& runs) {
+  std::vector<std::string> labels;  // In run order.
+  std::map<std::string, std::vector<double>> errors;
+  std::map<std::string, int> run_count;
+  for (const RunResult* run : runs) {
+    const auto table = TryCsv(canvas, canvas->RunFile(run->files.errors_csv));
+    if (!table) continue;
+    const std::string label = SettingLabel(run->settings);
+    if (!errors.count(label)) labels.push_back(label);
+    std::vector<double>& e = errors[label];
+    for (double v : table->Values("position_m")) {
+      if (std::isfinite(v)) e.push_back(v);
+    }
+    ++run_count[label];
+  }
+  ReportTable t;
+  t.header = {"setting", "runs",     "frames", "p5 m",
+              "p25 m",   "median m", "p75 m",  "p95 m"};
+  std::ostringstream data, tics;
+  data << "# index p5 p25 median p75 p95\n";
+  int index = 0;
+  for (const std::string& label : labels) {
+    const std::vector<double>& e = errors[label];
+    if (e.empty()) continue;
+    std::vector<std::string> row = {label, std::to_string(run_count[label]),
+                                    std::to_string(e.size())};
+    data << index;
+    for (double q : {0.05, 0.25, 0.5, 0.75, 0.95}) {
+      data << ' ' << Percentile(e, q);
+      row.push_back(FormatNumber(Percentile(e, q)));
+    }
+    data << '\n';
+    tics << (index ? ", " : "") << GnuplotQuote(label) << ' ' << index;
+    t.rows.push_back(row);
+    ++index;
+  }
+  if (index == 0) return canvas->Warn("no per-frame errors for " + group);
+  const std::string dat = GnuplotQuote(
+      canvas->plotter().WriteData(name + ".dat", data.str()).string());
+  canvas->AddPlot(
+      name, "Position error per setting, " + group,
+      "set title " + GnuplotQuote("Position error per setting: " + group) +
+          " noenhanced\nset ylabel 'position error (m)'\n"
+          "set xtics (" +
+          tics.str() +
+          ") noenhanced rotate by -20\n"
+          "set xrange [-0.6:" +
+          std::to_string(index) +
+          "-0.4]\n"
+          "set yrange [0:*]\nset offsets 0, 0, graph 0.05, 0\n"
+          "set style fill solid 0.3\nset boxwidth 0.5\nset grid y\nplot " +
+          dat +
+          " using 1:3:2:6:5 with candlesticks whiskerbars lc rgb '#4060a0' "
+          "title 'p5, p25, p75, p95', " +
+          dat +
+          " using 1:4:4:4:4 with candlesticks lw 2 lc rgb 'black' title "
+          "'median'\n");
+  canvas->document().Table(name, t);
 }
 
 void PointsKeptFigure(ReportCanvas* canvas, const BuildsByDataset& builds) {

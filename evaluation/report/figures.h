@@ -24,9 +24,10 @@ void ErrorCdfFigure(ReportCanvas* canvas, const std::string& name,
                     const std::vector<const RunResult*>& runs,
                     const Baseline& baseline);
 
-// Ground truth and estimate top-down, from the run's errors CSV, and the
-// change of its figures against the baseline run. False (and nothing
-// drawn) when the errors CSV cannot be read.
+// Ground truth and estimate top-down, the estimate coloured by its
+// position error, from the run's errors CSV, and the change of its figures
+// against the baseline run. False (and nothing drawn) when the errors CSV
+// cannot be read.
 bool TrajectoryFigure(ReportCanvas* canvas, const std::string& name,
                       const RunResult& run, const Baseline& baseline);
 
@@ -34,6 +35,38 @@ bool TrajectoryFigure(ReportCanvas* canvas, const std::string& name,
 // inliers on a second axis.
 void ErrorOverTimeFigure(ReportCanvas* canvas, const std::string& name,
                          const RunResult& run);
+
+// Ground-truth and estimated height (z) over time, from the run's errors
+// CSV.
+void HeightOverTimeFigure(ReportCanvas* canvas, const std::string& name,
+                          const RunResult& run);
+
+// Histogram of the run's per-frame latency (the diagnostics' latency_ms:
+// frame arrival to pose), with its bins in NAME.csv; nothing when the
+// diagnostics have no latencies.
+void LatencyHistogramFigure(ReportCanvas* canvas, const std::string& name,
+                            const RunResult& run);
+
+// Rotation-error CDFs of the filtered trajectories of a group's runs, with
+// a table of the series (NAME.csv).
+void RotationCdfFigure(ReportCanvas* canvas, const std::string& name,
+                       const std::string& group,
+                       const std::vector<const RunResult*>& runs);
+
+// Recall against position threshold: per run, the fraction of ground-truth
+// frames within each threshold (a log grid from 1 cm to 10 m and the
+// scenario's thresholds; NAME.csv, one column per run), and the scenario's
+// (metres, degrees) bins as points at their metres.
+void RecallFigure(ReportCanvas* canvas, const std::string& name,
+                  const std::string& group,
+                  const std::vector<const RunResult*>& runs);
+
+// Box plots of the per-frame position error per sweep setting of a group
+// (repeats pooled): p5, p25, median, p75, p95, with a table of them
+// (NAME.csv).
+void SettingsBoxFigure(ReportCanvas* canvas, const std::string& name,
+                       const std::string& group,
+                       const std::vector<const RunResult*>& runs);
 
 // Points per min-frames threshold per dataset, with the points the
 // observations histogram says each threshold keeps.

@@ -53,6 +53,15 @@ std::optional<fs::path> GnuplotPlotter::Plot(const std::string& name,
                r.Describe() + "); figure '" + title + "' left out";
     return std::nullopt;
   }
+  // A drawn figure whose script gnuplot warned about (a column it could not
+  // read, a range it could not plot) is kept, its log with it.
+  const std::string log = ReadFile(po.log_file);
+  if (log.find("warning") != std::string::npos ||
+      log.find("Warning") != std::string::npos) {
+    *warning = "gnuplot warned on " + script_file.string() + ": " +
+               log.substr(0, log.find('\n'));
+    return png;
+  }
   fs::remove(po.log_file);
   return png;
 }

@@ -21,7 +21,7 @@ class GnuplotPlotter {
                                   const std::string& data) const;
   // Runs `script` through gnuplot with the output set to assets/NAME.png
   // (900x540 PNG): the PNG, or nullopt with *warning saying why it was left
-  // out.
+  // out; a PNG with *warning set when gnuplot warned while drawing it.
   std::optional<std::filesystem::path> Plot(const std::string& name,
                                             const std::string& title,
                                             const std::string& script,

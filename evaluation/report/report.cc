@@ -63,9 +63,32 @@ void MethodsSection(ReportCanvas* canvas, const ScenarioResult& results,
   doc.Table("methods", table);
 }
 
-// Per dataset and query (finished runs, in run order): the CDFs of all its
-// runs, the trajectory and the error over time of its first.
-void AccuracySections(ReportCanvas* canvas, const ScenarioResult& results,
+// A run's own page, DIR/report/runs/ID.html (self-contained like the main
+// one): its trajectory coloured by error, height and error over time and
+// latency histogram. Its warnings join the main page's.
+void RunPage(ReportCanvas* canvas, const GnuplotPlotter& plotter,
+             const fs::path& root, const RunResult& run,
+             const Baseline& baseline) {
+  ReportDocument doc("vl-bench run: " + run.id, canvas->document().assets());
+  ReportCanvas page(&doc, &plotter, root);
+  doc.Paragraph("Dataset " + run.dataset + ", query " + run.query +
+                ", settings " + SettingLabel(run.settings) +
+                ". Back to the report: ../../report.html.");
+  if (TrajectoryFigure(&page, run.id + "_trajectory", run, baseline)) {
+    HeightOverTimeFigure(&page, run.id + "_height", run);
+    ErrorOverTimeFigure(&page, run.id + "_time", run);
+  }
+  LatencyHistogramFigure(&page, run.id + "_latency", run);
+  WriteFileAtomic(canvas->document().assets() / "runs" / (run.id + ".html"),
+                  doc.Html());
+  canvas->Absorb(page);
+}
+
+// Per dataset and query (finished runs, in run order): the position and
+// rotation CDFs, recall curves and box plots per setting of all its runs,
+// and a link to each run's page.
+void AccuracySections(ReportCanvas* canvas, const GnuplotPlotter& plotter,
+                      const fs::path& root, const ScenarioResult& results,
                       const Baseline& baseline) {
   std::map<std::string, std::vector<const RunResult*>> groups;
   std::vector<std::string> order;
@@ -79,13 +102,25 @@ void AccuracySections(ReportCanvas* canvas, const ScenarioResult& results,
   const auto name = [canvas](const std::string& prefix) {
     return prefix + "_" + std::to_string(canvas->figures());
   };
+  const fs::path pages = canvas->document().assets() / "runs";
+  fs::remove_all(pages);
+  EnsureWritableDirectory(pages);
   for (const std::string& group : order) {
     const std::vector<const RunResult*>& runs = groups[group];
     canvas->document().Heading("Accuracy: " + group);
     ErrorCdfFigure(canvas, name("cdf"), group, runs, baseline);
-    if (TrajectoryFigure(canvas, name("trajectory"), *runs.front(), baseline)) {
-      ErrorOverTimeFigure(canvas, name("time"), *runs.front());
+    RotationCdfFigure(canvas, name("rotation_cdf"), group, runs);
+    RecallFigure(canvas, name("recall"), group, runs);
+    SettingsBoxFigure(canvas, name("settings_box"), group, runs);
+    canvas->document().Paragraph(
+        "Each run's trajectory coloured by error, height and error over "
+        "time, and latency histogram, on its own page:");
+    std::vector<std::pair<std::string, std::string>> links;
+    for (const RunResult* run : runs) {
+      RunPage(canvas, plotter, root, *run, baseline);
+      links.push_back({"report/runs/" + run->id + ".html", run->id});
     }
+    canvas->document().Links(links);
   }
 }
 
@@ -247,7 +282,7 @@ ReportOutput WriteReport(const ScenarioResult& results, const fs::path& dir,
   RunsSection(&canvas, results, baseline, metrics);
   PeerSection(&canvas, results, metrics);
   MethodsSection(&canvas, results, metrics);
-  AccuracySections(&canvas, results, baseline);
+  AccuracySections(&canvas, plotter, root, results, baseline);
   ModelSection(&canvas, results, baseline);
   StorageSection(&canvas, results, baseline);
   TimingSection(&canvas, results, baseline);
@@ -261,6 +296,7 @@ ReportOutput WriteReport(const ScenarioResult& results, const fs::path& dir,
   output.html = root / "report.html";
   output.md = root / "report.md";
   output.figures = canvas.figures();
+  output.run_figures = canvas.absorbed_figures();
   output.warnings = canvas.warnings();
   WriteFileAtomic(output.html, doc.Html());
   WriteFileAtomic(output.md, doc.Markdown());

@@ -62,6 +62,17 @@ TEST_F(ReportBrowserTest, EveryImageRendersWithoutScriptErrors) {
             "images=" + std::to_string(out.figures) + " broken=0 errors=0");
 }
 
+// A run's own page (its trajectory, height, error over time and latency).
+TEST_F(ReportBrowserTest, RunPageRendersEveryImage) {
+  const ReportOutput out = Render();
+  ASSERT_GT(out.run_figures, 0);
+  const RunResult& run = results_.runs.front();
+  const auto [status, text] =
+      Check(dir_ / "out" / "report" / "runs" / (run.id + ".html"));
+  EXPECT_EQ(status, "ok") << text;
+  EXPECT_EQ(text, "images=4 broken=0 errors=0");
+}
+
 // methods: [vl, colmap, file: ...]: the peer's and a file method's series
 // beside vl's, every figure still renders.
 TEST_F(ReportBrowserTest, WithPeerAndFileMethodsEveryImageRenders) {

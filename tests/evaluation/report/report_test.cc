@@ -32,9 +32,10 @@ TEST(ReportOptionsTest, DefaultsAreValid) {
 TEST_F(ReportTest, WritesSelfContainedHtmlAndMarkdown) {
   const ReportOutput out = Render();
   EXPECT_TRUE(out.warnings.empty()) << out.warnings.front();
-  // Per query (2): CDF, trajectory, over time; then points kept,
-  // observations per point, model size vs accuracy.
-  EXPECT_EQ(out.figures, 9);
+  // Per query (2): position and rotation CDFs, recall curves, box plots per
+  // setting; then points kept, observations per point, model size vs
+  // accuracy. Each run's own figures are on its page.
+  EXPECT_EQ(out.figures, 11);
   const std::string html = ReadFile(out.html);
   EXPECT_EQ(Count(html, "<img "), out.figures);
   EXPECT_EQ(Count(html, "src=\"data:image/png;base64,iVBORw0KGgo"),
@@ -48,9 +49,14 @@ TEST_F(ReportTest, WritesSelfContainedHtmlAndMarkdown) {
   EXPECT_NE(html.find("<td>-0.050</td>"), std::string::npos);
   EXPECT_NE(html.find("extract median ms"), std::string::npos);
   const std::string md = ReadFile(out.md);
-  EXPECT_EQ(Count(md, "](report/"),
-            out.figures + Count(md, "Numbers: [report/"));
-  for (const auto& entry : fs::directory_iterator(dir_ / "out" / "report")) {
+  EXPECT_EQ(Count(md, "](report/"), out.figures +
+                                        Count(md, "Numbers: [report/") +
+                                        Count(md, "](report/runs/"));
+  EXPECT_EQ(Count(md, "](report/runs/"),
+            static_cast<int>(results_.runs.size()));
+  for (const auto& entry :
+       fs::recursive_directory_iterator(dir_ / "out" / "report")) {
+    if (entry.is_directory()) continue;
     EXPECT_GT(fs::file_size(entry.path()), 0u) << entry.path();
   }
   EXPECT_TRUE(fs::exists(dir_ / "out" / "report" / "runs.csv"));
