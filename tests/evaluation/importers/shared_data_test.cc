@@ -11,7 +11,7 @@
 #include "localizer/dataset/manifest.h"
 #include "localizer/geometry/camera.h"
 #include "localizer/geometry/tum.h"
-#include "tests/localizer/geometry/test_util.h"
+#include "tests/localizer/base/temp_dir.h"
 
 namespace vl {
 namespace {

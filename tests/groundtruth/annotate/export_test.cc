@@ -9,7 +9,7 @@
 
 #include "localizer/base/error.h"
 #include "localizer/geo/geodesy.h"
-#include "tests/localizer/geometry/test_util.h"
+#include "tests/localizer/base/temp_dir.h"
 
 namespace vl::annotate {
 namespace {

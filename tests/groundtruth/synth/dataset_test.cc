@@ -1,7 +1,5 @@
 #include "groundtruth/synth/dataset.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <array>
 #include <filesystem>
@@ -20,6 +18,7 @@
 #include "localizer/dataset/manifest.h"
 #include "localizer/geo/geodesy.h"
 #include "localizer/geometry/tum.h"
+#include "tests/localizer/base/temp_dir.h"
 
 namespace vl::synth {
 namespace {
@@ -42,14 +41,6 @@ DatasetOptions Tiny(uint64_t seed) {
   return o;
 }
 
-fs::path TempDir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() /
-      ("vl_synth_dataset_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir;
-}
-
 Recorded Generate(const DatasetOptions& o, const fs::path& out) {
   Recorded rec;
   ThreadPool pool(2);
@@ -69,11 +60,11 @@ Recorded Generate(const DatasetOptions& o, const fs::path& out) {
 class DatasetTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new fs::path(TempDir("a"));
+    dir_ = new fs::path(testing_util::TempDir("vl_synth_dataset") / "a");
     recorded_ = new Recorded(Generate(Tiny(7), *dir_));
   }
   static void TearDownTestSuite() {
-    fs::remove_all(*dir_);
+    fs::remove_all(dir_->parent_path());
     delete dir_;
     delete recorded_;
   }
@@ -120,7 +111,7 @@ TEST_F(DatasetTest, GroundTruthIsExactlyThePosesRendered) {
 }
 
 TEST_F(DatasetTest, SameSeedGivesIdenticalOutputOtherSeedDoesNot) {
-  const fs::path b = TempDir("b");
+  const fs::path b = testing_util::TempDir("vl_synth_dataset") / "b";
   const Recorded again = Generate(Tiny(7), b);
   for (const char* f :
        {"survey_gt.txt", "query_same_day_gt.txt", "query_different_day_gt.txt",
@@ -133,7 +124,7 @@ TEST_F(DatasetTest, SameSeedGivesIdenticalOutputOtherSeedDoesNot) {
   EXPECT_EQ(again.frame_hashes, recorded_->frame_hashes);
   fs::remove_all(b);
 
-  const fs::path c = TempDir("c");
+  const fs::path c = testing_util::TempDir("vl_synth_dataset") / "c";
   DatasetOptions other = Tiny(8);
   const Recorded different = Generate(other, c);
   EXPECT_NE(ReadFile(*dir_ / "survey_gt.txt"), ReadFile(c / "survey_gt.txt"));

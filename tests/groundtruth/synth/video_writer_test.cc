@@ -15,20 +15,12 @@ extern "C" {
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
 #include "localizer/base/opencv_interop.h"
+#include "tests/localizer/base/temp_dir.h"
 
 namespace vl::synth {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path TempDir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() /
-      ("vl_video_writer_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 // A moving gradient with a square, so the encoder has something to code.
 Image TestFrame(int w, int h, int i) {
@@ -72,7 +64,7 @@ TEST(VideoWriterOptions, DefaultsAreValid) {
 }
 
 TEST(VideoWriter, WritesH264Mp4ThatDecodesCloseToTheInput) {
-  const fs::path dir = TempDir("decode");
+  const fs::path dir = testing_util::TempDir("vl_video_writer_decode");
   const fs::path path = dir / "clip.mp4";
   WriteClip(path, true);
   cv::VideoCapture cap(path.string(), cv::CAP_FFMPEG);
@@ -104,7 +96,7 @@ TEST(VideoWriter, WritesH264Mp4ThatDecodesCloseToTheInput) {
 }
 
 TEST(VideoWriter, IsDeterministic) {
-  const fs::path dir = TempDir("determinism");
+  const fs::path dir = testing_util::TempDir("vl_video_writer_determinism");
   WriteClip(dir / "a.mp4", true);
   WriteClip(dir / "b.mp4", true);
   EXPECT_EQ(ReadFile(dir / "a.mp4"), ReadFile(dir / "b.mp4"));
@@ -112,7 +104,7 @@ TEST(VideoWriter, IsDeterministic) {
 }
 
 TEST(VideoWriter, LeavesNothingWithoutFinish) {
-  const fs::path dir = TempDir("abandon");
+  const fs::path dir = testing_util::TempDir("vl_video_writer_abandon");
   {
     VideoWriterOptions o;
     o.width = 64;
@@ -125,7 +117,7 @@ TEST(VideoWriter, LeavesNothingWithoutFinish) {
 }
 
 TEST(VideoWriter, RejectsWrongFrameSizeAndUnwritablePath) {
-  const fs::path dir = TempDir("errors");
+  const fs::path dir = testing_util::TempDir("vl_video_writer_errors");
   VideoWriterOptions o;
   o.width = 64;
   o.height = 64;

@@ -5,24 +5,14 @@
 #include <gtest/gtest.h>
 
 #include "localizer/base/error.h"
+#include "tests/localizer/base/temp_dir.h"
 
 namespace vl {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path TempDir() {
-  fs::path dir =
-      fs::temp_directory_path() /
-      ("vl_file_util_" +
-       std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-       ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
 TEST(FileUtil, AtomicWriteRoundTrip) {
-  const fs::path file = TempDir() / "a.txt";
+  const fs::path file = testing_util::TempDir("vl_file_util") / "a.txt";
   WriteFileAtomic(file, "hello\n");
   EXPECT_EQ(ReadFile(file), "hello\n");
   WriteFileAtomic(file, "again");
@@ -30,7 +20,7 @@ TEST(FileUtil, AtomicWriteRoundTrip) {
 }
 
 TEST(FileUtil, UncommittedWriteLeavesOldFileAndNoTemp) {
-  const fs::path dir = TempDir();
+  const fs::path dir = testing_util::TempDir("vl_file_util");
   const fs::path file = dir / "keep.txt";
   WriteFileAtomic(file, "old");
   {

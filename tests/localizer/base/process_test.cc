@@ -9,20 +9,11 @@
 
 #include "localizer/base/cpu_affinity.h"
 #include "localizer/base/file_util.h"
+#include "tests/localizer/base/temp_dir.h"
 
 namespace vl {
 namespace {
 namespace fs = std::filesystem;
-
-fs::path TempDir() {
-  const fs::path dir =
-      fs::temp_directory_path() /
-      ("vl_process_" + std::to_string(::getpid()) + "_" +
-       ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 ProcessResult Shell(const std::string& script, ProcessOptions options = {}) {
   options.argv = {"sh", "-c", script};
@@ -108,7 +99,7 @@ TEST(Process, CapturesStdoutAndStderrApart) {
 }
 
 TEST(Process, LogsToAFileAndTeesCapturedOutput) {
-  const fs::path dir = TempDir();
+  const fs::path dir = testing_util::TempDir("vl_process");
   ProcessOptions options;
   options.log_file = dir / "log.txt";
   EXPECT_TRUE(Shell("echo one; echo two >&2", options).ok());
@@ -147,7 +138,7 @@ TEST(Process, SetsTheEnvironment) {
 }
 
 TEST(Process, ReportsProgramsThatCannotStart) {
-  const fs::path dir = TempDir();
+  const fs::path dir = testing_util::TempDir("vl_process");
   ProcessOptions options;
   options.argv = {(dir / "missing").string()};
   ProcessResult r = RunProcess(options);
@@ -165,7 +156,7 @@ TEST(Process, ReportsProgramsThatCannotStart) {
 }
 
 TEST(Process, FindsTools) {
-  const fs::path dir = TempDir();
+  const fs::path dir = testing_util::TempDir("vl_process");
   EXPECT_EQ(FindTool("sh", dir), fs::path());
   EXPECT_FALSE(FindTool("sh", "").empty());
   EXPECT_FALSE(FindOnPath("sh").empty());

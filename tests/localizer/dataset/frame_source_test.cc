@@ -9,8 +9,8 @@
 #include "localizer/base/error.h"
 #include "localizer/base/opencv_interop.h"
 #include "localizer/dataset/video_file.h"
+#include "tests/localizer/base/temp_dir.h"
 #include "tests/localizer/dataset/test_video.h"
-#include "tests/localizer/geometry/test_util.h"
 
 namespace vl {
 namespace fs = std::filesystem;

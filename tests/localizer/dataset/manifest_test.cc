@@ -6,7 +6,7 @@
 
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
-#include "tests/localizer/geometry/test_util.h"
+#include "tests/localizer/base/temp_dir.h"
 
 namespace vl {
 namespace {

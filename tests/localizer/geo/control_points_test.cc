@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "localizer/base/error.h"
-#include "tests/localizer/geometry/test_util.h"
+#include "tests/localizer/base/temp_dir.h"
 
 namespace vl {
 namespace {

@@ -1,7 +1,6 @@
 #include "localizer/model/catalogue.h"
 
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -14,19 +13,11 @@
 #include "localizer/base/file_util.h"
 #include "localizer/geo/geodesy.h"
 #include "localizer/model/ply.h"
+#include "tests/localizer/base/temp_dir.h"
 #include "tests/localizer/model/test_util.h"
 
 namespace vl {
 namespace {
-
-std::filesystem::path TempDir(const std::string& name) {
-  const auto dir =
-      std::filesystem::temp_directory_path() /
-      ("vl_catalogue_test_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
 
 // A model whose survey camera centres are `enu` (metres, local ENU about
 // `origin`).
@@ -94,7 +85,7 @@ TEST(CoverageTest, NoGeoOriginNoCoverage) {
 }
 
 TEST(CatalogueTest, FindsByNameAndLocation) {
-  const auto dir = TempDir("find");
+  const auto dir = testing_util::TempDir("vl_catalogue_find");
   {
     ModelCatalogue catalogue(dir);
     catalogue.Add("chicago", StreetModel(kChicago, 60.0, 1));
@@ -135,7 +126,7 @@ TEST(CatalogueTest, FindsByNameAndLocation) {
 }
 
 TEST(CatalogueTest, ChoosesTheCoveringModelOrNamesTheNearest) {
-  const auto dir = TempDir("choose");
+  const auto dir = testing_util::TempDir("vl_catalogue_choose");
   ModelCatalogue catalogue(dir);
   catalogue.Add("west", StreetModel(kChicago, 60.0, 1));
   catalogue.Add("east", StreetModel(Offset(kChicago, 200.0, 0.0), 60.0, 2));
@@ -156,13 +147,13 @@ TEST(CatalogueTest, ChoosesTheCoveringModelOrNamesTheNearest) {
   EXPECT_EQ(
       ChooseModel(catalogue, Offset(kChicago, 135.0, 0.0), wide).entry.name,
       "east");
-  ModelCatalogue empty(TempDir("choose_empty"));
+  ModelCatalogue empty(testing_util::TempDir("vl_catalogue_choose_empty"));
   EXPECT_THROW(ChooseModel(empty, kChicago), ConfigError);
   std::filesystem::remove_all(dir);
 }
 
 TEST(CatalogueTest, ReAddReplacesEntryAndRemoveDropsFile) {
-  const auto dir = TempDir("readd");
+  const auto dir = testing_util::TempDir("vl_catalogue_readd");
   ModelCatalogue catalogue(dir);
   catalogue.Add("a", testing::MakeRandomModel(5, 1, 1));
   catalogue.Add("a", testing::MakeRandomModel(9, 1, 1));
@@ -183,7 +174,7 @@ TEST(CatalogueTest, ReAddReplacesEntryAndRemoveDropsFile) {
 }
 
 TEST(CatalogueTest, BadModelFileIsRefused) {
-  const auto dir = TempDir("badmodel");
+  const auto dir = testing_util::TempDir("vl_catalogue_badmodel");
   WriteFileAtomic(dir / "junk.vlm", "VLMODEL but not really");
   ModelCatalogue catalogue(dir / "cat");
   EXPECT_THROW(catalogue.AddFile(dir / "junk.vlm", "junk"), FileError);
@@ -202,7 +193,7 @@ std::string Replaced(std::string text, const std::string& from,
 }
 
 TEST(CatalogueTest, CorruptIndexIsAFileErrorAndStaysUntouched) {
-  const auto dir = TempDir("corrupt");
+  const auto dir = testing_util::TempDir("vl_catalogue_corrupt");
   const std::filesystem::path index = dir / "catalogue.csv";
   const std::filesystem::path model = dir / "elsewhere.vlm";
   SaveModel(model, testing::MakeRandomModel(4, 1, 4));
@@ -246,7 +237,7 @@ TEST(CatalogueTest, CorruptIndexIsAFileErrorAndStaysUntouched) {
 // Two processes adding at once: every model of both is indexed (without the
 // lock, read-modify-write of the index loses updates).
 TEST(CatalogueTest, TwoConcurrentWritersLoseNothing) {
-  const auto dir = TempDir("concurrent");
+  const auto dir = testing_util::TempDir("vl_catalogue_concurrent");
   SaveModel(dir / "source.vlm", testing::MakeRandomModel(50, 1, 7));
   const std::filesystem::path catalogue_dir = dir / "cat";
   constexpr int kPerWriter = 25;
@@ -288,7 +279,7 @@ TEST(CatalogueTest, TwoConcurrentWritersLoseNothing) {
 }
 
 TEST(PlyTest, WritesHeaderAndWorldPoints) {
-  const auto dir = TempDir("ply");
+  const auto dir = testing_util::TempDir("vl_catalogue_ply");
   const Model m = testing::MakeRandomModel(4, 1, 5);
   WritePly(dir / "m.ply", m, true);
   const std::string bytes = ReadFile(dir / "m.ply");

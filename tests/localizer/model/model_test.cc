@@ -7,17 +7,11 @@
 
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
+#include "tests/localizer/base/temp_dir.h"
 #include "tests/localizer/model/test_util.h"
 
 namespace vl {
 namespace {
-
-std::filesystem::path TempDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("vl_model_test_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return dir;
-}
 
 std::string ErrorOf(const std::string& bytes) {
   try {
@@ -36,7 +30,7 @@ TEST(Crc32Test, MatchesKnownValue) {
 
 TEST(ModelTest, RoundTripsEveryField) {
   const Model m = testing::MakeRandomModel(50, 3, 1);
-  const auto dir = TempDir("roundtrip");
+  const auto dir = testing_util::TempDir("vl_model_roundtrip");
   SaveModel(dir / "m.vlm", m);
   const Model r = LoadModel(dir / "m.vlm");
   EXPECT_EQ(r.camera.model, Camera::Model::kOpenCV);
@@ -137,7 +131,7 @@ TEST(ModelTest, RejectsInconsistentModelOnSave) {
 TEST(ModelTest, FailedSaveLeavesNoFile) {
   Model m = testing::MakeRandomModel(5, 1, 3);
   m.descriptor_point[0] = 99;
-  const auto dir = TempDir("failed");
+  const auto dir = testing_util::TempDir("vl_model_failed");
   EXPECT_THROW(SaveModel(dir / "m.vlm", m), ConfigError);
   EXPECT_FALSE(std::filesystem::exists(dir / "m.vlm"));
   EXPECT_THROW(

@@ -11,7 +11,7 @@
 
 #include "localizer/base/error.h"
 #include "localizer/sfm/colmap_model.h"
-#include "tests/localizer/geometry/test_util.h"
+#include "tests/localizer/base/temp_dir.h"
 
 namespace vl {
 namespace {

@@ -16,7 +16,7 @@
 #include "localizer/sfm/colmap_model.h"
 #include "localizer/sfm/prior_bundle_adjustment.h"
 #include "localizer/sfm/reconstruction.h"
-#include "tests/localizer/geometry/test_util.h"
+#include "tests/localizer/base/temp_dir.h"
 #include "tests/localizer/sfm/synthetic_scene.h"
 
 namespace vl {

@@ -25,21 +25,15 @@
 #include "localizer/geometry/tum.h"
 #include "localizer/mapping/alignment.h"
 #include "localizer/model/model.h"
+#include "tests/localizer/base/run_tool.h"
+#include "tests/localizer/base/temp_dir.h"
 #include "tests/localizer/calibration/board_views.h"
-#include "tests/localizer/geometry/test_util.h"
 
 namespace vl {
 namespace {
 namespace fs = std::filesystem;
 
-ProcessResult RunTool(const std::string& tool,
-                      const std::vector<std::string>& args) {
-  ProcessOptions po;
-  po.argv = {(fs::path(VL_BINARY_DIR) / "bin" / tool).string()};
-  po.argv.insert(po.argv.end(), args.begin(), args.end());
-  po.capture_stdout = po.capture_stderr = true;
-  return RunProcess(po);
-}
+using vl::testing_util::RunTool;
 
 class ImportVideoTest : public ::testing::Test {
  protected:

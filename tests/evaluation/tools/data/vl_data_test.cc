@@ -11,27 +11,15 @@
 #include "localizer/base/file_util.h"
 #include "localizer/base/process.h"
 #include "localizer/dataset/manifest.h"
-#include "tests/localizer/geometry/test_util.h"
+#include "tests/localizer/base/run_tool.h"
+#include "tests/localizer/base/temp_dir.h"
 
 namespace vl {
 namespace {
 namespace fs = std::filesystem;
 
-struct ToolRun {
-  int code = -1;
-  std::string err;
-};
-
-ToolRun VlData(const std::vector<std::string>& args) {
-  ProcessOptions po;
-  po.argv = {VL_DATA_TOOL};
-  po.argv.insert(po.argv.end(), args.begin(), args.end());
-  po.capture_stdout = po.capture_stderr = true;
-  const ProcessResult r = RunProcess(po);
-  ToolRun run;
-  run.code = r.exit_code;
-  run.err = r.stderr_text;
-  return run;
+ProcessResult VlData(const std::vector<std::string>& args) {
+  return testing_util::RunTool(VL_DATA_TOOL, args);
 }
 
 std::vector<std::string> With(std::vector<std::string> args,
@@ -60,18 +48,20 @@ fs::path MakeKitti(const fs::path& root) {
 
 TEST(VlData, ExitCodes) {
   const fs::path dir = testing_util::TempDir("vl_data_tool");
-  EXPECT_EQ(VlData({"--help"}).code, 0);
-  EXPECT_EQ(VlData({"import", "--help"}).code, 0);
-  ToolRun run = VlData({});
-  EXPECT_EQ(run.code, 2);
+  EXPECT_EQ(VlData({"--help"}).exit_code, 0);
+  EXPECT_EQ(VlData({"import", "--help"}).exit_code, 0);
+  ProcessResult run = VlData({});
+  EXPECT_EQ(run.exit_code, 2);
   run = VlData({"import", "nuscenes", dir, "--out", dir / "o"});
-  EXPECT_EQ(run.code, 2);
-  EXPECT_NE(run.err.find("nuscenes"), std::string::npos) << run.err;
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.stderr_text.find("nuscenes"), std::string::npos)
+      << run.stderr_text;
   run = VlData({"import", "kitti", dir / "none", "--out", dir / "o"});
-  EXPECT_EQ(run.code, 2) << run.err;
+  EXPECT_EQ(run.exit_code, 2) << run.stderr_text;
   run = VlData({"import", "kitti", dir, "--out", dir / "o"});
-  EXPECT_EQ(run.code, 1) << run.err;  // No KITTI layout inside.
-  EXPECT_NE(run.err.find("vl-data: error: "), std::string::npos) << run.err;
+  EXPECT_EQ(run.exit_code, 1) << run.stderr_text;  // No KITTI layout inside.
+  EXPECT_NE(run.stderr_text.find("vl-data: error: "), std::string::npos)
+      << run.stderr_text;
 }
 
 TEST(VlData, ImportsKitti) {
@@ -79,8 +69,8 @@ TEST(VlData, ImportsKitti) {
   const fs::path root = MakeKitti(dir / "kitti");
   const std::vector<std::string> base = {"import", "kitti", root,
                                          "03",     "--out", dir / "out"};
-  ToolRun run = VlData(With(base, {"--survey", "0:3", "--query", "3:4"}));
-  ASSERT_EQ(run.code, 0) << run.err;
+  ProcessResult run = VlData(With(base, {"--survey", "0:3", "--query", "3:4"}));
+  ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
   const DatasetManifest m = ReadDatasetManifest(dir / "out" / "dataset.yaml");
   EXPECT_EQ(m.name, "kitti-03");
   EXPECT_EQ(m.Query("query").kind, "continuous");
@@ -89,14 +79,16 @@ TEST(VlData, ImportsKitti) {
             std::string::npos);
 
   run = VlData(base);
-  EXPECT_EQ(run.code, 1);
-  EXPECT_NE(run.err.find("--force"), std::string::npos) << run.err;
-  EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
-  EXPECT_EQ(VlData(With(base, {"--force"})).code, 0);
-  EXPECT_EQ(VlData(With(base, {"--survey", "0:3", "--force"})).code, 2);
-  EXPECT_EQ(
-      VlData(With(base, {"--survey", "0:3", "--query", "3:9", "--force"})).code,
-      2);
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.stderr_text.find("--force"), std::string::npos)
+      << run.stderr_text;
+  EXPECT_EQ(std::count(run.stderr_text.begin(), run.stderr_text.end(), '\n'), 1)
+      << run.stderr_text;
+  EXPECT_EQ(VlData(With(base, {"--force"})).exit_code, 0);
+  EXPECT_EQ(VlData(With(base, {"--survey", "0:3", "--force"})).exit_code, 2);
+  EXPECT_EQ(VlData(With(base, {"--survey", "0:3", "--query", "3:9", "--force"}))
+                .exit_code,
+            2);
 }
 
 }  // namespace

@@ -12,7 +12,7 @@
 #include "localizer/base/file_util.h"
 #include "localizer/base/process.h"
 #include "localizer/geometry/trajectory_io.h"
-#include "tests/localizer/geometry/test_util.h"
+#include "tests/localizer/base/temp_dir.h"
 
 namespace vl {
 namespace {

@@ -10,25 +10,13 @@
 
 #include "localizer/base/process.h"
 #include "localizer/geometry/camera.h"
+#include "tests/localizer/base/run_tool.h"
 
 namespace vl {
 namespace {
 namespace fs = std::filesystem;
 
-struct ToolRun {
-  int code = -1;
-  std::string err;
-};
-
-ToolRun RunBinary(const std::string& tool,
-                  const std::vector<std::string>& args) {
-  ProcessOptions po;
-  po.argv = {std::string(VL_BINARY_DIR) + "/bin/" + tool};
-  po.argv.insert(po.argv.end(), args.begin(), args.end());
-  po.capture_stdout = po.capture_stderr = true;
-  const ProcessResult r = RunProcess(po);
-  return {r.exit_code, r.stderr_text};
-}
+using testing_util::RunTool;
 
 class ControlPointsTools : public ::testing::Test {
  protected:
@@ -53,14 +41,14 @@ class ControlPointsTools : public ::testing::Test {
     std::ofstream(dir_ / name) << text;
     return dir_ / name;
   }
-  ToolRun Build(const fs::path& points) {
-    return RunBinary("vl-build", {"--dataset", (dir_ / "dataset.yaml").string(),
-                                  "--align", "control:" + points.string(),
-                                  "--out", (dir_ / "m.vlm").string()});
+  ProcessResult Build(const fs::path& points) {
+    return RunTool("vl-build", {"--dataset", (dir_ / "dataset.yaml").string(),
+                                "--align", "control:" + points.string(),
+                                "--out", (dir_ / "m.vlm").string()});
   }
-  ToolRun Annotate(const fs::path& points) {
-    return RunBinary("vl-annotate", {"align", "--points", points.string(),
-                                     "--json", (dir_ / "align.json").string()});
+  ProcessResult Annotate(const fs::path& points) {
+    return RunTool("vl-annotate", {"align", "--points", points.string(),
+                                   "--json", (dir_ / "align.json").string()});
   }
 
   fs::path dir_;
@@ -81,16 +69,16 @@ TEST_F(ControlPointsTools, BothRejectTheSameFilesWithTheSameError) {
   };
   for (const auto& [name, text] : bad) {
     const fs::path file = Write(name, text);
-    const ToolRun build = Build(file), annotate = Annotate(file);
-    EXPECT_EQ(build.code, 1) << name << ": " << build.err;
-    EXPECT_EQ(annotate.code, 1) << name << ": " << annotate.err;
+    const ProcessResult build = Build(file), annotate = Annotate(file);
+    EXPECT_EQ(build.exit_code, 1) << name << ": " << build.stderr_text;
+    EXPECT_EQ(annotate.exit_code, 1) << name << ": " << annotate.stderr_text;
     // The parser's message, after each tool's "vl-xxx: error: " prefix.
-    const std::size_t at = build.err.find(file.string());
-    ASSERT_NE(at, std::string::npos) << name << ": " << build.err;
-    const std::string message = build.err.substr(at);
-    EXPECT_NE(annotate.err.find(message), std::string::npos)
-        << name << ": vl-build said " << build.err << "vl-annotate said "
-        << annotate.err;
+    const std::size_t at = build.stderr_text.find(file.string());
+    ASSERT_NE(at, std::string::npos) << name << ": " << build.stderr_text;
+    const std::string message = build.stderr_text.substr(at);
+    EXPECT_NE(annotate.stderr_text.find(message), std::string::npos)
+        << name << ": vl-build said " << build.stderr_text
+        << "vl-annotate said " << annotate.stderr_text;
     EXPECT_FALSE(fs::exists(dir_ / "m.vlm"));
     EXPECT_FALSE(fs::exists(dir_ / "align.json"));
   }
@@ -106,14 +94,16 @@ TEST_F(ControlPointsTools, BothAcceptTheSameFiles) {
             "b,41.8708,-87.6493,181,100,0,0,\r\n"
             "c,41.8717,-87.6505,181,0,100,0,\r\n"
             "d,41.8717,-87.6493,182,100,100,1,\r\n");
-  const ToolRun annotate = Annotate(file);
-  EXPECT_EQ(annotate.code, 0) << annotate.err;
+  const ProcessResult annotate = Annotate(file);
+  EXPECT_EQ(annotate.exit_code, 0) << annotate.stderr_text;
   EXPECT_TRUE(fs::exists(dir_ / "align.json"));
   // vl-build gets past the control points and stops at the empty survey.
-  const ToolRun build = Build(file);
-  EXPECT_EQ(build.code, 1) << build.err;
-  EXPECT_EQ(build.err.find(file.string()), std::string::npos) << build.err;
-  EXPECT_NE(build.err.find("frames"), std::string::npos) << build.err;
+  const ProcessResult build = Build(file);
+  EXPECT_EQ(build.exit_code, 1) << build.stderr_text;
+  EXPECT_EQ(build.stderr_text.find(file.string()), std::string::npos)
+      << build.stderr_text;
+  EXPECT_NE(build.stderr_text.find("frames"), std::string::npos)
+      << build.stderr_text;
 }
 
 }  // namespace

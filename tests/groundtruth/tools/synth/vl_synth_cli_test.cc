@@ -2,8 +2,6 @@
 // and an end-to-end --quick run that must produce every output; vl-synth-check
 // on a quick street.
 
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -17,6 +15,8 @@
 #include "localizer/geo/geodesy.h"
 #include "localizer/geometry/camera.h"
 #include "localizer/geometry/tum.h"
+#include "tests/localizer/base/run_tool.h"
+#include "tests/localizer/base/temp_dir.h"
 
 namespace {
 
@@ -25,32 +25,17 @@ namespace fs = std::filesystem;
 const std::string kTool = VL_BINARY_DIR "/bin/vl-synth";
 const std::string kCheckTool = VL_BINARY_DIR "/bin/vl-synth-check";
 
-// Runs `tool` with `args`; its output is captured (and dropped).
-vl::ProcessResult RunTool(const std::string& tool,
-                          const std::vector<std::string>& args) {
-  vl::ProcessOptions po;
-  po.argv = {tool};
-  po.argv.insert(po.argv.end(), args.begin(), args.end());
-  po.capture_stdout = po.capture_stderr = true;
-  return vl::RunProcess(po);
-}
+using vl::testing_util::RunTool;
 
 int Synth(const std::vector<std::string>& args) {
   return RunTool(kTool, args).exit_code;
 }
 
-fs::path TempDir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() /
-      ("vl_synth_cli_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir;
-}
-
 TEST(VlSynthCli, HelpExitsZero) { EXPECT_EQ(Synth({"--help"}), 0); }
 
 TEST(VlSynthCli, UsageErrorsExitTwo) {
-  const std::string out = TempDir("usage").string();
+  const std::string out =
+      (vl::testing_util::TempDir("vl_synth_cli") / "usage").string();
   EXPECT_EQ(Synth({"--world", "moon", "--out", out}), 2);
   EXPECT_EQ(Synth({"--out", out}), 2);         // No --world.
   EXPECT_EQ(Synth({"--world", "street"}), 2);  // No --out.
@@ -67,14 +52,14 @@ TEST(VlSynthCli, UnwritableOutputExitsOne) {
   // /proc refuses new folders even to root.
   EXPECT_EQ(
       Synth({"--world", "street", "--quick", "--out", "/proc/vl_synth_no"}), 1);
-  const fs::path file = TempDir("file");
+  const fs::path file = vl::testing_util::TempDir("vl_synth_cli") / "file";
   std::ofstream(file.string()) << "x";
   EXPECT_EQ(Synth({"--world", "street", "--quick", "--out", file.string()}), 1);
   fs::remove(file);
 }
 
 TEST(VlSynthCli, QuickRunWritesEveryOutputAndRefusesToOverwrite) {
-  const fs::path out = TempDir("quick");
+  const fs::path out = vl::testing_util::TempDir("vl_synth_cli") / "quick";
   ASSERT_EQ(Synth({"--world", "street", "--quick", "--size", "320x180",
                    "--threads", "2", "--out", out.string()}),
             0);
@@ -124,7 +109,7 @@ TEST(VlSynthCli, QuickRunWritesEveryOutputAndRefusesToOverwrite) {
 // The ground-truth check end to end: COLMAP's own pipeline on the
 // quick street's survey frames agrees with the ground truth to < 5 cm.
 TEST(VlSynthCheck, QuickStreetGroundTruthAgreesWithColmap) {
-  const fs::path out = TempDir("check");
+  const fs::path out = vl::testing_util::TempDir("vl_synth_cli") / "check";
   ASSERT_EQ(Synth({"--world", "street", "--quick", "--survey-only", "--threads",
                    "2", "--out", out.string()}),
             0);
