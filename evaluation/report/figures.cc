@@ -621,7 +621,8 @@ void StorageFigure(ReportCanvas* canvas,
   canvas->AddPlot("storage", "Model size vs accuracy",
                   "set title 'Model size vs median position error'\n"
                   "set xlabel 'model size (MB)'\nset ylabel 'median position "
-                  "error (m)'\nset grid\nset key noenhanced\n" +
+                  "error (m)'\nset xrange [0:*]\nset yrange [0:*]\nset grid\n"
+                  "set key noenhanced\n" +
                       plots.str() + "\n");
 }
 
