@@ -44,15 +44,9 @@ struct Rays {
 };
 
 Eigen::Vector2d Distort(const Camera& c, double x, double y) {
-  const double r2 = x * x + y * y;
-  const double radial = 1 + r2 * (c.k1 + r2 * (c.k2 + r2 * c.k3));
-  return {x * radial + 2 * c.p1 * x * y + c.p2 * (r2 + 2 * x * x),
-          y * radial + c.p1 * (r2 + 2 * y * y) + 2 * c.p2 * x * y};
-}
-
-bool HasDistortion(const Camera& c) {
-  return c.model == Camera::Model::kOpenCV &&
-         (c.k1 != 0 || c.k2 != 0 || c.p1 != 0 || c.p2 != 0 || c.k3 != 0);
+  Eigen::Vector2d d;
+  DistortNormalized(c, x, y, &d.x(), &d.y());
+  return d;
 }
 
 void ForRange(ThreadPool* pool, int n,
@@ -73,7 +67,7 @@ Rays MakeRays(const Camera& camera, int s, ThreadPool* pool) {
   r.fy = camera.fy * s;
   r.cx = (camera.cx + 0.5) * s - 0.5;
   r.cy = (camera.cy + 0.5) * s - 0.5;
-  r.separable = !HasDistortion(camera);
+  r.separable = !camera.HasDistortion();
   if (r.separable) {
     r.xs.resize(r.width);
     r.ys.resize(r.height);

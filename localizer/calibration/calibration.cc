@@ -378,6 +378,9 @@ void CalibrationOptions::Check() const {
   CheckOption(max_views >= min_views,
               "calibration: max_views must be >= min_views");
   CheckOption(min_views >= 3, "calibration: min_views must be >= 3");
+  CheckOption(model != Camera::Model::kFisheye,
+              "calibration: the fisheye model is not calibrated (PINHOLE or "
+              "OPENCV)");
   CheckOption(frames_per_view >= 1,
               "calibration: frames_per_view must be >= 1");
   CheckOption(max_view_rms_px > 0.0,
@@ -434,20 +437,8 @@ CalibrationResult Calibrate(FrameSource& source, const CalibrationBoard& board,
 
 std::string CalibrationReportJson(const CalibrationResult& result,
                                   const CalibrationBoard& board) {
-  const Camera& c = result.camera;
-  nlohmann::json camera = {{"model", c.ModelName()},
-                           {"width", c.width},
-                           {"height", c.height},
-                           {"fx", c.fx},
-                           {"fy", c.fy},
-                           {"cx", c.cx},
-                           {"cy", c.cy},
-                           {"source", c.source}};
-  if (c.model == Camera::Model::kOpenCV) {
-    camera.update(
-        {{"k1", c.k1}, {"k2", c.k2}, {"p1", c.p1}, {"p2", c.p2}, {"k3", c.k3}});
-  }
-  camera["rms_px"] = c.rms_px;
+  const nlohmann::json camera =
+      nlohmann::json::parse(CameraJson(result.camera));
   nlohmann::json views = nlohmann::json::array();
   for (const CalibrationView& v : result.views) {
     views.push_back({{"frame", v.frame},

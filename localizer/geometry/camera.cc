@@ -1,6 +1,7 @@
 #include "localizer/geometry/camera.h"
 
 #include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <set>
@@ -16,32 +17,26 @@ namespace {
 
 constexpr double kMinDepth = 1e-9;
 
-// Distortion of normalised coordinates (OpenCV's model) and its Jacobian.
+// Distortion of normalised coordinates (DistortNormalized) and its Jacobian
+// (central differences: exact enough for Newton's method, whatever the
+// model's terms).
 Eigen::Vector2d Distort(const Camera& c, const Eigen::Vector2d& xy,
                         Eigen::Matrix2d* jacobian) {
-  const double x = xy.x(), y = xy.y();
-  const double r2 = x * x + y * y;
-  const double radial = 1.0 + r2 * (c.k1 + r2 * (c.k2 + r2 * c.k3));
-  const Eigen::Vector2d out(
-      x * radial + 2.0 * c.p1 * x * y + c.p2 * (r2 + 2.0 * x * x),
-      y * radial + c.p1 * (r2 + 2.0 * y * y) + 2.0 * c.p2 * x * y);
+  const auto at = [&c](double x, double y) {
+    Eigen::Vector2d d;
+    DistortNormalized(c, x, y, &d.x(), &d.y());
+    return d;
+  };
   if (jacobian != nullptr) {
-    // d(radial)/d(r2).
-    const double dradial = c.k1 + r2 * (2.0 * c.k2 + 3.0 * r2 * c.k3);
-    (*jacobian)(0, 0) =
-        radial + 2.0 * x * x * dradial + 2.0 * c.p1 * y + 6.0 * c.p2 * x;
-    (*jacobian)(0, 1) = 2.0 * x * y * dradial + 2.0 * c.p1 * x + 2.0 * c.p2 * y;
-    (*jacobian)(1, 0) = 2.0 * x * y * dradial + 2.0 * c.p1 * x + 2.0 * c.p2 * y;
-    (*jacobian)(1, 1) =
-        radial + 2.0 * y * y * dradial + 6.0 * c.p1 * y + 2.0 * c.p2 * x;
+    constexpr double kStep = 1e-7;
+    jacobian->col(0) =
+        (at(xy.x() + kStep, xy.y()) - at(xy.x() - kStep, xy.y())) /
+        (2.0 * kStep);
+    jacobian->col(1) =
+        (at(xy.x(), xy.y() + kStep) - at(xy.x(), xy.y() - kStep)) /
+        (2.0 * kStep);
   }
-  return out;
-}
-
-bool HasDistortion(const Camera& c) {
-  return c.model == Camera::Model::kOpenCV &&
-         (c.k1 != 0.0 || c.k2 != 0.0 || c.k3 != 0.0 || c.p1 != 0.0 ||
-          c.p2 != 0.0);
+  return at(xy.x(), xy.y());
 }
 
 std::string Where(const YAML::Node& node) {
@@ -108,7 +103,7 @@ bool Camera::IsValid(std::string* why) const {
     return fail("image size " + std::to_string(width) + "x" +
                 std::to_string(height) + " is not positive");
   }
-  for (double v : {fx, fy, cx, cy, k1, k2, p1, p2, k3}) {
+  for (double v : {fx, fy, cx, cy, k1, k2, p1, p2, k3, k4, k5, k6}) {
     if (!std::isfinite(v)) return fail("a parameter is not finite");
   }
   if (fx <= 0.0 || fy <= 0.0) return fail("focal lengths must be positive");
@@ -131,14 +126,13 @@ std::optional<Eigen::Vector2d> Camera::Project(
 }
 
 Eigen::Vector2d Camera::ImageFromNormalized(const Eigen::Vector2d& xy) const {
-  const Eigen::Vector2d d =
-      HasDistortion(*this) ? Distort(*this, xy, nullptr) : xy;
+  const Eigen::Vector2d d = HasDistortion() ? Distort(*this, xy, nullptr) : xy;
   return Eigen::Vector2d(fx * d.x() + cx, fy * d.y() + cy);
 }
 
 Eigen::Vector2d Camera::NormalizedFromImage(const Eigen::Vector2d& uv) const {
   const Eigen::Vector2d target((uv.x() - cx) / fx, (uv.y() - cy) / fy);
-  if (!HasDistortion(*this)) return target;
+  if (!HasDistortion()) return target;
   // Newton's method on Distort(xy) = target, from the distorted point.
   Eigen::Vector2d xy = target;
   for (int iteration = 0; iteration < 100; ++iteration) {
@@ -200,14 +194,61 @@ Camera Camera::RotatedClockwise(int degrees) const {
   return c;
 }
 
+bool Camera::HasDistortion() const {
+  if (model == Model::kFisheye) {
+    return k1 != 0.0 || k2 != 0.0 || k3 != 0.0 || k4 != 0.0;
+  }
+  return model == Model::kOpenCV &&
+         (k1 != 0.0 || k2 != 0.0 || k3 != 0.0 || p1 != 0.0 || p2 != 0.0 ||
+          HasRationalTerms());
+}
+
+std::vector<double> Camera::DistortionCoefficients() const {
+  if (model == Model::kFisheye) return {k1, k2, k3, k4};
+  if (model != Model::kOpenCV) return {};
+  std::vector<double> d = {k1, k2, p1, p2, k3};
+  if (HasRationalTerms()) d.insert(d.end(), {k4, k5, k6});
+  return d;
+}
+
 std::string Camera::ModelName() const {
-  return model == Model::kOpenCV ? "OPENCV" : "PINHOLE";
+  switch (model) {
+    case Model::kOpenCV:
+      return "OPENCV";
+    case Model::kFisheye:
+      return "OPENCV_FISHEYE";
+    case Model::kPinhole:
+      break;
+  }
+  return "PINHOLE";
 }
 
 std::optional<Camera::Model> CameraModelFromName(const std::string& name) {
   if (name == "PINHOLE") return Camera::Model::kPinhole;
   if (name == "OPENCV") return Camera::Model::kOpenCV;
+  if (name == "OPENCV_FISHEYE") return Camera::Model::kFisheye;
   return std::nullopt;
+}
+
+std::string CameraJson(const Camera& c) {
+  nlohmann::json j = {{"model", c.ModelName()},
+                      {"width", c.width},
+                      {"height", c.height},
+                      {"fx", c.fx},
+                      {"fy", c.fy},
+                      {"cx", c.cx},
+                      {"cy", c.cy},
+                      {"source", c.source}};
+  if (c.model == Camera::Model::kOpenCV) {
+    j.update(
+        {{"k1", c.k1}, {"k2", c.k2}, {"p1", c.p1}, {"p2", c.p2}, {"k3", c.k3}});
+    if (c.HasRationalTerms())
+      j.update({{"k4", c.k4}, {"k5", c.k5}, {"k6", c.k6}});
+  } else if (c.model == Camera::Model::kFisheye) {
+    j.update({{"k1", c.k1}, {"k2", c.k2}, {"k3", c.k3}, {"k4", c.k4}});
+  }
+  j["rms_px"] = c.rms_px;
+  return j.dump();
 }
 
 Camera ReadCameraYaml(const std::filesystem::path& path) {
@@ -228,7 +269,7 @@ Camera ReadCameraYaml(const std::filesystem::path& path) {
   } else {
     throw FileError(file, "key 'model'" + Where(root["model"]) +
                               ": unknown model '" + model +
-                              "' (PINHOLE or OPENCV)");
+                              "' (PINHOLE, OPENCV or OPENCV_FISHEYE)");
   }
   std::set<std::string> known = {"model", "width", "height", "fx",    "fy",
                                  "cx",    "cy",    "rms_px", "source"};
@@ -239,12 +280,21 @@ Camera ReadCameraYaml(const std::filesystem::path& path) {
   c.cx = Get<double>(root, "cx", file);
   c.cy = Get<double>(root, "cy", file);
   if (c.model == Camera::Model::kOpenCV) {
-    known.insert({"k1", "k2", "p1", "p2", "k3"});
+    known.insert({"k1", "k2", "p1", "p2", "k3", "k4", "k5", "k6"});
     c.k1 = Get<double>(root, "k1", file);
     c.k2 = Get<double>(root, "k2", file);
     c.p1 = Get<double>(root, "p1", file);
     c.p2 = Get<double>(root, "p2", file);
     if (root["k3"]) c.k3 = Get<double>(root, "k3", file);
+    if (root["k4"]) c.k4 = Get<double>(root, "k4", file);
+    if (root["k5"]) c.k5 = Get<double>(root, "k5", file);
+    if (root["k6"]) c.k6 = Get<double>(root, "k6", file);
+  } else if (c.model == Camera::Model::kFisheye) {
+    known.insert({"k1", "k2", "k3", "k4"});
+    c.k1 = Get<double>(root, "k1", file);
+    c.k2 = Get<double>(root, "k2", file);
+    c.k3 = Get<double>(root, "k3", file);
+    c.k4 = Get<double>(root, "k4", file);
   }
   ReadProvenance(root, file, &c);
   for (const auto& entry : root) {
@@ -276,6 +326,16 @@ void WriteCameraYaml(const std::filesystem::path& path, const Camera& camera) {
     out << YAML::Key << "p1" << YAML::Value << camera.p1;
     out << YAML::Key << "p2" << YAML::Value << camera.p2;
     out << YAML::Key << "k3" << YAML::Value << camera.k3;
+    if (camera.HasRationalTerms()) {
+      out << YAML::Key << "k4" << YAML::Value << camera.k4;
+      out << YAML::Key << "k5" << YAML::Value << camera.k5;
+      out << YAML::Key << "k6" << YAML::Value << camera.k6;
+    }
+  } else if (camera.model == Camera::Model::kFisheye) {
+    out << YAML::Key << "k1" << YAML::Value << camera.k1;
+    out << YAML::Key << "k2" << YAML::Value << camera.k2;
+    out << YAML::Key << "k3" << YAML::Value << camera.k3;
+    out << YAML::Key << "k4" << YAML::Value << camera.k4;
   }
   if (camera.rms_px > 0.0)
     out << YAML::Key << "rms_px" << YAML::Value << camera.rms_px;

@@ -78,6 +78,7 @@ nlohmann::json SettingsJson(const BuildOptions& o) {
           {"align", o.align},
           {"orient", o.orient},
           {"priors", o.priors.string()},
+          {"refine_intrinsics", o.mapper.refine_intrinsics},
           {"frame_step", o.selection.frame_step},
           {"black_mean", o.selection.black_mean},
           {"blur_ratio", o.selection.blur_ratio},
@@ -340,7 +341,9 @@ BuildResult::RepairAttempt TryRepair(const BuildOptions& options,
   attempt.pairs_left = static_cast<int>(pairs.size());
   attempt.window_narrowed = plan.action == RepairPlan::Action::kNarrowWindow;
   attempt.window = plan.window;
-  WriteSurveyDatabase(survey.database, survey.inputs->camera,
+  WriteSurveyDatabase(survey.database,
+                      MapperStartCamera(survey.inputs->camera,
+                                        options.mapper.refine_intrinsics),
                       *survey.selected_frames, *survey.features, pairs);
   MapperRun run = RunMapperAttempt(
       options, setting, survey.database,
@@ -475,8 +478,10 @@ PlacedModel MapAndPlace(const BuildOptions& options, const BuildInputs& inputs,
                              scratch.path(),
                              !options.matching.unordered &&
                                  inputs.manifest.survey.kind != "intermittent"};
-  WriteSurveyDatabase(survey.database, inputs.camera, result->selected_frames,
-                      features, matching.pairs);
+  result->initial_camera =
+      MapperStartCamera(inputs.camera, options.mapper.refine_intrinsics);
+  WriteSurveyDatabase(survey.database, result->initial_camera,
+                      result->selected_frames, features, matching.pairs);
   MappingResult mapping =
       MapWithRetries(options, survey.database, scratch.path(),
                      result->selected_frames, matching.pairs, pool, progress);
@@ -554,9 +559,9 @@ BuildResult BuildModel(const BuildOptions& options, ThreadPool* pool,
                      std::move(features), options.compression);
   clock.Done("compress");
 
-  result.model =
-      AssembleModel(placed.reconstruction, inputs, result.frame_times,
-                    result.alignment, &result.compression);
+  result.model = AssembleModel(
+      placed.reconstruction, inputs, result.frame_times, result.alignment,
+      &result.compression, options.mapper.refine_intrinsics);
   result.model.provenance =
       BuildProvenance(options, inputs.manifest, AllMapperRuns(result));
   JudgeBuiltModel(options, placed.segment_scale, &result);
@@ -662,6 +667,28 @@ nlohmann::json RepairsJson(const BuildResult& r) {
 
 }  // namespace
 
+namespace {
+
+// The report's "intrinsics": the camera the mapper started from and, with
+// refine_intrinsics, the one it refined (null otherwise).
+nlohmann::json IntrinsicsJson(const BuildResult& r,
+                              const BuildOptions& options) {
+  const bool refined = options.mapper.refine_intrinsics;
+  nlohmann::json j = {
+      {"refined_by_mapper", refined},
+      {"initial", nlohmann::json::parse(CameraJson(r.initial_camera))},
+      {"refined", nullptr}};
+  if (refined) {
+    j["refined"] = nlohmann::json::parse(CameraJson(r.model.camera));
+    j["focal_change"] = r.initial_camera.fx > 0.0
+                            ? r.model.camera.fx / r.initial_camera.fx - 1.0
+                            : 0.0;
+  }
+  return j;
+}
+
+}  // namespace
+
 std::string BuildReportJson(const BuildResult& r, const BuildOptions& options,
                             long model_bytes) {
   nlohmann::json j;
@@ -702,6 +729,7 @@ std::string BuildReportJson(const BuildResult& r, const BuildOptions& options,
     j["alignment"]["taped_distance_m"] = r.alignment.taped_distance_m;
     j["alignment"]["orientation"] = r.alignment.orientation;
   }
+  j["intrinsics"] = IntrinsicsJson(r, options);
   j["priors"] = {{"used", r.priors_used},
                  {"file", options.priors.string()},
                  {"source", r.prior_source},

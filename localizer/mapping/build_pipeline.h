@@ -103,6 +103,9 @@ struct BuildResult {
   std::map<int, Image> images;        // Only with keep_images.
   int frames_read = 0;
   int registered_frames = 0;
+  // The camera the mapper started from (MapperStartCamera); the model's
+  // camera is the one it ended with.
+  Camera initial_camera;
   // The matching window as used (its metres left out without a travel
   // track), and what its metres were measured on ("" if nothing).
   WindowSchedule schedule;

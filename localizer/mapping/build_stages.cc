@@ -451,6 +451,14 @@ std::size_t BestMapperAttempt(
   return best;
 }
 
+Camera MapperStartCamera(const Camera& survey, bool refine_intrinsics) {
+  Camera camera = survey;
+  if (refine_intrinsics && camera.model == Camera::Model::kPinhole) {
+    camera.model = Camera::Model::kOpenCV;
+  }
+  return camera;
+}
+
 MappingResult MapWithRetries(const BuildOptions& options,
                              const std::filesystem::path& database,
                              const std::filesystem::path& scratch,
@@ -652,10 +660,13 @@ Model AssembleModel(const Reconstruction& reconstruction,
                     const BuildInputs& inputs,
                     const std::map<int, double>& frame_times,
                     const AlignmentResult& alignment,
-                    CompressionResult* compression) {
+                    CompressionResult* compression, bool refined_intrinsics) {
   Model model;
   model.camera =
       reconstruction.camera.width > 0 ? reconstruction.camera : inputs.camera;
+  model.camera.source =
+      refined_intrinsics ? "self-calibration" : inputs.camera.source;
+  model.camera.rms_px = refined_intrinsics ? 0.0 : inputs.camera.rms_px;
   model.points = std::move(compression->points);
   model.observations = std::move(compression->observations);
   model.descriptors = std::move(compression->descriptors);

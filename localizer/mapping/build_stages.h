@@ -120,6 +120,11 @@ MapperRun RunMapperAttempt(const BuildOptions& options,
                            const std::vector<PairResult>& pairs,
                            ThreadPool* pool);
 
+// The camera the mapper starts from: the survey's, and with
+// `refine_intrinsics` a PINHOLE one as OPENCV with zero distortion, so that
+// the mapper has distortion terms to refine.
+Camera MapperStartCamera(const Camera& survey, bool refine_intrinsics);
+
 // Mapping: COLMAP's mapper with options.mapper's initial-pair settings, then
 // with each of options.mapper_retries while the model fails the two-view
 // check or misses frames (BuildOptions). Every run is recorded; exactly one
@@ -204,12 +209,14 @@ CompressionResult CompressSurvey(const Reconstruction& reconstruction,
 // Model: the compressed points and descriptor table (moved out of
 // `compression`), the world alignment, the mapped frames and the named
 // locations; the camera is the reconstruction's (the survey's if it has
-// none). Provenance is left to BuildProvenance.
+// none), with the survey camera's source and RMS, or source
+// "self-calibration" when the mapper refined it (`refined_intrinsics`).
+// Provenance is left to BuildProvenance.
 Model AssembleModel(const Reconstruction& reconstruction,
                     const BuildInputs& inputs,
                     const std::map<int, double>& frame_times,
                     const AlignmentResult& alignment,
-                    CompressionResult* compression);
+                    CompressionResult* compression, bool refined_intrinsics);
 
 // Provenance: tool version, dataset, creation time and the settings,
 // including the kept mapper run's initial pair.

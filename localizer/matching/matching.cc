@@ -399,15 +399,17 @@ TwoViewGeometry VerifyTwoView(const FrameFeatures& features1,
   }
   const cv::Matx33d K(camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0,
                       1);
-  if (camera.model == Camera::Model::kOpenCV) {
-    const cv::Vec<double, 5> dist(camera.k1, camera.k2, camera.p1, camera.p2,
-                                  camera.k3);
-    // Back to pixels of the same K without distortion, so the threshold stays
-    // in pixels.
-    cv::undistortPoints(std::vector<cv::Point2d>(p1), p1, K, dist,
-                        cv::noArray(), K);
-    cv::undistortPoints(std::vector<cv::Point2d>(p2), p2, K, dist,
-                        cv::noArray(), K);
+  const std::vector<double> dist = camera.DistortionCoefficients();
+  // Back to pixels of the same K without distortion, so the threshold stays
+  // in pixels.
+  for (std::vector<cv::Point2d>* p : {&p1, &p2}) {
+    if (camera.model == Camera::Model::kFisheye) {
+      cv::fisheye::undistortPoints(std::vector<cv::Point2d>(*p), *p, K, dist,
+                                   cv::noArray(), K);
+    } else if (camera.model == Camera::Model::kOpenCV) {
+      cv::undistortPoints(std::vector<cv::Point2d>(*p), *p, K, dist,
+                          cv::noArray(), K);
+    }
   }
   // OpenCV's RANSAC seeds its own generator with a constant, so this is
   // deterministic.

@@ -131,25 +131,37 @@ class Reader {
 };
 
 void PutCamera(Writer& w, const Camera& c) {
-  w.Put<uint32_t>(c.model == Camera::Model::kOpenCV ? 1 : 0);
+  w.Put<uint32_t>(static_cast<uint32_t>(c.model));  // 0, 1, 2 as the enum.
   w.Put<int32_t>(c.width);
   w.Put<int32_t>(c.height);
-  for (double v : {c.fx, c.fy, c.cx, c.cy, c.k1, c.k2, c.p1, c.p2, c.k3}) {
+  for (double v : {c.fx, c.fy, c.cx, c.cy, c.k1, c.k2, c.p1, c.p2, c.k3, c.k4,
+                   c.k5, c.k6}) {
     w.Put<double>(v);
   }
+  w.PutString(c.source);
+  w.Put<double>(c.rms_px);
 }
 
-Camera GetCamera(Reader& r) {
+// The camera as `version` stores it: version 1 has no rational terms,
+// source or RMS.
+Camera GetCamera(Reader& r, uint32_t version) {
   Camera c;
   const uint32_t model = r.Get<uint32_t>();
-  if (model > 1) r.Fail("corrupt payload (unknown camera model)");
-  c.model = model == 1 ? Camera::Model::kOpenCV : Camera::Model::kPinhole;
+  if (model > (version < 2 ? 1u : 2u)) {
+    r.Fail("corrupt payload (unknown camera model)");
+  }
+  c.model = static_cast<Camera::Model>(model);
   c.width = r.Get<int32_t>();
   c.height = r.Get<int32_t>();
   for (double* v :
        {&c.fx, &c.fy, &c.cx, &c.cy, &c.k1, &c.k2, &c.p1, &c.p2, &c.k3}) {
     *v = r.GetFinite("camera parameter");
   }
+  if (version < 2) return c;
+  for (double* v : {&c.k4, &c.k5, &c.k6}) *v = r.GetFinite("camera parameter");
+  c.source = r.GetString();
+  c.rms_px = r.GetFinite("camera RMS");
+  if (c.rms_px < 0.0) r.Fail("negative camera RMS");
   return c;
 }
 
@@ -234,10 +246,10 @@ std::string SerializeModel(const Model& model) {
 
 namespace {
 
-// The payload of a .vlm file's bytes, after checking the magic, version,
-// size and checksum of its header.
+// The payload of a .vlm file's bytes, after checking the magic, version
+// (into *version), size and checksum of its header.
 std::string_view CheckedPayload(const std::string& bytes,
-                                const std::string& name) {
+                                const std::string& name, uint32_t* version) {
   if (bytes.size() < sizeof(kMagic) ||
       std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0) {
     throw FileError(name, "not a vl model (wrong magic)");
@@ -249,11 +261,12 @@ std::string_view CheckedPayload(const std::string& bytes,
   Reader header(bytes.data(), kModelHeaderBytes, name);
   char magic[sizeof(kMagic)];
   header.GetBytes(magic, sizeof(magic));
-  const uint32_t version = header.Get<uint32_t>();
-  if (version != kModelVersion) {
+  *version = header.Get<uint32_t>();
+  if (*version < kOldestModelVersion || *version > kModelVersion) {
     throw FileError(name, "unsupported model version " +
-                              std::to_string(version) +
-                              " (this build reads version " +
+                              std::to_string(*version) +
+                              " (this build reads versions " +
+                              std::to_string(kOldestModelVersion) + " to " +
                               std::to_string(kModelVersion) + ")");
   }
   header.Get<uint32_t>();
@@ -345,10 +358,11 @@ void GetProvenance(Reader& r, Model* model) {
 }  // namespace
 
 Model ParseModel(const std::string& bytes, const std::string& name) {
-  const std::string_view payload = CheckedPayload(bytes, name);
+  uint32_t version = 0;
+  const std::string_view payload = CheckedPayload(bytes, name, &version);
   Reader r(payload.data(), payload.size(), name);
   Model model;
-  model.camera = GetCamera(r);
+  model.camera = GetCamera(r, version);
   GetAlignment(r, &model);
   GetPointsAndDescriptors(r, &model);
   GetLocationsAndFrames(r, &model);

@@ -45,7 +45,9 @@ struct ModelProvenance {
 // geo_origin when the model is Earth-aligned), so that re-aligning a model
 // (vl-annotate align) rewrites one transform.
 struct Model {
-  Camera camera;                           // The survey camera.
+  // The survey camera: the dataset's, or as the mapper refined it
+  // (source "self-calibration").
+  Camera camera;
   std::vector<Eigen::Vector3d> points;     // Model frame.
   std::vector<uint32_t> observations;      // Frames that saw each point.
   DescriptorMatrix descriptors;            // One row per descriptor.
@@ -69,8 +71,10 @@ struct Model {
 //   u32 CRC-32 (IEEE) of the payload | payload.
 // The payload holds, in order: camera, Sim3, geo origin, points (xyz f64 x3,
 // observations u32), descriptors (u32 point id, 128 bytes), locations,
-// frames and provenance strings.
-constexpr uint32_t kModelVersion = 1;
+// frames and provenance strings (docs/model.md). Version 2 added the
+// camera's rational terms, source and RMS; version 1 files still load.
+constexpr uint32_t kModelVersion = 2;
+constexpr uint32_t kOldestModelVersion = 1;
 constexpr std::size_t kModelHeaderBytes = 8 + 4 + 4 + 8 + 4;
 // Payload bytes per point and per descriptor (for the storage table).
 constexpr std::size_t kModelBytesPerPoint = 3 * 8 + 4;

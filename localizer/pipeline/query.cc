@@ -1,5 +1,7 @@
 #include "localizer/pipeline/query.h"
 
+#include <spdlog/spdlog.h>
+
 #include "localizer/base/error.h"
 #include "localizer/dataset/manifest.h"
 
@@ -22,9 +24,22 @@ Query DatasetQuery(const std::filesystem::path& manifest,
 Query VideoQuery(const std::filesystem::path& video,
                  const std::filesystem::path& camera_yaml) {
   Query query;
-  query.camera = ReadCameraYaml(camera_yaml);
+  if (!camera_yaml.empty()) query.camera = ReadCameraYaml(camera_yaml);
   query.source = video.string();
   return query;
+}
+
+bool NeedsModelCamera(const Query& query) { return query.camera.width == 0; }
+
+void TakeModelCamera(const Camera& model_camera, const std::string& model_file,
+                     Query* query) {
+  const std::unique_ptr<FrameSource> source =
+      OpenFrameSource(query->source, query->source_options);
+  query->camera = CameraForFrames(model_camera, model_file, *source);
+  spdlog::info("{}: no camera given; using {}'s ({}, fx {} px)", query->source,
+               model_file,
+               model_camera.source.empty() ? "survey" : model_camera.source,
+               query->camera.fx);
 }
 
 std::unique_ptr<FrameSource> OpenQuery(const Query& query) {

@@ -19,13 +19,7 @@ std::optional<Eigen::Vector2d> ProjectPoint(const Camera& camera,
   if (!(p.z() > 1e-9)) return std::nullopt;
   const double x = p.x() / p.z(), y = p.y() / p.z();
   double xd = x, yd = y;
-  if (camera.model == Camera::Model::kOpenCV) {
-    const double r2 = x * x + y * y;
-    const double radial =
-        1.0 + r2 * (camera.k1 + r2 * (camera.k2 + r2 * camera.k3));
-    xd = x * radial + 2.0 * camera.p1 * x * y + camera.p2 * (r2 + 2.0 * x * x);
-    yd = y * radial + camera.p1 * (r2 + 2.0 * y * y) + 2.0 * camera.p2 * x * y;
-  }
+  DistortNormalized(camera, x, y, &xd, &yd);
   return Eigen::Vector2d(camera.fx * xd + camera.cx,
                          camera.fy * yd + camera.cy);
 }

@@ -70,13 +70,13 @@ std::vector<Eigen::Vector2d> NormalizedPoints(
   }
   cv::Mat k;
   cv::eigen2cv(camera.K(), k);
-  cv::Mat dist;
-  if (camera.model == Camera::Model::kOpenCV) {
-    dist = (cv::Mat_<double>(1, 5) << camera.k1, camera.k2, camera.p1,
-            camera.p2, camera.k3);
-  }
+  const std::vector<double> dist = camera.DistortionCoefficients();
   std::vector<cv::Point2d> undistorted;
-  cv::undistortPoints(pixels, undistorted, k, dist);
+  if (camera.model == Camera::Model::kFisheye) {
+    cv::fisheye::undistortPoints(pixels, undistorted, k, dist);
+  } else {
+    cv::undistortPoints(pixels, undistorted, k, dist);
+  }
   std::vector<Eigen::Vector2d> norm;
   for (const cv::Point2d& p : undistorted) norm.emplace_back(p.x, p.y);
   return norm;

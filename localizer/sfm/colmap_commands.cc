@@ -32,10 +32,13 @@ void Add(std::vector<std::string>* args, const std::string& flag,
   }
 }
 
-void AddFixedIntrinsics(std::vector<std::string>* args) {
-  Add(args, "--Mapper.ba_refine_focal_length", std::string("0"));
+// The bundle adjustments' intrinsics: fixed, or the focal length and the
+// distortion refined (the principal point stays fixed either way).
+void AddIntrinsics(std::vector<std::string>* args, bool refine) {
+  const std::string flag = refine ? "1" : "0";
+  Add(args, "--Mapper.ba_refine_focal_length", flag);
   Add(args, "--Mapper.ba_refine_principal_point", std::string("0"));
-  Add(args, "--Mapper.ba_refine_extra_params", std::string("0"));
+  Add(args, "--Mapper.ba_refine_extra_params", flag);
 }
 
 // The last `count` non-empty lines of a log, joined by " | ".
@@ -109,7 +112,7 @@ std::vector<std::string> ColmapMapperArgs(const ColmapMapperCommand& c) {
   Add(&args, "--image_path", c.image_path);
   Add(&args, "--output_path", c.output_path);
   Add(&args, "--random_seed", c.random_seed);
-  AddFixedIntrinsics(&args);
+  AddIntrinsics(&args, c.refine_intrinsics);
   Add(&args, "--Mapper.extract_colors", c.extract_colors);
   Add(&args, "--Mapper.num_threads", std::to_string(c.num_threads));
   Add(&args, "--Mapper.min_num_matches", c.min_num_matches);
@@ -134,7 +137,7 @@ std::vector<std::string> ColmapImageRegistratorArgs(
   Add(&args, "--input_path", o.input_path);
   Add(&args, "--output_path", o.output_path);
   Add(&args, "--Mapper.num_threads", std::to_string(o.num_threads));
-  AddFixedIntrinsics(&args);
+  AddIntrinsics(&args, false);
   return args;
 }
 

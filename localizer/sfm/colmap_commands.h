@@ -53,11 +53,13 @@ std::vector<std::string> ColmapMatchesImporterArgs(
     const ColmapMatchesImporterOptions& options);
 
 // mapper. The intrinsics stay fixed (no focal, principal point or
-// distortion refinement): vl always knows its camera.
+// distortion refinement) unless refine_intrinsics, which refines the focal
+// length and the distortion (self-calibration; the principal point stays).
 struct ColmapMapperCommand {
   std::filesystem::path database_path;
   std::filesystem::path image_path;
   std::filesystem::path output_path;
+  bool refine_intrinsics = false;
   std::optional<unsigned> random_seed;
   std::optional<bool> extract_colors;  // Reads the images when true.
   int num_threads = -1;                // Threads (count); -1 = all cores.

@@ -57,6 +57,7 @@ CREATE TABLE IF NOT EXISTS two_view_geometries (
 // COLMAP camera model ids (src/base/camera_models.h).
 constexpr int kColmapPinhole = 1;
 constexpr int kColmapOpenCV = 4;
+constexpr int kColmapOpenCVFisheye = 5;
 constexpr int kColmapFullOpenCV = 6;
 // TwoViewGeometry::CALIBRATED.
 constexpr int kConfigCalibrated = 2;
@@ -143,14 +144,20 @@ ColmapCamera ToColmapCamera(const Camera& camera) {
   ColmapCamera c;
   c.model_id = kColmapPinhole;
   c.params = {camera.fx, camera.fy, camera.cx + 0.5, camera.cy + 0.5};
-  if (camera.model == Camera::Model::kOpenCV) {
+  if (camera.model == Camera::Model::kFisheye) {
+    c.params.insert(c.params.end(),
+                    {camera.k1, camera.k2, camera.k3, camera.k4});
+    c.model_id = kColmapOpenCVFisheye;
+    c.model_name = "OPENCV_FISHEYE";
+  } else if (camera.model == Camera::Model::kOpenCV) {
     c.params.insert(c.params.end(),
                     {camera.k1, camera.k2, camera.p1, camera.p2});
     c.model_id = kColmapOpenCV;
     c.model_name = "OPENCV";
-    if (camera.k3 != 0.0) {
-      // FULL_OPENCV: k1 k2 p1 p2 k3 k4 k5 k6 (rational terms unused).
-      c.params.insert(c.params.end(), {camera.k3, 0.0, 0.0, 0.0});
+    if (camera.k3 != 0.0 || camera.HasRationalTerms()) {
+      // FULL_OPENCV: k1 k2 p1 p2 k3 k4 k5 k6.
+      c.params.insert(c.params.end(),
+                      {camera.k3, camera.k4, camera.k5, camera.k6});
       c.model_id = kColmapFullOpenCV;
       c.model_name = "FULL_OPENCV";
     }

@@ -14,10 +14,12 @@ namespace vl {
 constexpr long long kColmapMaxImageId = 2147483647;
 long long ColmapPairId(int image_id1, int image_id2);  // Orders the ids.
 
-// A vl camera in COLMAP's terms: PINHOLE; OPENCV; FULL_OPENCV when k3 is
-// set (COLMAP's OPENCV has no k3). The principal point is shifted by +0.5 px
-// (COLMAP puts pixel centres at .5, vl at integers). The one conversion used
-// for databases and for COLMAP's command lines.
+// A vl camera in COLMAP's terms: PINHOLE; OPENCV; FULL_OPENCV when k3 or
+// the rational terms k4 k5 k6 are set (COLMAP's OPENCV has neither);
+// OPENCV_FISHEYE. The
+// principal point is shifted by +0.5 px (COLMAP puts pixel centres at .5, vl at
+// integers). The one conversion used for databases and for COLMAP's command
+// lines.
 struct ColmapCamera {
   int model_id = 1;                    // COLMAP's CameraModelId.
   std::string model_name = "PINHOLE";  // COLMAP's model name.

@@ -81,6 +81,9 @@ Camera ReadCamera(BinaryReader& in) {
     case 4:
       num_params = 8;
       break;  // OPENCV fx fy cx cy k1 k2 p1 p2
+    case 5:
+      num_params = 8;
+      break;  // OPENCV_FISHEYE fx fy cx cy k1 k2 k3 k4
     case 6:
       num_params = 12;
       break;  // FULL_OPENCV ... k3 k4 k5 k6
@@ -107,13 +110,24 @@ Camera ReadCamera(BinaryReader& in) {
     c.fy = p[1];
     c.cx = p[2];
     c.cy = p[3];
-    if (model >= 4) {
+    if (model == 5) {
+      c.model = Camera::Model::kFisheye;
+      c.k1 = p[4];
+      c.k2 = p[5];
+      c.k3 = p[6];
+      c.k4 = p[7];
+    } else if (model >= 4) {
       c.model = Camera::Model::kOpenCV;
       c.k1 = p[4];
       c.k2 = p[5];
       c.p1 = p[6];
       c.p2 = p[7];
-      if (model == 6) c.k3 = p[8];
+      if (model == 6) {
+        c.k3 = p[8];
+        c.k4 = p[9];
+        c.k5 = p[10];
+        c.k6 = p[11];
+      }
     }
   }
   // COLMAP's pixel centres are at .5.
@@ -244,6 +258,7 @@ std::vector<std::string> ColmapMapperArguments(
   c.image_path = image_path;
   c.output_path = output_path;
   c.random_seed = options.seed;
+  c.refine_intrinsics = options.refine_intrinsics;
   c.extract_colors = false;
   c.num_threads = threads;
   c.min_num_matches = options.min_num_matches;

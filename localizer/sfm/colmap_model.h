@@ -16,7 +16,8 @@ namespace vl {
 // elements keep COLMAP's point2D index, which is the keypoint index of the
 // database written by WriteColmapDatabase. Principal points are shifted back
 // by -0.5 px to vl's pixel-centre convention. Supports one camera of model
-// SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL or OPENCV. Throws FileError.
+// SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL, OPENCV, OPENCV_FISHEYE or
+// FULL_OPENCV (all eight coefficients kept). Throws FileError.
 Reconstruction ReadColmapBinaryModel(const std::filesystem::path& dir);
 
 // The images of a COLMAP text model (images.txt, as model_converter writes
@@ -53,6 +54,10 @@ struct MapperOptions {
   double ba_global_images_ratio = 1.1;  // Growth factor, > 1.
   double ba_global_points_ratio = 1.1;  // Growth factor, > 1.
   unsigned seed = 0;                    // Mapper randomness (--random_seed).
+  // Self-calibration: the bundle adjustments refine the focal length and the
+  // distortion of the database's camera (fixed otherwise); the model read
+  // back holds the refined camera.
+  bool refine_intrinsics = false;
 
   void Check() const;
 };
@@ -82,7 +87,8 @@ struct MapperResult {
 };
 
 // Runs `colmap mapper` on the database with the intrinsics fixed (no focal,
-// principal point or distortion refinement) in `work_dir` (created; holds
+// principal point or distortion refinement; focal and distortion refined
+// with options.refine_intrinsics) in `work_dir` (created; holds
 // sparse/N and mapper.log), and reads back the largest sub-model. A failed
 // run or an empty result is a status with the reason, not an exception;
 // FileError only when work_dir cannot be written.

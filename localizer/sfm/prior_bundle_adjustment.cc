@@ -37,15 +37,7 @@ struct ReprojectionCost {
     const T x = p[0] / p[2];
     const T y = p[1] / p[2];
     T xd = x, yd = y;
-    if (camera.model == Camera::Model::kOpenCV) {
-      const T r2 = x * x + y * y;
-      const T radial = T(1) + camera.k1 * r2 + camera.k2 * r2 * r2 +
-                       camera.k3 * r2 * r2 * r2;
-      xd = x * radial + T(2 * camera.p1) * x * y +
-           camera.p2 * (r2 + T(2) * x * x);
-      yd = y * radial + camera.p1 * (r2 + T(2) * y * y) +
-           T(2 * camera.p2) * x * y;
-    }
+    DistortNormalized(camera, x, y, &xd, &yd);
     residual[0] = (camera.fx * xd + camera.cx - observed.x()) / sigma;
     residual[1] = (camera.fy * yd + camera.cy - observed.y()) / sigma;
     return true;

@@ -44,6 +44,10 @@ void AddFlags(CLI::App* app, Command* c) {
   app->add_option("--priors", o.priors,
                   "Positions for prior bundle adjustment: TUM (optional last "
                   "column: sigma, metres) or GPX (.gpx)");
+  app->add_flag("--refine-intrinsics", o.mapper.refine_intrinsics,
+                "Self-calibration: COLMAP refines the focal length and the "
+                "distortion on the survey (a PINHOLE camera gains OPENCV "
+                "terms); the model keeps the refined camera");
   app->add_option("--min-frames", o.compression.min_frames,
                   "Drop points seen in fewer frames")
       ->capture_default_str();
@@ -97,6 +101,13 @@ void PrintSummary(const vl::BuildResult& result, const std::string& out,
             << " bytes; alignment " << result.alignment.method << " rms "
             << result.alignment.rms_m << " m; " << result.total_s << " s\n";
   std::cout << vl::MapperAttemptsSummary(result);
+  if (result.model.camera.source == "self-calibration") {
+    const vl::Camera& a = result.initial_camera;
+    const vl::Camera& b = result.model.camera;
+    std::cout << "vl-build: intrinsics refined: fx " << a.fx << " -> " << b.fx
+              << ", fy " << a.fy << " -> " << b.fy << " px, k1 " << a.k1
+              << " -> " << b.k1 << ", k2 " << a.k2 << " -> " << b.k2 << "\n";
+  }
   if (!result.judgement.passed()) {
     std::cout << "vl-build: warning: written with --force, failing its "
                  "checks: "

@@ -67,7 +67,7 @@ int Main(int argc, char** argv) {
   vl::CalibrationBoard board = vl::CalibrationBoard::Parse(board_text);
   board.dictionary = dictionary;
   const auto parsed_model = vl::CameraModelFromName(model);
-  if (!parsed_model)
+  if (!parsed_model || *parsed_model == vl::Camera::Model::kFisheye)
     throw vl::UsageError("--model must be PINHOLE or OPENCV, not '" + model +
                          "'");
   options.model = *parsed_model;

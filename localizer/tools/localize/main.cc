@@ -67,9 +67,10 @@ void AddFlags(CLI::App* app, Command* c) {
       ->capture_default_str();
   app->add_option("--dataset", c->dataset, "dataset.yaml (with --query)");
   app->add_option("--query", c->query, "Query name in the dataset");
-  app->add_option("--video", c->video,
-                  "Query video file or image folder (with --camera)");
-  app->add_option("--camera", c->camera, "camera.yaml of the query video");
+  app->add_option("--video", c->video, "Query video file or image folder");
+  app->add_option("--camera", c->camera,
+                  "camera.yaml of the query video (default: the model's "
+                  "camera, refined by vl-build --refine-intrinsics)");
   app->add_option("--out", c->outputs.trajectory,
                   "Trajectory to write (filtered poses)")
       ->required();
@@ -151,9 +152,10 @@ void CheckAndPrepare(Command* c) {
   const bool from_video = !c->video.empty() || !c->camera.empty();
   if (c->from_dataset() == from_video ||
       (c->from_dataset() && (c->dataset.empty() || c->query.empty())) ||
-      (from_video && (c->video.empty() || c->camera.empty()))) {
+      (from_video && c->video.empty())) {
     throw vl::UsageError(
-        "give either --dataset and --query, or --video and --camera");
+        "give either --dataset and --query, or --video (and --camera; "
+        "without it, the model's camera)");
   }
   if (c->model.empty() == c->catalogue.empty())
     throw vl::UsageError("give either --model or --catalogue");
@@ -232,8 +234,11 @@ vl::Model LoadChosenModel(Command* c, const vl::Query& query) {
 
 int Localize(Command* c) {
   CheckAndPrepare(c);
-  const vl::Query query = ResolveQuery(c);
+  vl::Query query = ResolveQuery(c);
   const vl::Model model = LoadChosenModel(c, query);
+  if (vl::NeedsModelCamera(query)) {
+    vl::TakeModelCamera(model.camera, c->model, &query);
+  }
   const std::unique_ptr<vl::FrameSource> source = vl::OpenQuery(query);
   vl::ThreadPool pool(vl::ResolveThreadCount(c->threads));
   // Parallelism comes from vl's pool (SIFT tiles, index queries) and the

@@ -1,5 +1,6 @@
 #include "localizer/geometry/camera.h"
 
+#include <cmath>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -19,6 +20,26 @@ Camera OpenCvCamera() {
   c.p1 = 0.001;
   c.p2 = -0.0005;
   c.k3 = 0.01;
+  return c;
+}
+
+// OPENCV with the rational model's denominator (k4 k5 k6) as well.
+Camera RationalCamera() {
+  Camera c = OpenCvCamera();
+  c.k4 = 0.05;
+  c.k5 = -0.01;
+  c.k6 = 0.002;
+  return c;
+}
+
+// OpenCV's fisheye model (cv::fisheye): k1 k2 k3 k4.
+Camera FisheyeCamera() {
+  Camera c = Camera::Pinhole(640, 480, 300.0, 301.0, 320.5, 239.5);
+  c.model = Camera::Model::kFisheye;
+  c.k1 = 0.05;
+  c.k2 = -0.01;
+  c.k3 = 0.003;
+  c.k4 = -0.0005;
   return c;
 }
 
@@ -48,8 +69,8 @@ TEST(Camera, PinholeProjectsByK) {
 }
 
 TEST(Camera, RoundTripBothModels) {
-  for (const Camera& c :
-       {Camera::Pinhole(640, 480, 500, 505, 320.5, 239.5), OpenCvCamera()}) {
+  for (const Camera& c : {Camera::Pinhole(640, 480, 500, 505, 320.5, 239.5),
+                          OpenCvCamera(), RationalCamera(), FisheyeCamera()}) {
     for (double u = 0; u < 640; u += 80) {
       for (double v = 0; v < 480; v += 60) {
         const Eigen::Vector2d uv(u, v);
@@ -75,6 +96,46 @@ TEST(Camera, DistortionMovesPointsAndUndistortInverts) {
   const Eigen::Vector2d ideal = *pinhole.Project(p);
   EXPECT_GT((distorted - ideal).norm(), 5.0);  // Barrel distortion is visible.
   EXPECT_LT((c.UndistortPoint(distorted) - ideal).norm(), 1e-8);
+}
+
+// The rational terms divide the radial factor, as OpenCV's model does:
+// (1 + k1 r^2 + k2 r^4 + k3 r^6) / (1 + k4 r^2 + k5 r^4 + k6 r^6).
+TEST(Camera, RationalTermsDivideTheRadialFactor) {
+  const Camera c = RationalCamera();
+  const double x = 0.3, y = -0.2, r2 = x * x + y * y;
+  const double radial = (1 + r2 * (c.k1 + r2 * (c.k2 + r2 * c.k3))) /
+                        (1 + r2 * (c.k4 + r2 * (c.k5 + r2 * c.k6)));
+  const double xd = x * radial + 2 * c.p1 * x * y + c.p2 * (r2 + 2 * x * x);
+  const double yd = y * radial + c.p1 * (r2 + 2 * y * y) + 2 * c.p2 * x * y;
+  const Eigen::Vector2d uv = c.ImageFromNormalized({x, y});
+  EXPECT_NEAR(uv.x(), c.fx * xd + c.cx, 1e-9);
+  EXPECT_NEAR(uv.y(), c.fy * yd + c.cy, 1e-9);
+  EXPECT_TRUE(c.HasRationalTerms());
+  EXPECT_EQ(
+      c.DistortionCoefficients(),
+      (std::vector<double>{c.k1, c.k2, c.p1, c.p2, c.k3, c.k4, c.k5, c.k6}));
+  EXPECT_EQ(OpenCvCamera().DistortionCoefficients().size(), 5u);
+  EXPECT_TRUE(Camera::Pinhole(64, 48, 50, 50, 31.5, 23.5)
+                  .DistortionCoefficients()
+                  .empty());
+}
+
+// theta_d = theta (1 + k1 theta^2 + k2 theta^4 + k3 theta^6 + k4 theta^8),
+// theta = atan(r), along the ray: cv::fisheye's model.
+TEST(Camera, FisheyeFollowsOpenCvsModel) {
+  const Camera c = FisheyeCamera();
+  const double x = 0.8, y = -0.6, r = std::hypot(x, y), t = std::atan(r);
+  const double t2 = t * t;
+  const double td =
+      t * (1 + t2 * (c.k1 + t2 * (c.k2 + t2 * (c.k3 + t2 * c.k4))));
+  const Eigen::Vector2d uv = c.ImageFromNormalized({x, y});
+  EXPECT_NEAR(uv.x(), c.fx * x * td / r + c.cx, 1e-9);
+  EXPECT_NEAR(uv.y(), c.fy * y * td / r + c.cy, 1e-9);
+  EXPECT_EQ(c.ImageFromNormalized({0, 0}), Eigen::Vector2d(c.cx, c.cy));
+  EXPECT_EQ(c.ModelName(), "OPENCV_FISHEYE");
+  EXPECT_EQ(c.DistortionCoefficients(),
+            (std::vector<double>{c.k1, c.k2, c.k3, c.k4}));
+  EXPECT_FALSE(c.HasRationalTerms());  // k4 is the fisheye's own.
 }
 
 TEST(Camera, ScaledFollowsPixelCentres) {
@@ -140,8 +201,13 @@ TEST(Camera, YamlRoundTrip) {
   const fs::path dir = testing_util::TempDir("vl_camera");
   for (const Camera& c :
        {Camera::Pinhole(1226, 370, 707.0912, 707.0912, 601.8873, 183.1104),
-        OpenCvCamera()}) {
+        OpenCvCamera(), RationalCamera(), FisheyeCamera()}) {
     WriteCameraYaml(dir / "camera.yaml", c);
+    // k4 k5 k6 are written only when in use.
+    std::ifstream in(dir / "camera.yaml");
+    const std::string text((std::istreambuf_iterator<char>(in)),
+                           std::istreambuf_iterator<char>());
+    EXPECT_EQ(text.find("k5") != std::string::npos, c.HasRationalTerms());
     const Camera back = ReadCameraYaml(dir / "camera.yaml");
     EXPECT_EQ(back.model, c.model);
     EXPECT_EQ(back.width, c.width);
@@ -155,6 +221,9 @@ TEST(Camera, YamlRoundTrip) {
     EXPECT_DOUBLE_EQ(back.p1, c.p1);
     EXPECT_DOUBLE_EQ(back.p2, c.p2);
     EXPECT_DOUBLE_EQ(back.k3, c.k3);
+    EXPECT_DOUBLE_EQ(back.k4, c.k4);
+    EXPECT_DOUBLE_EQ(back.k5, c.k5);
+    EXPECT_DOUBLE_EQ(back.k6, c.k6);
     EXPECT_EQ(back.source, "");
     EXPECT_EQ(back.rms_px, 0.0);
   }

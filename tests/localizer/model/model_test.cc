@@ -1,5 +1,6 @@
 #include "localizer/model/model.h"
 
+#include <cstring>
 #include <filesystem>
 #include <random>
 
@@ -36,6 +37,9 @@ TEST(ModelTest, RoundTripsEveryField) {
   EXPECT_EQ(r.camera.model, Camera::Model::kOpenCV);
   EXPECT_EQ(r.camera.width, 640);
   EXPECT_DOUBLE_EQ(r.camera.k1, -0.1);
+  EXPECT_DOUBLE_EQ(r.camera.k4, 0.02);
+  EXPECT_EQ(r.camera.source, "self-calibration");
+  EXPECT_DOUBLE_EQ(r.camera.rms_px, 0.4);
   ASSERT_EQ(r.points.size(), m.points.size());
   for (std::size_t i = 0; i < m.points.size(); ++i) {
     EXPECT_EQ(r.points[i], m.points[i]);
@@ -79,10 +83,60 @@ TEST(ModelTest, RejectsWrongMagic) {
 
 TEST(ModelTest, RejectsWrongVersion) {
   std::string bytes = SerializeModel(testing::MakeRandomModel(5, 1, 3));
-  bytes[8] = 2;
-  EXPECT_NE(ErrorOf(bytes).find("unsupported model version 2"),
+  bytes[8] = 3;
+  EXPECT_NE(ErrorOf(bytes).find("unsupported model version 3"),
             std::string::npos)
       << ErrorOf(bytes);
+}
+
+// A version 1 file, as vl-build wrote it before the camera gained its
+// rational terms, source and RMS: the version 2 bytes without them.
+std::string AsVersion1(const Model& m) {
+  const std::string v2 = SerializeModel(m);
+  const std::size_t camera_start = kModelHeaderBytes + 12;  // model, w, h.
+  const std::size_t v1_params = 9 * 8,
+                    v2_extra = 3 * 8 + 8 + m.camera.source.size() + 8;
+  std::string payload = v2.substr(kModelHeaderBytes, 12 + v1_params) +
+                        v2.substr(camera_start + v1_params + v2_extra);
+  std::string bytes = v2.substr(0, kModelHeaderBytes);
+  const uint32_t version = 1;
+  const uint64_t size = payload.size();
+  const uint32_t crc = Crc32(payload.data(), payload.size());
+  std::memcpy(bytes.data() + 8, &version, 4);
+  std::memcpy(bytes.data() + 16, &size, 8);
+  std::memcpy(bytes.data() + 24, &crc, 4);
+  return bytes + payload;
+}
+
+TEST(ModelTest, ReadsVersion1Files) {
+  Model m = testing::MakeRandomModel(20, 2, 4);
+  m.camera.k2 = 0.01;
+  m.camera.k3 = 0.003;
+  const Model r = ParseModel(AsVersion1(m), "old.vlm");
+  EXPECT_EQ(r.camera.model, Camera::Model::kOpenCV);
+  EXPECT_DOUBLE_EQ(r.camera.fx, 500.0);
+  EXPECT_DOUBLE_EQ(r.camera.k1, -0.1);
+  EXPECT_DOUBLE_EQ(r.camera.k3, 0.003);
+  // Fields version 1 does not have come back at their defaults.
+  EXPECT_EQ(r.camera.k4, 0.0);
+  EXPECT_EQ(r.camera.source, "");
+  EXPECT_EQ(r.camera.rms_px, 0.0);
+  EXPECT_EQ(r.points, m.points);
+  EXPECT_EQ(r.descriptors, m.descriptors);
+  EXPECT_EQ(r.provenance.settings_json, m.provenance.settings_json);
+}
+
+TEST(ModelTest, KeepsAFisheyeCamera) {
+  Model m = testing::MakeRandomModel(5, 1, 7);
+  m.camera.model = Camera::Model::kFisheye;
+  m.camera.k1 = 0.05;
+  m.camera.k2 = -0.01;
+  m.camera.k3 = 0.002;
+  m.camera.k4 = -0.0004;
+  const Model r = ParseModel(SerializeModel(m), "fisheye.vlm");
+  EXPECT_EQ(r.camera.model, Camera::Model::kFisheye);
+  EXPECT_EQ(r.camera.DistortionCoefficients(),
+            m.camera.DistortionCoefficients());
 }
 
 TEST(ModelTest, RejectsTruncated) {

@@ -21,6 +21,9 @@ inline Model MakeRandomModel(int points, int descriptors_per_point,
   m.camera.cy = 239.5;
   m.camera.model = Camera::Model::kOpenCV;
   m.camera.k1 = -0.1;
+  m.camera.k4 = 0.02;
+  m.camera.source = "self-calibration";
+  m.camera.rms_px = 0.4;
   for (int i = 0; i < points; ++i) {
     m.points.emplace_back(coord(rng), coord(rng), coord(rng));
     m.observations.push_back(2 + i % 7);

@@ -125,5 +125,37 @@ TEST(EstimatePose, HandlesDistortion) {
   ExpectNearPose(result.cam_from_world, truth, 0.01, 0.05);
 }
 
+// The rational (8-coefficient) and fisheye models go through OpenCV's
+// undistortion (cv::undistortPoints, cv::fisheye::undistortPoints).
+TEST(EstimatePose, HandlesRationalAndFisheyeDistortion) {
+  Camera rational = testing::TestCamera();
+  rational.model = Camera::Model::kOpenCV;
+  rational.k1 = -0.2;
+  rational.k2 = 0.05;
+  rational.k4 = 0.1;
+  rational.k5 = -0.02;
+  rational.k6 = 0.004;
+  Camera fisheye = testing::TestCamera();
+  fisheye.model = Camera::Model::kFisheye;
+  fisheye.k1 = 0.08;
+  fisheye.k2 = -0.02;
+  fisheye.k3 = 0.004;
+  fisheye.k4 = -0.001;
+  for (const Camera& camera : {rational, fisheye}) {
+    const Rigid3d truth = testing::TestCamFromWorld();
+    auto correspondences =
+        testing::SyntheticCorrespondences(120, 0.3, 0.0, truth, 8);
+    for (Correspondence& c : correspondences) {
+      if (const auto uv = ProjectPoint(camera, truth, c.xyz);
+          uv && c.descriptor_distance < 150) {
+        c.xy = *uv;
+      }
+    }
+    const PnpResult result = EstimatePose(correspondences, camera, {});
+    ASSERT_TRUE(result.ok()) << camera.ModelName();
+    ExpectNearPose(result.cam_from_world, truth, 0.01, 0.05);
+  }
+}
+
 }  // namespace
 }  // namespace vl

@@ -100,6 +100,12 @@ TEST(ColmapCommands, MapperAndRegistratorKeepTheIntrinsicsFixed) {
     EXPECT_EQ(Value(a, "--Mapper.ba_refine_principal_point"), "0");
     EXPECT_EQ(Value(a, "--Mapper.ba_refine_extra_params"), "0");
   }
+  c.refine_intrinsics = true;
+  args = ColmapMapperArgs(c);
+  EXPECT_EQ(Value(args, "--Mapper.ba_refine_focal_length"), "1");
+  EXPECT_EQ(Value(args, "--Mapper.ba_refine_principal_point"), "0");
+  EXPECT_EQ(Value(args, "--Mapper.ba_refine_extra_params"), "1");
+  c.refine_intrinsics = false;
   c.random_seed = 1u;
   c.extract_colors = false;
   c.init_min_tri_angle = 8.0;

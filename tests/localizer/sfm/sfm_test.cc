@@ -12,6 +12,7 @@
 
 #include "localizer/base/error.h"
 #include "localizer/base/process.h"
+#include "localizer/sfm/colmap_commands.h"
 #include "localizer/sfm/colmap_database.h"
 #include "localizer/sfm/colmap_model.h"
 #include "localizer/sfm/prior_bundle_adjustment.h"
@@ -88,6 +89,29 @@ TEST(ColmapCamera, ModelsParamsAndPixelCentres) {
   EXPECT_EQ(full.model_name, "FULL_OPENCV");
   ASSERT_EQ(full.params.size(), 12u);
   EXPECT_EQ(full.params[8], 0.002);
+  // The rational terms go to FULL_OPENCV's k4 k5 k6, with or without k3.
+  opencv.k3 = 0.0;
+  opencv.k4 = 0.01;
+  opencv.k5 = -0.002;
+  opencv.k6 = 0.0003;
+  const ColmapCamera rational = ToColmapCamera(opencv);
+  EXPECT_EQ(rational.model_name, "FULL_OPENCV");
+  ASSERT_EQ(rational.params.size(), 12u);
+  EXPECT_EQ(rational.params[8], 0.0);
+  EXPECT_EQ(rational.params[9], 0.01);
+  EXPECT_EQ(rational.params[10], -0.002);
+  EXPECT_EQ(rational.params[11], 0.0003);
+  Camera fisheye = pinhole;
+  fisheye.model = Camera::Model::kFisheye;
+  fisheye.k1 = 0.05;
+  fisheye.k4 = -0.001;
+  const ColmapCamera f = ToColmapCamera(fisheye);
+  EXPECT_EQ(f.model_id, 5);
+  EXPECT_EQ(f.model_name, "OPENCV_FISHEYE");
+  EXPECT_EQ(f.params, (std::vector<double>{500.0, 501.0, 320.0, 240.0, 0.05, 0,
+                                           0, -0.001}));
+  opencv.k3 = 0.002;
+  opencv.k4 = opencv.k5 = opencv.k6 = 0.0;
   // Round-trip precision: parsing the string gives the same doubles.
   std::vector<double> parsed;
   std::stringstream in(full.ParamsString());
@@ -339,6 +363,127 @@ TEST(ColmapModel, ReadsBinaryModel) {
   } catch (const FileError& e) {
     EXPECT_NE(std::string(e.what()).find("points3D.bin"), std::string::npos);
   }
+  fs::remove_all(dir);
+}
+
+// cameras.bin holding `camera` as COLMAP would, beside an empty images.bin
+// and points3D.bin: a model for COLMAP's model_converter and the reader.
+void WriteCameraOnlyModel(const fs::path& dir, const Camera& camera) {
+  fs::create_directories(dir);
+  const ColmapCamera colmap = ToColmapCamera(camera);
+  std::ofstream out(dir / "cameras.bin", std::ios::binary);
+  Put<uint64_t>(out, 1);
+  Put<uint32_t>(out, 1);
+  Put<int32_t>(out, colmap.model_id);
+  Put<uint64_t>(out, camera.width);
+  Put<uint64_t>(out, camera.height);
+  for (double v : colmap.params) Put(out, v);
+  std::ofstream images(dir / "images.bin", std::ios::binary);
+  Put<uint64_t>(images, 0);
+  std::ofstream points(dir / "points3D.bin", std::ios::binary);
+  Put<uint64_t>(points, 0);
+}
+
+// camera.yaml -> COLMAP (cameras.txt, by COLMAP's own model_converter) ->
+// back, for `camera`: every coefficient survives, under `colmap_model`.
+void ExpectRoundTripThroughColmap(const Camera& camera,
+                                  const std::string& colmap_model,
+                                  const fs::path& dir) {
+  fs::create_directories(dir);
+  WriteCameraYaml(dir / "camera.yaml", camera);
+  WriteCameraOnlyModel(dir / "bin", ReadCameraYaml(dir / "camera.yaml"));
+  fs::create_directories(dir / "txt");
+  ASSERT_TRUE(RunColmap("colmap",
+                        ColmapModelToTextArgs(dir / "bin", dir / "txt"),
+                        dir / "log.txt")
+                  .ok);
+  std::ifstream txt(dir / "txt" / "cameras.txt");
+  std::string line;
+  while (std::getline(txt, line) && (line.empty() || line[0] == '#')) {
+  }
+  std::istringstream fields(line);
+  int id = 0, width = 0, height = 0;
+  std::string model;
+  fields >> id >> model >> width >> height;
+  EXPECT_EQ(model, colmap_model);
+  std::vector<double> params;
+  for (double v; fields >> v;) params.push_back(v);
+  const std::vector<double> want = camera.DistortionCoefficients();
+  ASSERT_EQ(params.size(), 4 + (colmap_model == "FULL_OPENCV" ? 8u : 4u))
+      << line;
+  // And back to COLMAP's binary form, read as vl reads a mapper's output.
+  fs::create_directories(dir / "back");
+  std::vector<std::string> to_bin =
+      ColmapModelToTextArgs(dir / "txt", dir / "back");
+  to_bin.back() = "BIN";
+  ASSERT_TRUE(RunColmap("colmap", to_bin, dir / "log.txt", true).ok);
+  WriteCameraYaml(dir / "back.yaml",
+                  ReadColmapBinaryModel(dir / "back").camera);
+  const Camera read = ReadCameraYaml(dir / "back.yaml");
+  EXPECT_EQ(read.model, camera.model);
+  EXPECT_EQ(read.width, camera.width);
+  const std::vector<double> got = read.DistortionCoefficients();
+  ASSERT_EQ(got.size(), want.size());
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    EXPECT_NEAR(got[i], want[i], 1e-12) << colmap_model << " " << i;
+  }
+  EXPECT_NEAR(read.fx, camera.fx, 1e-9);
+  EXPECT_NEAR(read.cx, camera.cx, 1e-9);
+}
+
+TEST(ColmapModel, RationalAndFisheyeCamerasRoundTripThroughColmap) {
+  if (!ColmapAvailable()) GTEST_SKIP() << "colmap not on PATH";
+  const fs::path dir = TempDir("camera_round_trip");
+  Camera rational = Camera::Pinhole(1280, 720, 1001.5, 999.25, 639.5, 359.5);
+  rational.model = Camera::Model::kOpenCV;
+  rational.k1 = -0.12;
+  rational.k2 = 0.03;
+  rational.p1 = 4e-4;
+  rational.p2 = -3e-4;
+  rational.k3 = -0.004;
+  rational.k4 = 0.05;
+  rational.k5 = -0.006;
+  rational.k6 = 0.0007;
+  ExpectRoundTripThroughColmap(rational, "FULL_OPENCV", dir / "rational");
+  Camera fisheye = Camera::Pinhole(1280, 720, 450.5, 451.25, 639.5, 359.5);
+  fisheye.model = Camera::Model::kFisheye;
+  fisheye.k1 = 0.04;
+  fisheye.k2 = -0.007;
+  fisheye.k3 = 0.0015;
+  fisheye.k4 = -0.0002;
+  ExpectRoundTripThroughColmap(fisheye, "OPENCV_FISHEYE", dir / "fisheye");
+  fs::remove_all(dir);
+}
+
+// Self-calibration: a survey whose database camera is 5% off in focal
+// length comes back from the mapper with the true focal length when it may
+// refine the intrinsics, and keeps the wrong one when it may not.
+TEST(ColmapMapper, RefinesAWrongFocalLength) {
+  if (!ColmapAvailable()) GTEST_SKIP() << "colmap not on PATH";
+  const testing::SyntheticScene scene =
+      testing::MakeSyntheticScene(12, 3, 1.0, 3, 0.25);
+  Camera nominal = scene.camera;
+  nominal.fx = nominal.fy = scene.camera.fx * 1.05;
+  ThreadPool pool(2);
+  const MatchingResult matches =
+      MatchFrames(PlacesAtFrameRate(scene.frame_indices, 30.0), scene.features,
+                  nominal, MatchingOptions(), &pool);
+  const fs::path dir = TempDir("refine");
+  WriteColmapDatabase(dir / "database.db", nominal, scene.frame_indices,
+                      scene.features, matches.pairs);
+  MapperOptions options;
+  options.refine_intrinsics = true;
+  const MapperResult refined =
+      RunColmapMapper(dir / "database.db", dir / "refined", options, &pool);
+  ASSERT_TRUE(refined.success) << refined.failure_reason;
+  const Camera& c = refined.reconstruction.camera;
+  EXPECT_NEAR(c.fx / scene.camera.fx, 1.0, 0.005) << c.fx;
+  EXPECT_NEAR(c.fy / scene.camera.fy, 1.0, 0.005) << c.fy;
+  EXPECT_DOUBLE_EQ(c.cx, scene.camera.cx);  // The principal point is fixed.
+  const MapperResult fixed = RunColmapMapper(dir / "database.db", dir / "fixed",
+                                             MapperOptions(), &pool);
+  ASSERT_TRUE(fixed.success) << fixed.failure_reason;
+  EXPECT_DOUBLE_EQ(fixed.reconstruction.camera.fx, nominal.fx);
   fs::remove_all(dir);
 }
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -20,8 +21,12 @@ struct SyntheticScene {
   std::vector<std::vector<int>> point_ids;  // Per frame, per keypoint.
 };
 
+// `turn_rad` > 0 also turns each camera about the world's vertical and the
+// walk's axis, by up to that angle (its focal length is then observable: a
+// translation alone trades it against depth).
 inline SyntheticScene MakeSyntheticScene(int num_frames, int frame_step,
-                                         double step_m, unsigned seed) {
+                                         double step_m, unsigned seed,
+                                         double turn_rad = 0.0) {
   std::mt19937 rng(seed);
   SyntheticScene s;
   const double length = num_frames * step_m;
@@ -40,7 +45,13 @@ inline SyntheticScene MakeSyntheticScene(int num_frames, int frame_step,
   r.col(1) = -Eigen::Vector3d::UnitZ();
   r.col(2) = Eigen::Vector3d::UnitY();
   for (int f = 0; f < num_frames; ++f) {
-    const Rigid3d world_from_cam(r, Eigen::Vector3d(f * step_m, 0, 0));
+    const Eigen::Matrix3d turn =
+        (Eigen::AngleAxisd(turn_rad * std::sin(0.9 * f),
+                           Eigen::Vector3d::UnitZ()) *
+         Eigen::AngleAxisd(0.5 * turn_rad * std::cos(0.7 * f),
+                           Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
+    const Rigid3d world_from_cam(turn * r, Eigen::Vector3d(f * step_m, 0, 0));
     const Rigid3d cam_from_world = world_from_cam.Inverse();
     FrameFeatures features;
     std::vector<int> ids;

@@ -79,6 +79,11 @@ class VlLocalizeTool : public ::testing::Test {
     wrong.width = 800;
     wrong.cx = 399.5;
     WriteCameraYaml(*dir_ / "wrong_camera.yaml", wrong);
+    // A model whose camera does not fit the frames: used only when no
+    // camera is given.
+    Model small = scene_->model;
+    small.camera = wrong;
+    SaveModel(*dir_ / "wrong_size_model.vlm", small);
     for (int i = 0; i < static_cast<int>(scene_->world_from_cam.size()); ++i) {
       char name[32];
       std::snprintf(name, sizeof(name), "%04d.png", i);
@@ -335,8 +340,44 @@ TEST_F(VlLocalizeTool, WritesKittiAndVisualLocalizationResults) {
             2);
 }
 
+// Without --camera, the model's camera (the survey's, as vl-build
+// --refine-intrinsics left it) is the query's; --camera still wins.
+TEST_F(VlLocalizeTool, WithoutACameraUsesTheModels) {
+  ASSERT_EQ(
+      Localize({"--model", P("model.vlm"), "--video", P("frames"), "--fps",
+                "10", "--seed", "3", "--out", P("model_camera.txt")}),
+      0);
+  const Trajectory trajectory = ReadTum(P("model_camera.txt"));
+  ASSERT_EQ(trajectory.size(), scene_->world_from_cam.size());
+  for (const StampedPose& pose : trajectory) {
+    const int i = static_cast<int>(std::lround(pose.t * 10));
+    EXPECT_LT((pose.world_from_cam.translation -
+               scene_->world_from_cam[i].translation)
+                  .norm(),
+              0.05)
+        << i;
+  }
+  // The model's camera is 800 px wide, the frames are not: its size is
+  // checked, naming the model.
+  const ProcessResult wrong =
+      RunLocalize("--model " + P("wrong_size_model.vlm") + " --video " +
+                  P("frames") + " --fps 10 --out " + P("wrong_size.txt"));
+  EXPECT_EQ(wrong.exit_code, 1);
+  EXPECT_NE(wrong.stderr_text.find("wrong_size_model.vlm"), std::string::npos)
+      << wrong.stderr_text;
+  // A camera file wins over the model's.
+  EXPECT_EQ(Localize({"--model", P("wrong_size_model.vlm"), "--video",
+                      P("frames"), "--camera", P("camera.yaml"), "--fps", "10",
+                      "--out", P("file_camera.txt")}),
+            0);
+  EXPECT_FALSE(fs::exists(P("wrong_size.txt")));
+}
+
 TEST_F(VlLocalizeTool, UsageErrorsExitTwo) {
   EXPECT_EQ(Localize({"--model", P("model.vlm"), "--video", P("frames")}), 2);
+  EXPECT_EQ(Localize({"--model", P("model.vlm"), "--camera", P("camera.yaml"),
+                      "--out", P("x.txt")}),
+            2);
   EXPECT_EQ(Localize({"--model", P("model.vlm"), "--video", P("frames"),
                       "--dataset", "d.yaml", "--query", "q", "--camera",
                       "c.yaml", "--out", "x.txt"}),
