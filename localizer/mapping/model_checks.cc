@@ -31,6 +31,8 @@ void ModelCheckOptions::Check() const {
               "checks max_alignment_rms_to_median must be > 1");
   CheckOption(min_failing_alignment_rms_m >= 0.0,
               "checks min_failing_alignment_rms_m must be >= 0");
+  CheckOption(min_failing_alignment_max_m >= 0.0,
+              "checks min_failing_alignment_max_m must be >= 0");
   CheckOption(min_points >= 1, "checks min_points must be >= 1");
   CheckOption(min_descriptors >= 1, "checks min_descriptors must be >= 1");
   CheckOption(scale_segment_m > 0.0 && gps_scale_segment_m > 0.0,
@@ -83,15 +85,20 @@ ModelCheck CheckAlignmentResiduals(const AlignmentResult& alignment,
     check.detail = "no residuals (alignment " + alignment.method + ")";
     return check;
   }
+  const double largest = *std::max_element(alignment.residuals_m.begin(),
+                                           alignment.residuals_m.end());
   check.value = median > 0.0 ? alignment.rms_m / median : 0.0;
   check.passed = alignment.rms_m <= options.min_failing_alignment_rms_m ||
+                 largest <= options.min_failing_alignment_max_m ||
                  (median > 0.0 && check.value <= check.limit);
-  char detail[200];
+  char detail[240];
   std::snprintf(detail, sizeof(detail),
-                "rms %.3g m is %.1fx their median %.3g m (limit %.3gx, above "
-                "an rms of %.3g m)",
-                alignment.rms_m, check.value, median, check.limit,
-                options.min_failing_alignment_rms_m);
+                "rms %.3g m is %.1fx their median %.3g m, the largest %.3g m "
+                "(limit %.3gx, with an rms above %.3g m and the largest above "
+                "%.3g m)",
+                alignment.rms_m, check.value, median, largest, check.limit,
+                options.min_failing_alignment_rms_m,
+                options.min_failing_alignment_max_m);
   check.detail = detail;
   return check;
 }

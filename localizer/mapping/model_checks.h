@@ -21,8 +21,14 @@ struct ModelCheckOptions {
   // median (ratio, > 1)...
   double max_alignment_rms_to_median = 4.0;
   // ...and this many metres: a model aligned to millimetres passes whatever
-  // the ratio (metres, >= 0).
+  // the ratio (metres, >= 0)...
   double min_failing_alignment_rms_m = 0.5;
+  // ...and their largest is above this many metres. Monocular drift grows
+  // smoothly toward the ends of a map and can put a sound model's rms at 4x
+  // its median (a drive: rms 0.57 m, median 0.14 m, at most a few metres);
+  // a bend leaves a stretch metres off the fit (rms 5.76 m, median 0.22 m,
+  // downstream errors to 21.7 m) (metres, >= 0).
+  double min_failing_alignment_max_m = 3.0;
   // Points and descriptors left after compression: fewer, and no query can be
   // localized (counts, >= 1).
   long min_points = 1;

@@ -58,7 +58,36 @@ TEST(ModelChecksTest, SmallRmsPassesWhateverTheRatio) {
   ModelCheckOptions options;
   EXPECT_TRUE(CheckAlignmentResiduals(a, options).passed);
   options.min_failing_alignment_rms_m = 0.0;
+  options.min_failing_alignment_max_m = 0.0;
   EXPECT_FALSE(CheckAlignmentResiduals(a, options).passed);
+}
+
+// Monocular drift: residuals growing smoothly toward the map's end, their
+// rms over 5x their median yet none metres off, pass; the same median with a
+// stretch broken off (a bend: 2 to 21 m) fails.
+TEST(ModelChecksTest, DriftPassesABreakFails) {
+  std::vector<double> drift;
+  for (int i = 0; i < 80; ++i)
+    drift.push_back(0.1 + 2.5 * std::pow(i / 79.0, 6));
+  const AlignmentResult drifted = AlignmentWith(drift);
+  const ModelCheck passed =
+      CheckAlignmentResiduals(drifted, ModelCheckOptions());
+  EXPECT_GT(passed.value, 5.0);
+  EXPECT_GT(drifted.rms_m, 0.5);
+  EXPECT_TRUE(passed.passed) << passed.detail;
+  EXPECT_NE(passed.detail.find("the largest 2.6 m"), std::string::npos)
+      << passed.detail;
+
+  std::vector<double> broken(drift.begin(), drift.begin() + 60);
+  for (int i = 0; i < 20; ++i) broken.push_back(2.0 + i);
+  const ModelCheck failed =
+      CheckAlignmentResiduals(AlignmentWith(broken), ModelCheckOptions());
+  EXPECT_FALSE(failed.passed) << failed.detail;
+
+  // The same drift, held to a 2 m largest residual, fails.
+  ModelCheckOptions strict;
+  strict.min_failing_alignment_max_m = 2.0;
+  EXPECT_FALSE(CheckAlignmentResiduals(drifted, strict).passed);
 }
 
 TEST(ModelChecksTest, EmptyModelFails) {
@@ -144,6 +173,13 @@ TEST(ModelChecksTest, RefusalUnlessForced) {
       [] {
         ModelCheckOptions bad;
         bad.max_alignment_rms_to_median = 1.0;
+        bad.Check();
+      }(),
+      ConfigError);
+  EXPECT_THROW(
+      [] {
+        ModelCheckOptions bad;
+        bad.min_failing_alignment_max_m = -1.0;
         bad.Check();
       }(),
       ConfigError);
