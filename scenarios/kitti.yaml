@@ -8,10 +8,9 @@
 # KITTI poses are relative to the first camera, so the model is aligned to
 # the survey ground truth. Every survey frame is used (frame_step 1): the car
 # pulls away from rest, and with every second survey frame (4 m apart at
-# speed) COLMAP's map of the first metres comes out distorted. Even so, the
-# map's alignment residuals are uneven enough (rms above 4x their median and
-# 0.5 m) that vl-build refuses the model; `force: true` keeps it, and the
-# expectations below judge it by its localization. The method
+# speed) COLMAP's map of the first metres comes out distorted. Monocular
+# drift leaves the map's alignment residuals uneven (rms over 4x their
+# median) but none metres off, so the model passes its checks. The method
 # `colmap` also localizes the query with COLMAP's own tools on the same survey
 # frames (scenarios/README.md), so the bounds compare vl with COLMAP in one
 # run. Trajectories of other systems are scored beside them with a file
@@ -21,7 +20,7 @@ name: kitti
 datasets:
   - name: kitti-07
     manifest: ../out/data/kitti-07/dataset.yaml
-build: {frame_step: 1, window: 10, align: survey-gt, force: true}
+build: {frame_step: 1, window: 10, align: survey-gt}
 sweep:
   compression:
     - {min_frames: 0, descriptors: all}
