@@ -1,5 +1,7 @@
 # The CI gate: a small synthetic street (vl-synth --quick), one model, two
-# cores, offline. vl-bench exits 3 if a figure below is missed.
+# cores, offline; and a full-size street (1280x720, 30 fps, about 10 s of
+# query) in real time on two cores at device slowdowns 1 and 10. vl-bench
+# exits 3 if a figure below is missed.
 #   vl-bench scenarios/ci.yaml --out out/bench/ci
 # reports/baseline/results.json is this scenario's measured run; the report
 # shows every figure's change against it.
@@ -8,12 +10,19 @@ datasets:
   - name: street
     synthetic: {world: street, seed: 1, quick: true}
     queries: [same-day, different-day]
+  - name: street-full
+    synthetic: {world: street, seed: 1, length_m: 15}
+    queries: [same-day]
+    sweep: {mode: [realtime], slowdown: [1, 10]}
 build: {frame_step: 10, window: 300, align: survey-gt}
 sweep:
   compression:
     - {min_frames: 0, descriptors: all}
   cores: [2]
   mode: [offline]
+# Real-time settings run three times (seeds 0, 1, 2); their bounds gate the
+# median of the three.
+repeat: 3
 # Bounds: about 3x the figures of reports/baseline/results.json (this
 # scenario's measured run), for run-to-run variation (COLMAP's multi-threaded
 # mapper and FLANN make models and matches differ slightly between runs);

@@ -18,10 +18,16 @@ name: example
 #     size: "640x360"        (image size WxH; default: vl-synth's)
 #   manifest: path/to/dataset.yaml   (relative to this file)
 # queries: the query names to run (default: all of the dataset's queries).
+# sweep: this dataset's own axes, replacing those of the scenario's sweep
+#   below that it lists (the others stay the scenario's); default: none.
 datasets:
   - name: street
     synthetic: {world: street, seed: 1, quick: true}
     queries: [same-day, different-day, marks]
+  - name: street-full
+    synthetic: {world: street, seed: 1, length_m: 15}
+    queries: [same-day]
+    sweep: {mode: [realtime]}
 
 # vl-build settings shared by every model (defaults shown). force: true passes
 # --force, writing a model that fails vl-build's checks (kitti.yaml).
@@ -45,6 +51,9 @@ sweep:
   # Real-time runs only: the emulated device is this many times slower
   # (vl-localize --slowdown; docs/realtime.md). Offline runs are made once.
   slowdown: [1, 10]
+  # Real-time runs only: the pose published, vl-localize --publish
+  # estimate|predicted (default: its default; docs/realtime.md).
+  publish: [estimate, predicted]
 
 # Real-time settings run this many times, repeat r with --seed r (default 1);
 # the report shows min / median / max and the gate checks the median.

@@ -146,6 +146,9 @@ Job LocalizeJob(const std::string& name, const DatasetInput& dataset,
   if (settings.slowdown != 1.0) {
     args.insert(args.end(), {"--slowdown", FormatThreshold(settings.slowdown)});
   }
+  if (!settings.publish.empty()) {
+    args.insert(args.end(), {"--publish", settings.publish});
+  }
   if (settings.repeat > 0) {
     args.insert(args.end(), {"--seed", std::to_string(settings.repeat)});
   }

@@ -121,7 +121,7 @@ void SweepPlanner::AddRuns(int di) {
   if (queries.empty()) queries.push_back("(all)");
   for (const std::string& q : queries) {
     for (const RunSettings& s :
-         ExpandSweep(context_.scenario.sweep, context_.scenario.build,
+         ExpandSweep(context_.scenario.SweepOf(di), context_.scenario.build,
                      d.leave_one_out, context_.scenario.repeat)) {
       PlannedRun run;
       run.dataset = di;
@@ -311,8 +311,8 @@ std::vector<RunSettings> ExpandSweep(const Sweep& sweep,
   Multiply(&settings, sweep.cores, &RunSettings::cores);
   Multiply(&settings, sweep.mode, &RunSettings::mode);
   Multiply(&settings, sweep.gate, &RunSettings::gate);
-  // Slowdown and repeats apply to real-time runs only: offline runs are
-  // made once, at slowdown 1.
+  // Slowdown, publish and repeats apply to real-time runs only: offline runs
+  // are made once, at slowdown 1.
   std::vector<RunSettings> expanded;
   for (const RunSettings& s : settings) {
     if (s.mode != "realtime") {
@@ -320,10 +320,13 @@ std::vector<RunSettings> ExpandSweep(const Sweep& sweep,
       continue;
     }
     for (double slowdown : sweep.slowdown) {
-      for (int r = 0; r < repeat; ++r) {
-        expanded.push_back(s);
-        expanded.back().slowdown = slowdown;
-        expanded.back().repeat = r;
+      for (const std::string& publish : sweep.publish) {
+        for (int r = 0; r < repeat; ++r) {
+          expanded.push_back(s);
+          expanded.back().slowdown = slowdown;
+          expanded.back().publish = publish;
+          expanded.back().repeat = r;
+        }
       }
     }
   }
@@ -338,6 +341,7 @@ std::string RunId(const std::string& dataset, const std::string& query,
   if (!settings.gate.empty()) id += "_" + settings.gate;
   // Slowdown 1 and the first repeat keep the ids runs had before either.
   if (settings.slowdown != 1.0) id += "_x" + FormatThreshold(settings.slowdown);
+  if (!settings.publish.empty()) id += "_" + settings.publish;
   if (settings.repeat > 0) id += "_r" + std::to_string(settings.repeat);
   return SafeName(id);
 }

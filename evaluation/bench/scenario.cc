@@ -88,10 +88,54 @@ class Reader {
   std::filesystem::path file_;
 };
 
-ScenarioDataset ReadDataset(const Reader& r, const YAML::Node& node, int i) {
+// The sweep's axes under `key` ("sweep", "datasets[0].sweep"); each a list,
+// those not given kept from `s`.
+Sweep ReadSweep(const Reader& r, const YAML::Node& sweep,
+                const std::string& key, Sweep s) {
+  r.CheckMap(sweep, key,
+             {"compression", "cores", "mode", "gate", "slowdown", "publish"});
+  if (const YAML::Node list = sweep["compression"]) {
+    if (!list.IsSequence() || list.size() == 0) {
+      r.Fail(list, key + ".compression", "must be a non-empty list");
+    }
+    s.compression.clear();
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string item = key + ".compression[" + std::to_string(i) + "]";
+      r.CheckMap(list[i], item, {"min_frames", "descriptors"});
+      Compression c;
+      r.Optional(list[i], item, "min_frames", "an integer", &c.min_frames);
+      r.Optional(list[i], item, "descriptors", "all or mean", &c.descriptors);
+      s.compression.push_back(c);
+    }
+  }
+  if (sweep["cores"]) {
+    s.cores = r.List<int>(sweep["cores"], key + ".cores", "an integer");
+  }
+  if (sweep["mode"]) {
+    s.mode =
+        r.List<std::string>(sweep["mode"], key + ".mode", "offline or realtime");
+  }
+  if (sweep["gate"]) {
+    s.gate = r.List<std::string>(sweep["gate"], key + ".gate",
+                                 "joint or per-component");
+  }
+  if (sweep["slowdown"]) {
+    s.slowdown =
+        r.List<double>(sweep["slowdown"], key + ".slowdown", "a number >= 1");
+  }
+  if (sweep["publish"]) {
+    s.publish = r.List<std::string>(sweep["publish"], key + ".publish",
+                                    "estimate or predicted");
+  }
+  return s;
+}
+
+ScenarioDataset ReadDataset(const Reader& r, const YAML::Node& node, int i,
+                            const Sweep& sweep) {
   const std::string key = "datasets[" + std::to_string(i) + "]";
   r.CheckMap(node, key,
-             {"name", "synthetic", "manifest", "queries", "leave_one_out"});
+             {"name", "synthetic", "manifest", "queries", "leave_one_out",
+              "sweep"});
   ScenarioDataset d;
   if (!node["name"]) r.Fail(node, key + ".name", "is required");
   d.name = r.As<std::string>(node["name"], key + ".name", "a string");
@@ -140,45 +184,10 @@ ScenarioDataset ReadDataset(const Reader& r, const YAML::Node& node, int i) {
            "cannot be combined with 'queries' (its one query is "
            "leave-one-out)");
   }
+  if (node["sweep"]) d.sweep = ReadSweep(r, node["sweep"], key + ".sweep", sweep);
   return d;
 }
 
-// The sweep's axes; each a list, defaults kept for those not given.
-Sweep ReadSweep(const Reader& r, const YAML::Node& sweep) {
-  Sweep s;
-  r.CheckMap(sweep, "sweep",
-             {"compression", "cores", "mode", "gate", "slowdown"});
-  if (const YAML::Node list = sweep["compression"]) {
-    if (!list.IsSequence() || list.size() == 0) {
-      r.Fail(list, "sweep.compression", "must be a non-empty list");
-    }
-    s.compression.clear();
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      const std::string key = "sweep.compression[" + std::to_string(i) + "]";
-      r.CheckMap(list[i], key, {"min_frames", "descriptors"});
-      Compression c;
-      r.Optional(list[i], key, "min_frames", "an integer", &c.min_frames);
-      r.Optional(list[i], key, "descriptors", "all or mean", &c.descriptors);
-      s.compression.push_back(c);
-    }
-  }
-  if (sweep["cores"]) {
-    s.cores = r.List<int>(sweep["cores"], "sweep.cores", "an integer");
-  }
-  if (sweep["mode"]) {
-    s.mode =
-        r.List<std::string>(sweep["mode"], "sweep.mode", "offline or realtime");
-  }
-  if (sweep["gate"]) {
-    s.gate = r.List<std::string>(sweep["gate"], "sweep.gate",
-                                 "joint or per-component");
-  }
-  if (sweep["slowdown"]) {
-    s.slowdown =
-        r.List<double>(sweep["slowdown"], "sweep.slowdown", "a number >= 1");
-  }
-  return s;
-}
 
 // Keys other than dataset and query are the metric table's.
 Expectation ReadExpectation(const Reader& r, const YAML::Node& node, int i,
@@ -325,33 +334,48 @@ TrajectoryEvaluationOptions Scenario::Evaluation() const {
   return options;
 }
 
+void Sweep::Check() const {
+  CheckOption(!compression.empty() && !cores.empty() && !mode.empty() &&
+                  !gate.empty() && !slowdown.empty() && !publish.empty(),
+              "sweep lists must not be empty");
+  for (const Compression& c : compression) {
+    CheckOption(c.min_frames >= 0, "sweep.compression min_frames must be >= 0");
+    CheckOption(c.descriptors == "all" || c.descriptors == "mean",
+                "sweep.compression descriptors must be all or mean");
+  }
+  for (int c : cores) CheckOption(c >= 1, "sweep.cores must be >= 1");
+  for (double d : slowdown) {
+    CheckOption(std::isfinite(d) && d >= 1.0, "sweep.slowdown must be >= 1");
+  }
+  for (const std::string& m : mode) {
+    CheckOption(m == "offline" || m == "realtime",
+                "sweep.mode must be offline or realtime");
+  }
+  for (const std::string& g : gate) {
+    CheckOption(g.empty() || g == "joint" || g == "per-component",
+                "sweep.gate must be joint or per-component");
+  }
+  for (const std::string& p : publish) {
+    CheckOption(p.empty() || p == "estimate" || p == "predicted",
+                "sweep.publish must be estimate or predicted");
+  }
+}
+
+const Sweep& Scenario::SweepOf(int i) const {
+  const ScenarioDataset& d = datasets.at(static_cast<std::size_t>(i));
+  return d.sweep ? *d.sweep : sweep;
+}
+
 void Scenario::Check() const {
   CheckOption(!name.empty(), "scenario needs a name");
   CheckOption(!datasets.empty(), "scenario needs at least one dataset");
   CheckOption(build.frame_step >= 1, "build.frame_step must be >= 1");
   CheckOption(build.window >= 1, "build.window must be >= 1");
-  CheckOption(!sweep.compression.empty() && !sweep.cores.empty() &&
-                  !sweep.mode.empty() && !sweep.gate.empty(),
-              "sweep lists must not be empty");
-  for (const Compression& c : sweep.compression) {
-    CheckOption(c.min_frames >= 0, "sweep.compression min_frames must be >= 0");
-    CheckOption(c.descriptors == "all" || c.descriptors == "mean",
-                "sweep.compression descriptors must be all or mean");
-  }
-  for (int c : sweep.cores) CheckOption(c >= 1, "sweep.cores must be >= 1");
-  CheckOption(!sweep.slowdown.empty(), "sweep lists must not be empty");
-  for (double d : sweep.slowdown) {
-    CheckOption(std::isfinite(d) && d >= 1.0, "sweep.slowdown must be >= 1");
+  sweep.Check();
+  for (const ScenarioDataset& d : datasets) {
+    if (d.sweep) d.sweep->Check();
   }
   CheckOption(repeat >= 1, "repeat must be >= 1");
-  for (const std::string& m : sweep.mode) {
-    CheckOption(m == "offline" || m == "realtime",
-                "sweep.mode must be offline or realtime");
-  }
-  for (const std::string& g : sweep.gate) {
-    CheckOption(g.empty() || g == "joint" || g == "per-component",
-                "sweep.gate must be joint or per-component");
-  }
   CheckOption(max_dt_s >= 0.0, "max_dt_s must be >= 0");
   CheckOption(peer == "colmap" || peer == "none",
               "peer must be colmap or none");
@@ -411,8 +435,12 @@ Scenario ParseScenario(const std::string& text,
   if (!datasets.IsSequence() || datasets.size() == 0) {
     r.Fail(datasets, "datasets", "must be a non-empty list");
   }
+  if (const YAML::Node sweep = root["sweep"]) {
+    s.sweep = ReadSweep(r, sweep, "sweep", s.sweep);
+  }
   for (std::size_t i = 0; i < datasets.size(); ++i) {
-    s.datasets.push_back(ReadDataset(r, datasets[i], static_cast<int>(i)));
+    s.datasets.push_back(
+        ReadDataset(r, datasets[i], static_cast<int>(i), s.sweep));
   }
   if (const YAML::Node build = root["build"]) {
     r.CheckMap(build, "build", {"frame_step", "window", "align", "force"});
@@ -421,7 +449,6 @@ Scenario ParseScenario(const std::string& text,
     r.Optional(build, "build", "align", "a string", &s.build.align);
     r.Optional(build, "build", "force", "true or false", &s.build.force);
   }
-  if (const YAML::Node sweep = root["sweep"]) s.sweep = ReadSweep(r, sweep);
   s.metrics = ReadScoring(r, root);
   if (const YAML::Node expect = root["expect"]) {
     if (!expect.IsSequence()) r.Fail(expect, "expect", "must be a list");

@@ -24,16 +24,6 @@ struct SyntheticDataset {
   std::string size;       // "WxH" pixels; empty = the generator's default.
 };
 
-struct ScenarioDataset {
-  std::string name;  // Names the dataset in results and expectations.
-  std::optional<SyntheticDataset> synthetic;  // Either this...
-  std::filesystem::path manifest;    // ...or a dataset.yaml (absolute).
-  std::vector<std::string> queries;  // Empty = all of the dataset's queries.
-  // Localize each survey image against a model built without it (image sets
-  // such as Strecha), as the one query "leave-one-out"; excludes `queries`.
-  bool leave_one_out = false;
-};
-
 // The sweep's axes: every combination is one run per dataset and query. An
 // axis is a list here, a field of RunSettings and a line of ExpandSweep.
 struct Sweep {
@@ -45,6 +35,24 @@ struct Sweep {
   // Emulated device slowdowns (>= 1) of the real-time runs; offline runs
   // are made once, at 1.
   std::vector<double> slowdown = {1.0};
+  // vl-localize --publish of the real-time runs: "estimate" or "predicted";
+  // "" = the tool's default. Offline runs are made once, without it.
+  std::vector<std::string> publish = {""};
+
+  void Check() const;
+};
+
+struct ScenarioDataset {
+  std::string name;  // Names the dataset in results and expectations.
+  std::optional<SyntheticDataset> synthetic;  // Either this...
+  std::filesystem::path manifest;    // ...or a dataset.yaml (absolute).
+  std::vector<std::string> queries;  // Empty = all of the dataset's queries.
+  // Localize each survey image against a model built without it (image sets
+  // such as Strecha), as the one query "leave-one-out"; excludes `queries`.
+  bool leave_one_out = false;
+  // This dataset's sweep: the scenario's, with the axes that the dataset's
+  // `sweep:` lists replaced (a full-size dataset only in real time, say).
+  std::optional<Sweep> sweep;
 };
 
 // The CI gate: every run of `dataset` (and `query`, when given) must meet each
@@ -108,6 +116,8 @@ struct Scenario {
   std::vector<ScenarioMethod> methods = {ScenarioMethod("vl")};
 
   void Check() const;
+  // The sweep of dataset `i`: its own, else the scenario's.
+  const Sweep& SweepOf(int i) const;
   // How every trajectory of the sweep is scored (EvaluateRun).
   TrajectoryEvaluationOptions Evaluation() const;
 };

@@ -23,11 +23,12 @@ const MetricDefinition& Metric(const MetricTable& metrics,
   return *m;
 }
 
-// Sort key: dataset, query, compression, cores descending, slowdown.
+// Sort key: dataset, query, compression, cores descending, publish,
+// slowdown.
 auto Order(const FeasibilitySetting& s) {
   return std::make_tuple(s.dataset, s.query, s.settings.compression.min_frames,
                          s.settings.compression.descriptors, -s.settings.cores,
-                         s.settings.slowdown);
+                         s.settings.publish, s.settings.slowdown);
 }
 
 // The data file of one line of one panel: slowdown, median, min, max.
@@ -47,8 +48,10 @@ std::string LineData(const std::vector<const FeasibilitySetting*>& settings,
 }  // namespace
 
 std::string FeasibilitySetting::Line() const {
-  return CompressionName(settings.compression) + " c" +
-         std::to_string(settings.cores);
+  std::string line =
+      CompressionName(settings.compression) + " c" + std::to_string(settings.cores);
+  if (!settings.publish.empty()) line += " " + settings.publish;
+  return line;
 }
 
 std::vector<FeasibilitySetting> FeasibilitySettings(
@@ -80,8 +83,8 @@ const std::vector<std::string>& FeasibilityFigures() {
 ReportTable FeasibilityTable(const std::vector<FeasibilitySetting>& settings,
                              const MetricTable& metrics) {
   ReportTable t;
-  t.header = {"dataset", "query",    "compression",
-              "cores",   "slowdown", "repeats"};
+  t.header = {"dataset", "query",    "compression", "cores",
+              "publish", "slowdown", "repeats"};
   for (const std::string& key : FeasibilityFigures()) {
     const std::string& label = Metric(metrics, key).label;
     t.header.insert(t.header.end(), {label, label + " min", label + " max"});
@@ -91,6 +94,7 @@ ReportTable FeasibilityTable(const std::vector<FeasibilitySetting>& settings,
                                     s.query,
                                     CompressionName(s.settings.compression),
                                     std::to_string(s.settings.cores),
+                                    s.settings.publish,
                                     FormatThreshold(s.settings.slowdown),
                                     std::to_string(s.repeats.size())};
     for (const std::string& key : FeasibilityFigures()) {

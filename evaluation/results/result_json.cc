@@ -209,6 +209,7 @@ json SettingsJson(const RunSettings& s) {
             {"align", s.build.align}};
   if (!s.gate.empty()) j["gate"] = s.gate;
   if (s.build.force) j["force"] = true;
+  if (!s.publish.empty()) j["publish"] = s.publish;
   if (s.leave_one_out) j["leave_one_out"] = true;
   return j;
 }
@@ -221,6 +222,7 @@ RunSettings SettingsFromJson(const json& j) {
   Read(j, "mode", &s.mode);
   Read(j, "gate", &s.gate);
   Read(j, "slowdown", &s.slowdown);
+  Read(j, "publish", &s.publish);
   Read(j, "repeat", &s.repeat);
   Read(j, "frame_step", &s.build.frame_step);
   Read(j, "window", &s.build.window);

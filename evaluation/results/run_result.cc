@@ -16,6 +16,7 @@ std::string SettingLabel(const RunSettings& settings) {
   if (!settings.gate.empty()) label += " " + settings.gate;
   if (settings.slowdown != 1.0)
     label += " x" + FormatThreshold(settings.slowdown);
+  if (!settings.publish.empty()) label += " " + settings.publish;
   return label;
 }
 
@@ -23,7 +24,8 @@ bool SameSetting(const RunSettings& a, const RunSettings& b) {
   return a.compression.min_frames == b.compression.min_frames &&
          a.compression.descriptors == b.compression.descriptors &&
          a.cores == b.cores && a.mode == b.mode && a.gate == b.gate &&
-         a.slowdown == b.slowdown && a.build.frame_step == b.build.frame_step &&
+         a.slowdown == b.slowdown && a.publish == b.publish &&
+         a.build.frame_step == b.build.frame_step &&
          a.build.window == b.build.window && a.build.align == b.build.align &&
          a.leave_one_out == b.leave_one_out;
 }

@@ -46,6 +46,9 @@ struct RunSettings {
   std::string gate;              // vl-localize --gate; "" = the tool's default.
   // Emulated device slowdown (real time; 1 offline): vl-localize --slowdown.
   double slowdown = 1.0;
+  // vl-localize --publish (real time): "estimate" or "predicted"; "" = the
+  // tool's default.
+  std::string publish;
   int repeat = 0;  // Which repeat of a real-time setting (0-based; seeds it).
   BuildSettings build;
   bool leave_one_out = false;  // One model per survey image (image sets).

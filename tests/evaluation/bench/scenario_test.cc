@@ -26,7 +26,14 @@ TEST(ScenarioTest, ExampleParsesWithAllKeys) {
   const Scenario s = ReadScenario(std::filesystem::path(VL_SOURCE_DIR) /
                                   "scenarios" / "example.yaml");
   EXPECT_EQ(s.name, "example");
-  ASSERT_EQ(s.datasets.size(), 1u);
+  ASSERT_EQ(s.datasets.size(), 2u);
+  EXPECT_FALSE(s.datasets[0].sweep);
+  ASSERT_TRUE(s.datasets[1].sweep);
+  EXPECT_EQ(s.SweepOf(1).mode, std::vector<std::string>{"realtime"});
+  EXPECT_EQ(s.SweepOf(1).cores, s.sweep.cores);
+  EXPECT_EQ(s.SweepOf(0).mode.size(), 2u);
+  EXPECT_EQ(s.sweep.publish,
+            (std::vector<std::string>{"estimate", "predicted"}));
   ASSERT_TRUE(s.datasets[0].synthetic);
   EXPECT_EQ(s.datasets[0].synthetic->world, "street");
   EXPECT_TRUE(s.datasets[0].synthetic->quick);
@@ -72,6 +79,8 @@ TEST(ScenarioTest, DefaultsAreDocumentedValues) {
   EXPECT_EQ(s.sweep.cores, std::vector<int>{2});
   EXPECT_EQ(s.sweep.mode, std::vector<std::string>{"offline"});
   EXPECT_EQ(s.sweep.gate, std::vector<std::string>{""});
+  EXPECT_EQ(s.sweep.publish, std::vector<std::string>{""});
+  EXPECT_FALSE(s.datasets[0].sweep);
   EXPECT_TRUE(s.datasets[0].queries.empty());
   EXPECT_EQ(s.datasets[0].manifest, "/tmp/scenarios/data/dataset.yaml");
   EXPECT_DOUBLE_EQ(s.max_dt_s, 0.02);
@@ -153,6 +162,31 @@ TEST(ScenarioTest, GateAxisNamesItsRuns) {
   EXPECT_EQ(RunId("d", "q", runs[0]), "d_q_mf0-all_c2_offline_joint");
   EXPECT_EQ(RunId("d", "q", runs[1]), "d_q_mf0-all_c2_offline_per-component");
   EXPECT_EQ(SettingLabel(runs[1]), "mf0-all c2 offline per-component");
+}
+
+// Publish multiplies the real-time runs only; a dataset's own sweep
+// replaces the axes it lists.
+TEST(ScenarioTest, PublishAxisAndADatasetsOwnSweep) {
+  const Scenario s = ParseScenario(
+      "name: x\nsweep: {mode: [offline], publish: [estimate, predicted]}\n"
+      "datasets:\n  - name: d\n    manifest: a.yaml\n"
+      "  - name: e\n    manifest: b.yaml\n"
+      "    sweep: {mode: [realtime], slowdown: [1, 10]}\n",
+      kFile);
+  EXPECT_NO_THROW(s.Check());
+  const std::vector<RunSettings> offline =
+      ExpandSweep(s.SweepOf(0), BuildSettings(), false);
+  ASSERT_EQ(offline.size(), 1u);
+  EXPECT_EQ(offline[0].publish, "");
+  const std::vector<RunSettings> live =
+      ExpandSweep(s.SweepOf(1), BuildSettings(), false, 2);
+  ASSERT_EQ(live.size(), 8u);  // 2 slowdowns x 2 publish x 2 repeats.
+  EXPECT_EQ(RunId("e", "q", live[2]), "e_q_mf0-all_c2_realtime_predicted");
+  EXPECT_EQ(RunId("e", "q", live[7]),
+            "e_q_mf0-all_c2_realtime_x10_predicted_r1");
+  EXPECT_EQ(SettingLabel(live[7]), "mf0-all c2 realtime x10 predicted");
+  EXPECT_FALSE(SameSetting(live[0], live[2]));
+  EXPECT_TRUE(SameSetting(live[2], live[3]));
 }
 
 TEST(ScenarioTest, SlowdownAxisRepeatsAndSelectors) {
@@ -267,6 +301,12 @@ TEST(ScenarioTest, InvalidValuesAreRejected) {
   EXPECT_TRUE(ParseScenario(
                   base + "    manifest: a.yaml\nbuild: {force: true}\n", kFile)
                   .build.force);
+  EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\nsweep: {publish: [now]}\n")
+                .find("sweep.publish"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\n    sweep: {speed: [1]}\n")
+                .find("datasets[0].sweep"),
+            std::string::npos);
   EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\nexpect:\n  - {dataset: e}\n")
                 .find("unknown dataset 'e'"),
             std::string::npos);

@@ -105,9 +105,9 @@ json Results(const fs::path& dir) {
   return json::parse(ReadFile(dir / "results.json"));
 }
 
-// What differs between two output folders of the CI scenario: each run's
-// trajectory, per-frame errors and frames.csv (timing columns left out), and
-// its results figures.
+// What differs between two output folders of the CI scenario: each offline
+// run's trajectory, per-frame errors and frames.csv (timing columns left
+// out), and its results figures.
 std::vector<std::string> Differences(const fs::path& a, const fs::path& b) {
   std::vector<std::string> diffs;
   std::map<std::string, json> runs_b;
@@ -116,6 +116,16 @@ std::vector<std::string> Differences(const fs::path& a, const fs::path& b) {
     const std::string id = run["id"];
     if (!runs_b.count(id)) {
       diffs.push_back("run " + id + " missing");
+      continue;
+    }
+    // A real-time run's poses depend on the machine's timing: only that it
+    // was made, of the same key and model, is compared.
+    if (run["settings"].value("mode", "") == "realtime") {
+      for (const char* key : {"status", "key", "model_hash"}) {
+        if (run.value(key, json()) != runs_b[id].value(key, json())) {
+          diffs.push_back(std::string(key) + " of " + id);
+        }
+      }
       continue;
     }
     if (Figures(run) != Figures(runs_b[id])) {

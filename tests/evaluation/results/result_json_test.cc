@@ -144,6 +144,9 @@ TEST(ResultJsonTest, GateRoundTrips) {
   const json j = ToJson(run);
   EXPECT_EQ(j["settings"]["gate"], "per-component");
   EXPECT_EQ(RunResultFromJson(j).settings.gate, "per-component");
+  EXPECT_FALSE(j["settings"].contains("publish"));
+  run.settings.publish = "predicted";
+  EXPECT_EQ(RunResultFromJson(ToJson(run)).settings.publish, "predicted");
 }
 
 // A forced build is written only when set, and read back.
