@@ -1,7 +1,7 @@
 # The CI gate: a small synthetic street (vl-synth --quick), one model, two
-# cores, offline; and a full-size street (1280x720, 30 fps, about 10 s of
-# query) in real time on two cores at device slowdowns 1 and 10. vl-bench
-# exits 3 if a figure below is missed.
+# cores, offline; and a full-size street (vl-synth's default 1280x720 at
+# 30 fps, a 9 s query) in real time on two cores. vl-bench exits 3 if a
+# figure below is missed.
 #   vl-bench scenarios/ci.yaml --out out/bench/ci
 # reports/baseline/results.json is this scenario's measured run; the report
 # shows every figure's change against it.
@@ -13,7 +13,7 @@ datasets:
   - name: street-full
     synthetic: {world: street, seed: 1, length_m: 15}
     queries: [same-day]
-    sweep: {mode: [realtime], slowdown: [1, 10]}
+    sweep: {mode: [realtime]}
 build: {frame_step: 10, window: 300, align: survey-gt}
 sweep:
   compression:
@@ -33,3 +33,9 @@ expect:
      median_m: 0.08, p95_m: 0.3, coverage: 0.95, rotation_median_deg: 1.0}
   - {dataset: street, query: different-day, raw_median_m: 0.3, raw_p95_m: 1.0,
      median_m: 0.3, p95_m: 1.2, coverage: 0.95, rotation_median_deg: 1.5}
+# Real time, a device as fast as this machine, the median of the repeats:
+# about 2x the live errors of a run on a 2-core machine shared with other
+# builds (live median 0.054 m, p95 0.098 m, availability 0.955, 28.9 device
+# poses/s of 30). A tracking stage 3x slower misses them.
+  - {dataset: street-full, slowdown: 1, live_median_m: 0.10,
+     live_p95_m: 0.20, availability: 0.90, device_poses_per_s: 27}

@@ -112,8 +112,8 @@ Sweep ReadSweep(const Reader& r, const YAML::Node& sweep,
     s.cores = r.List<int>(sweep["cores"], key + ".cores", "an integer");
   }
   if (sweep["mode"]) {
-    s.mode =
-        r.List<std::string>(sweep["mode"], key + ".mode", "offline or realtime");
+    s.mode = r.List<std::string>(sweep["mode"], key + ".mode",
+                                 "offline or realtime");
   }
   if (sweep["gate"]) {
     s.gate = r.List<std::string>(sweep["gate"], key + ".gate",
@@ -133,9 +133,9 @@ Sweep ReadSweep(const Reader& r, const YAML::Node& sweep,
 ScenarioDataset ReadDataset(const Reader& r, const YAML::Node& node, int i,
                             const Sweep& sweep) {
   const std::string key = "datasets[" + std::to_string(i) + "]";
-  r.CheckMap(node, key,
-             {"name", "synthetic", "manifest", "queries", "leave_one_out",
-              "sweep"});
+  r.CheckMap(
+      node, key,
+      {"name", "synthetic", "manifest", "queries", "leave_one_out", "sweep"});
   ScenarioDataset d;
   if (!node["name"]) r.Fail(node, key + ".name", "is required");
   d.name = r.As<std::string>(node["name"], key + ".name", "a string");
@@ -184,10 +184,10 @@ ScenarioDataset ReadDataset(const Reader& r, const YAML::Node& node, int i,
            "cannot be combined with 'queries' (its one query is "
            "leave-one-out)");
   }
-  if (node["sweep"]) d.sweep = ReadSweep(r, node["sweep"], key + ".sweep", sweep);
+  if (node["sweep"])
+    d.sweep = ReadSweep(r, node["sweep"], key + ".sweep", sweep);
   return d;
 }
-
 
 // Keys other than dataset and query are the metric table's.
 Expectation ReadExpectation(const Reader& r, const YAML::Node& node, int i,

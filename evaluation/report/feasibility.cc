@@ -48,8 +48,8 @@ std::string LineData(const std::vector<const FeasibilitySetting*>& settings,
 }  // namespace
 
 std::string FeasibilitySetting::Line() const {
-  std::string line =
-      CompressionName(settings.compression) + " c" + std::to_string(settings.cores);
+  std::string line = CompressionName(settings.compression) + " c" +
+                     std::to_string(settings.cores);
   if (!settings.publish.empty()) line += " " + settings.publish;
   return line;
 }
