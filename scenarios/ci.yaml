@@ -35,7 +35,8 @@ expect:
      median_m: 0.3, p95_m: 1.2, coverage: 0.95, rotation_median_deg: 1.5}
 # Real time, a device as fast as this machine, the median of the repeats:
 # about 2x the live errors of a run on a 2-core machine shared with other
-# builds (live median 0.054 m, p95 0.098 m, availability 0.955, 28.9 device
-# poses/s of 30). A tracking stage 3x slower misses them.
+# work. They catch a localizer that falls behind the frame rate (device
+# poses/s, availability) or loses accuracy live; a slower stage that still
+# fits in the frame interval passes them (tracking 3x slower did).
   - {dataset: street-full, slowdown: 1, live_median_m: 0.10,
      live_p95_m: 0.20, availability: 0.90, device_poses_per_s: 27}
