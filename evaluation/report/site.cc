@@ -23,7 +23,7 @@ struct Published {
   ScenarioResult results;
 };
 
-// "2026-01-31T120000Z_0123abcd": sorts by date; names the report's folder.
+// "<YYYY-MM-DDThhmmssZ>_<commit>": sorts by date; names the report's folder.
 std::string FolderName(const ScenarioResult& r) {
   const Provenance p = r.provenance.value_or(Provenance{});
   std::string date = p.date.empty() ? "undated" : p.date;

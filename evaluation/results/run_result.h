@@ -255,7 +255,7 @@ struct RunResult {
 // results of other machines and days can be merged and their trend shown.
 struct Provenance {
   std::string commit;   // The source's git commit; empty if unknown.
-  std::string date;     // UTC, ISO 8601 ("2026-01-31T12:00:00Z").
+  std::string date;     // UTC, ISO 8601 (YYYY-MM-DDThh:mm:ssZ).
   std::string machine;  // Host name and CPU count, e.g. "ci-1 (2 cpus)".
 };
 
