@@ -176,8 +176,15 @@ LocalizerOptions LocalizerOptions::ForMode(Pacing pacing, QueryKind kind) {
 void LocalizerOptions::ApplyMode(Pacing pacing, QueryKind kind) {
   stills = kind == QueryKind::kStills;
   asynchronous = pacing == Pacing::kRealtime && !stills;
-  match_scale = pacing == Pacing::kRealtime ? 0.5 : 1.0;
+  match_scale = 1.0;
+  match_pixels = pacing == Pacing::kRealtime ? 120000.0 : 0.0;
   predict_tracking = asynchronous;
+}
+
+double LocalizerOptions::MatchScaleFor(int width, int height) const {
+  if (match_pixels <= 0.0 || width <= 0 || height <= 0) return match_scale;
+  const double area = static_cast<double>(width) * height;
+  return std::min(match_scale, std::sqrt(match_pixels / area));
 }
 
 void LocalizerOptions::Check() const {
@@ -191,6 +198,8 @@ void LocalizerOptions::Check() const {
               "localizer match_ratio must be in (0, 1]");
   CheckOption(match_scale > 0.0 && match_scale <= 1.0,
               "localizer match_scale must be in (0, 1]");
+  CheckOption(match_pixels >= 0.0 && std::isfinite(match_pixels),
+              "localizer match_pixels must be >= 0");
   CheckOption(match_every >= 1, "localizer match_every must be >= 1");
   CheckOption(rematch_below >= 0, "localizer rematch_below must be >= 0");
   CheckOption(buffer_frames >= 1, "localizer buffer_frames must be >= 1");
@@ -221,11 +230,11 @@ Localizer::Localizer(const Model& model, const Camera& camera,
   if (options_.asynchronous) {
     // SIFT's first call at a size allocates its pyramids (about 4x a warm
     // call): pay it here, before the clock starts, not on the first frame.
-    const int w = std::max(
-        1, static_cast<int>(std::lround(camera_.width * options_.match_scale)));
-    const int h = std::max(
-        1,
-        static_cast<int>(std::lround(camera_.height * options_.match_scale)));
+    const double scale = options_.MatchScaleFor(camera_.width, camera_.height);
+    const int w =
+        std::max(1, static_cast<int>(std::lround(camera_.width * scale)));
+    const int h =
+        std::max(1, static_cast<int>(std::lround(camera_.height * scale)));
     ExtractSift(Image(w, h, 1), options_.sift, nullptr);
   }
 }
@@ -252,13 +261,13 @@ Localizer::MatchJob Localizer::Match(int frame_index, const Image& image,
   job.at_frame = frame_index;
   auto start = std::chrono::steady_clock::now();
   FrameFeatures features;
-  if (options_.match_scale < 1.0) {
+  const double scale = options_.MatchScaleFor(image.width(), image.height());
+  if (scale < 1.0) {
     cv::Mat small;
-    cv::resize(AsMat(image), small, cv::Size(), options_.match_scale,
-               options_.match_scale, cv::INTER_AREA);
+    cv::resize(AsMat(image), small, cv::Size(), scale, scale, cv::INTER_AREA);
     features = ExtractSift(ToImage(small), options_.sift, pool);
     // Pixel centres: x_full + 0.5 = (x_small + 0.5) / scale.
-    const float inverse = static_cast<float>(1.0 / options_.match_scale);
+    const float inverse = static_cast<float>(1.0 / scale);
     for (Keypoint& k : features.keypoints) {
       k.xy = (k.xy.array() + 0.5f) * inverse - 0.5f;
     }
@@ -455,7 +464,11 @@ std::optional<Localizer::MatchJob> Localizer::TakeFinishedJob() {
 }
 
 void Localizer::StartMatchingJob(const Frame& frame, const Buffered& current) {
-  ThreadPool* match_pool = options_.async_match_parallel ? pool_ : nullptr;
+  // With nothing tracked the processing thread is idle (it only builds
+  // pyramids): the job takes the whole pool, so that the first pose, or the
+  // first after a loss, comes sooner.
+  ThreadPool* match_pool =
+      options_.async_match_parallel || set_.empty() ? pool_ : nullptr;
   auto job = [this, index = frame.index, image = frame.image,
               at = current.frame, at_t = current.t, match_pool] {
     MatchJob done = Match(index, image, match_pool);

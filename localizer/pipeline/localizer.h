@@ -50,6 +50,13 @@ struct LocalizerOptions {
   // Frames are matched resized by this factor, (0, 1]; SIFT's cost falls with
   // the area, at the price of the finest-scale features (real-time mode).
   double match_scale = 1.0;
+  // If > 0, frames are matched resized to about this many pixels (never
+  // enlarged, never above match_scale): a fixed matching cost whatever the
+  // video's size. 120k pixels (448x252 of a 1280x720 frame) halves SIFT and
+  // search against half scale and localizes as accurately offline on the
+  // synthetic street and cafe; on a slow device a match's points reach the
+  // present sooner.
+  double match_pixels = 0.0;
   int match_every = 5;  // Match every N-th frame (deterministic mode).
   // Also match a frame when fewer points than this are tracked (deterministic
   // mode; in asynchronous mode the worker matches whenever it is idle).
@@ -57,7 +64,8 @@ struct LocalizerOptions {
   bool asynchronous = false;  // Match on a pool worker; results join late.
   // Whether asynchronous matching also splits its SIFT tiles and searches
   // over the pool. Off: it keeps to its one worker, leaving the other cores to
-  // tracking and the pose (on 2 cores, splitting starved them).
+  // tracking and the pose (on 2 cores, splitting starved them), except while
+  // nothing is tracked, when it takes the pool.
   bool async_match_parallel = false;
   // Most frames kept to carry late matches forward (a memory bound: about
   // 6 MB each at 1280x720). The buffer keeps every frame processed since
@@ -85,14 +93,16 @@ struct LocalizerOptions {
   LocalizerOptions();
   // The defaults with the mode's preset applied (see ApplyMode).
   static LocalizerOptions ForMode(Pacing pacing, QueryKind kind);
+  // The factor frames of `width` x `height` are matched at.
+  double MatchScaleFor(int width, int height) const;
   // Sets the fields a mode decides, leaving the others as they are:
   // - a real-time video matches asynchronously on a pool worker (late matches
-  //   are tracked forward), at half scale so that SIFT keeps up, and seeds
-  //   tracking by the predicted pose;
+  //   are tracked forward), resized to match_pixels so that SIFT keeps up,
+  //   and seeds tracking by the predicted pose;
   // - stills are matched synchronously, each on its own: with nothing to
   //   track between arrivals, a match finishing after the next still arrives
   //   is of no use (in real time, stills arriving meanwhile drop); real-time
-  //   stills are matched at half scale too;
+  //   stills are resized for matching too;
   // - an offline video matches synchronously every match_every frames, at
   //   full scale.
   void ApplyMode(Pacing pacing, QueryKind kind);

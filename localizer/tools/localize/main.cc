@@ -39,6 +39,7 @@ struct Command {
   std::string publish = vl::ToString(vl::Publish::kEstimate);
   // Unset: the mode's preset (LocalizerOptions::ApplyMode).
   std::optional<double> match_scale;
+  std::optional<double> match_pixels;
   std::optional<bool> predict_tracking;
   vl::LocalizerOptions options;
   vl::RunOptions run_options;
@@ -133,7 +134,11 @@ void AddLocalizerFlags(CLI::App* app, Command* c) {
       ->capture_default_str();
   app->add_option("--match-scale", c->match_scale,
                   "Resize frames by this for matching, (0, 1] (default 1; "
-                  "0.5 with --realtime, where SIFT must keep up)");
+                  "with --realtime, to --match-pixels)");
+  app->add_option("--match-pixels", c->match_pixels,
+                  "Resize frames to about this many pixels for matching (0: "
+                  "by --match-scale; default 0, 120000 with --realtime, where "
+                  "SIFT must keep up)");
   app->add_option("--seed", o.seed, "RANSAC seed")->capture_default_str();
   app->add_option("--max-features", o.sift.max_features,
                   "SIFT keypoints per frame")
@@ -186,7 +191,12 @@ vl::Query ResolveQuery(Command* c) {
   if (c->fps < 0) throw vl::UsageError("--fps must be >= 0");
   if (c->fps > 0) query.source_options.fps = c->fps;
   c->options.ApplyMode(c->pacing(), query.kind);
-  if (c->match_scale) c->options.match_scale = *c->match_scale;
+  if (c->match_scale) {
+    // A scale given is the scale used, unless a pixel count is given too.
+    c->options.match_scale = *c->match_scale;
+    c->options.match_pixels = 0.0;
+  }
+  if (c->match_pixels) c->options.match_pixels = *c->match_pixels;
   c->options.filter.gate = vl::ParseFilterGate(c->gate);
   if (c->predict_tracking) c->options.predict_tracking = *c->predict_tracking;
   c->options.Check();

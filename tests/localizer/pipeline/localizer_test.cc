@@ -37,29 +37,44 @@ TEST(LocalizerOptions, DefaultsAreValid) {
   EXPECT_NO_THROW(RunOptions().Check());
 }
 
-// The mode presets vl-localize applies: real time matches asynchronously at
-// half scale, stills synchronously and each on its own.
+// A pixel count resizes frames to about that area, never enlarging them and
+// never above match_scale.
+TEST(LocalizerOptions, MatchScaleForPixelCount) {
+  LocalizerOptions options;
+  EXPECT_EQ(options.MatchScaleFor(1280, 720), 1.0);
+  options.match_pixels = 1280.0 * 720.0 / 4.0;
+  EXPECT_NEAR(options.MatchScaleFor(1280, 720), 0.5, 1e-12);
+  EXPECT_NEAR(options.MatchScaleFor(640, 360), 1.0, 1e-12);
+  EXPECT_EQ(options.MatchScaleFor(320, 180), 1.0);
+  options.match_scale = 0.25;
+  EXPECT_EQ(options.MatchScaleFor(1280, 720), 0.25);
+}
+
+// The mode presets vl-localize applies: real time matches asynchronously on
+// frames resized to a pixel count, stills synchronously and each on its own.
 TEST(LocalizerOptions, ModePresets) {
   const LocalizerOptions offline =
       LocalizerOptions::ForMode(Pacing::kOffline, QueryKind::kVideo);
   EXPECT_FALSE(offline.asynchronous);
   EXPECT_FALSE(offline.stills);
-  EXPECT_EQ(offline.match_scale, 1.0);
+  EXPECT_EQ(offline.MatchScaleFor(1280, 720), 1.0);
   const LocalizerOptions realtime =
       LocalizerOptions::ForMode(Pacing::kRealtime, QueryKind::kVideo);
   EXPECT_TRUE(realtime.asynchronous);
   EXPECT_FALSE(realtime.stills);
-  EXPECT_EQ(realtime.match_scale, 0.5);
+  EXPECT_NEAR(realtime.MatchScaleFor(1280, 720), std::sqrt(120000.0 / 921600),
+              1e-12);
   const LocalizerOptions stills =
       LocalizerOptions::ForMode(Pacing::kOffline, QueryKind::kStills);
   EXPECT_FALSE(stills.asynchronous);
   EXPECT_TRUE(stills.stills);
-  EXPECT_EQ(stills.match_scale, 1.0);
+  EXPECT_EQ(stills.MatchScaleFor(1280, 720), 1.0);
   const LocalizerOptions realtime_stills =
       LocalizerOptions::ForMode(Pacing::kRealtime, QueryKind::kStills);
   EXPECT_FALSE(realtime_stills.asynchronous);
   EXPECT_TRUE(realtime_stills.stills);
-  EXPECT_EQ(realtime_stills.match_scale, 0.5);
+  EXPECT_EQ(realtime_stills.MatchScaleFor(1280, 720),
+            realtime.MatchScaleFor(1280, 720));
   for (const LocalizerOptions& o :
        {offline, realtime, stills, realtime_stills}) {
     EXPECT_NO_THROW(o.Check());
@@ -86,6 +101,9 @@ TEST(LocalizerOptions, RejectsBadValues) {
   options.match_scale = 0.0;
   EXPECT_THROW(options.Check(), ConfigError);
   options.match_scale = 1.5;
+  EXPECT_THROW(options.Check(), ConfigError);
+  options = {};
+  options.match_pixels = -1.0;
   EXPECT_THROW(options.Check(), ConfigError);
   RunOptions run = RunOptions::ForMode(Pacing::kRealtime);
   run.slowdown = 0.5;  // A device faster than this machine is not emulated.
