@@ -1,7 +1,8 @@
 # The CI gate: a small synthetic street (vl-synth --quick), one model, two
 # cores, offline; and a full-size street (vl-synth's default 1280x720 at
-# 30 fps, a 9 s query) in real time on two cores. vl-bench exits 3 if a
-# figure below is missed.
+# 30 fps, a 9 s query) in real time on two cores, as fast as this machine
+# and as a device 10 times slower. vl-bench exits 3 if a figure below is
+# missed.
 #   vl-bench scenarios/ci.yaml --out out/bench/ci
 # reports/baseline/results.json is this scenario's measured run; the report
 # shows every figure's change against it.
@@ -13,7 +14,7 @@ datasets:
   - name: street-full
     synthetic: {world: street, seed: 1, length_m: 15}
     queries: [same-day]
-    sweep: {mode: [realtime]}
+    sweep: {mode: [realtime], slowdown: [1, 10]}
 build: {frame_step: 10, window: 300, align: survey-gt}
 sweep:
   compression:
@@ -33,10 +34,19 @@ expect:
      median_m: 0.08, p95_m: 0.3, coverage: 0.95, rotation_median_deg: 1.0}
   - {dataset: street, query: different-day, raw_median_m: 0.3, raw_p95_m: 1.0,
      median_m: 0.3, p95_m: 1.2, coverage: 0.95, rotation_median_deg: 1.5}
-# Real time, a device as fast as this machine, the median of the repeats:
-# about 2x the live errors of a run on a 2-core machine shared with other
-# work. They catch a localizer that falls behind the frame rate (device
-# poses/s, availability) or loses accuracy live; a slower stage that still
-# fits in the frame interval passes them (tracking 3x slower did).
+# Real time, the median of the repeats. As fast as this machine: about 2x
+# the live errors of a run on a 2-core machine shared with other work; they
+# catch a localizer that falls behind the frame rate (device poses/s,
+# availability) or loses accuracy live, but a slower stage that still fits
+# in the frame interval passes them (tracking 3x slower did).
   - {dataset: street-full, slowdown: 1, live_median_m: 0.10,
      live_p95_m: 0.20, availability: 0.90, device_poses_per_s: 27}
+# Ten times slower, where every stage's cost counts: frames arrive every
+# 3.3 ms of wall clock, so the pose rate follows the cost of tracking and
+# the pose, and availability and live error follow matching's latency (the
+# first pose waits for the first match). On a 2-core machine shared with
+# other work the repeats gave 14-15 device poses/s, availability 0.78-0.84
+# and live medians 0.22-0.25 m; with tracking made 3x slower 5-7 poses/s,
+# 0.36-0.68 and 0.50-0.62 m, which these bounds fail on each figure.
+  - {dataset: street-full, slowdown: 10, live_median_m: 0.40,
+     availability: 0.65, device_poses_per_s: 10}
