@@ -450,11 +450,21 @@ bool Localizer::MatchDue(int frame_index) const {
          static_cast<int>(set_.size()) < options_.rematch_below;
 }
 
+bool Localizer::JobFinished() const {
+  return in_flight_ && in_flight_->wait_for(std::chrono::seconds(0)) ==
+                           std::future_status::ready;
+}
+
+bool Localizer::WaitingForMatch(double t) const {
+  // Frames half a hop apart keep every hop within carry_hop_s (at 10 fps
+  // and more); only this thread writes the buffer.
+  return options_.asynchronous && set_.empty() && in_flight_ &&
+         !JobFinished() && have_previous_ && !buffer_.empty() &&
+         t - buffer_.back().t < 0.5 * options_.carry_hop_s;
+}
+
 std::optional<Localizer::MatchJob> Localizer::TakeFinishedJob() {
-  if (!in_flight_ || in_flight_->wait_for(std::chrono::seconds(0)) !=
-                         std::future_status::ready) {
-    return std::nullopt;
-  }
+  if (!JobFinished()) return std::nullopt;
   MatchJob job = in_flight_->get();
   in_flight_.reset();
   // Join still needs the buffer from job.at_frame: nothing is released
@@ -575,6 +585,11 @@ FrameResult Localizer::Process(const Frame& frame) {
   FrameResult result;
   result.index = frame.index;
   result.t = frame.timestamp;
+  if (WaitingForMatch(frame.timestamp)) {
+    result.status = "waiting";
+    UpdateTrackingState(false, frame.index);
+    return result;
+  }
   if (options_.stills) ForgetPreviousFrames();
   const double dt =
       have_previous_ ? std::max(0.0, frame.timestamp - previous_t_) : 0.0;

@@ -125,7 +125,8 @@ struct FrameResult {
   double t = 0.0;  // Seconds from the video start.
   // "ok" (pose accepted by the filter), "rejected" (PnP pose outside the
   // filter's gate), "too_few", "no_consensus", "degenerate" (PnP statuses),
-  // "dropped" (real-time frame not processed).
+  // "dropped" (real-time frame not processed), "waiting" (real time, nothing
+  // tracked while a match is in flight: the frame was not kept).
   std::string status;
   int tracked = 0;  // Points in the tracking set after tracking this frame.
   int matched = 0;  // 2D-3D matches that joined the set on this frame.
@@ -224,6 +225,10 @@ class Localizer {
 
   // The steps of Process, in order.
   void CheckFrameSize(const Frame& frame) const;
+  // Real time, with nothing tracked and a match in flight: the frame cannot
+  // be posed, and carrying the match forward needs only frames carry_hop_s
+  // apart, so it is skipped, leaving the cores to the match.
+  bool WaitingForMatch(double t) const;
   // Stills: nothing carries over from one frame to the next.
   void ForgetPreviousFrames();
   // Track: the set from the previous frame onto `current`.
@@ -250,6 +255,8 @@ class Localizer {
   MatchJob Match(int frame_index, const Image& image, ThreadPool* pool) const;
   // Hands `frame` to a pool worker (asynchronous mode, none in flight).
   void StartMatchingJob(const Frame& frame, const Buffered& current);
+  // Whether the job in flight has finished.
+  bool JobFinished() const;
   // The job in flight, if it has finished.
   std::optional<MatchJob> TakeFinishedJob();
   // Tracks a job's points onto `to` (seeded by its pose, if predicting).
