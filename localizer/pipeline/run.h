@@ -34,7 +34,10 @@ struct RunOptions {
   // A frame arriving at a full queue: evicts the oldest queued frame (the
   // localizer always works on the newest), or else is dropped itself.
   bool drop_stale = false;
-  Publish publish = Publish::kEstimate;  // What a real-time run publishes.
+  // What a real-time run publishes. The prediction to the present: a pose is
+  // at least one frame's processing old when shown, more on a slow device,
+  // and the filter's velocity carries it most of that way (docs/realtime.md).
+  Publish publish = Publish::kPredicted;
   // Frames decoded, as grey images, before the real-time clock starts: a
   // device's camera hands frames over decoded, and decoding them here, at up
   // to `slowdown` times the video's rate, would spend the emulated device's

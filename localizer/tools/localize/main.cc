@@ -36,7 +36,7 @@ struct Command {
   int threads = 0, cores = 0;
   double fps = 0.0;
   bool realtime = false;
-  std::string publish = vl::ToString(vl::Publish::kEstimate);
+  std::string publish = vl::ToString(vl::RunOptions().publish);
   // Unset: the mode's preset (LocalizerOptions::ApplyMode).
   std::optional<double> match_scale;
   std::optional<double> match_pixels;

@@ -115,6 +115,9 @@ TEST(LocalizerOptions, RejectsBadValues) {
   EXPECT_EQ(ParsePublish("predicted"), Publish::kPredicted);
   EXPECT_EQ(ToString(ParsePublish("estimate")), "estimate");
   EXPECT_THROW(ParsePublish("latest"), ConfigError);
+  // Real time publishes the prediction to the present by default.
+  EXPECT_EQ(RunOptions::ForMode(Pacing::kRealtime).publish,
+            Publish::kPredicted);
 }
 
 class PipelineTest : public ::testing::Test {
