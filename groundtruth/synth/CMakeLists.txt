@@ -3,7 +3,7 @@
 # photo encoding and dataset writing (dataset).
 vl_library(vl_synth
   SOURCES world.cc textures.cc renderer.cc trajectory.cc gps.cc audio.cc video_writer.cc
-          jpeg_exif.cc dataset.cc
+          jpeg_exif.cc phone.cc dataset.cc
   PUBLIC_LIBS vl_geo vl_geometry vl_base Eigen3::Eigen
   PRIVATE_LIBS vl_dataset opencv_core opencv_imgproc opencv_imgcodecs PkgConfig::FFMPEG
                PkgConfig::LIBEXIF spdlog::spdlog

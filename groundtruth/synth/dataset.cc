@@ -125,6 +125,58 @@ void WriteGps(const fs::path& path, const World& world, const Trajectory& truth,
   WriteGpx(path, track);
 }
 
+// The phone's GPS log: it starts gps_offset_s before the video (the phone
+// standing at the start), with consumer-grade error and a reported accuracy
+// per fix.
+void WritePhoneGps(const fs::path& path, const World& world,
+                   const Trajectory& truth, const PhoneOptions& phone,
+                   uint64_t seed) {
+  Trajectory logged = truth;
+  StampedPose before = truth.front();
+  before.t = truth.front().t - phone.gps_offset_s;
+  logged.insert(logged.begin(), before);
+  GpsOptions gps;
+  gps.seed = seed;
+  gps.horizontal_rms_m = phone.gps_horizontal_rms_m;
+  gps.vertical_sigma_m = phone.gps_vertical_sigma_m;
+  const std::vector<GpsFix> fixes = SimulateGps(logged, gps);
+  std::mt19937_64 rng(Mix(seed));
+  std::uniform_real_distribution<double> spread(0.8, 1.3);
+  const EnuFrame enu(world.geo_origin);
+  GpxTrack track;
+  track.name = "phone";
+  for (const GpsFix& f : fixes) {
+    GpxPoint point{enu.ToGeo(f.position), kEpochUnixS + f.t};
+    point.accuracy_m = phone.gps_horizontal_rms_m * spread(rng);
+    point.hdop = point.accuracy_m / 4.0;
+    track.points.push_back(point);
+  }
+  WriteGpx(path, track);
+}
+
+// What the phone preset knows that its user does not (docs/dataset.md).
+void WritePhoneTruth(const fs::path& path, const PhoneOptions& phone,
+                     const Trajectory& survey) {
+  double largest = 0.0;
+  for (std::size_t i = 1; i < survey.size(); ++i) {
+    largest = std::max(largest, survey[i].t - survey[i - 1].t);
+  }
+  std::ostringstream out;
+  out << "# vl-synth --phone: the recording's true parameters\n"
+      << "gps_offset_s: " << FormatFixed(phone.gps_offset_s, 3) << "\n"
+      << "gps_horizontal_rms_m: " << FormatFixed(phone.gps_horizontal_rms_m, 3)
+      << "\n"
+      << "rotation_deg: " << phone.rotation_deg << "\n"
+      << "rolling_shutter_readout_s: " << FormatFixed(phone.readout_s, 4)
+      << "\n"
+      << "exposure_fraction: " << FormatFixed(phone.exposure_fraction, 3)
+      << "\n"
+      << "survey_largest_frame_interval_s: " << FormatFixed(largest, 6) << "\n"
+      << "calibration_video: calibration.mp4\n"
+      << "calibration_board: " << kPhoneBoard << "\n";
+  WriteFileAtomic(path, out.str());
+}
+
 // Clicks truth: one row per click sound; a double press gives two rows with
 // the same landmark index.
 void WriteClickTruthCsv(const fs::path& path,
@@ -160,6 +212,11 @@ class Generator {
   void PrepareFolder();
   std::vector<VideoPlan> PlanVideos() const;
   Trajectory RenderVideo(const VideoPlan& plan);
+  Trajectory FrameTruth(const VideoPlan& plan) const;
+  VideoWriterOptions WriterOptions() const;
+  Image RenderFrame(const VideoPlan& plan, const StampedPose& pose,
+                    std::size_t index) const;
+  void SetUpCameras();
   Trajectory RenderMarks(const std::vector<Photo>& photos);
   std::vector<Photo> PlanMarks(std::vector<int>* skipped) const;
   void WriteMarksTruth(const std::vector<Photo>& photos,
@@ -172,7 +229,9 @@ class Generator {
   const FrameHook& hook_;
   std::optional<World> world_;
   std::optional<Renderer> renderer_;
-  Camera camera_;
+  Camera camera_;  // Of the rendered frames (the phone's: stored, sensor).
+  Camera photo_camera_;  // Of the chalk-mark photos (upright).
+  Rigid3d upright_from_sensor_;
   DatasetResult result_;
 };
 
@@ -188,6 +247,30 @@ void Generator::PrepareFolder() {
   // Photos of an earlier run would otherwise mix with this run's.
   fs::remove_all(out_ / "marks");
   if (!o_.survey_only) fs::create_directories(out_ / "marks");
+}
+
+// The rendered frames' camera and camera.yaml: the pinhole of hfov_deg, or
+// the phone's lens (its stored frames rendered, its upright frames' truth in
+// camera_true.yaml, camera.yaml the nominal camera) and calibration video.
+void Generator::SetUpCameras() {
+  if (!o_.phone) {
+    const double fx = 0.5 * o_.width / std::tan(0.5 * o_.hfov_deg * kDegToRad);
+    camera_ = Camera::Pinhole(o_.width, o_.height, fx, fx, 0.5 * (o_.width - 1),
+                              0.5 * (o_.height - 1));
+    photo_camera_ = camera_;
+    WriteCameraYaml(out_ / "camera.yaml", camera_);
+    return;
+  }
+  const PhoneOptions& p = o_.phone_options;
+  camera_ = PhoneSensorCamera(o_.width, o_.height, o_.hfov_deg, p);
+  upright_from_sensor_ = UprightFromSensor(p.rotation_deg);
+  photo_camera_ = camera_.RotatedClockwise(p.rotation_deg);
+  WriteCameraYaml(out_ / "camera_true.yaml", photo_camera_);
+  WriteCameraYaml(out_ / "camera.yaml", NominalCamera(photo_camera_, p));
+  if (o_.survey_only) return;
+  const long frames = WriteCalibrationVideo(out_ / "calibration.mp4", camera_,
+                                            o_.fps, p, SubSeed(o_.seed, 500));
+  spdlog::info("vl-synth: calibration video of {} frames", frames);
 }
 
 std::vector<VideoPlan> Generator::PlanVideos() const {
@@ -206,6 +289,9 @@ std::vector<VideoPlan> Generator::PlanVideos() const {
   survey.stem = "survey";
   survey.stream = 1;
   survey.motion = MakeMotion(w.route, base(1));
+  // The phone's user clicks at the landmarks on the survey too, for
+  // vl-build --align distance.
+  survey.audio_clicks = o_.phone;
   plans.push_back(survey);
   if (o_.survey_only) return plans;
 
@@ -241,21 +327,82 @@ std::vector<VideoPlan> Generator::PlanVideos() const {
   return plans;
 }
 
-Trajectory Generator::RenderVideo(const VideoPlan& plan) {
-  const Trajectory poses = SampleMotion(plan.motion, o_.fps);
+// The truth of every frame: at t = index / fps, or the phone's frame times.
+Trajectory Generator::FrameTruth(const VideoPlan& plan) const {
+  if (!o_.phone) return SampleMotion(plan.motion, o_.fps);
+  Trajectory poses;
+  for (const double t :
+       PhoneFrameTimes(plan.motion.duration_s, o_.fps, o_.phone_options,
+                       SubSeed(o_.seed, plan.stream, 11))) {
+    StampedPose pose;
+    pose.t = t;
+    pose.world_from_cam = PoseAt(plan.motion, t);
+    poses.push_back(pose);
+  }
+  return poses;
+}
+
+VideoWriterOptions Generator::WriterOptions() const {
   VideoWriterOptions vo;
   vo.width = o_.width;
   vo.height = o_.height;
   vo.fps = o_.fps;
   vo.crf = o_.crf;
   vo.gop_frames = std::max(1, static_cast<int>(std::lround(o_.fps)));
+  if (o_.phone) {
+    const PhoneOptions& p = o_.phone_options;
+    vo.max_bitrate_kbps =
+        std::max(100, static_cast<int>(p.bits_per_pixel * o_.width * o_.height *
+                                       o_.fps / 1000.0));
+    vo.timescale = p.timescale;
+    vo.rotation_deg = p.rotation_deg;
+  }
+  return vo;
+}
+
+// One video frame: the motion blurred over the shutter's opening; the
+// phone's rows read out over readout_s (the truth pose that of its middle
+// row), its gain drifting.
+Image Generator::RenderFrame(const VideoPlan& plan, const StampedPose& pose,
+                             std::size_t index) const {
+  // The renderer scales the frame-interval path by its motion_blur.
+  const double half_shutter = 0.5 / o_.fps;
+  const uint64_t noise_seed = SubSeed(o_.seed, plan.stream, 1000 + index);
+  const double t = pose.t;
+  if (!o_.phone) {
+    return renderer_->Render(camera_, pose.world_from_cam,
+                             PoseAt(plan.motion, t - half_shutter),
+                             PoseAt(plan.motion, t + half_shutter),
+                             plan.appearance, noise_seed, pool_);
+  }
+  const PhoneOptions& p = o_.phone_options;
+  const auto sensor_at = [&](double at) {
+    return PoseAt(plan.motion, at) * upright_from_sensor_;
+  };
+  std::vector<ExposurePose> bands;
+  for (int k = 0; k < p.shutter_bands; ++k) {
+    const double tk = t + p.readout_s * ((k + 0.5) / p.shutter_bands - 0.5);
+    bands.push_back({sensor_at(tk), sensor_at(tk - half_shutter),
+                     sensor_at(tk + half_shutter)});
+  }
+  Appearance appearance = plan.appearance;
+  appearance.gain *= ExposureGain(t, p, static_cast<double>(plan.stream));
+  return renderer_->RenderRollingShutter(camera_, bands, appearance, noise_seed,
+                                         pool_);
+}
+
+Trajectory Generator::RenderVideo(const VideoPlan& plan) {
+  const Trajectory poses = FrameTruth(plan);
+  VideoWriterOptions vo = WriterOptions();
   std::optional<Soundtrack> sound;
   if (plan.audio_clicks) {
     AudioOptions ao;
     ao.seed = SubSeed(o_.seed, plan.stream, 7);
     ao.step_hz = plan.motion.options.step_hz;
     if (o_.vehicle) ao.footstep_level = 0.0;
-    sound = SynthesizeSoundtrack(poses.size() / o_.fps,
+    const double duration =
+        o_.phone ? poses.back().t + 1.0 / o_.fps : poses.size() / o_.fps;
+    sound = SynthesizeSoundtrack(duration,
                                  LandmarkPassTimes(*world_, plan.motion), ao);
     vo.audio_sample_rate = sound->sample_rate;
   }
@@ -263,12 +410,16 @@ Trajectory Generator::RenderVideo(const VideoPlan& plan) {
   if (sound) writer.SetAudio(std::move(sound->samples));
 
   // The encoder runs beside the renderer, a few frames behind.
-  BoundedQueue<Image> queue(4);
+  BoundedQueue<std::pair<Image, double>> queue(4);
   std::exception_ptr encode_error;
   std::thread encoder([&] {
     try {
-      while (std::optional<Image> frame = queue.Pop()) {
-        writer.WriteFrame(*frame);
+      while (std::optional<std::pair<Image, double>> frame = queue.Pop()) {
+        if (o_.phone) {
+          writer.WriteFrame(frame->first, frame->second);
+        } else {
+          writer.WriteFrame(frame->first);
+        }
       }
     } catch (...) {
       encode_error = std::current_exception();
@@ -277,19 +428,16 @@ Trajectory Generator::RenderVideo(const VideoPlan& plan) {
   });
   ProgressMeter meter("render " + plan.name, static_cast<long>(poses.size()),
                       progress_);
-  // The renderer scales the frame-interval path by its motion_blur.
-  const double half_shutter = 0.5 / o_.fps;
   try {
     for (std::size_t i = 0; i < poses.size(); ++i) {
-      const double t = poses[i].t;
-      const Image frame = renderer_->Render(
-          camera_, poses[i].world_from_cam,
-          PoseAt(plan.motion, t - half_shutter),
-          PoseAt(plan.motion, t + half_shutter), plan.appearance,
-          SubSeed(o_.seed, plan.stream, 1000 + i), pool_);
-      if (hook_)
-        hook_(plan.name, static_cast<long>(i), poses[i].world_from_cam, frame);
-      if (!queue.Push(frame)) break;
+      Image frame = RenderFrame(plan, poses[i], i);
+      if (hook_) {
+        const Rigid3d rendered =
+            o_.phone ? poses[i].world_from_cam * upright_from_sensor_
+                     : poses[i].world_from_cam;
+        hook_(plan.name, static_cast<long>(i), rendered, frame);
+      }
+      if (!queue.Push({std::move(frame), poses[i].t})) break;
       meter.Update(static_cast<long>(i + 1));
     }
   } catch (...) {
@@ -303,8 +451,10 @@ Trajectory Generator::RenderVideo(const VideoPlan& plan) {
   writer.Finish();
   WriteTum(out_ / (plan.stem + "_gt.txt"), poses,
            "vl-synth " + plan.name +
-               ": world_from_cam of every frame, t = "
-               "index / fps");
+               (o_.phone ? ": world_from_cam of every upright frame at its "
+                           "presentation time (its middle row's)"
+                         : ": world_from_cam of every frame, t = "
+                           "index / fps"));
   if (sound) {
     WriteClickTruthCsv(out_ / (plan.stem + "_clicks.csv"), sound->clicks);
   }
@@ -369,7 +519,7 @@ Trajectory Generator::RenderMarks(const std::vector<Photo>& photos) {
   for (std::size_t i = 0; i < photos.size(); ++i) {
     const Photo& p = photos[i];
     const Image image = renderer_->Render(
-        camera_, p.world_from_cam, p.world_from_cam, p.world_from_cam,
+        photo_camera_, p.world_from_cam, p.world_from_cam, p.world_from_cam,
         appearance, SubSeed(o_.seed, 4, 1000 + i), pool_);
     if (hook_) hook_("marks", static_cast<long>(i), p.world_from_cam, image);
     PhotoExif exif;
@@ -438,14 +588,13 @@ DatasetResult Generator::Run() {
   wo.length_m = o_.length_m;
   wo.aliased = o_.aliased;
   world_ = MakeWorld(wo);
-  renderer_.emplace(*world_, o_.render);
-  const double fx = 0.5 * o_.width / std::tan(0.5 * o_.hfov_deg * kDegToRad);
-  camera_ = Camera::Pinhole(o_.width, o_.height, fx, fx, 0.5 * (o_.width - 1),
-                            0.5 * (o_.height - 1));
+  RenderOptions render = o_.render;
+  if (o_.phone) render.motion_blur = o_.phone_options.exposure_fraction;
+  renderer_.emplace(*world_, render);
+  SetUpCameras();
   spdlog::info("vl-synth: {} world, {:.0f} m, {}x{} at {} fps, seed {}",
                world_->name, o_.length_m, o_.width, o_.height, o_.fps, o_.seed);
 
-  WriteCameraYaml(out_ / "camera.yaml", camera_);
   WritePointsCsv(out_ / "landmarks.csv", world_->landmarks);
   WriteControlPointsCsv(out_ / "control_points.csv", *world_);
   WritePathCsv(out_ / "path.csv", world_->route);
@@ -468,7 +617,13 @@ DatasetResult Generator::Run() {
     seq.ground_truth = out_ / (plan.stem + "_gt.txt");
     if (plan.name == "survey") {
       seq.gps = out_ / "survey.gpx";
-      WriteGps(seq.gps, *world_, poses, SubSeed(o_.seed, 300));
+      if (o_.phone) {
+        WritePhoneGps(seq.gps, *world_, poses, o_.phone_options,
+                      SubSeed(o_.seed, 300));
+        WritePhoneTruth(out_ / "phone_truth.yaml", o_.phone_options, poses);
+      } else {
+        WriteGps(seq.gps, *world_, poses, SubSeed(o_.seed, 300));
+      }
       manifest.survey = seq;
     } else {
       manifest.queries.push_back(seq);
@@ -524,6 +679,7 @@ void DatasetOptions::Check() const {
   CheckOption(mark_spacing_m > 0.1,
               "synthetic dataset: mark_spacing_m must be > 0.1");
   render.Check();
+  if (phone) phone_options.Check();
 }
 
 void ApplyQuickPreset(DatasetOptions* options) {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "groundtruth/synth/phone.h"
 #include "groundtruth/synth/renderer.h"
 #include "groundtruth/synth/world.h"
 #include "localizer/base/image.h"
@@ -40,6 +41,13 @@ struct DatasetOptions {
   // Sensor noise and supersampling; the shutter is open for a quarter of the
   // frame interval, a phone's daylight exposure (about 1/120 s at 30 fps).
   RenderOptions render{.motion_blur = 0.25};
+  // A hand-held phone's recording (`--phone`): the videos portrait, on a
+  // variable frame rate, through a distorted lens and a rolling shutter,
+  // with auto-exposure and a phone's bit rate; the GPS log on its own clock;
+  // a calibration video; camera.yaml only the nominal camera (the true one
+  // in camera_true.yaml). PhoneOptions's exposure replaces render's blur.
+  bool phone = false;
+  PhoneOptions phone_options;
   void Check() const;  // Throws ConfigError.
 };
 

@@ -797,6 +797,18 @@ Image Renderer::Render(const Camera& camera, const Rigid3d& world_from_cam,
                        const Rigid3d& world_from_cam_shutter_close,
                        const Appearance& appearance, uint64_t noise_seed,
                        ThreadPool* pool) const {
+  return RenderRollingShutter(
+      camera,
+      {ExposurePose{world_from_cam, world_from_cam_shutter_open,
+                    world_from_cam_shutter_close}},
+      appearance, noise_seed, pool);
+}
+
+Image Renderer::RenderRollingShutter(const Camera& camera,
+                                     const std::vector<ExposurePose>& bands,
+                                     const Appearance& appearance,
+                                     uint64_t noise_seed,
+                                     ThreadPool* pool) const {
   CheckOption(
       camera.width > 0 && camera.height > 0 && camera.fx > 0 && camera.fy > 0,
       "renderer needs a camera with positive size and focal lengths");
@@ -804,16 +816,14 @@ Image Renderer::Render(const Camera& camera, const Rigid3d& world_from_cam,
                   appearance.color_temperature_k > 1000,
               "appearance gain and gamma must be positive, colour temperature "
               "> 1000 K");
-  const Scene& scene = *world_.scene;
-  const int ss = options_.supersample;
   CheckOption(camera.width >= 2 && camera.height >= 2,
               "renderer needs an image of at least 2x2 pixels");
+  CheckOption(!bands.empty() && static_cast<int>(bands.size()) <= camera.height,
+              "renderer needs 1 to image-height exposure bands");
+  const Scene& scene = *world_.scene;
+  const int ss = options_.supersample;
   const Rays rays = MakeRays(camera, ss, pool);
   const int w = rays.width, h = rays.height;
-  const FrameContext f =
-      MakeFrameContext(scene, rays, world_from_cam, appearance);
-  const std::vector<Prepared> prepared = PrepareSurfaces(f);
-
   const std::size_t n_px = static_cast<std::size_t>(w) * h;
   // Per calling thread, reused across frames: page faults on fresh buffers
   // cost more than the rendering of a frame's worth of pixels.
@@ -827,16 +837,26 @@ Image Renderer::Render(const Camera& camera, const Rigid3d& world_from_cam,
   linear.resize(3 * n_px);
   depth.assign(n_px, std::numeric_limits<float>::infinity());
   ids.assign(n_px, -1);
-  const int bands = (h + kBandRows - 1) / kBandRows;
-  ForRange(pool, bands, [&](std::size_t b) {
-    const int y0 = static_cast<int>(b) * kBandRows;
-    RenderBand(f, prepared, y0, std::min(h, y0 + kBandRows), linear.data(),
-               depth.data(), ids.data());
-  });
 
-  const MotionBlur blur(rays, linear.data(), depth.data(), world_from_cam,
-                        world_from_cam_shutter_open,
-                        world_from_cam_shutter_close, options_.motion_blur);
+  const int out_h = camera.height;
+  const int n_bands = static_cast<int>(bands.size());
+  // Output rows [first_row(k), first_row(k + 1)) are band k's.
+  const auto first_row = [&](int k) {
+    return static_cast<int>(static_cast<long>(out_h) * k / n_bands);
+  };
+  for (int k = 0; k < n_bands; ++k) {
+    const FrameContext f =
+        MakeFrameContext(scene, rays, bands[k].world_from_cam, appearance);
+    const std::vector<Prepared> prepared = PrepareSurfaces(f);
+    const int top = first_row(k) * ss, bottom = first_row(k + 1) * ss;
+    ForRange(pool, (bottom - top + kBandRows - 1) / kBandRows,
+             [&](std::size_t b) {
+               const int y0 = top + static_cast<int>(b) * kBandRows;
+               RenderBand(f, prepared, y0, std::min(bottom, y0 + kBandRows),
+                          linear.data(), depth.data(), ids.data());
+             });
+  }
+
   DisplayEncoding enc;
   enc.wb = WhiteBalance(appearance.color_temperature_k) *
            static_cast<float>(appearance.gain);
@@ -846,13 +866,20 @@ Image Renderer::Render(const Camera& camera, const Rigid3d& world_from_cam,
   enc.shot = static_cast<float>(options_.shot_noise);
   enc.noise_seed = noise_seed;
   enc.normal = &NormalTable();
-  const int out_h = camera.height;
   Image image(camera.width, out_h, 3);
-  const int out_bands = (out_h + kBandRows - 1) / kBandRows;
-  ForRange(pool, out_bands, [&](std::size_t band) {
-    const int y0 = static_cast<int>(band) * kBandRows;
-    EncodeBand(blur, enc, ss, y0, std::min(out_h, y0 + kBandRows), image);
-  });
+  for (int k = 0; k < n_bands; ++k) {
+    const ExposurePose& p = bands[k];
+    const MotionBlur blur(rays, linear.data(), depth.data(), p.world_from_cam,
+                          p.shutter_open, p.shutter_close,
+                          options_.motion_blur);
+    const int top = first_row(k), bottom = first_row(k + 1);
+    ForRange(pool, (bottom - top + kBandRows - 1) / kBandRows,
+             [&](std::size_t band) {
+               const int y0 = top + static_cast<int>(band) * kBandRows;
+               EncodeBand(blur, enc, ss, y0, std::min(bottom, y0 + kBandRows),
+                          image);
+             });
+  }
   return image;
 }
 

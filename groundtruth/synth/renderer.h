@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -35,6 +36,15 @@ struct RenderOptions {
   void Check() const;
 };
 
+// Where the camera is while one frame (or one band of its rows) is exposed:
+// the pose it depicts (mid exposure) and the poses at the shutter's opening
+// and closing, which bound the motion blur (the same pose for none).
+struct ExposurePose {
+  Rigid3d world_from_cam;
+  Rigid3d shutter_open;
+  Rigid3d shutter_close;
+};
+
 // Renders frames of a world: perspective, z-buffered, anti-aliased texture
 // sampling, with exposure, sensor noise and motion blur. Stateless per frame
 // and reentrant; frames are parallelised over image rows on the pool.
@@ -51,6 +61,14 @@ class Renderer {
                const Rigid3d& world_from_cam_shutter_close,
                const Appearance& appearance, uint64_t noise_seed,
                ThreadPool* pool) const;
+
+  // A rolling-shutter frame: the rows split top to bottom into
+  // bands.size() bands of equal height (to a row), band k exposed at
+  // bands[k]. One band renders exactly as Render does.
+  Image RenderRollingShutter(const Camera& camera,
+                             const std::vector<ExposurePose>& bands,
+                             const Appearance& appearance, uint64_t noise_seed,
+                             ThreadPool* pool) const;
 
  private:
   const World& world_;

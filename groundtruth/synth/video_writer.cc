@@ -1,6 +1,8 @@
 #include "groundtruth/synth/video_writer.h"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstring>
 #include <mutex>
 #include <string>
@@ -18,6 +20,7 @@ extern "C" {
 
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
+#include "localizer/dataset/video_file.h"
 
 namespace vl::synth {
 namespace {
@@ -39,6 +42,10 @@ void VideoWriterOptions::Check() const {
   CheckOption(gop_frames > 0, "video: gop_frames must be > 0");
   CheckOption(audio_sample_rate >= 0, "video: audio_sample_rate must be >= 0");
   CheckOption(audio_bitrate_kbps > 0, "video: audio_bitrate_kbps must be > 0");
+  CheckOption(timescale >= 0, "video: timescale must be >= 0");
+  CheckOption(rotation_deg == 0 || rotation_deg == 90 || rotation_deg == 180 ||
+                  rotation_deg == 270,
+              "video: rotation_deg must be 0, 90, 180 or 270");
 }
 
 struct VideoWriter::Impl {
@@ -57,6 +64,7 @@ struct VideoWriter::Impl {
   std::vector<float> samples;
   std::size_t audio_pos = 0;
   int64_t frame_index = 0;
+  int64_t last_pts = -1;
   bool finished = false;
 
   ~Impl() {
@@ -120,7 +128,8 @@ struct VideoWriter::Impl {
     video->height = options.height;
     video->pix_fmt = AV_PIX_FMT_YUV420P;
     video->framerate = rate;
-    video->time_base = av_inv_q(rate);
+    video->time_base = options.timescale > 0 ? AVRational{1, options.timescale}
+                                             : av_inv_q(rate);
     video->gop_size = options.gop_frames;
     video->max_b_frames = 0;  // Phones stream without B-frames.
     video->thread_count = 1;  // Deterministic output.
@@ -137,6 +146,14 @@ struct VideoWriter::Impl {
     avcodec_parameters_from_context(video_stream->codecpar, video);
     video_stream->time_base = video->time_base;
     video_stream->avg_frame_rate = rate;
+    if (options.rotation_deg != 0) {
+      const std::array<int32_t, 9> turn =
+          DisplayMatrixForTurn(options.rotation_deg);
+      uint8_t* matrix = av_stream_new_side_data(
+          video_stream, AV_PKT_DATA_DISPLAYMATRIX, sizeof(turn));
+      if (!matrix) throw FileError(path.string(), "cannot tag the rotation");
+      std::memcpy(matrix, turn.data(), sizeof(turn));
+    }
 
     yuv = av_frame_alloc();
     yuv->format = AV_PIX_FMT_YUV420P;
@@ -149,6 +166,25 @@ struct VideoWriter::Impl {
                          SWS_BICUBIC | SWS_ACCURATE_RND | SWS_BITEXACT, nullptr,
                          nullptr, nullptr);
     if (!sws) throw FileError(path.string(), "cannot set up colour conversion");
+  }
+
+  // Encodes one BGR frame at `pts` (encoder time base), the audio first up
+  // to `audio_until_s`.
+  void WriteAt(const Image& bgr, int64_t pts, double audio_until_s) {
+    CheckOption(!finished, "video: WriteFrame after Finish");
+    CheckOption(bgr.width() == options.width &&
+                    bgr.height() == options.height && bgr.channels() == 3,
+                "video: frame size or channels differ from the options");
+    EncodeAudioUntil(audio_until_s);
+    int rc = av_frame_make_writable(yuv);
+    if (rc < 0) Fail("frame buffer", rc);
+    const uint8_t* src[1] = {bgr.data()};
+    const int src_stride[1] = {bgr.stride()};
+    sws_scale(sws, src, src_stride, 0, bgr.height(), yuv->data, yuv->linesize);
+    yuv->pts = pts;
+    last_pts = pts;
+    ++frame_index;
+    Encode(video, video_stream, yuv);
   }
 
   // The AAC mono stream, its encoder and frame.
@@ -219,20 +255,21 @@ void VideoWriter::SetAudio(std::vector<float> samples) {
 }
 
 void VideoWriter::WriteFrame(const Image& bgr) {
+  CheckOption(impl_->options.timescale == 0,
+              "video: a writer with a timescale needs each frame's time");
+  impl_->WriteAt(
+      bgr, impl_->frame_index,
+      static_cast<double>(impl_->frame_index + 1) / impl_->options.fps);
+}
+
+void VideoWriter::WriteFrame(const Image& bgr, double t_s) {
   Impl& m = *impl_;
-  CheckOption(!m.finished, "video: WriteFrame after Finish");
-  CheckOption(bgr.width() == m.options.width &&
-                  bgr.height() == m.options.height && bgr.channels() == 3,
-              "video: frame size or channels differ from the options");
-  m.EncodeAudioUntil(static_cast<double>(m.frame_index + 1) / m.options.fps);
-  int rc = av_frame_make_writable(m.yuv);
-  if (rc < 0) m.Fail("frame buffer", rc);
-  const uint8_t* src[1] = {bgr.data()};
-  const int src_stride[1] = {bgr.stride()};
-  sws_scale(m.sws, src, src_stride, 0, bgr.height(), m.yuv->data,
-            m.yuv->linesize);
-  m.yuv->pts = m.frame_index++;
-  m.Encode(m.video, m.video_stream, m.yuv);
+  CheckOption(m.options.timescale > 0,
+              "video: frame times need a writer with a timescale");
+  const int64_t pts = std::llround(t_s * m.options.timescale);
+  CheckOption(std::isfinite(t_s) && t_s >= 0.0 && pts > m.last_pts,
+              "video: frame times must increase (from 0)");
+  m.WriteAt(bgr, pts, t_s + 1.0 / m.options.fps);
 }
 
 void VideoWriter::Finish() {

@@ -21,7 +21,14 @@ struct VideoWriterOptions {
   int gop_frames = 30;              // Key frame interval, frames.
   int audio_sample_rate = 0;        // Hz; 0 = no audio track.
   int audio_bitrate_kbps = 96;      // AAC bit rate, kbit/s.
-  void Check() const;               // Throws ConfigError.
+  // Ticks per second of the frames' presentation timestamps, which
+  // WriteFrame(bgr, t_s) gives (variable frame rate); 0: constant rate,
+  // frame i at i / fps.
+  int timescale = 0;
+  // Clockwise turn that shows the stored frames upright, written as the
+  // stream's display matrix (a phone's portrait video): 0, 90, 180 or 270.
+  int rotation_deg = 0;
+  void Check() const;  // Throws ConfigError.
 };
 
 // Writes one video file atomically: frames go to a temporary file, renamed
@@ -39,6 +46,9 @@ class VideoWriter {
   void SetAudio(std::vector<float> samples);
   // A BGR frame of the configured size. Throws FileError on encoder errors.
   void WriteFrame(const Image& bgr);
+  // The same at `t_s` seconds from the first frame (rounded to the
+  // timescale), for a writer with timescale > 0; times must increase.
+  void WriteFrame(const Image& bgr, double t_s);
   // Flushes the encoders, writes the trailer and renames into place.
   void Finish();
 

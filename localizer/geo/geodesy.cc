@@ -222,6 +222,14 @@ void WriteGpx(const std::filesystem::path& path, const GpxTrack& track) {
     std::snprintf(buffer, sizeof(buffer), "%.4f", p.position.alt);
     pt.append_child("ele").text() = buffer;
     pt.append_child("time").text() = FormatIsoTime(p.t).c_str();
+    if (std::isfinite(p.hdop)) {
+      std::snprintf(buffer, sizeof(buffer), "%.2f", p.hdop);
+      pt.append_child("hdop").text() = buffer;
+    }
+    if (std::isfinite(p.accuracy_m)) {
+      std::snprintf(buffer, sizeof(buffer), "%.2f", p.accuracy_m);
+      pt.append_child("extensions").append_child("accuracy").text() = buffer;
+    }
   }
   std::ostringstream out;
   doc.save(out, "  ", pugi::format_default, pugi::encoding_utf8);

@@ -48,7 +48,7 @@ struct GpxTrack {
 
 // GPX 1.1 track (trk/trkseg/trkpt with lat, lon, ele, time, and optional
 // hdop and accuracy extension). Read accepts every trkseg of the first trk;
-// errors name the file and the element. Write writes neither accuracy.
+// errors name the file and the element. Write writes each one that is set.
 GpxTrack ReadGpx(const std::filesystem::path& path);
 void WriteGpx(const std::filesystem::path& path, const GpxTrack& track);
 

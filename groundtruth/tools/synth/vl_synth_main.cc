@@ -46,6 +46,7 @@ int Main(int argc, char** argv) {
   bool aliased = false;
   bool force = false;
   bool survey_only = false;
+  bool phone = false;
   int threads = 0;
   std::string log_level = "info";
   app.add_option("--world", world, "street or cafe")->required();
@@ -63,6 +64,11 @@ int Main(int argc, char** argv) {
   app.add_flag("--force", force, "Overwrite an existing dataset in --out");
   app.add_flag("--survey-only", survey_only,
                "Only the survey video, its ground truth and GPS (no queries)");
+  app.add_flag("--phone", phone,
+               "A hand-held phone's recording: portrait, variable frame "
+               "rate, lens distortion, rolling shutter, auto-exposure, GPS "
+               "on its own clock, a calibration video; camera.yaml only "
+               "nominal (the truth in camera_true.yaml)");
   app.add_option("--threads", threads, "Worker threads (0 = all cores)");
   app.add_option("--log-level", log_level, "info, warn or debug");
   if (const auto exit_code = vl::ParseCommandLine(app, argc, argv)) {
@@ -77,6 +83,7 @@ int Main(int argc, char** argv) {
   options.aliased = aliased;
   options.force = force;
   options.survey_only = survey_only;
+  options.phone = phone;
   if (quick) vl::synth::ApplyQuickPreset(&options);
   if (length_m != 0.0) options.length_m = length_m;
   if (!size.empty()) ParseSize(size, &options.width, &options.height);

@@ -12,3 +12,7 @@ vl_test(synth_dataset_test
   SOURCES dataset_test.cc
   LIBS vl_synth vl_dataset vl_geo vl_geometry vl_base
   LABELS slow)
+# The phone preset: frame times, rotation, lens, GPS log, calibration video.
+vl_test(synth_phone_test
+  SOURCES phone_test.cc
+  LIBS vl_synth vl_calibration vl_dataset vl_geo vl_geometry vl_base)

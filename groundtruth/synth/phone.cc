@@ -1,0 +1,272 @@
+#include "groundtruth/synth/phone.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "groundtruth/synth/video_writer.h"
+#include "localizer/base/error.h"
+#include "localizer/base/image.h"
+
+namespace vl::synth {
+namespace {
+
+constexpr int kSupersample = 3;  // Board samples per pixel side.
+constexpr int kTexturePx = 96;   // Board texture pixels per square.
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+struct Board {
+  int columns = 9, rows = 7;  // Squares.
+  double square_m = 0.025;
+};
+
+// The board's squares with a white margin of one square, 8-bit grey.
+cv::Mat BoardTexture(const Board& b) {
+  cv::Mat t((b.rows + 2) * kTexturePx, (b.columns + 2) * kTexturePx, CV_8U,
+            cv::Scalar(235));
+  for (int r = 0; r < b.rows; ++r) {
+    for (int c = 0; c < b.columns; ++c) {
+      if ((r + c) % 2 != 0) continue;
+      cv::rectangle(t,
+                    cv::Rect((c + 1) * kTexturePx, (r + 1) * kTexturePx,
+                             kTexturePx, kTexturePx),
+                    cv::Scalar(25), cv::FILLED);
+    }
+  }
+  return t;
+}
+
+// Held views around the board: tilted up to about 35 degrees, its centre
+// pushed towards the image's edges and corners, at varied distance.
+std::vector<Rigid3d> BoardViews(const Board& b, int count, double distance_m) {
+  const Eigen::Vector3d centre(b.columns * b.square_m / 2,
+                               b.rows * b.square_m / 2, 0);
+  std::vector<Rigid3d> cam_from_board;
+  for (int i = 0; i < count; ++i) {
+    const double a = 2 * std::numbers::pi * i / count;
+    const double reach = i % 3 == 0 ? 0.08 : 0.3;
+    const Eigen::Matrix3d tilt =
+        (Eigen::AngleAxisd(0.55 * std::cos(a), Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(0.45 * std::sin(a), Eigen::Vector3d::UnitX()) *
+         Eigen::AngleAxisd(0.2 * std::sin(3 * a), Eigen::Vector3d::UnitZ()))
+            .toRotationMatrix();
+    const Eigen::Vector3d offset(reach * std::cos(a + 0.4) * distance_m,
+                                 0.6 * reach * std::sin(a + 0.4) * distance_m,
+                                 distance_m * (1 + 0.15 * std::sin(2 * a)));
+    cam_from_board.emplace_back(tilt, offset - tilt * centre);
+  }
+  return cam_from_board;
+}
+
+// Renders the board's views through the distorted lens: the ideal
+// (pinhole) image by a homography at kSupersample, remapped through the
+// distortion, then area-averaged to the camera's size.
+class BoardRenderer {
+ public:
+  BoardRenderer(const Camera& camera, const Board& board)
+      : camera_(camera), texture_(BoardTexture(board)) {
+    const double m = board.square_m / kTexturePx;
+    const double origin = -board.square_m + 0.5 * m;
+    board_from_texture_ = cv::Matx33d(m, 0, origin, 0, m, origin, 0, 0, 1);
+    const int w = kSupersample * camera.width, h = kSupersample * camera.height;
+    map_x_.create(h, w, CV_32F);
+    map_y_.create(h, w, CV_32F);
+    for (int v = 0; v < h; ++v) {
+      for (int u = 0; u < w; ++u) {
+        const Eigen::Vector2d ideal = camera.UndistortPoint(
+            {(u + 0.5) / kSupersample - 0.5, (v + 0.5) / kSupersample - 0.5});
+        map_x_.at<float>(v, u) =
+            static_cast<float>((ideal.x() + 0.5) * kSupersample - 0.5);
+        map_y_.at<float>(v, u) =
+            static_cast<float>((ideal.y() + 0.5) * kSupersample - 0.5);
+      }
+    }
+  }
+
+  cv::Mat Render(const Rigid3d& cam_from_board) const {
+    const Eigen::Matrix3d k = camera_.Scaled(kSupersample).K();
+    const Eigen::Matrix3d r = cam_from_board.rotation.toRotationMatrix();
+    Eigen::Matrix3d plane;
+    plane << r.col(0), r.col(1), cam_from_board.translation;
+    const Eigen::Matrix3d image_from_board = k * plane;
+    cv::Matx33d h;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) h(i, j) = image_from_board(i, j);
+    }
+    const cv::Size size(map_x_.cols, map_x_.rows);
+    cv::Mat ideal, distorted, out;
+    // A table top behind the board.
+    cv::warpPerspective(texture_, ideal, cv::Mat(h * board_from_texture_), size,
+                        cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(120));
+    cv::remap(ideal, distorted, map_x_, map_y_, cv::INTER_LINEAR,
+              cv::BORDER_CONSTANT, cv::Scalar(120));
+    cv::resize(distorted, out, cv::Size(camera_.width, camera_.height), 0, 0,
+               cv::INTER_AREA);
+    return out;
+  }
+
+ private:
+  Camera camera_;
+  cv::Mat texture_;
+  cv::Matx33d board_from_texture_;
+  cv::Mat map_x_, map_y_;
+};
+
+// A grey view as a BGR frame with sensor noise (2 DN).
+Image NoisyFrame(const cv::Mat& grey, std::mt19937_64* rng) {
+  std::normal_distribution<float> noise(0.0f, 2.0f);
+  Image frame(grey.cols, grey.rows, 3);
+  for (int y = 0; y < grey.rows; ++y) {
+    const uint8_t* in = grey.ptr<uint8_t>(y);
+    uint8_t* out = frame.row(y);
+    for (int x = 0; x < grey.cols; ++x) {
+      const float v = in[x] + noise(*rng);
+      const uint8_t dn =
+          static_cast<uint8_t>(std::clamp(v + 0.5f, 0.0f, 255.0f));
+      out[3 * x] = out[3 * x + 1] = out[3 * x + 2] = dn;
+    }
+  }
+  return frame;
+}
+
+}  // namespace
+
+void PhoneOptions::Check() const {
+  CheckOption(interval_jitter >= 0 && interval_jitter < 0.3,
+              "phone: interval_jitter must be in [0, 0.3)");
+  CheckOption(drop_probability >= 0 && drop_probability < 0.5,
+              "phone: drop_probability must be in [0, 0.5)");
+  CheckOption(timescale >= 1000, "phone: timescale must be >= 1000");
+  CheckOption(rotation_deg % 90 == 0 && rotation_deg >= 0 && rotation_deg < 360,
+              "phone: rotation_deg must be 0, 90, 180 or 270");
+  CheckOption(std::abs(k1) < 0.5 && std::abs(k2) < 0.5,
+              "phone: |k1| and |k2| must be < 0.5");
+  CheckOption(nominal_focal_ratio > 0.5 && nominal_focal_ratio < 2,
+              "phone: nominal_focal_ratio must be in (0.5, 2)");
+  CheckOption(readout_s >= 0 && readout_s < 0.1,
+              "phone: readout_s must be in [0, 0.1) s");
+  CheckOption(shutter_bands >= 1 && shutter_bands <= 64,
+              "phone: shutter_bands must be in [1, 64]");
+  CheckOption(exposure_fraction >= 0 && exposure_fraction <= 1,
+              "phone: exposure_fraction must be in [0, 1]");
+  CheckOption(
+      exposure_drift >= 0 && exposure_drift < 0.5 && exposure_period_s > 0,
+      "phone: exposure_drift must be in [0, 0.5), its period > 0");
+  CheckOption(bits_per_pixel > 0.01, "phone: bits_per_pixel must be > 0.01");
+  CheckOption(gps_offset_s >= 0 && gps_offset_s < 60,
+              "phone: gps_offset_s must be in [0, 60) s");
+  CheckOption(gps_horizontal_rms_m > 0 && gps_vertical_sigma_m > 0,
+              "phone: GPS errors must be positive");
+  CheckOption(calibration_views >= 8 && calibration_hold_s > 0 &&
+                  calibration_distance_m > 0.1,
+              "phone: calibration needs >= 8 views, a hold time and a "
+              "distance over 0.1 m");
+}
+
+Camera PhoneSensorCamera(int width, int height, double hfov_deg,
+                         const PhoneOptions& options) {
+  const double f = 0.5 * width / std::tan(0.5 * hfov_deg * kDegToRad);
+  Camera c = Camera::Pinhole(width, height, f, f,
+                             0.5 * (width - 1) + options.cx_offset * width,
+                             0.5 * (height - 1) + options.cy_offset * height);
+  c.model = Camera::Model::kOpenCV;
+  c.k1 = options.k1;
+  c.k2 = options.k2;
+  c.source = "dataset";
+  return c;
+}
+
+Camera NominalCamera(const Camera& upright_truth, const PhoneOptions& options) {
+  const double f = options.nominal_focal_ratio *
+                   std::sqrt(upright_truth.fx * upright_truth.fy);
+  Camera c = Camera::Pinhole(upright_truth.width, upright_truth.height, f, f,
+                             0.5 * (upright_truth.width - 1),
+                             0.5 * (upright_truth.height - 1));
+  c.source = "nominal";
+  return c;
+}
+
+Rigid3d UprightFromSensor(int rotation_deg) {
+  // Camera::RotatedClockwise: each clockwise turn maps x' = -y, y' = x.
+  const Eigen::AngleAxisd turn(rotation_deg * kDegToRad,
+                               Eigen::Vector3d::UnitZ());
+  return Rigid3d(Eigen::Quaterniond(turn), Eigen::Vector3d::Zero());
+}
+
+std::vector<double> PhoneFrameTimes(double duration_s, double fps,
+                                    const PhoneOptions& options,
+                                    uint64_t seed) {
+  CheckOption(fps > 0 && duration_s >= 0, "phone: bad frame times");
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> jitter(0.0, options.interval_jitter);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const double interval = 1.0 / fps;
+  const auto on_grid = [&](double t) {
+    return std::round(t * options.timescale) / options.timescale;
+  };
+  std::vector<double> times = {0.0};
+  double t = 0.0;
+  for (;;) {
+    // A dropped frame leaves a gap of two intervals.
+    const int skipped = uniform(rng) < options.drop_probability ? 2 : 1;
+    const double step =
+        interval * (skipped + std::clamp(jitter(rng), -0.5, 0.5));
+    t += step;
+    if (t > duration_s) break;
+    const double stamped = on_grid(t);
+    if (stamped > times.back()) times.push_back(stamped);
+  }
+  return times;
+}
+
+double ExposureGain(double t, const PhoneOptions& options, double phase) {
+  const double w = 2 * std::numbers::pi / options.exposure_period_s;
+  // Two incommensurate waves: slow, not periodic over a walk.
+  return 1.0 +
+         options.exposure_drift * (0.7 * std::sin(w * t + phase) +
+                                   0.3 * std::sin(2.37 * w * t + 1.3 * phase));
+}
+
+long WriteCalibrationVideo(const std::filesystem::path& path,
+                           const Camera& sensor, double fps,
+                           const PhoneOptions& options, uint64_t seed) {
+  const Board board;
+  const BoardRenderer renderer(sensor, board);
+  const std::vector<Rigid3d> views = BoardViews(
+      board, options.calibration_views, options.calibration_distance_m);
+  const std::vector<double> times = PhoneFrameTimes(
+      views.size() * options.calibration_hold_s, fps, options, seed);
+  VideoWriterOptions vo;
+  vo.width = sensor.width;
+  vo.height = sensor.height;
+  vo.fps = fps;
+  vo.crf = 18;
+  vo.max_bitrate_kbps =
+      std::max(100, static_cast<int>(options.bits_per_pixel * sensor.width *
+                                     sensor.height * fps / 1000.0));
+  vo.gop_frames = std::max(1, static_cast<int>(std::lround(fps)));
+  vo.timescale = options.timescale;
+  vo.rotation_deg = options.rotation_deg;
+  VideoWriter writer(path, vo);
+  std::mt19937_64 rng(seed ^ 0x5bd1e995ull);
+  int rendered = -1;
+  cv::Mat view;
+  for (const double t : times) {
+    const int v = std::min(static_cast<int>(t / options.calibration_hold_s),
+                           static_cast<int>(views.size()) - 1);
+    if (v != rendered) {
+      view = renderer.Render(views[v]);
+      rendered = v;
+    }
+    writer.WriteFrame(NoisyFrame(view, &rng), t);
+  }
+  writer.Finish();
+  return static_cast<long>(times.size());
+}
+
+}  // namespace vl::synth
