@@ -19,14 +19,7 @@ namespace fs = std::filesystem;
 
 using FiguresTest = testing::ReportFixture;
 
-int Count(const std::string& text, const std::string& needle) {
-  int n = 0;
-  for (auto p = text.find(needle); p != std::string::npos;
-       p = text.find(needle, p + 1)) {
-    ++n;
-  }
-  return n;
-}
+using testing::Count;
 
 // The assets whose names start with `prefix` and end with ".csv".
 std::vector<fs::path> Csvs(const fs::path& assets, const std::string& prefix) {

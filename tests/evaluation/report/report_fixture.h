@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -14,6 +15,16 @@
 #include "tests/evaluation/bench/fake_bench.h"
 
 namespace vl::testing {
+
+// How many times `needle` occurs in `text` (overlapping occurrences count).
+inline int Count(const std::string& text, const std::string& needle) {
+  int n = 0;
+  for (auto p = text.find(needle); p != std::string::npos;
+       p = text.find(needle, p + 1)) {
+    ++n;
+  }
+  return n;
+}
 
 // Fabricated results (the fake tools of tests/evaluation/bench) and a baseline
 // whose medians are 0.05 m larger, in a fresh folder.

@@ -16,14 +16,7 @@ namespace fs = std::filesystem;
 
 using ReportTest = testing::ReportFixture;
 
-int Count(const std::string& text, const std::string& needle) {
-  int n = 0;
-  for (auto p = text.find(needle); p != std::string::npos;
-       p = text.find(needle, p + 1)) {
-    ++n;
-  }
-  return n;
-}
+using testing::Count;
 
 TEST(ReportOptionsTest, DefaultsAreValid) {
   EXPECT_NO_THROW(ReportOptions().Check());

@@ -106,11 +106,9 @@ TEST(EstimatePose, ClumpedInliersAreDegenerate) {
   EXPECT_NE(result.status, PnpStatus::kOk);
 }
 
-TEST(EstimatePose, HandlesDistortion) {
-  Camera camera = testing::TestCamera();
-  camera.model = Camera::Model::kOpenCV;
-  camera.k1 = -0.2;
-  camera.k2 = 0.05;
+// Correspondences of the test pose through `camera`: the inliers (distance
+// under 150) reprojected with its distortion, the outliers left as they are.
+void ExpectPoseThrough(const Camera& camera) {
   const Rigid3d truth = testing::TestCamFromWorld();
   auto correspondences =
       testing::SyntheticCorrespondences(120, 0.3, 0.0, truth, 8);
@@ -121,8 +119,16 @@ TEST(EstimatePose, HandlesDistortion) {
     }
   }
   const PnpResult result = EstimatePose(correspondences, camera, {});
-  ASSERT_TRUE(result.ok());
+  ASSERT_TRUE(result.ok()) << camera.ModelName();
   ExpectNearPose(result.cam_from_world, truth, 0.01, 0.05);
+}
+
+TEST(EstimatePose, HandlesDistortion) {
+  Camera camera = testing::TestCamera();
+  camera.model = Camera::Model::kOpenCV;
+  camera.k1 = -0.2;
+  camera.k2 = 0.05;
+  ExpectPoseThrough(camera);
 }
 
 // The rational (8-coefficient) and fisheye models go through OpenCV's
@@ -135,26 +141,14 @@ TEST(EstimatePose, HandlesRationalAndFisheyeDistortion) {
   rational.k4 = 0.1;
   rational.k5 = -0.02;
   rational.k6 = 0.004;
+  ExpectPoseThrough(rational);
   Camera fisheye = testing::TestCamera();
   fisheye.model = Camera::Model::kFisheye;
   fisheye.k1 = 0.08;
   fisheye.k2 = -0.02;
   fisheye.k3 = 0.004;
   fisheye.k4 = -0.001;
-  for (const Camera& camera : {rational, fisheye}) {
-    const Rigid3d truth = testing::TestCamFromWorld();
-    auto correspondences =
-        testing::SyntheticCorrespondences(120, 0.3, 0.0, truth, 8);
-    for (Correspondence& c : correspondences) {
-      if (const auto uv = ProjectPoint(camera, truth, c.xyz);
-          uv && c.descriptor_distance < 150) {
-        c.xy = *uv;
-      }
-    }
-    const PnpResult result = EstimatePose(correspondences, camera, {});
-    ASSERT_TRUE(result.ok()) << camera.ModelName();
-    ExpectNearPose(result.cam_from_world, truth, 0.01, 0.05);
-  }
+  ExpectPoseThrough(fisheye);
 }
 
 }  // namespace

@@ -98,6 +98,20 @@ class VlLocalizeTool : public ::testing::Test {
   static std::string P(const std::string& name) {
     return (*dir_ / name).string();
   }
+  // The trajectory written to `name` (TUM, 10 fps) has a pose for every frame
+  // of the scene, each within 5 cm of the truth.
+  static void ExpectPosesEveryFrame(const std::string& name) {
+    const Trajectory trajectory = ReadTum(P(name));
+    ASSERT_EQ(trajectory.size(), scene_->world_from_cam.size());
+    for (const StampedPose& pose : trajectory) {
+      const int i = static_cast<int>(std::lround(pose.t * 10));
+      EXPECT_LT((pose.world_from_cam.translation -
+                 scene_->world_from_cam[i].translation)
+                    .norm(),
+                0.05)
+          << i;
+    }
+  }
 
   static fs::path* dir_;
   static testing::PlanarScene* scene_;
@@ -118,16 +132,7 @@ TEST_F(VlLocalizeTool, LocalizesAndWritesAllOutputs) {
                                          "--cores",       "1",
                                          "--seed",        "3"};
   ASSERT_EQ(Localize({args}), 0);
-  const Trajectory trajectory = ReadTum(P("traj.txt"));
-  ASSERT_EQ(trajectory.size(), scene_->world_from_cam.size());
-  for (const StampedPose& pose : trajectory) {
-    const int i = static_cast<int>(std::lround(pose.t * 10));
-    EXPECT_LT((pose.world_from_cam.translation -
-               scene_->world_from_cam[i].translation)
-                  .norm(),
-              0.05)
-        << i;
-  }
+  ExpectPosesEveryFrame("traj.txt");
   EXPECT_TRUE(fs::exists(P("frames.csv")));
   EXPECT_TRUE(fs::exists(P("timing.json")));
   EXPECT_GT(fs::file_size(P("overlay.mp4")), 0u);
@@ -347,16 +352,7 @@ TEST_F(VlLocalizeTool, WithoutACameraUsesTheModels) {
       Localize({"--model", P("model.vlm"), "--video", P("frames"), "--fps",
                 "10", "--seed", "3", "--out", P("model_camera.txt")}),
       0);
-  const Trajectory trajectory = ReadTum(P("model_camera.txt"));
-  ASSERT_EQ(trajectory.size(), scene_->world_from_cam.size());
-  for (const StampedPose& pose : trajectory) {
-    const int i = static_cast<int>(std::lround(pose.t * 10));
-    EXPECT_LT((pose.world_from_cam.translation -
-               scene_->world_from_cam[i].translation)
-                  .norm(),
-              0.05)
-        << i;
-  }
+  ExpectPosesEveryFrame("model_camera.txt");
   // The model's camera is 800 px wide, the frames are not: its size is
   // checked, naming the model.
   const ProcessResult wrong =
