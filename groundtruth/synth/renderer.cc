@@ -30,6 +30,8 @@ struct Rays {
   std::vector<float> xy;      // Per pixel (x, y) when distorted.
   const Camera* camera = nullptr;
   double max_r2 = 0;  // Largest squared normalised radius inside the image.
+  // Distorted: the box of the undistorted rays of the image's pixels.
+  Eigen::Vector2d undistorted_lo{0, 0}, undistorted_hi{0, 0};
 
   void At(int x, int y, float* xn, float* yn) const {
     if (separable) {
@@ -100,7 +102,44 @@ Rays MakeRays(const Camera& camera, int s, ThreadPool* pool) {
     }
   });
   r.max_r2 = *std::max_element(row_r2.begin(), row_r2.end());
+  r.undistorted_lo = {1e30, 1e30};
+  r.undistorted_hi = {-1e30, -1e30};
+  for (std::size_t i = 0; i < r.xy.size(); i += 2) {
+    for (int a = 0; a < 2; ++a) {
+      r.undistorted_lo[a] = std::min<double>(r.undistorted_lo[a], r.xy[i + a]);
+      r.undistorted_hi[a] = std::max<double>(r.undistorted_hi[a], r.xy[i + a]);
+    }
+  }
+  // Half a pixel beyond the pixel centres' rays, and float rounding.
+  for (int a = 0; a < 2; ++a) {
+    const double margin = 1.0 / (a == 0 ? r.fx : r.fy);
+    r.undistorted_lo[a] -= margin;
+    r.undistorted_hi[a] += margin;
+  }
   return r;
+}
+
+bool SameIntrinsics(const Camera& a, const Camera& b) {
+  return a.model == b.model && a.width == b.width && a.height == b.height &&
+         a.fx == b.fx && a.fy == b.fy && a.cx == b.cx && a.cy == b.cy &&
+         a.k1 == b.k1 && a.k2 == b.k2 && a.p1 == b.p1 && a.p2 == b.p2 &&
+         a.k3 == b.k3 && a.k4 == b.k4 && a.k5 == b.k5 && a.k6 == b.k6;
+}
+
+// MakeRays, kept per calling thread for the last camera: a distorted lens's
+// rays (20 fixed-point steps per pixel) cost about what shading a frame
+// does, and a video renders one camera throughout.
+const Rays& CachedRays(const Camera& camera, int s, ThreadPool* pool) {
+  thread_local Camera cached_camera;
+  thread_local int cached_s = 0;
+  thread_local Rays rays;
+  if (cached_s != s || !SameIntrinsics(cached_camera, camera)) {
+    cached_camera = camera;
+    rays = MakeRays(cached_camera, s, pool);
+    cached_s = s;
+  }
+  rays.camera = &cached_camera;
+  return rays;
 }
 
 // A surface set up for one frame: plane and axes in camera coordinates, so
@@ -156,6 +195,59 @@ bool Active(Content content, bool alternate) {
          (content == Content::kAlternateOnly) == alternate;
 }
 
+// The pixel bounds of a distorted lens's view of `poly` (camera
+// coordinates, in front of the near plane): its projection clipped to the
+// box of the image's undistorted rays, every ray that reaches a pixel being
+// in it, then sampled densely along the edges through the distortion.
+bool DistortedBounds(const Rays& rays, const std::vector<Vector3d>& poly,
+                     Prepared* p) {
+  std::vector<Eigen::Vector2d> clipped;
+  for (const Vector3d& q : poly)
+    clipped.emplace_back(q.x() / q.z(), q.y() / q.z());
+  // Sutherland-Hodgman against x >= lo.x, x <= hi.x, y >= lo.y, y <= hi.y.
+  for (int side = 0; side < 4 && !clipped.empty(); ++side) {
+    const int axis = side / 2;
+    const double sign = side % 2 == 0 ? 1.0 : -1.0;
+    const double edge =
+        side % 2 == 0 ? rays.undistorted_lo[axis] : rays.undistorted_hi[axis];
+    const auto inside = [&](const Eigen::Vector2d& v) {
+      return sign * (v[axis] - edge) >= 0.0;
+    };
+    std::vector<Eigen::Vector2d> out;
+    for (std::size_t i = 0; i < clipped.size(); ++i) {
+      const Eigen::Vector2d& a = clipped[i];
+      const Eigen::Vector2d& b = clipped[(i + 1) % clipped.size()];
+      if (inside(a)) out.push_back(a);
+      if (inside(a) != inside(b)) {
+        out.push_back(a + (b - a) * ((edge - a[axis]) / (b[axis] - a[axis])));
+      }
+    }
+    clipped = std::move(out);
+  }
+  if (clipped.empty()) return false;
+  double minx = 1e30, maxx = -1e30, miny = 1e30, maxy = -1e30;
+  constexpr int kSteps = 16;
+  for (std::size_t i = 0; i < clipped.size(); ++i) {
+    const Eigen::Vector2d& a = clipped[i];
+    const Eigen::Vector2d& b = clipped[(i + 1) % clipped.size()];
+    for (int k = 0; k < kSteps; ++k) {
+      const Eigen::Vector2d q = a + (b - a) * (static_cast<double>(k) / kSteps);
+      const Eigen::Vector2d d = Distort(*rays.camera, q.x(), q.y());
+      const double px = rays.fx * d.x() + rays.cx,
+                   py = rays.fy * d.y() + rays.cy;
+      minx = std::min(minx, px);
+      maxx = std::max(maxx, px);
+      miny = std::min(miny, py);
+      maxy = std::max(maxy, py);
+    }
+  }
+  p->x0 = std::max(0, static_cast<int>(std::floor(minx)) - 1);
+  p->y0 = std::max(0, static_cast<int>(std::floor(miny)) - 1);
+  p->x1 = std::min(rays.width - 1, static_cast<int>(std::ceil(maxx)) + 1);
+  p->y1 = std::min(rays.height - 1, static_cast<int>(std::ceil(maxy)) + 1);
+  return p->x0 <= p->x1 && p->y0 <= p->y1;
+}
+
 // Pixel bounds of a surface: its outline clipped at the near plane and
 // projected (sampled densely along the edges when the lens distorts).
 bool Bounds(const Rays& rays, const std::array<Vector3d, 4>& corners_cam,
@@ -170,6 +262,7 @@ bool Bounds(const Rays& rays, const std::array<Vector3d, 4>& corners_cam,
       poly.push_back(a + (b - a) * ((kNear - a.z()) / (b.z() - a.z())));
   }
   if (poly.empty()) return false;
+  if (!rays.separable) return DistortedBounds(rays, poly, p);
   double minx = 1e30, maxx = -1e30, miny = 1e30, maxy = -1e30;
   bool full = false;
   const bool distorted = !rays.separable;
@@ -822,7 +915,7 @@ Image Renderer::RenderRollingShutter(const Camera& camera,
               "renderer needs 1 to image-height exposure bands");
   const Scene& scene = *world_.scene;
   const int ss = options_.supersample;
-  const Rays rays = MakeRays(camera, ss, pool);
+  const Rays& rays = CachedRays(camera, ss, pool);
   const int w = rays.width, h = rays.height;
   const std::size_t n_px = static_cast<std::size_t>(w) * h;
   // Per calling thread, reused across frames: page faults on fresh buffers

@@ -6,11 +6,13 @@
 #include <cstdlib>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "groundtruth/synth/phone.h"
 #include "groundtruth/synth/renderer.h"
 #include "groundtruth/synth/world.h"
 #include "localizer/base/opencv_interop.h"
@@ -93,6 +95,45 @@ BENCHMARK(BM_Render)
                                // machine.
     ->UseRealTime()
     ->MinTime(3.0);
+
+// The phone preset's costs on the street at 640x360, one thread: its lens
+// (distortion: per-pixel rays, conservative surface bounds) and its rolling
+// shutter (row bands, each from its own pose).
+void BM_RenderPhone(benchmark::State& state) {
+  const World& world = Street(WorldType::kStreet);
+  ThreadPool pool(1);
+  PhoneOptions phone;
+  Camera camera = PhoneSensorCamera(640, 360, 64.0, phone);
+  if (state.range(0) == 0) {
+    camera.model = Camera::Model::kPinhole;
+    camera.k1 = camera.k2 = 0.0;
+  }
+  const int bands = static_cast<int>(state.range(1));
+  const Renderer renderer(world, RenderOptions());
+  int frame = 0;
+  for (auto _ : state) {
+    std::vector<ExposurePose> poses;
+    for (int k = 0; k < bands; ++k) {
+      const double x = 3.0 + 0.05 * (frame % 300) + 0.003 * k;
+      poses.push_back({Walker(x, -5.0, 0.0), Walker(x - 0.012, -5.0, 0.0),
+                       Walker(x + 0.012, -5.0, 0.0)});
+    }
+    Image image = renderer.RenderRollingShutter(camera, poses, Appearance(),
+                                                frame, &pool);
+    benchmark::DoNotOptimize(image.data());
+    ++frame;
+  }
+  state.counters["fps"] =
+      benchmark::Counter(frame, benchmark::Counter::kIsRate);
+}
+
+BENCHMARK(BM_RenderPhone)
+    ->ArgsProduct({{0, 1}, {1, 12}})
+    ->ArgNames({"distorted", "bands"})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
+    ->MinTime(2.0);
 
 // World synthesis (textures painted on the pool), street of 60 m or cafe of
 // 20 m at the default 1 cm texels.
