@@ -16,6 +16,15 @@ name: example
 #     quick: false           (default false: vl-synth --quick, a short dataset)
 #     length_m: 0            (metres of route; default 0 = vl-synth's default)
 #     size: "640x360"        (image size WxH; default: vl-synth's)
+#     phone: false           (default false: vl-synth --phone, a phone's recording)
+#     import: ""             (phone only: "" = vl-synth's own dataset.yaml;
+#                             calibration = through vl-data import video with
+#                             the camera from the calibration video;
+#                             self-calibration = the same with the nominal
+#                             camera.yaml, vl-build --refine-intrinsics and
+#                             vl-localize --model-camera. Either imports the
+#                             survey, same-day and different-day videos, the
+#                             GPS track and vl-synth's exact ground truth.)
 #   manifest: path/to/dataset.yaml   (relative to this file)
 # queries: the query names to run (default: all of the dataset's queries).
 # sweep: this dataset's own axes, replacing those of the scenario's sweep

@@ -89,12 +89,54 @@ Job SynthJob(const std::string& name, const SyntheticDataset& dataset,
     args.insert(args.end(), {"--length-m", FormatThreshold(dataset.length_m)});
   }
   if (!dataset.size.empty()) args.insert(args.end(), {"--size", dataset.size});
+  if (dataset.phone) args.push_back("--phone");
   Job job = CommandJob("dataset " + name, JobKind::kDataset, synth,
                        std::move(args), 0, {});
   job.output =
       bench_dir / "cache" / "datasets" / (SafeName(name) + "-" + job.key);
   job.log = kOut + "/synth.log";
   job.product = "dataset.yaml";
+  return job;
+}
+
+Job ImportJob(const std::string& name, const SyntheticDataset& dataset,
+              const Job& synth, int synth_index, const ToolRef& vl_data,
+              const fs::path& bench_dir) {
+  const auto in = [&](const std::string& file) {
+    return BenchPath(synth.output / file, bench_dir);
+  };
+  std::vector<std::string> args = {
+      "import",
+      "video",
+      in("survey.mp4"),
+      "--out",
+      kOut,
+      "--query",
+      "same-day=" + in("query_same_day.mp4"),
+      "--query",
+      "different-day=" + in("query_different_day.mp4"),
+      "--gpx",
+      in("survey.gpx"),
+      "--ground-truth",
+      "survey=" + in("survey_gt.txt"),
+      "--ground-truth",
+      "same-day=" + in("query_same_day_gt.txt"),
+      "--ground-truth",
+      "different-day=" + in("query_different_day_gt.txt")};
+  if (dataset.import == "calibration") {
+    // The board of vl-synth --phone's calibration video (docs/dataset.md).
+    args.insert(args.end(), {"--calibration", in("calibration.mp4"), "--board",
+                             "checkerboard:9x7:0.025"});
+  } else {
+    args.insert(args.end(), {"--camera", in("camera.yaml")});
+  }
+  Job job = CommandJob("import " + name, JobKind::kDataset, vl_data,
+                       std::move(args), 0, {synth.key});
+  job.output = bench_dir / "cache" / "datasets" /
+               (SafeName(name) + "-import-" + job.key);
+  job.log = kOut + "/import.log";
+  job.product = "dataset.yaml";
+  job.depends_on = {synth_index};
   return job;
 }
 
@@ -114,6 +156,7 @@ Job BuildJob(const std::string& name, const DatasetInput& dataset,
       "--report",      kOut + "/build.json",
       "--threads",     std::to_string(threads)};
   if (build.force) args.push_back("--force");
+  if (dataset.self_calibration) args.push_back("--refine-intrinsics");
   const std::string setting = CompressionName(compression);
   Job job = CommandJob("model " + name + " " + setting, JobKind::kModel,
                        vl_build, std::move(args), 0, {dataset.hash});
@@ -139,6 +182,7 @@ Job LocalizeJob(const std::string& name, const DatasetInput& dataset,
       "--threads",     cores,
       "--cores",       cores};
   if (settings.mode == "realtime") args.push_back("--realtime");
+  if (dataset.self_calibration) args.push_back("--model-camera");
   if (!settings.gate.empty())
     args.insert(args.end(), {"--gate", settings.gate});
   // Only when set, so that the commands (and cache keys) of runs at

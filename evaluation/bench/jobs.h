@@ -36,6 +36,9 @@ class ToolSet {
 struct DatasetInput {
   std::filesystem::path manifest;
   std::string hash;
+  // Self-calibration: vl-build --refine-intrinsics, vl-localize
+  // --model-camera.
+  bool self_calibration = false;
 };
 
 // A model as a job's input.
@@ -49,9 +52,17 @@ struct ModelInput {
 // kBenchDirToken, and takes its key from that command (CommandJob).
 
 // vl-synth --world W --out {out} --seed N [--quick] [--length-m M]
-// [--size WxH], into bench_dir/cache/datasets/NAME-KEY/.
+// [--size WxH] [--phone], into bench_dir/cache/datasets/NAME-KEY/.
 Job SynthJob(const std::string& name, const SyntheticDataset& dataset,
              const ToolRef& synth, const std::filesystem::path& bench_dir);
+
+// vl-data import video of the phone recording `synth` made (its survey,
+// same-day and different-day videos, GPS, exact ground truth and the camera
+// the dataset's import names), into bench_dir/cache/datasets/NAME-import-KEY/;
+// it depends on job `synth_index`, `synth`.
+Job ImportJob(const std::string& name, const SyntheticDataset& dataset,
+              const Job& synth, int synth_index, const ToolRef& vl_data,
+              const std::filesystem::path& bench_dir);
 
 // vl-build of `dataset` with the build settings and compression, into
 // bench_dir/cache/models/NAME-mfN-D-KEY/ (model.vlm, build.json).

@@ -64,6 +64,7 @@ PreparedDataset PrepareDataset(const PlanContext& context, int index,
       return p;
     }
     p.input = {jobs.jobs[j].output / "dataset.yaml", jobs.jobs[j].key};
+    p.input.self_calibration = d.synthetic->import == "self-calibration";
   } else {
     p.input.manifest = d.manifest;
   }
@@ -282,8 +283,23 @@ DatasetJobs PlanDatasets(const PlanContext& context) {
     const std::optional<ToolRef> synth =
         context.tools.Find("vl-synth", &jobs.errors.back());
     if (!synth) continue;
-    jobs.jobs.push_back(
-        SynthJob(d.name, *d.synthetic, *synth, context.bench_dir));
+    // Datasets imported from one recording share its vl-synth job.
+    Job job = SynthJob(d.name, *d.synthetic, *synth, context.bench_dir);
+    const auto same =
+        std::find_if(jobs.jobs.begin(), jobs.jobs.end(),
+                     [&](const Job& other) { return other.key == job.key; });
+    jobs.job_of.back() = static_cast<int>(same - jobs.jobs.begin());
+    if (same == jobs.jobs.end()) jobs.jobs.push_back(std::move(job));
+    if (d.synthetic->import.empty()) continue;
+    const std::optional<ToolRef> data =
+        context.tools.Find("vl-data", &jobs.errors.back());
+    if (!data) {
+      jobs.job_of.back() = -1;
+      continue;
+    }
+    const int synth_index = jobs.job_of.back();
+    jobs.jobs.push_back(ImportJob(d.name, *d.synthetic, jobs.jobs[synth_index],
+                                  synth_index, *data, context.bench_dir));
     jobs.job_of.back() = static_cast<int>(jobs.jobs.size()) - 1;
   }
   return jobs;

@@ -146,7 +146,9 @@ ScenarioDataset ReadDataset(const Reader& r, const YAML::Node& node, int i,
   }
   if (synthetic) {
     const std::string skey = key + ".synthetic";
-    r.CheckMap(synthetic, skey, {"world", "seed", "quick", "length_m", "size"});
+    r.CheckMap(
+        synthetic, skey,
+        {"world", "seed", "quick", "length_m", "size", "phone", "import"});
     SyntheticDataset s;
     if (!synthetic["world"]) r.Fail(synthetic, skey + ".world", "is required");
     r.Optional(synthetic, skey, "world", "a string", &s.world);
@@ -164,6 +166,16 @@ ScenarioDataset ReadDataset(const Reader& r, const YAML::Node& node, int i,
         (s.size.find('x') == std::string::npos ||
          s.size.find_first_not_of("0123456789x") != std::string::npos)) {
       r.Fail(synthetic["size"], skey + ".size", "must look like 640x360");
+    }
+    r.Optional(synthetic, skey, "phone", "true or false", &s.phone);
+    r.Optional(synthetic, skey, "import", "a string", &s.import);
+    if (!s.import.empty() && s.import != "calibration" &&
+        s.import != "self-calibration") {
+      r.Fail(synthetic["import"], skey + ".import",
+             "must be calibration or self-calibration");
+    }
+    if (!s.import.empty() && !s.phone) {
+      r.Fail(synthetic["import"], skey + ".import", "needs phone: true");
     }
     d.synthetic = s;
   } else {

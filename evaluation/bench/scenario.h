@@ -22,6 +22,14 @@ struct SyntheticDataset {
   bool quick = false;     // vl-synth --quick: a short, small dataset.
   double length_m = 0.0;  // Metres of route; 0 = the generator's default.
   std::string size;       // "WxH" pixels; empty = the generator's default.
+  bool phone = false;     // vl-synth --phone: a hand-held phone's recording.
+  // How the phone's recording becomes the dataset: "" (vl-synth's own
+  // dataset.yaml), or through `vl-data import video` (survey, queries, GPS
+  // and vl-synth's exact ground truth) with the camera from the calibration
+  // video ("calibration") or from self-calibration ("self-calibration": the
+  // nominal camera.yaml imported, vl-build --refine-intrinsics, vl-localize
+  // --model-camera).
+  std::string import;
 };
 
 // The sweep's axes: every combination is one run per dataset and query. An

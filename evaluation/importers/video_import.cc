@@ -46,6 +46,18 @@ void VideoImportOptions::Check() const {
     throw UsageError("--spacing-m must be a positive number of metres");
   }
   std::set<std::string> names;
+  const auto known = [&](const std::string& name) {
+    return name == "survey" ||
+           std::any_of(queries.begin(), queries.end(),
+                       [&](const auto& q) { return q.first == name; });
+  };
+  std::set<std::string> truths;
+  for (const auto& [name, file] : ground_truth) {
+    if (!known(name) || !truths.insert(name).second) {
+      throw UsageError("--ground-truth names 'survey' or a --query, once: '" +
+                       name + "'");
+    }
+  }
   for (const auto& [name, video] : queries) {
     const bool word =
         !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
@@ -65,6 +77,14 @@ std::pair<std::string, fs::path> ParseQueryVideo(const std::string& text) {
   const std::size_t eq = text.find('=');
   if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) {
     throw UsageError("--query must be NAME=VIDEO, not '" + text + "'");
+  }
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+std::pair<std::string, fs::path> ParseGroundTruth(const std::string& text) {
+  const std::size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) {
+    throw UsageError("--ground-truth must be NAME=TUM, not '" + text + "'");
   }
   return {text.substr(0, eq), text.substr(eq + 1)};
 }
@@ -184,10 +204,20 @@ std::optional<annotate::PaceGroundTruth> QueryGroundTruth(
   }
 }
 
+// The reference trajectory given for sequence `name`, or an empty path.
+fs::path GroundTruthOf(const VideoImportOptions& options,
+                       const std::string& name) {
+  for (const auto& [n, file] : options.ground_truth) {
+    if (n == name) return file;
+  }
+  return {};
+}
+
 VideoInputs ReadInputs(const fs::path& survey_video,
                        const VideoImportOptions& options) {
   VideoInputs in;
   in.survey = ProbeVideoFile(survey_video);
+  for (const auto& [name, file] : options.ground_truth) ReadTum(file);
   for (const auto& [name, video] : options.queries) {
     ProbeVideoFile(video);
     in.query_gt.push_back(
@@ -246,6 +276,9 @@ ImportResult ImportVideo(const fs::path& survey_video, const fs::path& out,
   WriteCameraYaml(m.camera, in.camera);
   m.survey.name = "survey";
   m.survey.video = Place(survey_video, out, "survey", options.copy);
+  if (const fs::path gt = GroundTruthOf(options, "survey"); !gt.empty()) {
+    m.survey.ground_truth = Place(gt, out, "survey_gt", true);
+  }
   ImportResult result;
   result.sequences.push_back(
       {"survey", static_cast<int>(in.survey.frame_times.size()), 0});
@@ -255,7 +288,12 @@ ImportResult ImportVideo(const fs::path& survey_video, const fs::path& out,
     q.name = name;
     q.video = Place(video, out, "query_" + name, options.copy);
     const std::optional<annotate::PaceGroundTruth>& gt = in.query_gt[i];
-    if (gt) {
+    const fs::path reference = GroundTruthOf(options, name);
+    int with_truth = gt ? static_cast<int>(gt->positions.size()) : 0;
+    if (!reference.empty()) {
+      q.ground_truth = Place(reference, out, "query_" + name + "_gt", true);
+      with_truth = static_cast<int>(ReadTum(reference).size());
+    } else if (gt) {
       q.ground_truth = out / ("query_" + name + "_gt.txt");
       WriteTum(q.ground_truth, gt->positions,
                annotate::ClickGroundTruthHeader(video.string(), *gt));
@@ -263,7 +301,7 @@ ImportResult ImportVideo(const fs::path& survey_video, const fs::path& out,
     m.queries.push_back(q);
     result.sequences.push_back(
         {name, static_cast<int>(ProbeVideoFile(video).frame_times.size()),
-         gt ? static_cast<int>(gt->positions.size()) : 0});
+         with_truth});
   }
   if (in.gpx) {
     m.survey.gps = Place(options.gpx, out, "survey", true);

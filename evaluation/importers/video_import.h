@@ -33,6 +33,11 @@ struct VideoImportOptions {
   std::filesystem::path marks;
   std::filesystem::path path;
   double mark_spacing_m = 1.524;  // Between chalk marks, metres.
+  // Reference trajectories by sequence ("survey" or a query's name; TUM on
+  // its video's clock, NAME=TUM on the command line): copied as that
+  // sequence's ground truth, a query's instead of one from its clicks (a
+  // synthetic recording's exact truth, an external reference's).
+  std::vector<std::pair<std::string, std::filesystem::path>> ground_truth;
   bool copy = false;   // Copy videos and photos instead of symlinking them.
   bool force = false;  // Replace an earlier import in the folder.
   ProgressCallback progress;  // Optional.
@@ -42,6 +47,9 @@ struct VideoImportOptions {
 
 // "NAME=VIDEO" of --query; throws UsageError otherwise.
 std::pair<std::string, std::filesystem::path> ParseQueryVideo(
+    const std::string& text);
+// "NAME=TUM" of --ground-truth; throws UsageError otherwise.
+std::pair<std::string, std::filesystem::path> ParseGroundTruth(
     const std::string& text);
 
 // Reads and checks every input before anything is written (a video that does

@@ -18,8 +18,9 @@ namespace {
 
 struct Flags {
   std::string kind, root, sequence, out;
-  std::string survey_range;          // "A:B"; with one --query C:D.
-  std::vector<std::string> queries;  // video: NAME=VIDEO; else one C:D.
+  std::string survey_range;               // "A:B"; with one --query C:D.
+  std::vector<std::string> queries;       // video: NAME=VIDEO; else one C:D.
+  std::vector<std::string> ground_truth;  // video: NAME=TUM.
   std::string camera;
   std::string log_level = "warn";
   vl::ImportOptions options;  // The options set by flags directly.
@@ -37,6 +38,9 @@ void AddVideoFlags(CLI::App* import, Flags* f) {
       ->check(CLI::ExistingPath);
   import->add_option("--board", v.board,
                      "video: the calibration board, as vl-calibrate's");
+  import->add_option("--ground-truth", f->ground_truth,
+                     "video: NAME=TUM, a reference trajectory of the survey "
+                     "or a query (on its video's clock) as its ground truth");
   import
       ->add_option("--landmarks", v.landmarks,
                    "video: landmarks passed (id,x,y,z or id,distance_m), "
@@ -131,6 +135,9 @@ vl::VideoImportOptions VideoOptionsOf(const Flags& f) {
   vl::VideoImportOptions options = f.video;
   for (const std::string& q : f.queries) {
     options.queries.push_back(vl::ParseQueryVideo(q));
+  }
+  for (const std::string& g : f.ground_truth) {
+    options.ground_truth.push_back(vl::ParseGroundTruth(g));
   }
   options.camera = f.camera;
   options.copy = f.options.copy;

@@ -34,6 +34,7 @@ struct Command {
   std::string format = "tum";  // Of the trajectory.
   vl::RunOutputPaths outputs;
   int threads = 0, cores = 0;
+  bool model_camera = false;  // --model-camera.
   double fps = 0.0;
   bool realtime = false;
   std::string publish = vl::ToString(vl::RunOptions().publish);
@@ -72,6 +73,9 @@ void AddFlags(CLI::App* app, Command* c) {
   app->add_option("--camera", c->camera,
                   "camera.yaml of the query video (default: the model's "
                   "camera, refined by vl-build --refine-intrinsics)");
+  app->add_flag("--model-camera", c->model_camera,
+                "With --dataset: the model's camera (vl-build "
+                "--refine-intrinsics's) instead of the dataset's camera.yaml");
   app->add_option("--out", c->outputs.trajectory,
                   "Trajectory to write (filtered poses)")
       ->required();
@@ -164,6 +168,11 @@ void CheckAndPrepare(Command* c) {
   }
   if (c->model.empty() == c->catalogue.empty())
     throw vl::UsageError("give either --model or --catalogue");
+  if (c->model_camera && !c->from_dataset()) {
+    throw vl::UsageError(
+        "--model-camera goes with --dataset (with --video, "
+        "leave out --camera instead)");
+  }
   if (c->threads < 0) throw vl::UsageError("--threads must be >= 0");
   if (c->cores < 0) throw vl::UsageError("--cores must be >= 0");
   if (!c->realtime && c->run_options.slowdown != 1.0) {
@@ -246,6 +255,7 @@ int Localize(Command* c) {
   CheckAndPrepare(c);
   vl::Query query = ResolveQuery(c);
   const vl::Model model = LoadChosenModel(c, query);
+  if (c->model_camera) query.camera = vl::Camera();
   if (vl::NeedsModelCamera(query)) {
     vl::TakeModelCamera(model.camera, c->model, &query);
   }

@@ -132,6 +132,52 @@ TEST(JobKeyTest, KeysDoNotDependOnWhereTheBenchFolderIs) {
   EXPECT_EQ(BenchPath("/tmp/one/cache/x", "/tmp/one"), "{bench}/cache/x");
 }
 
+TEST(JobKeyTest, PhoneImportRunsVlDataOnTheRecordingAndSelfCalibrates) {
+  SyntheticDataset phone;
+  phone.world = "street";
+  phone.phone = true;
+  phone.import = "calibration";
+  const ToolRef synth{"vl-synth", "/x/vl-synth", "3333"};
+  const ToolRef data{"vl-data", "/x/vl-data", "4444"};
+  const Job recording = SynthJob("phone", phone, synth, "/tmp/one");
+  EXPECT_NE(std::find(recording.argv.begin(), recording.argv.end(), "--phone"),
+            recording.argv.end());
+  const Job calibrated =
+      ImportJob("phone", phone, recording, 3, data, "/tmp/one");
+  EXPECT_EQ(calibrated.depends_on, std::vector<int>{3});
+  EXPECT_EQ(calibrated.product, "dataset.yaml");
+  const std::string command = [&] {
+    std::string text;
+    for (const std::string& a : calibrated.argv) text += a + " ";
+    return text;
+  }();
+  EXPECT_NE(command.find("import video {bench}/cache/datasets/phone-" +
+                         recording.key + "/survey.mp4"),
+            std::string::npos)
+      << command;
+  EXPECT_NE(command.find("--calibration"), std::string::npos) << command;
+  EXPECT_NE(command.find("--ground-truth different-day="), std::string::npos);
+  phone.import = "self-calibration";
+  const Job self = ImportJob("phone", phone, recording, 3, data, "/tmp/one");
+  EXPECT_NE(self.key, calibrated.key);
+  EXPECT_NE(std::find(self.argv.begin(), self.argv.end(), "--camera"),
+            self.argv.end());
+  // Self-calibration builds with --refine-intrinsics and localizes with the
+  // model's camera.
+  DatasetInput input{"/d/dataset.yaml", "aaaa"};
+  input.self_calibration = true;
+  const ToolRef build{"vl-build", "/x/vl-build", "5555"};
+  const Job model =
+      BuildJob("m", input, BuildSettings(), Compression(), 2, build, "/b");
+  EXPECT_NE(
+      std::find(model.argv.begin(), model.argv.end(), "--refine-intrinsics"),
+      model.argv.end());
+  const Job run = LocalizeJob("r", input, "same-day", {"/m/model.vlm", "cccc"},
+                              RunSettings(), kLocalize, "/r", "/b");
+  EXPECT_NE(std::find(run.argv.begin(), run.argv.end(), "--model-camera"),
+            run.argv.end());
+}
+
 // Jobs of /bin/sh: `script` run with the output folder as $1.
 Job Shell(const std::string& name, const std::string& script,
           const fs::path& bench) {

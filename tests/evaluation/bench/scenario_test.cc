@@ -281,6 +281,21 @@ TEST(ScenarioTest, WrongTypeNamesKeyAndLine) {
   EXPECT_NE(bound.find("expect[0].median_m"), std::string::npos) << bound;
 }
 
+TEST(ScenarioTest, PhoneImportNeedsThePhone) {
+  const std::string base =
+      "name: x\ndatasets:\n  - name: d\n    synthetic: {world: street, ";
+  const Scenario s =
+      ParseScenario(base + "phone: true, import: self-calibration}\n", kFile);
+  ASSERT_TRUE(s.datasets[0].synthetic);
+  EXPECT_TRUE(s.datasets[0].synthetic->phone);
+  EXPECT_EQ(s.datasets[0].synthetic->import, "self-calibration");
+  EXPECT_NE(ErrorOf(base + "import: calibration}\n").find("needs phone"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(base + "phone: true, import: exif}\n")
+                .find("datasets[0].synthetic.import"),
+            std::string::npos);
+}
+
 TEST(ScenarioTest, InvalidValuesAreRejected) {
   const std::string base = "name: x\ndatasets:\n  - name: d\n";
   EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\n    synthetic: {world: "

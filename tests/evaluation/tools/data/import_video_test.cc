@@ -113,6 +113,25 @@ TEST_F(ImportVideoTest, WritesADatasetTheToolsTake) {
   EXPECT_TRUE(Import({"--force"}).ok());
 }
 
+TEST_F(ImportVideoTest, ReferenceTrajectoriesBecomeTheGroundTruth) {
+  const ProcessResult r =
+      Import({"--ground-truth", "survey=" + S("query_same_day_gt.txt"),
+              "--ground-truth", "walk=" + S("query_different_day_gt.txt")});
+  ASSERT_TRUE(r.ok()) << r.stderr_text;
+  const DatasetManifest m = ReadDatasetManifest(dir_ / "import/dataset.yaml");
+  EXPECT_EQ(m.survey.ground_truth, dir_ / "import/survey_gt.txt");
+  EXPECT_EQ(ReadFile(m.survey.ground_truth),
+            ReadFile(S("query_same_day_gt.txt")));
+  ASSERT_EQ(m.queries.size(), 1u);
+  EXPECT_EQ(ReadFile(m.queries[0].ground_truth),
+            ReadFile(S("query_different_day_gt.txt")));
+  // A name that is neither the survey nor a query is a usage error.
+  EXPECT_EQ(Import({"--force", "--ground-truth",
+                    "other=" + S("query_same_day_gt.txt")})
+                .exit_code,
+            2);
+}
+
 TEST_F(ImportVideoTest, BadInputIsAnErrorWritingNothing) {
   ProcessResult r = RunTool(
       "vl-data",

@@ -1,0 +1,41 @@
+# A hand-held phone's recording of the quick street (vl-synth --phone: portrait
+# video on a variable frame rate, lens distortion, rolling shutter, motion
+# blur, auto-exposure, a phone's bit rate, GPS on its own clock) through
+# vl-data import video, beside the clean street of the same route and seed.
+#   vl-bench scenarios/phone.yaml --out out/bench/phone
+# Two imports of the one recording: the camera from its calibration video
+# (vl-calibrate's calibration), and self-calibration (the nominal camera.yaml
+# a phone's metadata gives, refined by vl-build --refine-intrinsics, which
+# vl-localize then uses). Both are scored against vl-synth's exact truth.
+name: phone
+datasets:
+  - name: street
+    synthetic: {world: street, seed: 1, quick: true}
+    queries: [same-day, different-day]
+  - name: phone-calibrated
+    synthetic: {world: street, seed: 1, quick: true, phone: true,
+                import: calibration}
+  - name: phone-self-calibrated
+    synthetic: {world: street, seed: 1, quick: true, phone: true,
+                import: self-calibration}
+# Every 3rd survey frame: self-calibration needs more views than every 10th
+# gives.
+build: {frame_step: 3, window: 300, align: survey-gt}
+sweep:
+  compression:
+    - {min_frames: 0, descriptors: all}
+  cores: [2]
+  mode: [offline, realtime]
+# The phone targets, on both imports and in both modes: different-day median
+# <= 0.30 m and >= 95 % of ground-truth frames with a pose; same-day median
+# <= 1.5x the clean street's same-day median (1.5 times the street's offline
+# same-day median in a run of this scenario).
+expect:
+  - {dataset: phone-calibrated, query: same-day, median_m: 0.036,
+     coverage: 0.95}
+  - {dataset: phone-calibrated, query: different-day, median_m: 0.30,
+     coverage: 0.95}
+  - {dataset: phone-self-calibrated, query: same-day, median_m: 0.036,
+     coverage: 0.95}
+  - {dataset: phone-self-calibrated, query: different-day, median_m: 0.30,
+     coverage: 0.95}
