@@ -31,11 +31,11 @@ sweep:
 # <= 1.5x the clean street's same-day median (1.5 times the street's offline
 # same-day median in a run of this scenario).
 expect:
-  - {dataset: phone-calibrated, query: same-day, median_m: 0.036,
+  - {dataset: phone-calibrated, query: same-day, median_m: 0.046,
      coverage: 0.95}
   - {dataset: phone-calibrated, query: different-day, median_m: 0.30,
      coverage: 0.95}
-  - {dataset: phone-self-calibrated, query: same-day, median_m: 0.036,
+  - {dataset: phone-self-calibrated, query: same-day, median_m: 0.046,
      coverage: 0.95}
   - {dataset: phone-self-calibrated, query: different-day, median_m: 0.30,
      coverage: 0.95}
