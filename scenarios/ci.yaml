@@ -45,8 +45,8 @@ expect:
 # 3.3 ms of wall clock, so the pose rate follows the cost of tracking and
 # the pose, and availability and live error follow matching's latency (the
 # first pose waits for the first match). On a 2-core machine shared with
-# other work the repeats gave 14-15 device poses/s, availability 0.78-0.84
-# and live medians 0.22-0.25 m; with tracking made 3x slower 5-7 poses/s,
-# 0.36-0.68 and 0.50-0.62 m, which these bounds fail on each figure.
+# niced builds the repeats gave 13.7-14.9 device poses/s, availability
+# 0.80-0.85 and live medians 0.09-0.18 m; with tracking made 3x slower
+# 5.2-7.6 poses/s and availability 0.25-0.54, which fail these bounds.
   - {dataset: street-full, slowdown: 10, live_median_m: 0.40,
      availability: 0.65, device_poses_per_s: 10}
