@@ -165,6 +165,25 @@ double TwoPasses(const fs::path& import, const fs::path& gt_file, double ta,
   return (*a - *b).norm();
 }
 
+// The scale of the similarity from a model's camera centres to the ground
+// truth at their times (1 for a model in metres).
+double ScaleAgainstTruth(const fs::path& model_file, const fs::path& gt_file) {
+  const Model model = LoadModel(model_file);
+  const Trajectory gt = ReadTum(gt_file);
+  std::vector<Eigen::Vector3d> mapped, truth;
+  for (const ModelFrame& f : model.frames) {
+    const auto p = PositionAt(gt, f.timestamp, 0.01);
+    if (!p) continue;
+    mapped.push_back(model.world_from_model *
+                     f.cam_from_model.Inverse().translation);
+    truth.push_back(*p);
+  }
+  EXPECT_GT(mapped.size(), 10u);
+  const Sim3Result fit = EstimateSim3(mapped, truth);
+  EXPECT_TRUE(fit.ok()) << fit.message;
+  return fit.dst_from_src.scale;
+}
+
 TEST_F(ImportVideoTest, BuildsWithDistanceAlignmentAndLocalizes) {
   ASSERT_TRUE(Import().ok());
   const fs::path import = dir_ / "import";
@@ -197,27 +216,49 @@ TEST_F(ImportVideoTest, BuildsWithDistanceAlignmentAndLocalizes) {
   EXPECT_EQ(report["alignment"]["orientation"], "none");
   // The scaled model's camera centres against the walk's ground truth: the
   // similarity between them has scale 1 within 1%.
-  const Model model = LoadModel(dir_ / "m.vlm");
-  const Trajectory gt = ReadTum(S("query_same_day_gt.txt"));
-  std::vector<Eigen::Vector3d> mapped, truth;
-  for (const ModelFrame& f : model.frames) {
-    const auto p = PositionAt(gt, f.timestamp, 0.01);
-    if (!p) continue;
-    mapped.push_back(model.world_from_model *
-                     f.cam_from_model.Inverse().translation);
-    truth.push_back(*p);
-  }
-  ASSERT_GT(mapped.size(), 10u);
-  const Sim3Result fit = EstimateSim3(mapped, truth);
-  ASSERT_TRUE(fit.ok()) << fit.message;
+  const double scale =
+      ScaleAgainstTruth(dir_ / "m.vlm", S("query_same_day_gt.txt"));
   std::printf("distance alignment: %.2f m taped, scale error %.3f%%\n", taped,
-              100.0 * std::abs(fit.dst_from_src.scale - 1.0));
-  EXPECT_NEAR(fit.dst_from_src.scale, 1.0, 0.01);
+              100.0 * std::abs(scale - 1.0));
+  EXPECT_NEAR(scale, 1.0, 0.01);
 
   r = RunTool("vl-localize", {"--model", P("m.vlm"), "--dataset", dataset,
                               "--query", "walk", "--out", P("walk.txt")});
   ASSERT_TRUE(r.ok()) << r.stderr_text;
   EXPECT_FALSE(ReadTum(dir_ / "walk.txt").empty());
+}
+
+// The known-distance target on the phone preset (vl-synth --phone, its
+// true lens): two clicks about 10 m apart on the survey's walk, and the
+// scale error of the model vl-build --align distance makes from their taped
+// distance, printed. The target is 0.5%, which the phone's survey misses
+// (the clean street's, in BuildsWithDistanceAlignmentAndLocalizes, meets
+// it); the bound here catches a regression beyond that.
+TEST_F(ImportVideoTest, PhoneSurveyScaledByATapedDistance) {
+  const fs::path phone = dir_ / "phone";
+  ProcessResult r = RunTool(
+      "vl-synth", {"--world", "street", "--quick", "--seed", "2", "--phone",
+                   "--survey-only", "--out", phone.string()});
+  ASSERT_TRUE(r.ok()) << r.stderr_text;
+  // Its survey's soundtrack clicks at the landmark: the manifest names the
+  // landmarks and survey clicks, which TwoPasses then replaces.
+  r = RunTool("vl-data",
+              {"import", "video", (phone / "survey.mp4").string(), "--out",
+               P("import"), "--camera", (phone / "camera_true.yaml").string(),
+               "--landmarks", (phone / "landmarks.csv").string()});
+  ASSERT_TRUE(r.ok()) << r.stderr_text;
+  const fs::path import = dir_ / "import";
+  const fs::path gt = phone / "survey_gt.txt";
+  const double taped = TwoPasses(import, gt, 0.7, 7.9);
+  ASSERT_GT(taped, 9.5);
+  r = RunTool("vl-build", {"--dataset", (import / "dataset.yaml").string(),
+                           "--align", "distance:A,B," + FormatGeneral(taped, 9),
+                           "--out", P("m.vlm"), "--frame-step", "3"});
+  ASSERT_TRUE(r.ok()) << r.stderr_text;
+  const double scale = ScaleAgainstTruth(dir_ / "m.vlm", gt);
+  std::printf("phone distance alignment: %.2f m taped, scale error %.3f%%\n",
+              taped, 100.0 * std::abs(scale - 1.0));
+  EXPECT_NEAR(scale, 1.0, 0.02);
 }
 
 // An 8 s grey 64x48 video with clicks at 1, 3, 5 and 7 s on its audio track.
