@@ -162,9 +162,9 @@ TEST(ResultJsonTest, ForcedBuildRoundTrips) {
 
 TEST(ResultJsonTest, ReadsTheUnversionedForm) {
   const fs::path baseline = fs::path(VL_SOURCE_DIR) / "reports" / "baseline";
-  for (const fs::path& file :
-       {baseline / "results.json", baseline / "outdoor" / "results.json",
-        baseline / "indoor" / "results.json"}) {
+  // Baselines measured before results.json had a schema_version.
+  for (const fs::path& file : {baseline / "outdoor" / "results.json",
+                               baseline / "indoor" / "results.json"}) {
     SCOPED_TRACE(file);
     const json raw = json::parse(ReadFile(file));
     ASSERT_FALSE(raw.contains("schema_version"));
