@@ -100,6 +100,136 @@ std::string BaselinePoints(const ErrorSummary& base) {
   return out.str();
 }
 
+// One method's estimate on the trajectory figure: vl's filtered trajectory
+// or the peer's, its per-frame errors and the p95 above which a frame is a
+// tail frame.
+struct TrajectorySeries {
+  std::string method;  // "vl" or the peer's name.
+  fs::path errors_csv;
+  CsvTable table;
+  double p95_m = 0.0;
+};
+
+// vl's series and, when the run has a peer with per-frame errors, the
+// peer's.
+std::vector<TrajectorySeries> TrajectorySeriesOf(ReportCanvas* canvas,
+                                                 const RunResult& run,
+                                                 const fs::path& errors,
+                                                 const CsvTable& table) {
+  std::vector<TrajectorySeries> series;
+  const auto p95 = [](const std::optional<ErrorSummary>& e) {
+    return e ? e->position_m.p95 : INFINITY;
+  };
+  series.push_back({"vl", errors, table, p95(run.errors)});
+  if (run.peer && run.peer->errors) {
+    const fs::path peer = canvas->RunFile(run.peer->files.errors_csv);
+    if (auto t = TryCsv(canvas, peer)) {
+      series.push_back({run.peer->peer, peer, *t, p95(run.peer->errors)});
+    }
+  }
+  return series;
+}
+
+// The two ground-truth axes (0 x, 1 y, 2 z) the route spans most, in
+// order: the ground plane whichever axis is up (KITTI's camera frame has y
+// down).
+std::pair<int, int> PlaneAxes(const CsvTable& errors) {
+  double span[3] = {0, 0, 0};
+  const char* columns[3] = {"gt_x", "gt_y", "gt_z"};
+  for (int i = 0; i < 3; ++i) {
+    double low = INFINITY, high = -INFINITY;
+    for (double v : errors.Values(columns[i])) {
+      if (!std::isfinite(v)) continue;
+      low = std::min(low, v);
+      high = std::max(high, v);
+    }
+    span[i] = high >= low ? high - low : 0.0;
+  }
+  // The axis spanned least is left out; of equal spans z (an ENU world's
+  // up) goes first.
+  int least = 2;
+  for (int i : {1, 0}) {
+    if (span[i] < span[least]) least = i;
+  }
+  if (least == 0) return {1, 2};
+  if (least == 1) return {0, 2};
+  return {0, 1};
+}
+
+// "I:J", gnuplot's 1-based columns of PREFIX + the axes' letters.
+std::string GnuplotColumns(const CsvTable& table, const std::string& prefix,
+                           int a, int b) {
+  const auto column = [&](int axis) {
+    return std::to_string(table.Column(prefix + "xyz"[axis]) + 1);
+  };
+  return column(a) + ":" + column(b);
+}
+
+// An axis of the plane (a, b): east and north when it is an ENU world's
+// ground (x, y), else the axis' letter.
+std::string AxisLabel(int axis, int a, int b) {
+  if (a == 0 && b == 1) return axis == 0 ? "x east (m)" : "y north (m)";
+  return std::string(1, "xyz"[axis]) + " (m)";
+}
+
+// The rows of a series' table whose position error is above its p95.
+std::vector<const CsvRow*> TailRows(const TrajectorySeries& s) {
+  std::vector<const CsvRow*> rows;
+  const std::vector<double>& errors = s.table.Values("position_m");
+  for (std::size_t i = 0; i < errors.size(); ++i) {
+    if (errors[i] > s.p95_m) rows.push_back(&s.table.rows()[i]);
+  }
+  return rows;
+}
+
+// The series' plot commands (after the ground truth's): vl's estimate
+// coloured by its error, a peer's in grey, and its tail frames circled
+// (vl) or boxed (the peer), from NAME_<method>_tails.dat.
+std::string TrajectoryPlots(ReportCanvas* canvas, const std::string& name,
+                            const TrajectorySeries& s, int a, int b) {
+  const bool vl = s.method == "vl";
+  std::string plot = ", " + GnuplotQuote(s.errors_csv.string()) + " using " +
+                     GnuplotColumns(s.table, "est_", a, b);
+  plot += vl ? ":" + std::to_string(s.table.Column("position_m") + 1) +
+                   " with points pt 7 ps 0.5 lc palette title "
+                   "'vl estimate (colour: position error)'"
+             : " with points pt 1 ps 0.6 lc rgb '#808080' title " +
+                   GnuplotQuote(s.method + " estimate");
+  std::ostringstream data;
+  // Comma-separated, as the figure reads its CSVs.
+  data << "# est_"
+       << "xyz"[a] << ",est_"
+       << "xyz"[b] << " (tail frames)\n";
+  const int ea = s.table.Column(std::string("est_") + "xyz"[a]);
+  const int eb = s.table.Column(std::string("est_") + "xyz"[b]);
+  const std::vector<const CsvRow*> tails = TailRows(s);
+  for (const CsvRow* row : tails) {
+    data << s.table.Text(*row, ea) << ',' << s.table.Text(*row, eb) << '\n';
+  }
+  if (tails.empty()) return plot;
+  const fs::path file = canvas->plotter().WriteData(
+      name + "_" + s.method + "_tails.dat", data.str());
+  return plot + kNextPlot + GnuplotQuote(file.string()) +
+         " using 1:2 with points pt " +
+         (vl ? "6 ps 2 lc rgb 'red'" : "4 ps 2 lc rgb 'black'") + " title " +
+         GnuplotQuote(s.method + " tail frames (error > p95 " +
+                      FormatNumber(s.p95_m) + " m)");
+}
+
+// The series' tail frames as rows of the figure's table.
+void AppendTailRows(const TrajectorySeries& s, ReportTable* table) {
+  for (const CsvRow* row : TailRows(s)) {
+    std::vector<std::string> cells = {s.method};
+    for (const char* c : {"t", "position_m"}) {
+      cells.push_back(s.table.Text(*row, s.table.Column(c)));
+    }
+    cells.push_back(FormatNumber(s.p95_m));
+    for (const char* c : {"gt_x", "gt_y", "gt_z", "est_x", "est_y", "est_z"}) {
+      cells.push_back(s.table.Text(*row, s.table.Column(c)));
+    }
+    table->rows.push_back(std::move(cells));
+  }
+}
 }  // namespace
 
 void ErrorCdfFigure(ReportCanvas* canvas, const std::string& name,
@@ -162,19 +292,36 @@ void ErrorCdfFigure(ReportCanvas* canvas, const std::string& name,
 bool TrajectoryFigure(ReportCanvas* canvas, const std::string& name,
                       const RunResult& run, const Baseline& baseline) {
   const fs::path errors = canvas->RunFile(run.files.errors_csv);
-  if (!TryCsv(canvas, errors)) return false;
+  const auto table = TryCsv(canvas, errors);
+  if (!table) return false;
+  const std::vector<TrajectorySeries> series =
+      TrajectorySeriesOf(canvas, run, errors, *table);
+  const auto [a, b] = PlaneAxes(*table);
+  const std::string axes = GnuplotColumns(*table, "gt_", a, b);
+  std::string plot = "plot " + GnuplotQuote(errors.string()) + " using " +
+                     axes +
+                     " with lines lw 2 lc rgb 'black' title 'ground truth'";
+  ReportTable tails;
+  tails.header = {"method", "t",    "position_m", "p95_m", "gt_x",
+                  "gt_y",   "gt_z", "est_x",      "est_y", "est_z"};
+  for (const TrajectorySeries& s : series) {
+    plot += TrajectoryPlots(canvas, name, s, a, b);
+    AppendTailRows(s, &tails);
+  }
   canvas->AddPlot(
       name, "Top-down trajectory, " + run.id,
       "set title " +
           GnuplotQuote("Ground truth vs estimate (top-down): " + run.id) +
-          " noenhanced\nset xlabel 'x east (m)'\nset ylabel 'y north (m)'\n"
-          "set size ratio -1\nset datafile separator ','\nset key noenhanced\n"
-          "set grid\nset palette rgbformulae 33,13,10\n"
-          "set cblabel 'position error (m)'\nset cbrange [0:*]\nplot " +
-          GnuplotQuote(errors.string()) +
-          " using 2:3 with lines lw 2 lc rgb 'black' title 'ground truth', "
-          "'' using 5:6:8 with points pt 7 ps 0.5 lc palette title "
-          "'estimate (colour: position error)'\n");
+          " noenhanced\nset xlabel " + GnuplotQuote(AxisLabel(a, a, b)) +
+          "\nset ylabel " + GnuplotQuote(AxisLabel(b, a, b)) +
+          "\nset size ratio -1\nset datafile separator ','\n"
+          "set key noenhanced\nset grid\nset palette rgbformulae 33,13,10\n"
+          "set cblabel 'position error (m)'\nset cbrange [0:*]\n" +
+          plot + "\n");
+  canvas->document().Paragraph(
+      "Tail frames (circled: error above the method's p95) of each method, "
+      "with their errors:");
+  canvas->document().Table(name + "_tails", tails);
   ReportDocument& doc = canvas->document();
   doc.Paragraph("Numbers: " + canvas->Shown(errors) +
                 " (t, ground truth and estimated positions, errors).");

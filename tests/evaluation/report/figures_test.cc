@@ -137,6 +137,57 @@ TEST_F(FiguresTest, SettingsBoxMedianIsTheRunsMedian) {
   }
 }
 
+// Errors rising by `step` m a frame over 20 frames, along x = y.
+std::string RampErrors(double step) {
+  std::string csv =
+      "t,gt_x,gt_y,gt_z,est_x,est_y,est_z,position_m,rotation_deg\n";
+  for (int i = 0; i < 20; ++i) {
+    const std::string y = std::to_string(i);
+    csv += y + "," + y + "," + y + ",0," + y + "," + y + ",0," +
+           std::to_string(step * i) + ",1\n";
+  }
+  return csv;
+}
+
+// The trajectory figure circles each method's frames above its own p95,
+// vl's and the peer's, and lists them in NAME_tails.csv: vl's errors rise
+// 0.05 m a frame, the peer's 0.1 m, so that above p95s of 0.875 m and 1.75 m
+// each has its last two frames as tails.
+TEST_F(FiguresTest, TrajectoryListsEachMethodsTailFramesAboveItsP95) {
+  RunResult& run = results_.runs.front();
+  testing::WriteText(dir_ / "vl_errors.csv", RampErrors(0.05));
+  testing::WriteText(dir_ / "peer_errors.csv", RampErrors(0.1));
+  run.files.errors_csv = dir_ / "vl_errors.csv";
+  run.errors->position_m.p95 = 0.875;
+  PeerResult peer;
+  peer.status = RunStatus::kOk;
+  peer.errors = ErrorSummary();
+  peer.errors->position_m.p95 = 1.75;
+  peer.files.errors_csv = dir_ / "peer_errors.csv";
+  run.peer = peer;
+  const ReportOutput out = Render();
+  EXPECT_TRUE(out.warnings.empty()) << out.warnings.front();
+  const fs::path assets = dir_ / "out" / "report";
+  const CsvTable tails = ReadCsv(assets / (run.id + "_trajectory_tails.csv"));
+  std::map<std::string, std::vector<std::string>> by_method;
+  for (const CsvRow& row : tails.rows()) {
+    const std::string method = tails.Text(row, tails.Column("method"));
+    by_method[method].push_back(tails.Text(row, tails.Column("t")) + "@" +
+                                tails.Text(row, tails.Column("p95_m")));
+  }
+  EXPECT_EQ(by_method["vl"],
+            (std::vector<std::string>{"18@0.875", "19@0.875"}));
+  EXPECT_EQ(by_method["colmap"],
+            (std::vector<std::string>{"18@1.750", "19@1.750"}));
+  // Both methods' tails are drawn from their own data files: a header and
+  // two frames each.
+  for (const char* method : {"vl", "colmap"}) {
+    const std::string dat =
+        ReadFile(assets / (run.id + "_trajectory_" + method + "_tails.dat"));
+    EXPECT_EQ(Count(dat, "\n"), 3) << method;
+  }
+}
+
 TEST_F(FiguresTest, LatencyHistogramCountsEveryFrameWithALatency) {
   Render();
   const RunResult& run = results_.runs.front();
