@@ -39,7 +39,9 @@ datasets:
     sweep: {mode: [realtime]}
 
 # vl-build settings shared by every model (defaults shown). force: true passes
-# --force, writing a model that fails vl-build's checks (kitti.yaml).
+# --force, writing a model that fails vl-build's checks; priors: survey-gt
+# passes --priors survey-gt (the survey's ground truth as priors for the bundle
+# adjustment) and prior_sigma_m: S --prior-sigma-m S (kitti-priors.yaml).
 build: {frame_step: 10, window: 300, align: survey-gt, force: false}
 
 # Every combination of these lists is one run (defaults: one compression

@@ -157,6 +157,12 @@ Job BuildJob(const std::string& name, const DatasetInput& dataset,
       "--threads",     std::to_string(threads)};
   if (build.force) args.push_back("--force");
   if (dataset.self_calibration) args.push_back("--refine-intrinsics");
+  if (!build.priors.empty())
+    args.insert(args.end(), {"--priors", build.priors});
+  if (build.prior_sigma_m > 0.0) {
+    args.insert(args.end(),
+                {"--prior-sigma-m", FormatThreshold(build.prior_sigma_m)});
+  }
   const std::string setting = CompressionName(compression);
   Job job = CommandJob("model " + name + " " + setting, JobKind::kModel,
                        vl_build, std::move(args), 0, {dataset.hash});

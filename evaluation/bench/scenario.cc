@@ -383,6 +383,11 @@ void Scenario::Check() const {
   CheckOption(!datasets.empty(), "scenario needs at least one dataset");
   CheckOption(build.frame_step >= 1, "build.frame_step must be >= 1");
   CheckOption(build.window >= 1, "build.window must be >= 1");
+  CheckOption(build.priors.empty() || build.priors == "survey-gt",
+              "build.priors must be survey-gt or absent");
+  CheckOption(build.prior_sigma_m >= 0.0, "build.prior_sigma_m must be >= 0");
+  CheckOption(build.prior_sigma_m == 0.0 || !build.priors.empty(),
+              "build.prior_sigma_m needs build.priors");
   sweep.Check();
   for (const ScenarioDataset& d : datasets) {
     if (d.sweep) d.sweep->Check();
@@ -455,11 +460,16 @@ Scenario ParseScenario(const std::string& text,
         ReadDataset(r, datasets[i], static_cast<int>(i), s.sweep));
   }
   if (const YAML::Node build = root["build"]) {
-    r.CheckMap(build, "build", {"frame_step", "window", "align", "force"});
+    r.CheckMap(
+        build, "build",
+        {"frame_step", "window", "align", "force", "priors", "prior_sigma_m"});
     r.Optional(build, "build", "frame_step", "an integer", &s.build.frame_step);
     r.Optional(build, "build", "window", "an integer", &s.build.window);
     r.Optional(build, "build", "align", "a string", &s.build.align);
     r.Optional(build, "build", "force", "true or false", &s.build.force);
+    r.Optional(build, "build", "priors", "a string", &s.build.priors);
+    r.Optional(build, "build", "prior_sigma_m", "a number",
+               &s.build.prior_sigma_m);
   }
   s.metrics = ReadScoring(r, root);
   if (const YAML::Node expect = root["expect"]) {

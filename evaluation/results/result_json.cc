@@ -209,6 +209,8 @@ json SettingsJson(const RunSettings& s) {
             {"align", s.build.align}};
   if (!s.gate.empty()) j["gate"] = s.gate;
   if (s.build.force) j["force"] = true;
+  if (!s.build.priors.empty()) j["priors"] = s.build.priors;
+  if (s.build.prior_sigma_m > 0.0) j["prior_sigma_m"] = s.build.prior_sigma_m;
   if (!s.publish.empty()) j["publish"] = s.publish;
   if (s.leave_one_out) j["leave_one_out"] = true;
   return j;
@@ -228,6 +230,8 @@ RunSettings SettingsFromJson(const json& j) {
   Read(j, "window", &s.build.window);
   Read(j, "align", &s.build.align);
   Read(j, "force", &s.build.force);
+  Read(j, "priors", &s.build.priors);
+  Read(j, "prior_sigma_m", &s.build.prior_sigma_m);
   Read(j, "leave_one_out", &s.leave_one_out);
   return s;
 }

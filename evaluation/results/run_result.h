@@ -25,6 +25,12 @@ struct BuildSettings {
   int window = 300;                 // Frames of the matching window.
   std::string align = "survey-gt";  // vl-build --align value.
   bool force = false;  // vl-build --force: keep a model failing its checks.
+  // vl-build --priors: empty (none) or "survey-gt" (the survey's ground
+  // truth as priors for the bundle adjustment).
+  std::string priors;
+  // vl-build --prior-sigma-m, metres; 0 leaves vl-build's default (a TUM
+  // track's 0.05 m).
+  double prior_sigma_m = 0.0;
 };
 
 // One model-compression setting (vl-build --min-frames, --descriptors).

@@ -31,6 +31,9 @@ struct InitialPairSetting {
   double min_tri_angle_deg = 16.0;  // Degrees, in (0, 90).
 };
 
+// BuildOptions::priors naming the survey's own ground truth.
+inline const char kSurveyGtPriors[] = "survey-gt";
+
 // Everything vl-build does, as options. The tool maps its flags onto this.
 struct BuildOptions {
   std::filesystem::path dataset;  // dataset.yaml.
@@ -41,8 +44,9 @@ struct BuildOptions {
   // gps: alignment's clock offset (GpsOffsetSpec::Parse): empty (the survey
   // video's creation time, else its first fix), "auto" or seconds.
   std::string gps_offset;
-  // Positions for prior BA, a TUM file (with an optional sigma column) or
-  // a GPX track (localizer/mapping/priors.h); empty: none.
+  // Positions for prior BA, a TUM file (with an optional sigma column), a
+  // GPX track (localizer/mapping/priors.h) or kSurveyGtPriors (the dataset's
+  // survey ground truth, a TUM file); empty: none.
   std::filesystem::path priors;
   // Sigma of the priors without their own, metres; 0: their source's
   // default (prior_sources).

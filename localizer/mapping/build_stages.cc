@@ -164,9 +164,17 @@ void StartGpsClock(BuildInputs* inputs) {
                     inputs->manifest.survey.video);
 }
 
-// --priors: a TUM file, or a GPX track (by its extension) on the video's
-// clock as the gps: alignment's starts (GpsClockStart; not estimated).
+// --priors: a TUM file, the survey's ground truth (survey-gt), or a GPX
+// track (by its extension) on the video's clock as the gps: alignment's
+// starts (GpsClockStart; not estimated).
 PriorTrack ReadPriors(const BuildOptions& options, const BuildInputs& inputs) {
+  if (options.priors == kSurveyGtPriors) {
+    if (inputs.manifest.survey.ground_truth.empty()) {
+      throw ConfigError("--priors survey-gt: " + inputs.manifest.file.string() +
+                        " has no survey ground_truth");
+    }
+    return ReadTumPriors(inputs.manifest.survey.ground_truth);
+  }
   std::string extension = options.priors.extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(),
                  [](unsigned char c) { return std::tolower(c); });

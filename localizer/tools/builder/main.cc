@@ -43,7 +43,8 @@ void AddFlags(CLI::App* app, Command* c) {
                   "creation time, else the first fix");
   app->add_option("--priors", o.priors,
                   "Positions for prior bundle adjustment: TUM (optional last "
-                  "column: sigma, metres) or GPX (.gpx)");
+                  "column: sigma, metres), GPX (.gpx) or survey-gt (the "
+                  "dataset's survey ground truth, a TUM file)");
   app->add_flag("--refine-intrinsics", o.mapper.refine_intrinsics,
                 "Self-calibration: COLMAP refines the focal length and the "
                 "distortion on the survey (a PINHOLE camera gains OPENCV "

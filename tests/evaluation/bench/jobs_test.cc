@@ -83,6 +83,34 @@ TEST(JobKeyTest, ForcedBuildPassesForceAndHasItsOwnKey) {
   EXPECT_NE(plain.output, forced.output);
 }
 
+// build.priors and build.prior_sigma_m are vl-build --priors and
+// --prior-sigma-m, and a model of their own.
+TEST(JobKeyTest, PriorsBuildPassesPriorsAndSigmaAndHasItsOwnKey) {
+  BuildSettings build;
+  const DatasetInput dataset{"/tmp/bench/cache/datasets/d-1/dataset.yaml",
+                             "aaaa"};
+  const Job plain =
+      BuildJob("d", dataset, build, Compression{}, 2, kBuild, "/tmp/bench");
+  build.priors = "survey-gt";
+  const Job priors =
+      BuildJob("d", dataset, build, Compression{}, 2, kBuild, "/tmp/bench");
+  build.prior_sigma_m = 0.03;
+  const Job sigma =
+      BuildJob("d", dataset, build, Compression{}, 2, kBuild, "/tmp/bench");
+  EXPECT_EQ(std::count(plain.argv.begin(), plain.argv.end(), "--priors"), 0);
+  const auto flag = std::find(sigma.argv.begin(), sigma.argv.end(), "--priors");
+  ASSERT_NE(flag, sigma.argv.end());
+  EXPECT_EQ(*std::next(flag), "survey-gt");
+  EXPECT_EQ(
+      std::count(priors.argv.begin(), priors.argv.end(), "--prior-sigma-m"), 0);
+  const auto s =
+      std::find(sigma.argv.begin(), sigma.argv.end(), "--prior-sigma-m");
+  ASSERT_NE(s, sigma.argv.end());
+  EXPECT_EQ(*std::next(s), "0.03");
+  EXPECT_NE(plain.key, priors.key);
+  EXPECT_NE(priors.key, sigma.key);
+}
+
 TEST(JobKeyTest, ToolInputsAndCoresChangeTheKey) {
   RunSettings s;
   const Job base = Localize("/tmp/bench", s);

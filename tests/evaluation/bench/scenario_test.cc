@@ -316,6 +316,20 @@ TEST(ScenarioTest, InvalidValuesAreRejected) {
   EXPECT_TRUE(ParseScenario(
                   base + "    manifest: a.yaml\nbuild: {force: true}\n", kFile)
                   .build.force);
+  EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\nbuild: {priors: gps.gpx}\n")
+                .find("build.priors"),
+            std::string::npos);
+  EXPECT_NE(
+      ErrorOf(base + "    manifest: a.yaml\nbuild: {prior_sigma_m: 0.05}\n")
+          .find("needs build.priors"),
+      std::string::npos);
+  const Scenario priors = ParseScenario(
+      base +
+          "    manifest: a.yaml\nbuild: {priors: survey-gt, prior_sigma_m: "
+          "0.05}\n",
+      kFile);
+  EXPECT_EQ(priors.build.priors, "survey-gt");
+  EXPECT_DOUBLE_EQ(priors.build.prior_sigma_m, 0.05);
   EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\nsweep: {publish: [now]}\n")
                 .find("sweep.publish"),
             std::string::npos);
