@@ -202,6 +202,8 @@ void LocalizerOptions::Check() const {
               "localizer match_pixels must be >= 0");
   CheckOption(match_every >= 1, "localizer match_every must be >= 1");
   CheckOption(rematch_below >= 0, "localizer rematch_below must be >= 0");
+  CheckOption(rematch_lost_fraction >= 0.0 && rematch_lost_fraction <= 1.0,
+              "localizer rematch_lost_fraction must be in [0, 1]");
   CheckOption(buffer_frames >= 1, "localizer buffer_frames must be >= 1");
   CheckOption(carry_hop_s >= 0.0, "localizer carry_hop_s must be >= 0");
   CheckOption(max_tracked >= selection.top_k,
@@ -433,6 +435,7 @@ void Localizer::ForgetPreviousFrames() {
 }
 
 void Localizer::Track(const Buffered& current) {
+  set_before_track_ = static_cast<int>(set_.size());
   if (!have_previous_ || set_.empty()) return;
   const TrackingFrame& previous = buffer_.back().frame;
   if (options_.predict_tracking && current.cam_from_world) {
@@ -447,7 +450,9 @@ void Localizer::Track(const Buffered& current) {
 
 bool Localizer::MatchDue(int frame_index) const {
   return options_.stills || frame_index % options_.match_every == 0 ||
-         static_cast<int>(set_.size()) < options_.rematch_below;
+         static_cast<int>(set_.size()) < options_.rematch_below ||
+         set_.size() < (1.0 - options_.rematch_lost_fraction) *
+                           static_cast<double>(set_before_track_);
 }
 
 bool Localizer::JobFinished() const {

@@ -61,6 +61,11 @@ struct LocalizerOptions {
   // Also match a frame when fewer points than this are tracked (deterministic
   // mode; in asynchronous mode the worker matches whenever it is idle).
   int rematch_below = 40;
+  // Also match a frame on which tracking lost more than this fraction of the
+  // set (deterministic mode): image motion KLT keeps up with badly, as a
+  // car's at 5 fps, whose poses between matches drift. 1: never (default;
+  // localize/README.md says what 0.1 does on KITTI 07 and the streets).
+  double rematch_lost_fraction = 1.0;
   bool asynchronous = false;  // Match on a pool worker; results join late.
   // Whether asynchronous matching also splits its SIFT tiles and searches
   // over the pool. Off: it keeps to its one worker, leaving the other cores to
@@ -293,6 +298,7 @@ class Localizer {
   LateMatches late_matches_;
   mutable std::atomic<int> jobs_done_{0};
   bool have_previous_ = false;
+  int set_before_track_ = 0;  // The set's size before the last Track().
   double previous_t_ = 0.0;
   int frames_without_pose_ = 0;
   bool lost_ = true;

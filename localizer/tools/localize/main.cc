@@ -147,6 +147,10 @@ void AddLocalizerFlags(CLI::App* app, Command* c) {
   app->add_option("--max-features", o.sift.max_features,
                   "SIFT keypoints per frame")
       ->capture_default_str();
+  app->add_option("--rematch-lost", o.rematch_lost_fraction,
+                  "Also match a frame on which tracking lost more than this "
+                  "fraction of its points (deterministic mode; 1: never)")
+      ->capture_default_str();
   app->add_option("--max-tracked", o.max_tracked,
                   "Most points tracked from frame to frame")
       ->capture_default_str();

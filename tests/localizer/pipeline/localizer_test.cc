@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -95,6 +96,9 @@ TEST(LocalizerOptions, RejectsBadValues) {
   options.match_every = 0;
   EXPECT_THROW(options.Check(), ConfigError);
   options = {};
+  options.rematch_lost_fraction = 1.5;
+  EXPECT_THROW(options.Check(), ConfigError);
+  options = {};
   options.max_tracked = 10;
   EXPECT_THROW(options.Check(), ConfigError);
   options = {};
@@ -163,6 +167,28 @@ TEST_F(PipelineTest, TracksAndLocalizesEveryFrame) {
   EXPECT_EQ(run.frames[0].matched_frame, 0);
   EXPECT_EQ(run.frames[1].matched_frame, -1);
   EXPECT_GT(run.frames[1].tracked, 50);
+}
+
+// rematch_lost_fraction: a frame on which tracking lost more than that
+// fraction of the set is matched, so no unmatched frame lost more; off (1),
+// some frames lose more and stay unmatched.
+TEST_F(PipelineTest, FramesLosingTrackedPointsAreMatched) {
+  const auto worst_unmatched_loss = [&](double fraction) {
+    LocalizerOptions options;
+    options.rematch_lost_fraction = fraction;
+    const RunSummary run = Run(options);
+    double worst = 0.0;
+    for (std::size_t i = 1; i < run.frames.size(); ++i) {
+      const FrameResult& r = run.frames[i];
+      const int before = run.frames[i - 1].tracked;
+      if (r.matched_frame >= 0 || before == 0) continue;
+      worst = std::max(worst, 1.0 - static_cast<double>(r.tracked) / before);
+    }
+    return worst;
+  };
+  const double off = worst_unmatched_loss(1.0);
+  EXPECT_GT(off, 0.0);
+  EXPECT_LE(worst_unmatched_loss(off / 2), off / 2);
 }
 
 std::string ReadAll(const std::filesystem::path& path) {
