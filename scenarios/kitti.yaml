@@ -16,6 +16,9 @@
 # run. Trajectories of other systems are scored beside them with a file
 # method, e.g. `{name: orb-slam3, file: "../out/orb/{dataset}-{query}.txt"}`
 # (TUM; `format: kitti` with `times:` for KITTI pose files).
+# Each run's page marks both methods' tail frames (above their own p95): they
+# are where the map drifted, at its start and end, the same frames for vl and
+# for COLMAP; scenarios/kitti-priors.yaml builds the model with survey priors.
 name: kitti
 datasets:
   - name: kitti-07
