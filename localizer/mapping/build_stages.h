@@ -122,7 +122,8 @@ MapperRun RunMapperAttempt(const BuildOptions& options,
 
 // The camera the mapper starts from: the survey's, and with
 // `refine_intrinsics` a PINHOLE one as OPENCV with zero distortion, so that
-// the mapper has distortion terms to refine.
+// the mapper has distortion terms to refine (COLMAP's RADIAL when fx == fy:
+// one focal length, k1 and k2).
 Camera MapperStartCamera(const Camera& survey, bool refine_intrinsics);
 
 // Mapping: COLMAP's mapper with options.mapper's initial-pair settings, then

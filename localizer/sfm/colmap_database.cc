@@ -56,6 +56,7 @@ CREATE TABLE IF NOT EXISTS two_view_geometries (
 
 // COLMAP camera model ids (src/base/camera_models.h).
 constexpr int kColmapPinhole = 1;
+constexpr int kColmapRadial = 3;
 constexpr int kColmapOpenCV = 4;
 constexpr int kColmapOpenCVFisheye = 5;
 constexpr int kColmapFullOpenCV = 6;
@@ -149,6 +150,17 @@ ColmapCamera ToColmapCamera(const Camera& camera) {
                     {camera.k1, camera.k2, camera.k3, camera.k4});
     c.model_id = kColmapOpenCVFisheye;
     c.model_name = "OPENCV_FISHEYE";
+  } else if (camera.model == Camera::Model::kOpenCV && camera.fx == camera.fy &&
+             camera.p1 == 0.0 && camera.p2 == 0.0 && camera.k3 == 0.0 &&
+             !camera.HasRationalTerms()) {
+    // RADIAL: f cx cy k1 k2. With one focal length and no tangential terms
+    // the mapper refines (--refine-intrinsics) one focal length and k1 k2, as
+    // COLMAP does for a camera it knows nothing about; separate fx and fy
+    // are poorly pinned down by a forward walk.
+    c.params = {camera.fx, camera.cx + 0.5, camera.cy + 0.5, camera.k1,
+                camera.k2};
+    c.model_id = kColmapRadial;
+    c.model_name = "RADIAL";
   } else if (camera.model == Camera::Model::kOpenCV) {
     c.params.insert(c.params.end(),
                     {camera.k1, camera.k2, camera.p1, camera.p2});

@@ -14,8 +14,9 @@ namespace vl {
 constexpr long long kColmapMaxImageId = 2147483647;
 long long ColmapPairId(int image_id1, int image_id2);  // Orders the ids.
 
-// A vl camera in COLMAP's terms: PINHOLE; OPENCV; FULL_OPENCV when k3 or
-// the rational terms k4 k5 k6 are set (COLMAP's OPENCV has neither);
+// A vl camera in COLMAP's terms, the smallest model that holds it: PINHOLE;
+// RADIAL for OPENCV with fx == fy and only k1 k2; OPENCV; FULL_OPENCV when
+// k3 or the rational terms k4 k5 k6 are set (COLMAP's OPENCV has neither);
 // OPENCV_FISHEYE. The
 // principal point is shifted by +0.5 px (COLMAP puts pixel centres at .5, vl at
 // integers). The one conversion used for databases and for COLMAP's command

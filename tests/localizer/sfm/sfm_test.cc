@@ -68,6 +68,17 @@ TEST(ColmapCamera, ModelsParamsAndPixelCentres) {
   EXPECT_EQ(p.params, (std::vector<double>{500.0, 501.0, 320.0, 240.0}));
   EXPECT_EQ(p.ParamsString(), "500,501,320,240");
 
+  // One focal length and radial terms only: RADIAL (f cx cy k1 k2), so that
+  // self-calibration refines one focal length.
+  Camera radial = Camera::Pinhole(640, 480, 500.0, 500.0, 319.5, 239.5);
+  radial.model = Camera::Model::kOpenCV;
+  radial.k1 = -0.1;
+  radial.k2 = 0.01;
+  const ColmapCamera r = ToColmapCamera(radial);
+  EXPECT_EQ(r.model_id, 3);
+  EXPECT_EQ(r.model_name, "RADIAL");
+  EXPECT_EQ(r.params, (std::vector<double>{500.0, 320.0, 240.0, -0.1, 0.01}));
+
   Camera opencv = pinhole;
   opencv.model = Camera::Model::kOpenCV;
   opencv.k1 = -0.1;
