@@ -130,30 +130,63 @@ std::vector<TrajectorySeries> TrajectorySeriesOf(ReportCanvas* canvas,
   return series;
 }
 
-// The two ground-truth axes (0 x, 1 y, 2 z) the route spans most, in
-// order: the ground plane whichever axis is up (KITTI's camera frame has y
-// down).
+// The smallest and largest finite values of `column`; nullopt if none.
+std::optional<std::pair<double, double>> Extent(const CsvTable& table,
+                                                const std::string& column) {
+  double low = INFINITY, high = -INFINITY;
+  for (double v : table.Values(column)) {
+    if (!std::isfinite(v)) continue;
+    low = std::min(low, v);
+    high = std::max(high, v);
+  }
+  if (high < low) return std::nullopt;
+  return std::make_pair(low, high);
+}
+
+// The ground plane's two axes (0 x, 1 y, 2 z), in order. An ENU world has z
+// up: x-y, unless the route spans z widely (at least a tenth of its
+// largest span) and x or y hardly (under a quarter of z's), as in a camera
+// frame with y down (KITTI), whose ground is x-z. A walk's bobbing spans z
+// more than a straight route's width spans y, so the least-spanned axis is
+// not the up one.
 std::pair<int, int> PlaneAxes(const CsvTable& errors) {
   double span[3] = {0, 0, 0};
   const char* columns[3] = {"gt_x", "gt_y", "gt_z"};
   for (int i = 0; i < 3; ++i) {
-    double low = INFINITY, high = -INFINITY;
-    for (double v : errors.Values(columns[i])) {
-      if (!std::isfinite(v)) continue;
-      low = std::min(low, v);
-      high = std::max(high, v);
+    if (const auto e = Extent(errors, columns[i])) {
+      span[i] = e->second - e->first;
     }
-    span[i] = high >= low ? high - low : 0.0;
   }
-  // The axis spanned least is left out; of equal spans z (an ENU world's
-  // up) goes first.
-  int least = 2;
-  for (int i : {1, 0}) {
-    if (span[i] < span[least]) least = i;
+  const double largest = std::max({span[0], span[1], span[2]});
+  if (span[2] > 0.0 && span[2] >= 0.1 * largest) {
+    const int narrow = span[1] <= span[0] ? 1 : 0;
+    if (span[narrow] < 0.25 * span[2]) {
+      return narrow == 1 ? std::make_pair(0, 2) : std::make_pair(1, 2);
+    }
   }
-  if (least == 0) return {1, 2};
-  if (least == 1) return {0, 2};
   return {0, 1};
+}
+
+// Ranges for the plane (a, b) drawn at equal scale: a straight route's
+// narrow axis is widened to a quarter of the long one (centred on the ground
+// truth), else gnuplot draws a sliver and warns of an extreme aspect ratio.
+// Empty when there is nothing to widen.
+std::string PlaneRanges(const CsvTable& errors, int a, int b) {
+  const auto ea = Extent(errors, std::string("gt_") + "xyz"[a]);
+  const auto eb = Extent(errors, std::string("gt_") + "xyz"[b]);
+  if (!ea || !eb) return "";
+  const double span_a = ea->second - ea->first;
+  const double span_b = eb->second - eb->first;
+  const double least = 0.25 * std::max(span_a, span_b);
+  const auto range = [&](const std::string& axis, std::pair<double, double> e) {
+    const double centre = 0.5 * (e.first + e.second);
+    return "set " + axis + "range [" + FormatNumber(centre - 0.5 * least, 6) +
+           ":" + FormatNumber(centre + 0.5 * least, 6) + "]\n";
+  };
+  if (least <= 0.0) return "";
+  if (span_b < least) return range("y", *eb);
+  if (span_a < least) return range("x", *ea);
+  return "";
 }
 
 // "I:J", gnuplot's 1-based columns of PREFIX + the axes' letters.
@@ -314,7 +347,8 @@ bool TrajectoryFigure(ReportCanvas* canvas, const std::string& name,
           GnuplotQuote("Ground truth vs estimate (top-down): " + run.id) +
           " noenhanced\nset xlabel " + GnuplotQuote(AxisLabel(a, a, b)) +
           "\nset ylabel " + GnuplotQuote(AxisLabel(b, a, b)) +
-          "\nset size ratio -1\nset datafile separator ','\n"
+          "\nset size ratio -1\nset datafile separator ','\n" +
+          PlaneRanges(*table, a, b) +
           "set key noenhanced\nset grid\nset palette rgbformulae 33,13,10\n"
           "set cblabel 'position error (m)'\nset cbrange [0:*]\n" +
           plot + "\n");
