@@ -7,8 +7,8 @@
 
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
 
+#include "groundtruth/synth/board_render.h"
 #include "groundtruth/synth/video_writer.h"
 #include "localizer/base/error.h"
 #include "localizer/base/image.h"
@@ -16,106 +16,22 @@
 namespace vl::synth {
 namespace {
 
-constexpr int kSupersample = 3;  // Board samples per pixel side.
-constexpr int kTexturePx = 96;   // Board texture pixels per square.
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
-struct Board {
-  int columns = 9, rows = 7;  // Squares.
-  double square_m = 0.025;
-};
+// The printed board on a table top under indoor light.
+constexpr BoardRenderOptions kPrintedBoard{
+    .texture_px = 96, .white = 235, .black = 25, .background = 120};
 
-// The board's squares with a white margin of one square, 8-bit grey.
-cv::Mat BoardTexture(const Board& b) {
-  cv::Mat t((b.rows + 2) * kTexturePx, (b.columns + 2) * kTexturePx, CV_8U,
-            cv::Scalar(235));
-  for (int r = 0; r < b.rows; ++r) {
-    for (int c = 0; c < b.columns; ++c) {
-      if ((r + c) % 2 != 0) continue;
-      cv::rectangle(t,
-                    cv::Rect((c + 1) * kTexturePx, (r + 1) * kTexturePx,
-                             kTexturePx, kTexturePx),
-                    cv::Scalar(25), cv::FILLED);
-    }
-  }
-  return t;
-}
-
-// Held views around the board: tilted up to about 35 degrees, its centre
-// pushed towards the image's edges and corners, at varied distance.
-std::vector<Rigid3d> BoardViews(const Board& b, int count, double distance_m) {
-  const Eigen::Vector3d centre(b.columns * b.square_m / 2,
-                               b.rows * b.square_m / 2, 0);
-  std::vector<Rigid3d> cam_from_board;
-  for (int i = 0; i < count; ++i) {
-    const double a = 2 * std::numbers::pi * i / count;
-    const double reach = i % 3 == 0 ? 0.08 : 0.3;
-    const Eigen::Matrix3d tilt =
-        (Eigen::AngleAxisd(0.55 * std::cos(a), Eigen::Vector3d::UnitY()) *
-         Eigen::AngleAxisd(0.45 * std::sin(a), Eigen::Vector3d::UnitX()) *
-         Eigen::AngleAxisd(0.2 * std::sin(3 * a), Eigen::Vector3d::UnitZ()))
-            .toRotationMatrix();
-    const Eigen::Vector3d offset(reach * std::cos(a + 0.4) * distance_m,
-                                 0.6 * reach * std::sin(a + 0.4) * distance_m,
-                                 distance_m * (1 + 0.15 * std::sin(2 * a)));
-    cam_from_board.emplace_back(tilt, offset - tilt * centre);
-  }
-  return cam_from_board;
-}
-
-// Renders the board's views through the distorted lens: the ideal
-// (pinhole) image by a homography at kSupersample, remapped through the
-// distortion, then area-averaged to the camera's size.
-class BoardRenderer {
- public:
-  BoardRenderer(const Camera& camera, const Board& board)
-      : camera_(camera), texture_(BoardTexture(board)) {
-    const double m = board.square_m / kTexturePx;
-    const double origin = -board.square_m + 0.5 * m;
-    board_from_texture_ = cv::Matx33d(m, 0, origin, 0, m, origin, 0, 0, 1);
-    const int w = kSupersample * camera.width, h = kSupersample * camera.height;
-    map_x_.create(h, w, CV_32F);
-    map_y_.create(h, w, CV_32F);
-    for (int v = 0; v < h; ++v) {
-      for (int u = 0; u < w; ++u) {
-        const Eigen::Vector2d ideal = camera.UndistortPoint(
-            {(u + 0.5) / kSupersample - 0.5, (v + 0.5) / kSupersample - 0.5});
-        map_x_.at<float>(v, u) =
-            static_cast<float>((ideal.x() + 0.5) * kSupersample - 0.5);
-        map_y_.at<float>(v, u) =
-            static_cast<float>((ideal.y() + 0.5) * kSupersample - 0.5);
-      }
-    }
-  }
-
-  cv::Mat Render(const Rigid3d& cam_from_board) const {
-    const Eigen::Matrix3d k = camera_.Scaled(kSupersample).K();
-    const Eigen::Matrix3d r = cam_from_board.rotation.toRotationMatrix();
-    Eigen::Matrix3d plane;
-    plane << r.col(0), r.col(1), cam_from_board.translation;
-    const Eigen::Matrix3d image_from_board = k * plane;
-    cv::Matx33d h;
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) h(i, j) = image_from_board(i, j);
-    }
-    const cv::Size size(map_x_.cols, map_x_.rows);
-    cv::Mat ideal, distorted, out;
-    // A table top behind the board.
-    cv::warpPerspective(texture_, ideal, cv::Mat(h * board_from_texture_), size,
-                        cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(120));
-    cv::remap(ideal, distorted, map_x_, map_y_, cv::INTER_LINEAR,
-              cv::BORDER_CONSTANT, cv::Scalar(120));
-    cv::resize(distorted, out, cv::Size(camera_.width, camera_.height), 0, 0,
-               cv::INTER_AREA);
-    return out;
-  }
-
- private:
-  Camera camera_;
-  cv::Mat texture_;
-  cv::Matx33d board_from_texture_;
-  cv::Mat map_x_, map_y_;
-};
+// Held views: tilted up to about 35 degrees, the board's centre pushed
+// towards the image's edges and corners (every third view near the centre),
+// at varied distance.
+constexpr BoardViewOptions kHeldViews{.yaw_rad = 0.55,
+                                      .pitch_rad = 0.45,
+                                      .roll_rad = 0.2,
+                                      .reach = 0.3,
+                                      .vertical_reach = 0.6,
+                                      .near_every = 3,
+                                      .near_reach = 0.08};
 
 // A grey view as a BGR frame with sensor noise (2 DN).
 Image NoisyFrame(const cv::Mat& grey, std::mt19937_64* rng) {
@@ -235,10 +151,11 @@ double ExposureGain(double t, const PhoneOptions& options, double phase) {
 long WriteCalibrationVideo(const std::filesystem::path& path,
                            const Camera& sensor, double fps,
                            const PhoneOptions& options, uint64_t seed) {
-  const Board board;
-  const BoardRenderer renderer(sensor, board);
-  const std::vector<Rigid3d> views = BoardViews(
-      board, options.calibration_views, options.calibration_distance_m);
+  const CalibrationBoard board = CalibrationBoard::Parse(kPhoneBoard);
+  const BoardRenderer renderer(sensor, board, kPrintedBoard);
+  const std::vector<Rigid3d> views =
+      BoardViewPoses(board, options.calibration_views,
+                     options.calibration_distance_m, kHeldViews);
   const std::vector<double> times = PhoneFrameTimes(
       views.size() * options.calibration_hold_s, fps, options, seed);
   VideoWriterOptions vo;

@@ -1,4 +1,3 @@
 vl_test(calibration_test
   SOURCES calibration_test.cc board_views.cc
-  LIBS vl_calibration vl_dataset vl_geometry opencv_core opencv_imgproc opencv_imgcodecs
-       opencv_aruco)
+  LIBS vl_synth vl_calibration vl_dataset vl_geometry opencv_core opencv_imgcodecs)

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "groundtruth/synth/board_render.h"
 #include "localizer/base/error.h"
 #include "localizer/dataset/frame_source.h"
 #include "tests/localizer/calibration/board_views.h"
@@ -55,8 +56,8 @@ TEST(Calibration, CheckerboardRecoversFocalLengthAndDistortion) {
       CalibrationBoard::Parse("checkerboard:9x7:0.03");
   const Camera truth = PhoneCamera();
   const fs::path dir =
-      testing::WriteBoardViews("checker", testing::BoardRenderer(truth, board),
-                               testing::BoardViewPoses(board, 14, 0.42));
+      testing::WriteBoardViews("checker", synth::BoardRenderer(truth, board),
+                               synth::BoardViewPoses(board, 14, 0.42));
   const CalibrationResult result = CalibrateFolder(dir, board, {});
   EXPECT_EQ(result.views_examined, 14);
   EXPECT_EQ(result.views_used, 14);
@@ -77,8 +78,8 @@ TEST(Calibration, PinholeModelFitsNoDistortion) {
       CalibrationBoard::Parse("checkerboard:9x7:0.03");
   const Camera truth = Camera::Pinhole(640, 480, 480.0, 480.0, 318.0, 241.0);
   const fs::path dir =
-      testing::WriteBoardViews("pinhole", testing::BoardRenderer(truth, board),
-                               testing::BoardViewPoses(board, 10, 0.45));
+      testing::WriteBoardViews("pinhole", synth::BoardRenderer(truth, board),
+                               synth::BoardViewPoses(board, 10, 0.45));
   CalibrationOptions options;
   options.model = Camera::Model::kPinhole;
   const CalibrationResult result = CalibrateFolder(dir, board, options);
@@ -93,9 +94,9 @@ TEST(Calibration, CharucoBoard) {
   const CalibrationBoard board =
       CalibrationBoard::Parse("charuco:7x5:0.04:0.03");
   const Camera truth = PhoneCamera();
-  const fs::path dir =
-      testing::WriteBoardViews("charuco", testing::BoardRenderer(truth, board),
-                               testing::BoardViewPoses(board, 16, 0.4, 0.4));
+  const fs::path dir = testing::WriteBoardViews(
+      "charuco", synth::BoardRenderer(truth, board),
+      synth::BoardViewPoses(board, 16, 0.4, {.reach = 0.4}));
   const CalibrationResult result = CalibrateFolder(dir, board, {});
   EXPECT_GE(result.views_used, 10);
   EXPECT_LT(result.rms_px, 0.3);
@@ -111,8 +112,8 @@ TEST(Calibration, TooFewBoardsNamesTheSource) {
       CalibrationBoard::Parse("checkerboard:9x7:0.03");
   // Four views of the board, the rest blank.
   const fs::path dir = testing::WriteBoardViews(
-      "few", testing::BoardRenderer(PhoneCamera(), board),
-      testing::BoardViewPoses(board, 4, 0.42));
+      "few", synth::BoardRenderer(PhoneCamera(), board),
+      synth::BoardViewPoses(board, 4, 0.42));
   for (int i = 0; i < 6; ++i) {
     cv::imwrite((dir / ("blank_" + std::to_string(i) + ".png")).string(),
                 cv::Mat(480, 640, CV_8U, cv::Scalar(128)));

@@ -6,7 +6,7 @@ target_compile_definitions(vl_data_tool_test PRIVATE VL_DATA_TOOL="$<TARGET_FILE
 
 vl_test(import_video_test
   SOURCES import_video_test.cc ../../../localizer/calibration/board_views.cc
-  LIBS vl_mapping vl_model vl_calibration vl_dataset vl_geometry vl_base
-       nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs opencv_aruco
+  LIBS vl_synth vl_mapping vl_model vl_calibration vl_dataset vl_geometry vl_base
+       nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs
   LABELS slow)
 add_dependencies(import_video_test vl-data vl-synth vl-build vl-localize)

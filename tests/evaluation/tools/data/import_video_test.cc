@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "groundtruth/synth/board_render.h"
 #include "localizer/base/csv.h"
 #include "localizer/base/file_util.h"
 #include "localizer/base/process.h"
@@ -353,8 +354,8 @@ TEST_F(ImportVideoTest, CalibratesTheCameraFromBoardViews) {
       CalibrationBoard::Parse("checkerboard:9x7:0.03");
   const fs::path views =
       testing::WriteBoardViews("import_video_" + std::to_string(::getpid()),
-                               testing::BoardRenderer(truth, board),
-                               testing::BoardViewPoses(board, 12, 0.42));
+                               synth::BoardRenderer(truth, board),
+                               synth::BoardViewPoses(board, 12, 0.42));
   const fs::path survey = MakeGreyVideo(dir_ / "walk.mp4", 640, 480, 2);
   ProcessResult r =
       RunTool("vl-data", {"import", "video", survey.string(), "--out",

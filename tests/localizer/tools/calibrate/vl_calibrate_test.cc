@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "groundtruth/synth/board_render.h"
 #include "localizer/base/file_util.h"
 #include "localizer/base/process.h"
 #include "localizer/geometry/camera.h"
@@ -41,8 +42,8 @@ class VlCalibrateTool : public ::testing::Test {
     // One folder per process: ctest runs this suite's tests in parallel.
     views_ = new fs::path(
         testing::WriteBoardViews("tool_" + std::to_string(::getpid()),
-                                 testing::BoardRenderer(truth, board),
-                                 testing::BoardViewPoses(board, 12, 0.42)));
+                                 synth::BoardRenderer(truth, board),
+                                 synth::BoardViewPoses(board, 12, 0.42)));
     blank_ = new fs::path(*views_ / "blank");
     fs::create_directories(*blank_);
     for (int i = 0; i < 8; ++i) {
