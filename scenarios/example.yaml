@@ -25,6 +25,9 @@ name: example
 #                             vl-localize --model-camera. Either imports the
 #                             survey, same-day and different-day videos, the
 #                             GPS track and vl-synth's exact ground truth.)
+#     rolling_shutter_s: 0   (with import: the read-out the import states,
+#                             vl-data import video --rolling-shutter-s;
+#                             default 0: none stated)
 #   manifest: path/to/dataset.yaml   (relative to this file)
 # queries: the query names to run (default: all of the dataset's queries).
 # sweep: this dataset's own axes, replacing those of the scenario's sweep

@@ -6,7 +6,10 @@
 # Two imports of the one recording: the camera from its calibration video
 # (vl-calibrate's calibration), and self-calibration (the nominal camera.yaml
 # a phone's metadata gives, refined by vl-build --refine-intrinsics, which
-# vl-localize then uses). Both are scored against vl-synth's exact truth.
+# vl-localize then uses). Both state the sensor's 30 ms rolling-shutter
+# read-out (a data sheet's figure, not in the video's metadata), which
+# vl-localize corrects tracked points for. Both are scored against vl-synth's
+# exact truth.
 name: phone
 datasets:
   - name: street
@@ -14,10 +17,10 @@ datasets:
     queries: [same-day, different-day]
   - name: phone-calibrated
     synthetic: {world: street, seed: 1, quick: true, phone: true,
-                import: calibration}
+                import: calibration, rolling_shutter_s: 0.030}
   - name: phone-self-calibrated
     synthetic: {world: street, seed: 1, quick: true, phone: true,
-                import: self-calibration}
+                import: self-calibration, rolling_shutter_s: 0.030}
 # Every 3rd survey frame: self-calibration needs more views than every 10th
 # gives.
 build: {frame_step: 3, window: 300, align: survey-gt}

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "evaluation/results/result_json.h"
+#include "localizer/base/csv.h"
 #include "localizer/base/file_util.h"
 #include "localizer/base/process.h"
 #include "localizer/geometry/tum.h"
@@ -129,6 +130,10 @@ Job ImportJob(const std::string& name, const SyntheticDataset& dataset,
                              "checkerboard:9x7:0.025"});
   } else {
     args.insert(args.end(), {"--camera", in("camera.yaml")});
+  }
+  if (dataset.rolling_shutter_s > 0.0) {
+    args.insert(args.end(), {"--rolling-shutter-s",
+                             FormatGeneral(dataset.rolling_shutter_s, 9)});
   }
   Job job = CommandJob("import " + name, JobKind::kDataset, vl_data,
                        std::move(args), 0, {synth.key});

@@ -146,9 +146,9 @@ ScenarioDataset ReadDataset(const Reader& r, const YAML::Node& node, int i,
   }
   if (synthetic) {
     const std::string skey = key + ".synthetic";
-    r.CheckMap(
-        synthetic, skey,
-        {"world", "seed", "quick", "length_m", "size", "phone", "import"});
+    r.CheckMap(synthetic, skey,
+               {"world", "seed", "quick", "length_m", "size", "phone", "import",
+                "rolling_shutter_s"});
     SyntheticDataset s;
     if (!synthetic["world"]) r.Fail(synthetic, skey + ".world", "is required");
     r.Optional(synthetic, skey, "world", "a string", &s.world);
@@ -176,6 +176,16 @@ ScenarioDataset ReadDataset(const Reader& r, const YAML::Node& node, int i,
     }
     if (!s.import.empty() && !s.phone) {
       r.Fail(synthetic["import"], skey + ".import", "needs phone: true");
+    }
+    r.Optional(synthetic, skey, "rolling_shutter_s", "a number (seconds)",
+               &s.rolling_shutter_s);
+    if (!(s.rolling_shutter_s >= 0.0 && s.rolling_shutter_s < 1.0)) {
+      r.Fail(synthetic["rolling_shutter_s"], skey + ".rolling_shutter_s",
+             "must be in [0, 1) seconds");
+    }
+    if (s.rolling_shutter_s > 0.0 && s.import.empty()) {
+      r.Fail(synthetic["rolling_shutter_s"], skey + ".rolling_shutter_s",
+             "needs an import");
     }
     d.synthetic = s;
   } else {

@@ -30,6 +30,9 @@ struct SyntheticDataset {
   // nominal camera.yaml imported, vl-build --refine-intrinsics, vl-localize
   // --model-camera).
   std::string import;
+  // The read-out the import states for the phone's rolling shutter, seconds
+  // (vl-data import video --rolling-shutter-s; 0: none stated).
+  double rolling_shutter_s = 0.0;
 };
 
 // The sweep's axes: every combination is one run per dataset and query. An

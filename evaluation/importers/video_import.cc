@@ -45,6 +45,9 @@ void VideoImportOptions::Check() const {
   if (!(mark_spacing_m > 0.0) || !std::isfinite(mark_spacing_m)) {
     throw UsageError("--spacing-m must be a positive number of metres");
   }
+  if (!(rolling_shutter_s >= 0.0 && rolling_shutter_s < 1.0)) {
+    throw UsageError("--rolling-shutter-s must be in [0, 1) seconds");
+  }
   std::set<std::string> names;
   const auto known = [&](const std::string& name) {
     return name == "survey" ||
@@ -105,13 +108,11 @@ struct VideoInputs {
 // The camera of the survey's upright frames: the given camera.yaml (turned
 // by the survey's rotation tag where it was written for the stored frames),
 // or the calibration's.
-Camera ReadCamera(const fs::path& survey_video,
-                  const VideoImportOptions& options) {
-  const std::unique_ptr<FrameSource> survey =
-      OpenFrameSource(survey_video.string());
+Camera ReadUprightCamera(const FrameSource& survey,
+                         const VideoImportOptions& options) {
   if (!options.camera.empty()) {
     return CameraForFrames(ReadCameraYaml(options.camera),
-                           options.camera.string(), *survey);
+                           options.camera.string(), survey);
   }
   const CalibrationBoard board = CalibrationBoard::Parse(options.board);
   FrameSourceOptions source_options;
@@ -122,7 +123,20 @@ Camera ReadCamera(const fs::path& survey_video,
       Calibrate(*source, board, CalibrationOptions{}, options.progress);
   spdlog::info("import video: calibrated on {} views, rms {:.3f} px",
                result.views_used, result.rms_px);
-  return CameraForFrames(result.camera, options.calibration.string(), *survey);
+  return CameraForFrames(result.camera, options.calibration.string(), survey);
+}
+
+// That camera with the rolling shutter the user gave.
+Camera ReadCamera(const fs::path& survey_video,
+                  const VideoImportOptions& options) {
+  const std::unique_ptr<FrameSource> survey =
+      OpenFrameSource(survey_video.string());
+  Camera camera = ReadUprightCamera(*survey, options);
+  if (options.rolling_shutter_s > 0.0) {
+    camera.readout_s = options.rolling_shutter_s;
+    camera.readout = ReadoutTurnedClockwise(survey->rotation_deg());
+  }
+  return camera;
 }
 
 // The GPS track, which must overlap the survey in time where the survey

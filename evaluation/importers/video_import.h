@@ -38,6 +38,10 @@ struct VideoImportOptions {
   // sequence's ground truth, a query's instead of one from its clicks (a
   // synthetic recording's exact truth, an external reference's).
   std::vector<std::pair<std::string, std::filesystem::path>> ground_truth;
+  // The sensor's rolling-shutter read-out, first row to last, seconds (0:
+  // global, or unknown): written into the camera, sweeping the stored rows
+  // top to bottom as turned by the survey's rotation tag (docs/camera.md).
+  double rolling_shutter_s = 0.0;
   bool copy = false;   // Copy videos and photos instead of symlinking them.
   bool force = false;  // Replace an earlier import in the folder.
   ProgressCallback progress;  // Optional.

@@ -93,6 +93,7 @@ Camera PhoneSensorCamera(int width, int height, double hfov_deg,
   c.model = Camera::Model::kOpenCV;
   c.k1 = options.k1;
   c.k2 = options.k2;
+  c.readout_s = options.readout_s;  // The stored rows, top to bottom.
   c.source = "dataset";
   return c;
 }

@@ -52,7 +52,8 @@ struct PhoneOptions {
 inline constexpr char kPhoneBoard[] = "checkerboard:9x7:0.025";
 
 // The phone's camera of the stored (landscape, width x height) frames:
-// hfov_deg across the width, the options' distortion and principal point.
+// hfov_deg across the width, the options' distortion and principal point, its
+// rows read out top to bottom over readout_s.
 Camera PhoneSensorCamera(int width, int height, double hfov_deg,
                          const PhoneOptions& options);
 // The upright frames' camera as the phone's metadata gives it: PINHOLE, the

@@ -79,6 +79,33 @@ void ReadProvenance(const YAML::Node& root, const std::string& file,
   }
 }
 
+// The optional rolling-shutter keys: the read-out time and its direction
+// (top to bottom unless said).
+void ReadRollingShutter(const YAML::Node& root, const std::string& file,
+                        Camera* c) {
+  if (root["rolling_shutter_s"]) {
+    c->readout_s = Get<double>(root, "rolling_shutter_s", file);
+    if (!(c->readout_s >= 0.0 && c->readout_s < 1.0)) {
+      throw FileError(file, "key 'rolling_shutter_s'" +
+                                Where(root["rolling_shutter_s"]) +
+                                " must be in [0, 1) seconds");
+    }
+  }
+  if (root["rolling_shutter_direction"]) {
+    const std::string name =
+        Get<std::string>(root, "rolling_shutter_direction", file);
+    const auto readout = ReadoutFromName(name);
+    if (!readout) {
+      throw FileError(file, "key 'rolling_shutter_direction'" +
+                                Where(root["rolling_shutter_direction"]) +
+                                ": '" + name +
+                                "' is not top-to-bottom, bottom-to-top, "
+                                "left-to-right or right-to-left");
+    }
+    c->readout = *readout;
+  }
+}
+
 }  // namespace
 
 Camera Camera::Pinhole(int width, int height, double fx, double fy, double cx,
@@ -103,10 +130,14 @@ bool Camera::IsValid(std::string* why) const {
     return fail("image size " + std::to_string(width) + "x" +
                 std::to_string(height) + " is not positive");
   }
-  for (double v : {fx, fy, cx, cy, k1, k2, p1, p2, k3, k4, k5, k6}) {
+  for (double v :
+       {fx, fy, cx, cy, k1, k2, p1, p2, k3, k4, k5, k6, rms_px, readout_s}) {
     if (!std::isfinite(v)) return fail("a parameter is not finite");
   }
   if (fx <= 0.0 || fy <= 0.0) return fail("focal lengths must be positive");
+  if (readout_s < 0.0 || readout_s >= 1.0) {
+    return fail("rolling shutter read-out must be in [0, 1) s");
+  }
   if (cx < -0.5 || cx > width - 0.5 || cy < -0.5 || cy > height - 0.5) {
     return fail("principal point lies outside the image");
   }
@@ -190,8 +221,61 @@ Camera Camera::RotatedClockwise(int degrees) const {
     c.cy = s.cx;
     c.p1 = s.p2;
     c.p2 = -s.p1;
+    // The enum lists the directions in clockwise order.
+    c.readout = static_cast<Readout>((static_cast<int>(s.readout) + 1) % 4);
   }
   return c;
+}
+
+double Camera::ReadoutOffset(const Eigen::Vector2d& uv) const {
+  if (readout_s == 0.0) return 0.0;
+  // Fraction of the sweep done at the pixel's row (or column), as vl-synth's
+  // row bands: the middle of row v is (v + 0.5) / height of the way down.
+  double along = 0.0;
+  switch (readout) {
+    case Readout::kTopToBottom:
+      along = (uv.y() + 0.5) / height;
+      break;
+    case Readout::kBottomToTop:
+      along = 1.0 - (uv.y() + 0.5) / height;
+      break;
+    case Readout::kLeftToRight:
+      along = (uv.x() + 0.5) / width;
+      break;
+    case Readout::kRightToLeft:
+      along = 1.0 - (uv.x() + 0.5) / width;
+      break;
+  }
+  return readout_s * (along - 0.5);
+}
+
+std::string ReadoutName(Camera::Readout readout) {
+  switch (readout) {
+    case Camera::Readout::kRightToLeft:
+      return "right-to-left";
+    case Camera::Readout::kBottomToTop:
+      return "bottom-to-top";
+    case Camera::Readout::kLeftToRight:
+      return "left-to-right";
+    case Camera::Readout::kTopToBottom:
+      break;
+  }
+  return "top-to-bottom";
+}
+
+Camera::Readout ReadoutTurnedClockwise(int degrees) {
+  CheckOption(degrees % 90 == 0, "camera: rotation of " +
+                                     std::to_string(degrees) +
+                                     " degrees is not a multiple of 90");
+  return static_cast<Camera::Readout>(((degrees / 90) % 4 + 4) % 4);
+}
+
+std::optional<Camera::Readout> ReadoutFromName(const std::string& name) {
+  for (int i = 0; i < 4; ++i) {
+    const auto readout = static_cast<Camera::Readout>(i);
+    if (name == ReadoutName(readout)) return readout;
+  }
+  return std::nullopt;
 }
 
 bool Camera::HasDistortion() const {
@@ -248,6 +332,10 @@ std::string CameraJson(const Camera& c) {
     j.update({{"k1", c.k1}, {"k2", c.k2}, {"k3", c.k3}, {"k4", c.k4}});
   }
   j["rms_px"] = c.rms_px;
+  if (c.readout_s > 0.0) {
+    j.update({{"rolling_shutter_s", c.readout_s},
+              {"rolling_shutter_direction", ReadoutName(c.readout)}});
+  }
   return j.dump();
 }
 
@@ -271,8 +359,17 @@ Camera ReadCameraYaml(const std::filesystem::path& path) {
                               ": unknown model '" + model +
                               "' (PINHOLE, OPENCV or OPENCV_FISHEYE)");
   }
-  std::set<std::string> known = {"model", "width", "height", "fx",    "fy",
-                                 "cx",    "cy",    "rms_px", "source"};
+  std::set<std::string> known = {"model",
+                                 "width",
+                                 "height",
+                                 "fx",
+                                 "fy",
+                                 "cx",
+                                 "cy",
+                                 "rms_px",
+                                 "source",
+                                 "rolling_shutter_s",
+                                 "rolling_shutter_direction"};
   c.width = Get<int>(root, "width", file);
   c.height = Get<int>(root, "height", file);
   c.fx = Get<double>(root, "fx", file);
@@ -297,6 +394,7 @@ Camera ReadCameraYaml(const std::filesystem::path& path) {
     c.k4 = Get<double>(root, "k4", file);
   }
   ReadProvenance(root, file, &c);
+  ReadRollingShutter(root, file, &c);
   for (const auto& entry : root) {
     const std::string key = entry.first.as<std::string>();
     if (known.count(key) == 0) {
@@ -341,6 +439,11 @@ void WriteCameraYaml(const std::filesystem::path& path, const Camera& camera) {
     out << YAML::Key << "rms_px" << YAML::Value << camera.rms_px;
   if (!camera.source.empty())
     out << YAML::Key << "source" << YAML::Value << camera.source;
+  if (camera.readout_s > 0.0) {
+    out << YAML::Key << "rolling_shutter_s" << YAML::Value << camera.readout_s;
+    out << YAML::Key << "rolling_shutter_direction" << YAML::Value
+        << ReadoutName(camera.readout);
+  }
   out << YAML::EndMap;
   WriteFileAtomic(path, std::string(out.c_str()) + "\n");
 }

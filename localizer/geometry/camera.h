@@ -32,6 +32,12 @@ struct Camera {
   // "nominal", "dataset", or empty when not said (docs/camera.md).
   std::string source;
   double rms_px = 0.0;  // Calibration reprojection RMS, pixels; 0 if unknown.
+  // Rolling shutter: the time from the first row's read-out to the last's,
+  // seconds (0: a global shutter), and the image direction the read-out
+  // sweeps in these (upright) frames. A frame's time is its middle row's.
+  enum class Readout { kTopToBottom, kRightToLeft, kBottomToTop, kLeftToRight };
+  double readout_s = 0.0;
+  Readout readout = Readout::kTopToBottom;
 
   static Camera Pinhole(int width, int height, double fx, double fy, double cx,
                         double cy);
@@ -56,6 +62,9 @@ struct Camera {
   Eigen::Vector2d UndistortPoint(const Eigen::Vector2d& uv) const;
 
   bool InImage(const Eigen::Vector2d& uv, double margin = 0.0) const;
+  // When pixel `uv` was read out, seconds after the frame's time (its middle
+  // row's): within +-readout_s / 2; 0 for a global shutter.
+  double ReadoutOffset(const Eigen::Vector2d& uv) const;
 
   // A copy for images scaled by `factor` (intrinsics scaled with the
   // pixel-centre convention: c' = (c + 0.5) * factor - 0.5).
@@ -114,6 +123,15 @@ void DistortNormalized(const Camera& c, const T& x, const T& y, T* xd, T* yd) {
   *xd = x * radial + T(2.0 * c.p1) * x * y + T(c.p2) * (r2 + T(2.0) * x * x);
   *yd = y * radial + T(c.p1) * (r2 + T(2.0) * y * y) + T(2.0 * c.p2) * x * y;
 }
+
+// camera.yaml's names of the read-out directions ("top-to-bottom",
+// "right-to-left", "bottom-to-top", "left-to-right"), and back (nullopt for
+// any other name).
+std::string ReadoutName(Camera::Readout readout);
+// The read-out direction, in frames turned clockwise by `degrees` (a video's
+// rotation tag), of a sensor that reads its stored rows top to bottom.
+Camera::Readout ReadoutTurnedClockwise(int degrees);
+std::optional<Camera::Readout> ReadoutFromName(const std::string& name);
 
 // The model named as camera.yaml names it ("PINHOLE", "OPENCV",
 // "OPENCV_FISHEYE"); nullopt for any other name.

@@ -675,6 +675,9 @@ Model AssembleModel(const Reconstruction& reconstruction,
   model.camera.source =
       refined_intrinsics ? "self-calibration" : inputs.camera.source;
   model.camera.rms_px = refined_intrinsics ? 0.0 : inputs.camera.rms_px;
+  // COLMAP knows nothing of the shutter: it is the survey camera's.
+  model.camera.readout_s = inputs.camera.readout_s;
+  model.camera.readout = inputs.camera.readout;
   model.points = std::move(compression->points);
   model.observations = std::move(compression->observations);
   model.descriptors = std::move(compression->descriptors);

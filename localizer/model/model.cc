@@ -140,10 +140,12 @@ void PutCamera(Writer& w, const Camera& c) {
   }
   w.PutString(c.source);
   w.Put<double>(c.rms_px);
+  w.Put<double>(c.readout_s);
+  w.Put<uint32_t>(static_cast<uint32_t>(c.readout));  // 0-3 as the enum.
 }
 
 // The camera as `version` stores it: version 1 has no rational terms,
-// source or RMS.
+// source or RMS, version 2 no rolling shutter.
 Camera GetCamera(Reader& r, uint32_t version) {
   Camera c;
   const uint32_t model = r.Get<uint32_t>();
@@ -162,6 +164,13 @@ Camera GetCamera(Reader& r, uint32_t version) {
   c.source = r.GetString();
   c.rms_px = r.GetFinite("camera RMS");
   if (c.rms_px < 0.0) r.Fail("negative camera RMS");
+  if (version < 3) return c;
+  c.readout_s = r.GetFinite("camera read-out time");
+  if (c.readout_s < 0.0 || c.readout_s >= 1.0)
+    r.Fail("camera read-out time outside [0, 1) s");
+  const uint32_t readout = r.Get<uint32_t>();
+  if (readout > 3u) r.Fail("corrupt payload (unknown read-out direction)");
+  c.readout = static_cast<Camera::Readout>(readout);
   return c;
 }
 

@@ -72,8 +72,9 @@ struct Model {
 // The payload holds, in order: camera, Sim3, geo origin, points (xyz f64 x3,
 // observations u32), descriptors (u32 point id, 128 bytes), locations,
 // frames and provenance strings (docs/model.md). Version 2 added the
-// camera's rational terms, source and RMS; version 1 files still load.
-constexpr uint32_t kModelVersion = 2;
+// camera's rational terms, source and RMS, version 3 its rolling shutter;
+// versions 1 and 2 still load.
+constexpr uint32_t kModelVersion = 3;
 constexpr uint32_t kOldestModelVersion = 1;
 constexpr std::size_t kModelHeaderBytes = 8 + 4 + 4 + 8 + 4;
 // Payload bytes per point and per descriptor (for the storage table).

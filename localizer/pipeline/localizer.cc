@@ -42,12 +42,21 @@ bool Preferred(const TrackedPoint& a, const TrackedPoint& b) {
   return ByDistance(a, b);
 }
 
+// The set as PnP's correspondences on a frame `dt` seconds after the
+// previous one. A rolling shutter saw each point at its row's read-out time,
+// not the frame's: it is moved back along its own image motion (its last
+// track's step over dt) to where it was at the frame's time. Image motion
+// rather than the filter's: it is measured on this frame, point by point,
+// while the filter lags a hand-held camera's sway (docs/camera.md).
 std::vector<Correspondence> AsCorrespondences(
-    const std::vector<TrackedPoint>& set) {
+    const std::vector<TrackedPoint>& set, const Camera& camera, double dt) {
+  const bool rolling = camera.readout_s > 0.0 && dt > 0.0;
   std::vector<Correspondence> all;
   all.reserve(set.size());
   for (const TrackedPoint& p : set) {
-    all.push_back({p.xy, p.xyz, p.descriptor_distance, p.point_id});
+    Eigen::Vector2d xy = p.xy;
+    if (rolling) xy -= (camera.ReadoutOffset(p.xy) / dt) * p.last_step;
+    all.push_back({xy, p.xyz, p.descriptor_distance, p.point_id});
   }
   return all;
 }
@@ -566,13 +575,13 @@ std::optional<Rigid3d> Localizer::PredictedPose(double ahead_s) const {
   return filter_.PredictedPose(std::max(0.0, ahead_s));
 }
 
-void Localizer::Pose(int frame_index,
+void Localizer::Pose(int frame_index, double dt,
                      const std::optional<Rigid3d>& predicted_cam_from_world,
                      FrameResult* result) {
   PnpOptions pnp = options_.pnp;
   pnp.seed = options_.seed + static_cast<uint64_t>(frame_index);
   const PoseStep pose =
-      EstimateGatedPose(AsCorrespondences(set_), camera_,
+      EstimateGatedPose(AsCorrespondences(set_, camera_, dt), camera_,
                         predicted_cam_from_world, options_.selection, pnp);
   result->gated = static_cast<int>(pose.chosen.size());
   result->status = ToString(pose.estimate.status);
@@ -621,7 +630,7 @@ FrameResult Localizer::Process(const Frame& frame) {
 
   // Gate against the filter's prediction, keep the best, RANSAC PnP.
   start = std::chrono::steady_clock::now();
-  Pose(frame.index, current.cam_from_world, &result);
+  Pose(frame.index, dt, current.cam_from_world, &result);
   result.ms.pose = MsSince(start);
 
   start = std::chrono::steady_clock::now();

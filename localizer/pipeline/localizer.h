@@ -242,8 +242,9 @@ class Localizer {
   // hands it this frame when idle; otherwise matches this frame when due.
   MatchStep MergeMatches(const Frame& frame, const Buffered& current);
   // Gate and pose: RANSAC PnP on the set's best correspondences near the
-  // prediction; drops PnP's outliers from the set.
-  void Pose(int frame_index,
+  // prediction (on a frame dt seconds after the previous one); drops PnP's
+  // outliers from the set.
+  void Pose(int frame_index, double dt,
             const std::optional<Rigid3d>& predicted_cam_from_world,
             FrameResult* result);
   // Filter: the PnP pose (if any) through the Kalman filter, `dt` seconds

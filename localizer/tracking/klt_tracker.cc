@@ -130,6 +130,7 @@ TrackResult Track(const TrackingFrame& previous, const TrackingFrame& next,
     }
     TrackedPoint moved = points[i];
     moved.xy = Eigen::Vector2d(forward[i].x, forward[i].y);
+    moved.last_step = moved.xy - points[i].xy;
     result.points.push_back(moved);
   }
   return result;

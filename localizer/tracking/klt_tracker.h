@@ -17,6 +17,9 @@ struct TrackedPoint {
   Eigen::Vector3d xyz = Eigen::Vector3d::Zero();  // Model point, world frame.
   float descriptor_distance = 0.0f;  // L2 distance of the 2D-3D match.
   int matched_frame = -1;            // Frame index the match was computed on.
+  // Its move over the last track, previous frame to this one, pixels (zero
+  // when just matched): the image motion a rolling shutter's correction uses.
+  Eigen::Vector2d last_step = Eigen::Vector2d::Zero();
 };
 
 struct TrackerOptions {

@@ -61,6 +61,11 @@ void AddVideoFlags(CLI::App* import, Flags* f) {
       ->add_option("--spacing-m", v.mark_spacing_m,
                    "video: chalk-mark spacing, metres")
       ->capture_default_str();
+  import
+      ->add_option("--rolling-shutter-s", v.rolling_shutter_s,
+                   "video: the sensor's rolling-shutter read-out, first row "
+                   "to last, seconds (0: global shutter)")
+      ->capture_default_str();
 }
 
 void AddFlags(CLI::App* app, Flags* f) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "localizer/base/error.h"
+#include "localizer/base/file_util.h"
 #include "tests/localizer/base/temp_dir.h"
 
 namespace vl {
@@ -243,6 +244,49 @@ TEST(Camera, YamlKeepsSourceAndCalibrationRms) {
   EXPECT_FALSE(CameraModelFromName("opencv").has_value());
 }
 
+// A rolling shutter's read-out: the middle row at the frame's time, the
+// first and last rows half the read-out before and after, in the direction
+// the sweep runs; a turn of the frames turns the direction with them.
+TEST(Camera, RollingShutterReadoutFollowsRowsAndTurns) {
+  Camera stored = OpenCvCamera();                     // 640x480.
+  EXPECT_EQ(stored.ReadoutOffset({10.0, 5.0}), 0.0);  // Global shutter.
+  stored.readout_s = 0.03;
+  EXPECT_NEAR(stored.ReadoutOffset({100.0, 239.5}), 0.0, 1e-12);
+  EXPECT_NEAR(stored.ReadoutOffset({100.0, -0.5}), -0.015, 1e-12);
+  EXPECT_NEAR(stored.ReadoutOffset({100.0, 479.5}), 0.015, 1e-12);
+  // The stored frames' top row (v = 0) is the turned frames' right column.
+  const Camera turned = stored.RotatedClockwise(90);
+  EXPECT_EQ(turned.readout, Camera::Readout::kRightToLeft);
+  EXPECT_EQ(turned.readout, ReadoutTurnedClockwise(90));
+  const Eigen::Vector2d top_left(0.0, 0.0);
+  const Eigen::Vector2d turned_top_left(turned.width - 1 - top_left.y(),
+                                        top_left.x());
+  EXPECT_NEAR(turned.ReadoutOffset(turned_top_left),
+              stored.ReadoutOffset(top_left), 1e-12);
+  EXPECT_EQ(stored.RotatedClockwise(180).readout,
+            Camera::Readout::kBottomToTop);
+  EXPECT_EQ(stored.RotatedClockwise(-90).readout,
+            Camera::Readout::kLeftToRight);
+  EXPECT_EQ(ReadoutTurnedClockwise(-90), Camera::Readout::kLeftToRight);
+  EXPECT_EQ(stored.RotatedClockwise(360).readout,
+            Camera::Readout::kTopToBottom);
+  for (int i = 0; i < 4; ++i) {
+    const auto r = static_cast<Camera::Readout>(i);
+    EXPECT_EQ(ReadoutFromName(ReadoutName(r)), r);
+  }
+  EXPECT_FALSE(ReadoutFromName("sideways").has_value());
+
+  const fs::path dir = testing_util::TempDir("vl_camera");
+  WriteCameraYaml(dir / "camera.yaml", turned);
+  const Camera back = ReadCameraYaml(dir / "camera.yaml");
+  EXPECT_DOUBLE_EQ(back.readout_s, 0.03);
+  EXPECT_EQ(back.readout, Camera::Readout::kRightToLeft);
+  EXPECT_NE(CameraJson(back).find("right-to-left"), std::string::npos);
+  stored.readout_s = 0.0;
+  WriteCameraYaml(dir / "global.yaml", stored);
+  EXPECT_EQ(ReadFile(dir / "global.yaml").find("rolling"), std::string::npos);
+}
+
 TEST(Camera, YamlErrorsNameFileAndKey) {
   const fs::path dir = testing_util::TempDir("vl_camera");
   const fs::path file = dir / "camera.yaml";
@@ -275,6 +319,12 @@ TEST(Camera, YamlErrorsNameFileAndKey) {
   ExpectThrowsWith([&] { ReadCameraYaml(file); }, "'source' (line 8)");
   write("model: PINHOLE\n" + base + "rms_px: -1\n");
   ExpectThrowsWith([&] { ReadCameraYaml(file); }, "'rms_px'");
+  write("model: PINHOLE\n" + base + "rolling_shutter_s: -0.01\n");
+  ExpectThrowsWith([&] { ReadCameraYaml(file); }, "'rolling_shutter_s'");
+  write("model: PINHOLE\n" + base + "rolling_shutter_s: 0.02\n" +
+        "rolling_shutter_direction: up\n");
+  ExpectThrowsWith([&] { ReadCameraYaml(file); },
+                   "'rolling_shutter_direction' (line 9)");
   ExpectThrowsWith([&] { ReadCameraYaml(dir / "missing.yaml"); },
                    "missing.yaml");
 }

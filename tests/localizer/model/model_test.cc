@@ -83,23 +83,26 @@ TEST(ModelTest, RejectsWrongMagic) {
 
 TEST(ModelTest, RejectsWrongVersion) {
   std::string bytes = SerializeModel(testing::MakeRandomModel(5, 1, 3));
-  bytes[8] = 3;
-  EXPECT_NE(ErrorOf(bytes).find("unsupported model version 3"),
+  bytes[8] = 4;
+  EXPECT_NE(ErrorOf(bytes).find("unsupported model version 4"),
             std::string::npos)
       << ErrorOf(bytes);
 }
 
-// A version 1 file, as vl-build wrote it before the camera gained its
-// rational terms, source and RMS: the version 2 bytes without them.
-std::string AsVersion1(const Model& m) {
-  const std::string v2 = SerializeModel(m);
+// An older version's file, as vl-build wrote it then: the current bytes
+// without the camera fields that version lacks (version 1: the rational
+// terms, source, RMS and rolling shutter; version 2: the rolling shutter).
+std::string AsVersion(const Model& m, uint32_t version) {
+  const std::string now = SerializeModel(m);
   const std::size_t camera_start = kModelHeaderBytes + 12;  // model, w, h.
   const std::size_t v1_params = 9 * 8,
-                    v2_extra = 3 * 8 + 8 + m.camera.source.size() + 8;
-  std::string payload = v2.substr(kModelHeaderBytes, 12 + v1_params) +
-                        v2.substr(camera_start + v1_params + v2_extra);
-  std::string bytes = v2.substr(0, kModelHeaderBytes);
-  const uint32_t version = 1;
+                    v2_fields = 3 * 8 + 8 + m.camera.source.size() + 8,
+                    v3_fields = 8 + 4;
+  const std::size_t kept = version == 1 ? v1_params : v1_params + v2_fields;
+  const std::size_t dropped = version == 1 ? v2_fields + v3_fields : v3_fields;
+  std::string payload = now.substr(kModelHeaderBytes, 12 + kept) +
+                        now.substr(camera_start + kept + dropped);
+  std::string bytes = now.substr(0, kModelHeaderBytes);
   const uint64_t size = payload.size();
   const uint32_t crc = Crc32(payload.data(), payload.size());
   std::memcpy(bytes.data() + 8, &version, 4);
@@ -112,7 +115,8 @@ TEST(ModelTest, ReadsVersion1Files) {
   Model m = testing::MakeRandomModel(20, 2, 4);
   m.camera.k2 = 0.01;
   m.camera.k3 = 0.003;
-  const Model r = ParseModel(AsVersion1(m), "old.vlm");
+  m.camera.readout_s = 0.02;
+  const Model r = ParseModel(AsVersion(m, 1), "old.vlm");
   EXPECT_EQ(r.camera.model, Camera::Model::kOpenCV);
   EXPECT_DOUBLE_EQ(r.camera.fx, 500.0);
   EXPECT_DOUBLE_EQ(r.camera.k1, -0.1);
@@ -121,9 +125,28 @@ TEST(ModelTest, ReadsVersion1Files) {
   EXPECT_EQ(r.camera.k4, 0.0);
   EXPECT_EQ(r.camera.source, "");
   EXPECT_EQ(r.camera.rms_px, 0.0);
+  EXPECT_EQ(r.camera.readout_s, 0.0);
   EXPECT_EQ(r.points, m.points);
   EXPECT_EQ(r.descriptors, m.descriptors);
   EXPECT_EQ(r.provenance.settings_json, m.provenance.settings_json);
+}
+
+// Version 3 keeps the camera's rolling shutter; version 2 files read as a
+// global shutter.
+TEST(ModelTest, KeepsTheRollingShutterAndReadsVersion2Files) {
+  Model m = testing::MakeRandomModel(20, 2, 5);
+  m.camera.readout_s = 0.025;
+  m.camera.readout = Camera::Readout::kLeftToRight;
+  const Model r = ParseModel(SerializeModel(m), "now.vlm");
+  EXPECT_DOUBLE_EQ(r.camera.readout_s, 0.025);
+  EXPECT_EQ(r.camera.readout, Camera::Readout::kLeftToRight);
+  const Model old = ParseModel(AsVersion(m, 2), "v2.vlm");
+  EXPECT_EQ(old.camera.readout_s, 0.0);
+  EXPECT_EQ(old.camera.readout, Camera::Readout::kTopToBottom);
+  EXPECT_EQ(old.camera.source, m.camera.source);
+  EXPECT_DOUBLE_EQ(old.camera.rms_px, m.camera.rms_px);
+  EXPECT_EQ(old.points, m.points);
+  EXPECT_EQ(old.frames.size(), m.frames.size());
 }
 
 TEST(ModelTest, KeepsAFisheyeCamera) {

@@ -154,6 +154,23 @@ TEST_F(ImportVideoTest, BadInputIsAnErrorWritingNothing) {
   EXPECT_FALSE(fs::exists(dir_ / "import"));
 }
 
+// A stated rolling-shutter read-out goes into the imported camera, sweeping
+// the stored rows (this video has no rotation tag: top to bottom); a
+// negative one is a usage error.
+TEST_F(ImportVideoTest, WritesTheStatedRollingShutterIntoTheCamera) {
+  ProcessResult r = Import({"--rolling-shutter-s", "-0.01"});
+  EXPECT_EQ(r.exit_code, 2) << r.stderr_text;
+  EXPECT_FALSE(fs::exists(dir_ / "import"));
+  r = Import({"--rolling-shutter-s", "0.025"});
+  ASSERT_TRUE(r.ok()) << r.stderr_text;
+  const Camera camera = ReadCameraYaml(dir_ / "import/camera.yaml");
+  EXPECT_DOUBLE_EQ(camera.readout_s, 0.025);
+  EXPECT_EQ(camera.readout, Camera::Readout::kTopToBottom);
+  r = Import({"--force"});
+  ASSERT_TRUE(r.ok()) << r.stderr_text;
+  EXPECT_EQ(ReadCameraYaml(dir_ / "import/camera.yaml").readout_s, 0.0);
+}
+
 // The survey's clicks replaced by two hand-made passes `taped` metres apart
 // on the walk's ground truth; returns that distance.
 double TwoPasses(const fs::path& import, const fs::path& gt_file, double ta,
