@@ -1,6 +1,7 @@
 #include "evaluation/report/report.h"
 
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -227,8 +228,9 @@ constexpr const char* kEmulation =
     "repeats (min and max in feasibility.csv); the reference work's phone "
     "estimate, 4 poses/s at 10x, is drawn as a point.";
 
-// Per dataset and query, the real-time runs against slowdown, and the table
-// of all of them (nothing without real-time runs).
+// Per dataset and query run at two slowdowns or more, the real-time runs
+// against slowdown; and the table of all of them (nothing without real-time
+// runs).
 void FeasibilitySection(ReportCanvas* canvas, const ScenarioResult& results,
                         const MetricTable& metrics) {
   const std::vector<FeasibilitySetting> settings = FeasibilitySettings(results);
@@ -244,6 +246,11 @@ void FeasibilitySection(ReportCanvas* canvas, const ScenarioResult& results,
     groups[group].push_back(&s);
   }
   for (const std::string& group : order) {
+    std::set<double> slowdowns;
+    for (const FeasibilitySetting* s : groups[group])
+      slowdowns.insert(s->settings.slowdown);
+    // A line needs two slowdowns; with one, the table says it all.
+    if (slowdowns.size() < 2) continue;
     FeasibilityFigure(canvas,
                       "feasibility_" + std::to_string(canvas->figures()), group,
                       groups[group], metrics);

@@ -109,14 +109,12 @@ TEST_F(ReportTest, NoMethodsNoMethodsSection) {
   EXPECT_FALSE(fs::exists(dir_ / "out" / "report" / "methods.csv"));
 }
 
-// Real-time runs add the feasibility section: one figure per dataset and
-// query against slowdown, with its numbers in feasibility.csv.
-TEST_F(ReportTest, FeasibilityFigureOfRealTimeRuns) {
+// The fixture's runs as real-time runs at each of `slowdowns`.
+std::vector<RunResult> RealTimeRuns(const std::vector<RunResult>& offline,
+                                    const std::vector<double>& slowdowns) {
   std::vector<RunResult> runs;
-  std::set<std::string> groups;
-  for (const RunResult& run : results_.runs) {
-    groups.insert(run.dataset + "/" + run.query);
-    for (double slowdown : {1.0, 10.0}) {
+  for (const RunResult& run : offline) {
+    for (double slowdown : slowdowns) {
       RunResult rt = run;
       rt.id += "_x" + FormatThreshold(slowdown);
       rt.settings.mode = "realtime";
@@ -135,6 +133,16 @@ TEST_F(ReportTest, FeasibilityFigureOfRealTimeRuns) {
       runs.push_back(rt);
     }
   }
+  return runs;
+}
+
+// Real-time runs add the feasibility section: one figure per dataset and
+// query against slowdown, with its numbers in feasibility.csv.
+TEST_F(ReportTest, FeasibilityFigureOfRealTimeRuns) {
+  std::set<std::string> groups;
+  for (const RunResult& run : results_.runs)
+    groups.insert(run.dataset + "/" + run.query);
+  const std::vector<RunResult> runs = RealTimeRuns(results_.runs, {1.0, 10.0});
   results_.runs = runs;
   const ReportOutput out = Render();
   EXPECT_TRUE(out.warnings.empty()) << out.warnings.front();
@@ -147,6 +155,19 @@ TEST_F(ReportTest, FeasibilityFigureOfRealTimeRuns) {
   EXPECT_EQ(csv.size(), static_cast<int>(runs.size()));
   EXPECT_EQ(csv.Values("device poses/s")[1], 3.0);
   EXPECT_EQ(csv.Values("live median m")[1], 1.0);
+}
+
+// Real-time runs at one slowdown have no line to draw: the table only, and
+// no plotting warnings.
+TEST_F(ReportTest, FeasibilityTableOnlyAtOneSlowdown) {
+  results_.runs = RealTimeRuns(results_.runs, {1.0});
+  const ReportOutput out = Render();
+  EXPECT_TRUE(out.warnings.empty()) << out.warnings.front();
+  const std::string md = ReadFile(out.md);
+  EXPECT_NE(md.find("## Feasibility"), std::string::npos);
+  EXPECT_EQ(Count(md, "](report/feasibility_"), 0);
+  const CsvTable csv = ReadCsv(dir_ / "out" / "report" / "feasibility.csv");
+  EXPECT_EQ(csv.size(), static_cast<int>(results_.runs.size()));
 }
 
 TEST_F(ReportTest, PeerColumnsAndCdfSeriesBesideVl) {
