@@ -10,3 +10,10 @@ vl_test(control_points_tools_test
   SOURCES control_points_tools_test.cc
   LIBS vl_geometry vl_base)
 add_dependencies(control_points_tools_test vl-build vl-annotate)
+# Clicks on a vl-synth --phone walk (variable frame rate): every click and
+# ground-truth time against the synthesizer's truth.
+vl_test(phone_clicks_test
+  SOURCES phone_clicks_test.cc
+  LIBS vl_geometry vl_base
+  LABELS slow)
+add_dependencies(phone_clicks_test vl-synth vl-annotate)
