@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "localizer/base/csv.h"
@@ -298,6 +299,35 @@ std::optional<double> PassTime(const std::vector<LandmarkPass>& passes,
   return std::nullopt;
 }
 
+// The mapped centre at time t on `track` (sorted by time, position-only),
+// if a centre lies within max_gap_s of t: linear in time between the two
+// centres that bracket t, and before the first or after the last at the
+// velocity of the two nearest. A pass clicked after the last mapped frame
+// would otherwise be put where that frame is, short by what the walker
+// covered since (at 1.4 m/s, 0.1 s after it is 1.4% of a 10 m distance).
+std::optional<Eigen::Vector3d> CentreAt(const Trajectory& track, double t,
+                                        double max_gap_s) {
+  const std::size_t n = track.size();
+  if (n == 0) return std::nullopt;
+  const std::size_t after =
+      std::lower_bound(
+          track.begin(), track.end(), t,
+          [](const StampedPose& p, double time) { return p.t < time; }) -
+      track.begin();
+  double gap = std::numeric_limits<double>::infinity();
+  if (after < n) gap = track[after].t - t;
+  if (after > 0) gap = std::min(gap, t - track[after - 1].t);
+  if (!(gap <= max_gap_s)) return std::nullopt;
+  if (n == 1) return track[0].world_from_cam.translation;
+  const std::size_t hi = std::clamp<std::size_t>(after, 1, n - 1);
+  const StampedPose& a = track[hi - 1];
+  const StampedPose& b = track[hi];
+  if (!(b.t > a.t)) return a.world_from_cam.translation;
+  const double w = (t - a.t) / (b.t - a.t);
+  return (1.0 - w) * a.world_from_cam.translation +
+         w * b.world_from_cam.translation;
+}
+
 }  // namespace
 
 AlignmentResult AlignDistance(const std::vector<TimedCentre>& centres,
@@ -330,7 +360,7 @@ AlignmentResult AlignDistance(const std::vector<TimedCentre>& centres,
       result.message = "distance alignment: no landmark " + ids[i];
       return result;
     }
-    const auto p = PositionAt(track, *t, options.landmark_max_time_gap_s);
+    const auto p = CentreAt(track, *t, options.landmark_max_time_gap_s);
     if (!p) {
       result.message = "distance alignment: no mapped frame within " +
                        FormatGeneral(options.landmark_max_time_gap_s, 3) +

@@ -78,8 +78,8 @@ struct AlignmentOptions {
   double gps_offset_coarse_s = 0.25;
   double gps_offset_fine_s = 0.01;
   // distance: a landmark's model position is the mapped camera centre at its
-  // pass, interpolated between mapped frames up to this far from it
-  // (seconds).
+  // pass, interpolated between mapped frames (extrapolated beyond the first
+  // or last) if the nearest is at most this far from it (seconds).
   double landmark_max_time_gap_s = 1.0;
   // distance: the landmarks' model positions must be at least this far
   // apart, relative to the mapped centres' extent (unitless).
@@ -147,11 +147,14 @@ std::optional<Rigid3d> PoseAt(const Trajectory& reference, double t,
                               double max_gap_s);
 
 // Scale from a taped distance: the model positions of the landmarks
-// spec.landmark_a and spec.landmark_b (at their passes, PositionAt over the
-// centres within options.landmark_max_time_gap_s) put spec.distance_m apart;
-// world_from_model is that scale alone. Fails (a status) when a landmark is
-// not among `passes`, is passed where no mapped frame is near, or the two
-// positions (nearly) coincide.
+// spec.landmark_a and spec.landmark_b put spec.distance_m apart. A
+// landmark's model position is the mapped centre at its pass, if a mapped
+// frame lies within options.landmark_max_time_gap_s of it: interpolated
+// linearly in time between the centres that bracket the pass, or
+// extrapolated at the velocity of the two nearest before the first or after
+// the last mapped frame. world_from_model is that scale alone. Fails (a status)
+// when a landmark is not among `passes`, is passed where no mapped frame is
+// near, or the two positions (nearly) coincide.
 AlignmentResult AlignDistance(const std::vector<TimedCentre>& centres,
                               const std::vector<LandmarkPass>& passes,
                               const AlignSpec& spec,

@@ -354,6 +354,32 @@ TEST(AlignmentTest, DistanceRecoversTheScale) {
   EXPECT_EQ(r.world_from_model.translation, Eigen::Vector3d::Zero());
 }
 
+// Passes just before the first and after the last mapped frame: their
+// positions extrapolated at the walker's velocity, not the end frames'
+// (0.84 m nearer together: an 8% scale error).
+TEST(AlignmentTest, DistanceExtrapolatesBeyondTheMappedFrames) {
+  DistanceWorld w = MakeDistanceWorld();
+  std::vector<TimedCentre> inner;
+  for (const TimedCentre& c : w.centres) {
+    if (c.t > 4.3 && c.t < 11.1) inner.push_back(c);
+  }
+  ASSERT_NEAR(inner.front().t, 4.4, 1e-9);  // P0 0.27 s before.
+  ASSERT_NEAR(inner.back().t, 11.0, 1e-9);  // P1 0.37 s after.
+  const AlignSpec spec =
+      AlignSpec::Parse("distance:P0,P1," + FormatGeneral(w.taped_m, 12));
+  const AlignmentResult r =
+      AlignDistance(inner, w.passes, spec, AlignmentOptions{});
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_NEAR(r.world_from_model.scale, 3.0, 0.005 * 3.0);
+  // A single mapped frame has no velocity: its centre.
+  const AlignmentResult one =
+      AlignDistance({inner.front()}, {{"P0", 4.13}, {"P1", 4.6}},
+                    AlignSpec::Parse("distance:P0,P1,1"), AlignmentOptions{});
+  EXPECT_FALSE(one.ok);
+  EXPECT_NE(one.message.find("at the same place"), std::string::npos)
+      << one.message;
+}
+
 TEST(AlignmentTest, DistanceFailuresAreAStatus) {
   DistanceWorld w = MakeDistanceWorld();
   const AlignmentOptions options;

@@ -172,13 +172,22 @@ TEST_F(ImportVideoTest, WritesTheStatedRollingShutterIntoTheCamera) {
 }
 
 // The survey's clicks replaced by two hand-made passes `taped` metres apart
-// on the walk's ground truth; returns that distance.
+// on the walk's ground truth; returns that distance, or 0 unless both lie
+// within the walk's video (beyond its last frame the ground truth would
+// give that frame's position, not the click's).
 double TwoPasses(const fs::path& import, const fs::path& gt_file, double ta,
                  double tb) {
   std::ofstream(import / "landmarks.csv") << "id,distance_m\nA,0\nB,1\n";
   std::ofstream(import / "survey_clicks.csv")
       << "index,t\n0," << ta << "\n1," << tb << "\n";
   const Trajectory gt = ReadTum(gt_file);
+  const auto inside = [&](double t) {
+    return t >= gt.front().t && t <= gt.back().t;
+  };
+  EXPECT_TRUE(inside(ta) && inside(tb))
+      << ta << " s or " << tb << " s is outside " << gt_file << "'s "
+      << gt.front().t << " to " << gt.back().t << " s";
+  if (!inside(ta) || !inside(tb)) return 0.0;
   const auto a = PositionAt(gt, ta, 0.2), b = PositionAt(gt, tb, 0.2);
   return (*a - *b).norm();
 }
@@ -249,9 +258,10 @@ TEST_F(ImportVideoTest, BuildsWithDistanceAlignmentAndLocalizes) {
 // The known-distance target on the phone preset (vl-synth --phone, its
 // true lens): two clicks about 10 m apart on the survey's walk, and the
 // scale error of the model vl-build --align distance makes from their taped
-// distance, printed. The target is 0.5%, which the phone's survey misses
-// (the clean street's, in BuildsWithDistanceAlignmentAndLocalizes, meets
-// it); the bound here catches a regression beyond that.
+// distance, printed: within the target's 0.5%. The second click is near the
+// video's end, after the last mapped frame (only every third frame is
+// mapped), where the alignment extrapolates the walker's position; taken as
+// that frame's own, the scale misses the bound.
 TEST_F(ImportVideoTest, PhoneSurveyScaledByATapedDistance) {
   const fs::path phone = dir_ / "phone";
   ProcessResult r = RunTool(
@@ -267,7 +277,7 @@ TEST_F(ImportVideoTest, PhoneSurveyScaledByATapedDistance) {
   ASSERT_TRUE(r.ok()) << r.stderr_text;
   const fs::path import = dir_ / "import";
   const fs::path gt = phone / "survey_gt.txt";
-  const double taped = TwoPasses(import, gt, 0.7, 7.9);
+  const double taped = TwoPasses(import, gt, 0.7, 7.75);
   ASSERT_GT(taped, 9.5);
   r = RunTool("vl-build", {"--dataset", (import / "dataset.yaml").string(),
                            "--align", "distance:A,B," + FormatGeneral(taped, 9),
@@ -276,7 +286,7 @@ TEST_F(ImportVideoTest, PhoneSurveyScaledByATapedDistance) {
   const double scale = ScaleAgainstTruth(dir_ / "m.vlm", gt);
   std::printf("phone distance alignment: %.2f m taped, scale error %.3f%%\n",
               taped, 100.0 * std::abs(scale - 1.0));
-  EXPECT_NEAR(scale, 1.0, 0.02);
+  EXPECT_NEAR(scale, 1.0, 0.005);
 }
 
 // An 8 s grey 64x48 video with clicks at 1, 3, 5 and 7 s on its audio track.
