@@ -425,9 +425,11 @@ struct OffsetFit {
 std::optional<double> BestOffset(const std::vector<TimedCentre>& centres,
                                  const Trajectory& gps, double first,
                                  double last, double step,
-                                 const Sim3Options& sim3, double max_gap_s) {
+                                 const Sim3Options& sim3, double max_gap_s,
+                                 std::string* why) {
   std::vector<OffsetFit> fits;
   int most = 0;
+  std::string most_failed;  // Why the fit pairing the most centres failed.
   const int steps = static_cast<int>(std::floor((last - first) / step + 1e-9));
   for (int i = 0; i <= steps; ++i) {
     const double offset = first + i * step;
@@ -435,16 +437,23 @@ std::optional<double> BestOffset(const std::vector<TimedCentre>& centres,
     for (StampedPose& p : shifted) p.t -= offset;
     const AlignmentResult r =
         AlignCentres(centres, shifted, sim3, max_gap_s, "gps");
-    if (!r.ok) continue;
-    fits.push_back({offset, r.points_used, r.rms_m});
-    most = std::max(most, r.points_used);
+    if (r.points_used > most) {
+      most = r.points_used;
+      most_failed = r.ok ? "" : r.message;
+    }
+    if (r.ok) fits.push_back({offset, r.points_used, r.rms_m});
   }
   std::optional<OffsetFit> best;
   for (const OffsetFit& f : fits) {
     if (10 * f.used < 9 * most) continue;
     if (!best || f.rms_m < best->rms_m) best = f;
   }
-  if (!best) return std::nullopt;
+  if (!best) {
+    if (why != nullptr) {
+      *why = most_failed.empty() ? "no offset gives a fit" : most_failed;
+    }
+    return std::nullopt;
+  }
   return best->offset_s;
 }
 
@@ -454,17 +463,18 @@ std::optional<double> EstimateGpsOffset(const std::vector<TimedCentre>& centres,
                                         const GpxTrack& track,
                                         const GeoPoint& origin, double start_s,
                                         const Sim3Options& sim3,
-                                        const AlignmentOptions& options) {
+                                        const AlignmentOptions& options,
+                                        std::string* why) {
   const Trajectory gps = GpsTrajectory(track, origin);
   const double range = options.gps_offset_range_s;
   const double coarse = options.gps_offset_coarse_s;
   const std::optional<double> rough =
       BestOffset(centres, gps, start_s - range, start_s + range, coarse, sim3,
-                 options.gps_max_time_gap_s);
+                 options.gps_max_time_gap_s, why);
   if (!rough) return std::nullopt;
   return BestOffset(centres, gps, *rough - coarse, *rough + coarse,
-                    options.gps_offset_fine_s, sim3,
-                    options.gps_max_time_gap_s);
+                    options.gps_offset_fine_s, sim3, options.gps_max_time_gap_s,
+                    why);
 }
 
 }  // namespace vl

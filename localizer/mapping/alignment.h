@@ -175,13 +175,17 @@ Trajectory GpsTrajectory(const GpxTrack& track, const GeoPoint& origin,
 // The GPS clock offset (seconds the video started after the track's first
 // fix) within start_s +- options.gps_offset_range_s whose robust fit of
 // `centres` to the track (AlignCentres) has the least RMS, among the offsets
-// that match at least 90% of the most centres any offset matches. The RMS
-// can only single out an offset when the walk turns or changes speed.
-// nullopt when no offset gives a fit.
+// that match at least 90% of the most centres any offset matches (whether
+// or not its fit succeeds: a straight walk's fit fails at every offset that
+// pairs most of it, and a fit of a short stretch must not stand in for it).
+// The RMS can only single out an offset when the walk turns or changes
+// speed. nullopt when no such offset gives a fit, with the reason in *why
+// (the failure of the fit pairing the most centres) if given.
 std::optional<double> EstimateGpsOffset(const std::vector<TimedCentre>& centres,
                                         const GpxTrack& track,
                                         const GeoPoint& origin, double start_s,
                                         const Sim3Options& sim3,
-                                        const AlignmentOptions& options);
+                                        const AlignmentOptions& options,
+                                        std::string* why = nullptr);
 
 }  // namespace vl

@@ -16,6 +16,7 @@
 #include <spdlog/spdlog.h>
 #include <nlohmann/json.hpp>
 
+#include "localizer/base/csv.h"
 #include "localizer/base/error.h"
 #include "localizer/dataset/frame_source.h"
 #include "localizer/dataset/video_file.h"
@@ -227,13 +228,14 @@ AlignmentResult AlignToGps(const BuildInputs& inputs,
   double offset = inputs.gps_start_offset_s;
   std::string from = inputs.gps_start_offset_from;
   if (inputs.gps_offset.mode == GpsOffsetSpec::Mode::kEstimate) {
-    const std::optional<double> found =
-        EstimateGpsOffset(centres, inputs.gpx, origin, offset, sim3, options);
+    std::string why;
+    const std::optional<double> found = EstimateGpsOffset(
+        centres, inputs.gpx, origin, offset, sim3, options, &why);
     if (!found) {
       throw FileError(inputs.gps_file.string(),
                       "no GPS clock offset within " +
-                          std::to_string(options.gps_offset_range_s) +
-                          " s of the start fits the survey");
+                          FormatGeneral(options.gps_offset_range_s, 6) +
+                          " s of the start fits the survey (" + why + ")");
     }
     offset = *found;
     from = "estimated";

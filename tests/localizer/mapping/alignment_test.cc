@@ -1,6 +1,7 @@
 #include "localizer/mapping/alignment.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <optional>
 
@@ -252,6 +253,43 @@ void MakeGpsWalk(double offset_s, std::vector<TimedCentre>* centres,
   }
 }
 
+// A straight walk leaves the rotation about its line unfixed at every clock
+// offset: the search finds none, saying why, rather than an offset whose
+// fit of a short, less straight stretch happens to succeed.
+TEST(AlignmentTest, GpsClockOffsetOfAStraightWalkIsRefused) {
+  const GeoPoint origin{41.8708, -87.6505, 181.0};
+  const auto world_at = [](double t) {
+    return Eigen::Vector3d(1.3 * t, 0.02 * std::sin(11.0 * t), 1.5);
+  };
+  std::vector<TimedCentre> centres;
+  for (int i = 0; i <= 270; ++i) {
+    const double t = 0.2 * i;  // 54 s of video, 70 m.
+    centres.push_back(
+        TimedCentre{i, t, world_at(t), Eigen::Quaterniond::Identity()});
+  }
+  GpxTrack track;
+  const EnuFrame enu(origin);
+  for (int k = 0; k <= 60; ++k) {
+    Eigen::Vector3d p = world_at(k - 6.4);
+    p.x() += 2.0 * std::sin(1.7 * k);  // Consumer-grade, metres.
+    p.y() += 2.0 * std::cos(2.3 * k);
+    track.points.push_back(GpxPoint{enu.ToGeo(p), 1.7e9 + k});
+  }
+  Sim3Options sim3;
+  sim3.robust = true;
+  sim3.huber_m = 3.0;
+  const AlignmentOptions options;
+  std::string why;
+  const std::optional<double> offset =
+      EstimateGpsOffset(centres, track, origin, 0.0, sim3, options, &why);
+  EXPECT_FALSE(offset.has_value()) << *offset;
+  EXPECT_NE(why.find("collinear"), std::string::npos) << why;
+  const AlignmentResult known =
+      AlignCentres(centres, GpsTrajectory(track, origin, 6.4), sim3,
+                   options.gps_max_time_gap_s, "gps");
+  EXPECT_FALSE(known.ok);
+}
+
 TEST(AlignmentTest, GpsClockOffsetIsEstimated) {
   const GeoPoint origin{41.8708, -87.6505, 181.0};
   std::vector<TimedCentre> centres;
@@ -275,6 +313,26 @@ TEST(AlignmentTest, GpsClockOffsetIsEstimated) {
                    options.gps_max_time_gap_s, "gps");
   ASSERT_TRUE(known.ok && found.ok && none.ok);
   EXPECT_LT(found.rms_m, 1.5 * known.rms_m);
+  // Model-to-world error: the RMS distance of the centres mapped by each
+  // alignment from where the true similarity puts them.
+  const auto world_error = [&](const AlignmentResult& a) {
+    double sum = 0.0;
+    for (const TimedCentre& c : centres) {
+      sum += (a.world_from_model * c.centre - kWorldFromModel * c.centre)
+                 .squaredNorm();
+    }
+    return std::sqrt(sum / centres.size());
+  };
+  std::printf(
+      "gps clock offset %.2f s (true 6.40); model-to-world %.3f m, "
+      "%.3f m with the known offset\n",
+      *offset, world_error(found), world_error(known));
+  // The offset's error (a few hundredths of a second: the fixes' noise over
+  // a minute's walk allows no better) moves the model by centimetres, far
+  // less than no offset does; it is not within 1.5x of the known offset's
+  // 1 cm.
+  EXPECT_LT(world_error(found), 0.1);
+  EXPECT_GT(world_error(none), 10.0 * world_error(found));
   EXPECT_GT(none.rms_m, 2.0 * known.rms_m);
   EXPECT_NEAR(found.world_from_model.scale, 3.0, 0.05);
 }
