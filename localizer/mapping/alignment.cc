@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <limits>
 #include <sstream>
 
 #include "localizer/base/csv.h"
@@ -148,7 +147,7 @@ struct Bracket {
 };
 
 std::optional<Bracket> FindBracket(const Trajectory& reference, double t,
-                                   double max_gap_s) {
+                                   double max_gap_s, bool extrapolate) {
   if (reference.empty()) return std::nullopt;
   const auto after = std::lower_bound(
       reference.begin(), reference.end(), t,
@@ -158,6 +157,15 @@ std::optional<Bracket> FindBracket(const Trajectory& reference, double t,
       after != reference.begin() ? &*(after - 1) : nullptr;
   const bool next_ok = next != nullptr && next->t - t <= max_gap_s;
   const bool prev_ok = prev != nullptr && t - prev->t <= max_gap_s;
+  if (extrapolate && (next_ok || prev_ok) && reference.size() > 1) {
+    // The two poses around t, or the two at the end t lies beyond.
+    const std::size_t hi = std::clamp<std::size_t>(after - reference.begin(), 1,
+                                                   reference.size() - 1);
+    const StampedPose* a = &reference[hi - 1];
+    const StampedPose* b = &reference[hi];
+    if (!(b->t > a->t)) return Bracket{a, a, 0.0};
+    return Bracket{a, b, (t - a->t) / (b->t - a->t)};
+  }
   if (next_ok && prev_ok && next->t > prev->t) {
     return Bracket{prev, next, (t - prev->t) / (next->t - prev->t)};
   }
@@ -171,8 +179,8 @@ std::optional<Bracket> FindBracket(const Trajectory& reference, double t,
 }  // namespace
 
 std::optional<Eigen::Vector3d> PositionAt(const Trajectory& reference, double t,
-                                          double max_gap_s) {
-  const auto br = FindBracket(reference, t, max_gap_s);
+                                          double max_gap_s, bool extrapolate) {
+  const auto br = FindBracket(reference, t, max_gap_s, extrapolate);
   if (!br) return std::nullopt;
   return (1.0 - br->w) * br->a->world_from_cam.translation +
          br->w * br->b->world_from_cam.translation;
@@ -180,7 +188,7 @@ std::optional<Eigen::Vector3d> PositionAt(const Trajectory& reference, double t,
 
 std::optional<Rigid3d> PoseAt(const Trajectory& reference, double t,
                               double max_gap_s) {
-  const auto br = FindBracket(reference, t, max_gap_s);
+  const auto br = FindBracket(reference, t, max_gap_s, false);
   if (!br || !br->a->has_rotation || !br->b->has_rotation) return std::nullopt;
   return Interpolate(br->a->world_from_cam, br->b->world_from_cam, br->w);
 }
@@ -299,35 +307,6 @@ std::optional<double> PassTime(const std::vector<LandmarkPass>& passes,
   return std::nullopt;
 }
 
-// The mapped centre at time t on `track` (sorted by time, position-only),
-// if a centre lies within max_gap_s of t: linear in time between the two
-// centres that bracket t, and before the first or after the last at the
-// velocity of the two nearest. A pass clicked after the last mapped frame
-// would otherwise be put where that frame is, short by what the walker
-// covered since (at 1.4 m/s, 0.1 s after it is 1.4% of a 10 m distance).
-std::optional<Eigen::Vector3d> CentreAt(const Trajectory& track, double t,
-                                        double max_gap_s) {
-  const std::size_t n = track.size();
-  if (n == 0) return std::nullopt;
-  const std::size_t after =
-      std::lower_bound(
-          track.begin(), track.end(), t,
-          [](const StampedPose& p, double time) { return p.t < time; }) -
-      track.begin();
-  double gap = std::numeric_limits<double>::infinity();
-  if (after < n) gap = track[after].t - t;
-  if (after > 0) gap = std::min(gap, t - track[after - 1].t);
-  if (!(gap <= max_gap_s)) return std::nullopt;
-  if (n == 1) return track[0].world_from_cam.translation;
-  const std::size_t hi = std::clamp<std::size_t>(after, 1, n - 1);
-  const StampedPose& a = track[hi - 1];
-  const StampedPose& b = track[hi];
-  if (!(b.t > a.t)) return a.world_from_cam.translation;
-  const double w = (t - a.t) / (b.t - a.t);
-  return (1.0 - w) * a.world_from_cam.translation +
-         w * b.world_from_cam.translation;
-}
-
 }  // namespace
 
 AlignmentResult AlignDistance(const std::vector<TimedCentre>& centres,
@@ -360,7 +339,11 @@ AlignmentResult AlignDistance(const std::vector<TimedCentre>& centres,
       result.message = "distance alignment: no landmark " + ids[i];
       return result;
     }
-    const auto p = CentreAt(track, *t, options.landmark_max_time_gap_s);
+    // A pass clicked after the last mapped frame (or before the first) is
+    // extrapolated, not put where that frame is, short by what the walker
+    // covered since (at 1.4 m/s, 0.1 s after it is 1.4% of a 10 m distance).
+    const auto p = PositionAt(track, *t, options.landmark_max_time_gap_s,
+                              /*extrapolate=*/true);
     if (!p) {
       result.message = "distance alignment: no mapped frame within " +
                        FormatGeneral(options.landmark_max_time_gap_s, 3) +

@@ -120,8 +120,12 @@ struct AlignmentResult {
 
 // Position of `reference` at time t, interpolated between the bracketing
 // poses if both lie within max_gap_s, else the nearest within max_gap_s.
+// With `extrapolate` (a dense track, such as the mapped centres), any t with
+// a pose within max_gap_s is interpolated between its bracketing poses, or
+// beyond the first or last pose extrapolated along the two nearest.
 std::optional<Eigen::Vector3d> PositionAt(const Trajectory& reference, double t,
-                                          double max_gap_s);
+                                          double max_gap_s,
+                                          bool extrapolate = false);
 
 // Sim3 fit of mapped camera centres to reference positions at the same times
 // (survey ground truth, or GPS in ENU). Fails (a status) with < 3 usable
