@@ -9,6 +9,7 @@
 #include "evaluation/results/metric_table.h"
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
+#include "localizer/geometry/camera.h"
 
 namespace vl {
 namespace {
@@ -179,7 +180,7 @@ ScenarioDataset ReadDataset(const Reader& r, const YAML::Node& node, int i,
     }
     r.Optional(synthetic, skey, "rolling_shutter_s", "a number (seconds)",
                &s.rolling_shutter_s);
-    if (!(s.rolling_shutter_s >= 0.0 && s.rolling_shutter_s < 1.0)) {
+    if (!IsReadoutTime(s.rolling_shutter_s)) {
       r.Fail(synthetic["rolling_shutter_s"], skey + ".rolling_shutter_s",
              "must be in [0, 1) seconds");
     }

@@ -45,7 +45,7 @@ void VideoImportOptions::Check() const {
   if (!(mark_spacing_m > 0.0) || !std::isfinite(mark_spacing_m)) {
     throw UsageError("--spacing-m must be a positive number of metres");
   }
-  if (!(rolling_shutter_s >= 0.0 && rolling_shutter_s < 1.0)) {
+  if (!IsReadoutTime(rolling_shutter_s)) {
     throw UsageError("--rolling-shutter-s must be in [0, 1) seconds");
   }
   std::set<std::string> names;

@@ -85,7 +85,7 @@ void ReadRollingShutter(const YAML::Node& root, const std::string& file,
                         Camera* c) {
   if (root["rolling_shutter_s"]) {
     c->readout_s = Get<double>(root, "rolling_shutter_s", file);
-    if (!(c->readout_s >= 0.0 && c->readout_s < 1.0)) {
+    if (!IsReadoutTime(c->readout_s)) {
       throw FileError(file, "key 'rolling_shutter_s'" +
                                 Where(root["rolling_shutter_s"]) +
                                 " must be in [0, 1) seconds");
@@ -135,7 +135,7 @@ bool Camera::IsValid(std::string* why) const {
     if (!std::isfinite(v)) return fail("a parameter is not finite");
   }
   if (fx <= 0.0 || fy <= 0.0) return fail("focal lengths must be positive");
-  if (readout_s < 0.0 || readout_s >= 1.0) {
+  if (!IsReadoutTime(readout_s)) {
     return fail("rolling shutter read-out must be in [0, 1) s");
   }
   if (cx < -0.5 || cx > width - 0.5 || cy < -0.5 || cy > height - 0.5) {

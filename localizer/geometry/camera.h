@@ -124,6 +124,12 @@ void DistortNormalized(const Camera& c, const T& x, const T& y, T* xd, T* yd) {
   *yd = y * radial + T(c.p1) * (r2 + T(2.0) * y * y) + T(2.0 * c.p2) * x * y;
 }
 
+// Whether `seconds` can be a rolling shutter's read-out time: in [0, 1) (0:
+// a global shutter); false for NaN.
+inline bool IsReadoutTime(double seconds) {
+  return seconds >= 0.0 && seconds < 1.0;
+}
+
 // camera.yaml's names of the read-out directions ("top-to-bottom",
 // "right-to-left", "bottom-to-top", "left-to-right"), and back (nullopt for
 // any other name).

@@ -166,7 +166,7 @@ Camera GetCamera(Reader& r, uint32_t version) {
   if (c.rms_px < 0.0) r.Fail("negative camera RMS");
   if (version < 3) return c;
   c.readout_s = r.GetFinite("camera read-out time");
-  if (c.readout_s < 0.0 || c.readout_s >= 1.0)
+  if (!IsReadoutTime(c.readout_s))
     r.Fail("camera read-out time outside [0, 1) s");
   const uint32_t readout = r.Get<uint32_t>();
   if (readout > 3u) r.Fail("corrupt payload (unknown read-out direction)");
