@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "localizer/base/csv.h"
@@ -134,6 +135,8 @@ void AlignmentOptions::Check() const {
   CheckOption(gps_offset_coarse_s > 0.0 && gps_offset_fine_s > 0.0 &&
                   gps_offset_fine_s <= gps_offset_coarse_s,
               "alignment: gps offset steps must be > 0, fine <= coarse");
+  CheckOption(gps_offset_max_sigma_s > 0.0,
+              "alignment: gps_offset_max_sigma_s must be > 0");
   sim3.Check();
 }
 
@@ -216,6 +219,22 @@ Eigen::Vector3d Mean(const std::vector<Eigen::Vector3d>& points) {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (const Eigen::Vector3d& p : points) sum += p;
   return sum / static_cast<double>(points.size());
+}
+
+// The centres as a position trajectory, sorted by time.
+Trajectory CentreTrack(const std::vector<TimedCentre>& centres) {
+  Trajectory track;
+  for (const TimedCentre& c : centres) {
+    StampedPose pose;
+    pose.t = c.t;
+    pose.world_from_cam.translation = c.centre;
+    pose.has_rotation = false;
+    track.push_back(pose);
+  }
+  std::sort(
+      track.begin(), track.end(),
+      [](const StampedPose& a, const StampedPose& b) { return a.t < b.t; });
+  return track;
 }
 
 AlignmentResult WithFrames(AlignmentResult result, std::vector<int> frames) {
@@ -317,20 +336,12 @@ AlignmentResult AlignDistance(const std::vector<TimedCentre>& centres,
   result.method = "distance";
   result.orientation = "none";
   result.taped_distance_m = spec.distance_m;
-  Trajectory track;
+  const Trajectory track = CentreTrack(centres);
   Eigen::Vector3d low = Eigen::Vector3d::Constant(1e300), high = -low;
   for (const TimedCentre& c : centres) {
-    StampedPose pose;
-    pose.t = c.t;
-    pose.world_from_cam.translation = c.centre;
-    pose.has_rotation = false;
-    track.push_back(pose);
     low = low.cwiseMin(c.centre);
     high = high.cwiseMax(c.centre);
   }
-  std::sort(
-      track.begin(), track.end(),
-      [](const StampedPose& a, const StampedPose& b) { return a.t < b.t; });
   Eigen::Vector3d position[2];
   const std::string ids[2] = {spec.landmark_a, spec.landmark_b};
   for (int i = 0; i < 2; ++i) {
@@ -397,67 +408,212 @@ Trajectory GpsTrajectory(const GpxTrack& track, const GeoPoint& origin,
 
 namespace {
 
-// Fits at offsets first, first + step, ... <= last; the best as
-// EstimateGpsOffset defines it, or nullopt.
+// One fit of the GPS fixes to the centres at a clock offset.
 struct OffsetFit {
   double offset_s = 0.0;
   int used = 0;
   double rms_m = 0.0;
+  bool ok = false;
+  std::string message;  // Why the fit failed.
 };
 
-std::optional<double> BestOffset(const std::vector<TimedCentre>& centres,
-                                 const Trajectory& gps, double first,
-                                 double last, double step,
-                                 const Sim3Options& sim3, double max_gap_s,
-                                 std::string* why) {
+// Each fix is paired with the model centre interpolated at its video time
+// (fix time - offset), if two mapped frames within max_gap_s bracket it. The
+// centres are dense and nearly noise-free, the fixes sparse and noisy: so
+// every fix counts once whatever the offset, where pairing each frame with
+// the fixes interpolated at its time would weight a fix by how many frames
+// fall near it, which changes with the offset and biases the search. With
+// `only`, fixes whose flag is false are skipped.
+OffsetFit FitAtOffset(const Trajectory& centre_track, const Trajectory& gps,
+                      double offset, const Sim3Options& sim3, double max_gap_s,
+                      const std::vector<bool>* only = nullptr) {
+  std::vector<Eigen::Vector3d> src, dst;
+  for (std::size_t k = 0; k < gps.size(); ++k) {
+    if (only != nullptr && !(*only)[k]) continue;
+    const auto br = FindBracket(centre_track, gps[k].t - offset, max_gap_s,
+                                /*extrapolate=*/false);
+    if (!br || br->a == br->b) continue;
+    src.push_back((1.0 - br->w) * br->a->world_from_cam.translation +
+                  br->w * br->b->world_from_cam.translation);
+    dst.push_back(gps[k].world_from_cam.translation);
+  }
+  const AlignmentResult r = FromSim3(EstimateSim3(src, dst, sim3), "gps",
+                                     static_cast<int>(src.size()));
+  return OffsetFit{offset, r.points_used, r.rms_m, r.ok, r.message};
+}
+
+// The fixes paired at both ends of [first, last]: one set for a fine search,
+// so that its RMS does not jump as fixes at the ends of the walk drop out.
+std::vector<bool> FixesPairedThroughout(const Trajectory& centre_track,
+                                        const Trajectory& gps, double first,
+                                        double last, double max_gap_s) {
+  std::vector<bool> paired(gps.size(), false);
+  for (std::size_t k = 0; k < gps.size(); ++k) {
+    bool both = true;
+    for (const double offset : {first, last}) {
+      const auto br = FindBracket(centre_track, gps[k].t - offset, max_gap_s,
+                                  /*extrapolate=*/false);
+      both = both && br && br->a != br->b;
+    }
+    paired[k] = both;
+  }
+  return paired;
+}
+
+// Fits at first, first + step, ... <= last; `most` is the most fixes any
+// of them paired and *most_failed why that fit failed ("" if it did not).
+std::vector<OffsetFit> FitOffsets(const Trajectory& centre_track,
+                                  const Trajectory& gps, double first,
+                                  double last, double step,
+                                  const Sim3Options& sim3, double max_gap_s,
+                                  const std::vector<bool>* only, int* most,
+                                  std::string* most_failed) {
   std::vector<OffsetFit> fits;
-  int most = 0;
-  std::string most_failed;  // Why the fit pairing the most centres failed.
+  *most = 0;
   const int steps = static_cast<int>(std::floor((last - first) / step + 1e-9));
   for (int i = 0; i <= steps; ++i) {
-    const double offset = first + i * step;
-    Trajectory shifted = gps;
-    for (StampedPose& p : shifted) p.t -= offset;
-    const AlignmentResult r =
-        AlignCentres(centres, shifted, sim3, max_gap_s, "gps");
-    if (r.points_used > most) {
-      most = r.points_used;
-      most_failed = r.ok ? "" : r.message;
+    OffsetFit f =
+        FitAtOffset(centre_track, gps, first + i * step, sim3, max_gap_s, only);
+    if (f.used > *most) {
+      *most = f.used;
+      *most_failed = f.ok ? "" : f.message;
     }
-    if (r.ok) fits.push_back({offset, r.points_used, r.rms_m});
+    fits.push_back(std::move(f));
   }
-  std::optional<OffsetFit> best;
+  return fits;
+}
+
+// The fits that pair at least 90% of the most fixes any fit pairs, so that
+// a fit of a short stretch cannot stand in for the walk's.
+std::vector<OffsetFit> Eligible(const std::vector<OffsetFit>& fits, int most) {
+  std::vector<OffsetFit> kept;
   for (const OffsetFit& f : fits) {
-    if (10 * f.used < 9 * most) continue;
-    if (!best || f.rms_m < best->rms_m) best = f;
+    if (f.ok && 10 * f.used >= 9 * most) kept.push_back(f);
   }
-  if (!best) {
+  return kept;
+}
+
+// The offset and its standard error from the parabola fitted to the sum of
+// squared residuals over the fine search (one set of fixes): near its
+// minimum the sum is c (offset - best)^2 + const, and the offset's variance
+// is the residuals' variance over c. A parabola that does not open upwards
+// means the fixes do not fix the offset: sigma is infinite.
+GpsOffsetEstimate OffsetFromParabola(const std::vector<OffsetFit>& fits) {
+  const OffsetFit* best = &fits.front();
+  for (const OffsetFit& f : fits) {
+    if (f.rms_m < best->rms_m) best = &f;
+  }
+  GpsOffsetEstimate estimate;
+  estimate.offset_s = best->offset_s;
+  estimate.fixes = best->used;
+  estimate.sigma_s = std::numeric_limits<double>::infinity();
+  constexpr int kParameters = 8;  // The similarity's 7 and the offset.
+  if (fits.size() < 3 || 3 * best->used <= kParameters) return estimate;
+  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+  for (const OffsetFit& f : fits) {
+    const double x = f.offset_s - best->offset_s;
+    const Eigen::Vector3d row(1.0, x, x * x);
+    normal += row * row.transpose();
+    rhs += row * (f.rms_m * f.rms_m * f.used);
+  }
+  const Eigen::Vector3d abc = normal.ldlt().solve(rhs);
+  if (!(abc[2] > 0.0)) return estimate;
+  const double low = fits.front().offset_s, high = fits.back().offset_s;
+  estimate.offset_s =
+      std::clamp(best->offset_s - abc[1] / (2.0 * abc[2]), low, high);
+  // Each fix gives three residuals.
+  const double variance =
+      best->rms_m * best->rms_m * best->used / (3 * best->used - kParameters);
+  estimate.sigma_s = std::sqrt(variance / abc[2]);
+  return estimate;
+}
+
+// A coarse offset well away from the estimate (beyond 4 standard errors)
+// whose fit is nearly as good: within 3 standard deviations in likelihood,
+// the sum of squares larger by less than 9 residual variances. A walk whose
+// sway repeats, or a steady straight one, fits its fixes as well at several
+// offsets, and the local standard error cannot say so. NaN if none.
+double RivalOffset(const std::vector<OffsetFit>& coarse_fits,
+                   const GpsOffsetEstimate& estimate, double coarse_s) {
+  const OffsetFit* best = &coarse_fits.front();
+  for (const OffsetFit& f : coarse_fits) {
+    if (f.rms_m < best->rms_m) best = &f;
+  }
+  constexpr int kParameters = 8;
+  const double dof = 3.0 * best->used - kParameters;
+  const double radius = 4.0 * estimate.sigma_s + coarse_s;
+  double rival = std::numeric_limits<double>::quiet_NaN();
+  double rival_excess = 9.0;
+  for (const OffsetFit& f : coarse_fits) {
+    if (std::abs(f.offset_s - estimate.offset_s) <= radius) continue;
+    const double excess =
+        (f.rms_m * f.rms_m / (best->rms_m * best->rms_m) - 1.0) * dof;
+    if (excess < rival_excess) {
+      rival_excess = excess;
+      rival = f.offset_s;
+    }
+  }
+  return rival;
+}
+
+}  // namespace
+
+std::optional<GpsOffsetEstimate> EstimateGpsOffset(
+    const std::vector<TimedCentre>& centres, const GpxTrack& track,
+    const GeoPoint& origin, double start_s, const Sim3Options& sim3,
+    const AlignmentOptions& options, std::string* why) {
+  const Trajectory gps = GpsTrajectory(track, origin);
+  const Trajectory centre_track = CentreTrack(centres);
+  const double range = options.gps_offset_range_s;
+  const double coarse = options.gps_offset_coarse_s;
+  const double gap = options.gps_max_time_gap_s;
+  int most = 0;
+  std::string most_failed;
+  const std::vector<OffsetFit> all =
+      FitOffsets(centre_track, gps, start_s - range, start_s + range, coarse,
+                 sim3, gap, nullptr, &most, &most_failed);
+  const std::vector<OffsetFit> rough = Eligible(all, most);
+  if (rough.empty()) {
     if (why != nullptr) {
       *why = most_failed.empty() ? "no offset gives a fit" : most_failed;
     }
     return std::nullopt;
   }
-  return best->offset_s;
-}
-
-}  // namespace
-
-std::optional<double> EstimateGpsOffset(const std::vector<TimedCentre>& centres,
-                                        const GpxTrack& track,
-                                        const GeoPoint& origin, double start_s,
-                                        const Sim3Options& sim3,
-                                        const AlignmentOptions& options,
-                                        std::string* why) {
-  const Trajectory gps = GpsTrajectory(track, origin);
-  const double range = options.gps_offset_range_s;
-  const double coarse = options.gps_offset_coarse_s;
-  const std::optional<double> rough =
-      BestOffset(centres, gps, start_s - range, start_s + range, coarse, sim3,
-                 options.gps_max_time_gap_s, why);
-  if (!rough) return std::nullopt;
-  return BestOffset(centres, gps, *rough - coarse, *rough + coarse,
-                    options.gps_offset_fine_s, sim3, options.gps_max_time_gap_s,
-                    why);
+  const OffsetFit& best = *std::min_element(
+      rough.begin(), rough.end(),
+      [](const OffsetFit& a, const OffsetFit& b) { return a.rms_m < b.rms_m; });
+  // The fine search about the best coarse offset, widened and recentred
+  // while the parabola's minimum falls near its edge or its standard error
+  // is wide against it (metre-level noise: about half a second).
+  double centre = best.offset_s, half_width = coarse;
+  GpsOffsetEstimate estimate;
+  for (int round = 0; round < 4; ++round) {
+    const double first = centre - half_width, last = centre + half_width;
+    const std::vector<bool> fixed =
+        FixesPairedThroughout(centre_track, gps, first, last, gap);
+    const double step = std::max(options.gps_offset_fine_s, half_width / 25.0);
+    const std::vector<OffsetFit> near =
+        FitOffsets(centre_track, gps, first, last, step, sim3, gap, &fixed,
+                   &most, &most_failed);
+    const std::vector<OffsetFit> fine = Eligible(near, most);
+    if (fine.empty()) break;
+    estimate = OffsetFromParabola(fine);
+    const bool inside = std::abs(estimate.offset_s - centre) < 0.8 * half_width;
+    if (inside && 2.0 * estimate.sigma_s <= half_width) break;
+    if (!std::isfinite(estimate.sigma_s)) break;
+    centre = estimate.offset_s;
+    half_width =
+        std::min(range, std::max(2.0 * half_width, 3.0 * estimate.sigma_s));
+  }
+  if (estimate.fixes == 0) {
+    if (why != nullptr) {
+      *why = "no fit near " + FormatFixed(best.offset_s, 2) + " s";
+    }
+    return std::nullopt;
+  }
+  estimate.rival_s = RivalOffset(rough, estimate, coarse);
+  return estimate;
 }
 
 }  // namespace vl

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -77,6 +78,11 @@ struct AlignmentOptions {
   double gps_offset_range_s = 30.0;
   double gps_offset_coarse_s = 0.25;
   double gps_offset_fine_s = 0.01;
+  // An estimated offset whose standard error is above this is refused
+  // (seconds): a walk that hardly turns or changes speed does not fix it,
+  // and at walking speed each second of error moves the model 1.4 m along
+  // the walk.
+  double gps_offset_max_sigma_s = 1.0;
   // distance: a landmark's model position is the mapped camera centre at its
   // pass, interpolated between mapped frames (extrapolated beyond the first
   // or last) if the nearest is at most this far from it (seconds).
@@ -111,6 +117,9 @@ struct AlignmentResult {
   // that came from: "first-fix", "creation-time", "flag" or "estimated".
   double gps_offset_s = 0.0;
   std::string gps_offset_from;
+  // gps: the estimated offset's standard error, seconds (0 when not
+  // estimated).
+  double gps_offset_sigma_s = 0.0;
   // distance: the landmarks' distance in the model frame (model units) and
   // the taped one (metres); orientation "none" or "gps".
   double model_distance = 0.0;
@@ -176,20 +185,33 @@ AlignmentResult AlignControlPoints(const std::vector<ControlPoint>& points,
 Trajectory GpsTrajectory(const GpxTrack& track, const GeoPoint& origin,
                          double time_offset_s = 0.0);
 
-// The GPS clock offset (seconds the video started after the track's first
-// fix) within start_s +- options.gps_offset_range_s whose robust fit of
-// `centres` to the track (AlignCentres) has the least RMS, among the offsets
-// that match at least 90% of the most centres any offset matches (whether
-// or not its fit succeeds: a straight walk's fit fails at every offset that
-// pairs most of it, and a fit of a short stretch must not stand in for it).
-// The RMS can only single out an offset when the walk turns or changes
-// speed. nullopt when no such offset gives a fit, with the reason in *why
-// (the failure of the fit pairing the most centres) if given.
-std::optional<double> EstimateGpsOffset(const std::vector<TimedCentre>& centres,
-                                        const GpxTrack& track,
-                                        const GeoPoint& origin, double start_s,
-                                        const Sim3Options& sim3,
-                                        const AlignmentOptions& options,
-                                        std::string* why = nullptr);
+// A GPS clock offset found by EstimateGpsOffset.
+struct GpsOffsetEstimate {
+  double offset_s = 0.0;  // Seconds the video started after the first fix.
+  // Its standard error from the fit's curvature in the offset and its
+  // residuals, seconds; infinite when the fixes do not fix the offset.
+  double sigma_s = 0.0;
+  int fixes = 0;  // GPS fixes paired with mapped frames in the fine search.
+  // An offset well away from offset_s (beyond 4 sigma) that fits the fixes
+  // nearly as well (seconds), or NaN: the offset is then ambiguous.
+  double rival_s = std::numeric_limits<double>::quiet_NaN();
+};
+
+// The GPS clock offset within start_s +- options.gps_offset_range_s whose
+// robust fit of the track's fixes to the mapped centres has the least RMS,
+// among the offsets that pair at least 90% of the most fixes any offset
+// pairs (whether or not its fit succeeds: a straight walk's fit fails at
+// every offset that pairs most of it, and a fit of a short stretch must not
+// stand in for it). Each fix is paired with the centre interpolated at its
+// time. Searched in coarse steps, then in fine steps about the best, where
+// a parabola through the sum of squares gives the offset and its standard
+// error. The fit can only single out an offset when the walk turns or
+// changes speed; the standard error says how well it did. nullopt when no
+// offset gives a fit, with the reason in *why (the failure of the fit
+// pairing the most fixes) if given.
+std::optional<GpsOffsetEstimate> EstimateGpsOffset(
+    const std::vector<TimedCentre>& centres, const GpxTrack& track,
+    const GeoPoint& origin, double start_s, const Sim3Options& sim3,
+    const AlignmentOptions& options, std::string* why = nullptr);
 
 }  // namespace vl

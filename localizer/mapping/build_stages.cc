@@ -227,9 +227,10 @@ AlignmentResult AlignToGps(const BuildInputs& inputs,
   const GeoPoint& origin = *inputs.manifest.geo_origin;
   double offset = inputs.gps_start_offset_s;
   std::string from = inputs.gps_start_offset_from;
+  double sigma = 0.0;  // The estimate's standard error; 0 when given.
   if (inputs.gps_offset.mode == GpsOffsetSpec::Mode::kEstimate) {
     std::string why;
-    const std::optional<double> found = EstimateGpsOffset(
+    const std::optional<GpsOffsetEstimate> found = EstimateGpsOffset(
         centres, inputs.gpx, origin, offset, sim3, options, &why);
     if (!found) {
       throw FileError(inputs.gps_file.string(),
@@ -237,7 +238,29 @@ AlignmentResult AlignToGps(const BuildInputs& inputs,
                           FormatGeneral(options.gps_offset_range_s, 6) +
                           " s of the start fits the survey (" + why + ")");
     }
-    offset = *found;
+    if (!(found->sigma_s <= options.gps_offset_max_sigma_s)) {
+      throw FileError(
+          inputs.gps_file.string(),
+          "the survey does not fix the GPS clock offset (" +
+              FormatFixed(found->offset_s, 2) + " +- " +
+              FormatFixed(found->sigma_s, 2) + " s, more than " +
+              FormatGeneral(options.gps_offset_max_sigma_s, 6) +
+              " s): the walk hardly turns or changes speed; give "
+              "--gps-offset SECONDS, or leave it out to use the video's "
+              "creation time");
+    }
+    if (std::isfinite(found->rival_s)) {
+      throw FileError(
+          inputs.gps_file.string(),
+          "the survey does not fix the GPS clock offset: " +
+              FormatFixed(found->rival_s, 2) + " s fits it nearly as well as " +
+              FormatFixed(found->offset_s, 2) +
+              " s (the walk hardly turns or changes speed); give "
+              "--gps-offset SECONDS, or leave it out to use the video's "
+              "creation time");
+    }
+    offset = found->offset_s;
+    sigma = found->sigma_s;
     from = "estimated";
   } else {
     CheckGpsOverlap(inputs, centres, offset);
@@ -247,7 +270,9 @@ AlignmentResult AlignToGps(const BuildInputs& inputs,
                    options.gps_max_time_gap_s, "gps");
   result.gps_offset_s = offset;
   result.gps_offset_from = from;
-  spdlog::info("build: GPS clock offset {:.2f} s ({})", offset, from);
+  result.gps_offset_sigma_s = sigma;
+  spdlog::info("build: GPS clock offset {:.2f} +- {:.2f} s ({})", offset, sigma,
+               from);
   return result;
 }
 

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -227,10 +228,12 @@ TEST(AlignmentTest, ParsesGpsOffsets) {
 }
 
 // A walk that turns and changes speed, mapped at 5 Hz in the model frame;
-// 1 Hz GPS fixes with decimetre noise, the video started `offset_s` after
-// the first fix.
-void MakeGpsWalk(double offset_s, std::vector<TimedCentre>* centres,
-                 GpxTrack* track, const GeoPoint& origin) {
+// 1 Hz GPS fixes with Gaussian noise of noise_m per horizontal axis (twice
+// that vertically, as consumer GPS), the video started `offset_s` after the
+// first fix.
+void MakeGpsWalk(double offset_s, double noise_m, unsigned seed,
+                 std::vector<TimedCentre>* centres, GpxTrack* track,
+                 const GeoPoint& origin) {
   const auto world_at = [](double t) {
     // Along x, then curving north; speed 0.2 to 2.6 m/s.
     const double s = 1.4 * t + 6.0 * std::sin(t / 5.0);
@@ -244,12 +247,14 @@ void MakeGpsWalk(double offset_s, std::vector<TimedCentre>* centres,
                                    Eigen::Quaterniond::Identity()});
   }
   const EnuFrame enu(origin);
-  const double epoch = 1.7e9;
+  std::mt19937 random(seed);
+  std::normal_distribution<double> noise(0.0, noise_m);
   for (int k = 0; k <= 75; ++k) {
     Eigen::Vector3d p = world_at(k - offset_s);
-    p.x() += 0.3 * std::sin(1.7 * k);  // Uncorrelated-looking noise.
-    p.y() += 0.3 * std::cos(2.3 * k);
-    track->points.push_back(GpxPoint{enu.ToGeo(p), epoch + k});
+    p.x() += noise(random);
+    p.y() += noise(random);
+    p.z() += 2.0 * noise(random);
+    track->points.push_back(GpxPoint{enu.ToGeo(p), 1.7e9 + k});
   }
 }
 
@@ -280,9 +285,9 @@ TEST(AlignmentTest, GpsClockOffsetOfAStraightWalkIsRefused) {
   sim3.huber_m = 3.0;
   const AlignmentOptions options;
   std::string why;
-  const std::optional<double> offset =
+  const std::optional<GpsOffsetEstimate> offset =
       EstimateGpsOffset(centres, track, origin, 0.0, sim3, options, &why);
-  EXPECT_FALSE(offset.has_value()) << *offset;
+  EXPECT_FALSE(offset.has_value()) << offset->offset_s;
   EXPECT_NE(why.find("collinear"), std::string::npos) << why;
   const AlignmentResult known =
       AlignCentres(centres, GpsTrajectory(track, origin, 6.4), sim3,
@@ -290,51 +295,61 @@ TEST(AlignmentTest, GpsClockOffsetOfAStraightWalkIsRefused) {
   EXPECT_FALSE(known.ok);
 }
 
+// Model-to-world error: the RMS distance of the centres mapped by an
+// alignment from where the true similarity puts them.
+double WorldError(const AlignmentResult& a,
+                  const std::vector<TimedCentre>& centres) {
+  double sum = 0.0;
+  for (const TimedCentre& c : centres) {
+    sum += (a.world_from_model * c.centre - kWorldFromModel * c.centre)
+               .squaredNorm();
+  }
+  return std::sqrt(sum / centres.size());
+}
+
+// The offset is found as precisely as the fixes allow: the model it aligns
+// is as far from the world as the known offset's, within 1.5x, with
+// decimetre and with consumer-grade (metres) noise, on five noise draws.
 TEST(AlignmentTest, GpsClockOffsetIsEstimated) {
   const GeoPoint origin{41.8708, -87.6505, 181.0};
-  std::vector<TimedCentre> centres;
-  GpxTrack track;
-  MakeGpsWalk(6.4, &centres, &track, origin);
   Sim3Options sim3;
   sim3.huber_m = 3.0;
   const AlignmentOptions options;
-  const std::optional<double> offset =
-      EstimateGpsOffset(centres, track, origin, 0.0, sim3, options);
-  ASSERT_TRUE(offset.has_value());
-  EXPECT_NEAR(*offset, 6.4, 0.1);
-  const AlignmentResult known =
-      AlignCentres(centres, GpsTrajectory(track, origin, 6.4), sim3,
-                   options.gps_max_time_gap_s, "gps");
-  const AlignmentResult found =
-      AlignCentres(centres, GpsTrajectory(track, origin, *offset), sim3,
-                   options.gps_max_time_gap_s, "gps");
-  const AlignmentResult none =
-      AlignCentres(centres, GpsTrajectory(track, origin), sim3,
-                   options.gps_max_time_gap_s, "gps");
-  ASSERT_TRUE(known.ok && found.ok && none.ok);
-  EXPECT_LT(found.rms_m, 1.5 * known.rms_m);
-  // Model-to-world error: the RMS distance of the centres mapped by each
-  // alignment from where the true similarity puts them.
-  const auto world_error = [&](const AlignmentResult& a) {
-    double sum = 0.0;
-    for (const TimedCentre& c : centres) {
-      sum += (a.world_from_model * c.centre - kWorldFromModel * c.centre)
-                 .squaredNorm();
+  for (const double noise_m : {0.3, 3.0}) {
+    for (unsigned seed = 1; seed <= 5; ++seed) {
+      std::vector<TimedCentre> centres;
+      GpxTrack track;
+      MakeGpsWalk(6.4, noise_m, seed, &centres, &track, origin);
+      const std::optional<GpsOffsetEstimate> estimate =
+          EstimateGpsOffset(centres, track, origin, 0.0, sim3, options);
+      ASSERT_TRUE(estimate.has_value()) << noise_m << " m, seed " << seed;
+      EXPECT_TRUE(std::isnan(estimate->rival_s)) << estimate->rival_s;
+      const std::optional<double> offset = estimate->offset_s;
+      const auto fit = [&](double at) {
+        return AlignCentres(centres, GpsTrajectory(track, origin, at), sim3,
+                            options.gps_max_time_gap_s, "gps");
+      };
+      const AlignmentResult known = fit(6.4), found = fit(*offset),
+                            none = fit(0.0);
+      ASSERT_TRUE(known.ok && found.ok && none.ok);
+      std::printf(
+          "noise %.1f m, seed %u: gps clock offset %.3f +- %.3f s (true 6.40); "
+          "model-to-world %.3f m, %.3f m with the known offset, %.3f m with "
+          "none\n",
+          noise_m, seed, *offset, estimate->sigma_s, WorldError(found, centres),
+          WorldError(known, centres), WorldError(none, centres));
+      // A minute's fixes place the offset to about noise / (speed changes x
+      // sqrt(fixes)): some hundredths of a second with decimetre noise, half
+      // a second with metres, which then shifts the model no more than the
+      // noise itself does.
+      const double bound = noise_m < 1.0 ? 0.1 : 1.0;  // Seconds.
+      EXPECT_NEAR(*offset, 6.4, bound) << noise_m << " m, seed " << seed;
+      EXPECT_LT(WorldError(found, centres), 1.5 * WorldError(known, centres))
+          << noise_m << " m, seed " << seed;
+      EXPECT_GT(WorldError(none, centres), 2.0 * WorldError(found, centres))
+          << noise_m << " m, seed " << seed;
     }
-    return std::sqrt(sum / centres.size());
-  };
-  std::printf(
-      "gps clock offset %.2f s (true 6.40); model-to-world %.3f m, "
-      "%.3f m with the known offset\n",
-      *offset, world_error(found), world_error(known));
-  // The offset's error (a few hundredths of a second: the fixes' noise over
-  // a minute's walk allows no better) moves the model by centimetres, far
-  // less than no offset does; it is not within 1.5x of the known offset's
-  // 1 cm.
-  EXPECT_LT(world_error(found), 0.1);
-  EXPECT_GT(world_error(none), 10.0 * world_error(found));
-  EXPECT_GT(none.rms_m, 2.0 * known.rms_m);
-  EXPECT_NEAR(found.world_from_model.scale, 3.0, 0.05);
+  }
 }
 
 TEST(AlignmentTest, ParsesDistanceSpecs) {

@@ -119,8 +119,14 @@ struct DistanceSurvey {
   double taped_m = 0.0;
 };
 
-DistanceSurvey MakeDistanceSurvey() {
-  const auto world_at = [](double t) {
+// With `steady`, the walk is straight at a steady 1.3 m/s instead, swaying
+// by centimetres.
+DistanceSurvey MakeDistanceSurvey(bool steady = false) {
+  const auto world_at = [steady](double t) {
+    if (steady) {
+      return Eigen::Vector3d(1.3 * t, 0.05 * std::sin(2.0 * t),
+                             1.5 + 0.03 * std::sin(7.0 * t));
+    }
     const double s = 1.3 * t + 2.0 * std::sin(t / 4.0);
     return Eigen::Vector3d(25.0 * std::sin(s / 25.0),
                            25.0 * (1.0 - std::cos(s / 25.0)), 1.5);
@@ -184,6 +190,41 @@ TEST(BuildStagesTest, DistanceAlignmentOrientedFromGpsKeepsItsScale) {
         (r.world_from_model * centre - d.world_from_model * centre).norm(),
         0.3);
   }
+}
+
+TEST(BuildStagesTest, GpsClockOffsetIsEstimatedWithItsStandardError) {
+  DistanceSurvey d = MakeDistanceSurvey();
+  d.inputs.orient = OrientSpec::Parse("gps:survey.gpx");
+  d.inputs.gps_offset = GpsOffsetSpec::Parse("auto");
+  const AlignmentResult r = AlignToWorld(d.inputs, d.reconstruction,
+                                         d.frame_times, AlignmentOptions{});
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_EQ(r.gps_offset_from, "estimated");
+  EXPECT_NEAR(r.gps_offset_s, 0.0, 0.1);  // The fixes start with the video.
+  EXPECT_GT(r.gps_offset_sigma_s, 0.0);
+  EXPECT_LT(r.gps_offset_sigma_s, 0.2);
+}
+
+// A straight walk at a steady speed looks the same to its GPS fixes at any
+// clock offset: the estimate is refused, naming the GPX, rather than a
+// model shifted along the walk by an offset the noise chose.
+TEST(BuildStagesTest, GpsClockOffsetOfASteadyStraightWalkIsRefused) {
+  DistanceSurvey d = MakeDistanceSurvey(/*steady=*/true);
+  d.inputs.orient = OrientSpec::Parse("gps:survey.gpx");
+  d.inputs.gps_offset = GpsOffsetSpec::Parse("auto");
+  try {
+    AlignToWorld(d.inputs, d.reconstruction, d.frame_times, AlignmentOptions{});
+    FAIL() << "a steady straight walk's clock offset was accepted";
+  } catch (const FileError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("survey.gpx"), std::string::npos) << what;
+    EXPECT_NE(what.find("does not fix the GPS clock offset"), std::string::npos)
+        << what;
+  }
+  d.inputs.gps_offset = GpsOffsetSpec::Parse("0");
+  EXPECT_TRUE(AlignToWorld(d.inputs, d.reconstruction, d.frame_times,
+                           AlignmentOptions{})
+                  .ok);
 }
 
 // The scene's reconstruction (world frame) with exact tracks and a camera
