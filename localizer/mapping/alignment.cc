@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <sstream>
 
 #include "localizer/base/csv.h"
@@ -137,6 +138,11 @@ void AlignmentOptions::Check() const {
               "alignment: gps offset steps must be > 0, fine <= coarse");
   CheckOption(gps_offset_max_sigma_s > 0.0,
               "alignment: gps_offset_max_sigma_s must be > 0");
+  CheckOption(camera_tilt_sigma_rad >= 0.0,
+              "alignment: camera_tilt_sigma_rad must be >= 0");
+  CheckOption(gps_vertical_sigma_m > 0.0 && gps_error_correlation_s > 0.0,
+              "alignment: gps_vertical_sigma_m and gps_error_correlation_s "
+              "must be > 0");
   sim3.Check();
 }
 
@@ -404,6 +410,119 @@ Trajectory GpsTrajectory(const GpxTrack& track, const GeoPoint& origin,
     trajectory.push_back(pose);
   }
   return trajectory;
+}
+
+namespace {
+
+// The rotation vector (horizontal) that turns the cameras' mean up axis in
+// the world to vertical, or nullopt when they disagree on where up is (the
+// mean of their unit up axes shorter than 0.5).
+std::optional<Eigen::Vector3d> CameraTilt(
+    const Sim3d& world_from_model, const std::vector<TimedCentre>& centres) {
+  Eigen::Vector3d up = Eigen::Vector3d::Zero();
+  for (const TimedCentre& c : centres) {
+    // Image rows grow downwards: the camera's up is its -y axis.
+    up += world_from_model.rotation *
+          (c.model_from_cam * -Eigen::Vector3d::UnitY());
+  }
+  up /= static_cast<double>(centres.size());
+  if (!(up.norm() >= 0.5)) return std::nullopt;
+  up.normalize();
+  const Eigen::Vector3d axis = up.cross(Eigen::Vector3d::UnitZ());
+  if (axis.norm() < 1e-12) return Eigen::Vector3d::Zero();
+  return axis.normalized() * std::acos(std::clamp(up.z(), -1.0, 1.0));
+}
+
+// Information (inverse covariance, per radian^2) of the track's tilt, as
+// a rotation about the east and north axes: the fixes' altitudes regressed
+// on the centres' horizontal positions give the slopes, and turning by w
+// about a horizontal axis gives the slope z x w.
+Eigen::Matrix2d TrackTiltInformation(const std::vector<Eigen::Vector3d>& world,
+                                     double duration_s,
+                                     const AlignmentOptions& options) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& w : world) mean += w;
+  mean /= static_cast<double>(world.size());
+  Eigen::Matrix2d spread = Eigen::Matrix2d::Zero();
+  for (const Eigen::Vector3d& w : world) {
+    const Eigen::Vector2d h = (w - mean).head<2>();
+    spread += h * h.transpose();
+  }
+  const double n = static_cast<double>(world.size());
+  const double independent =
+      std::clamp(duration_s / options.gps_error_correlation_s, 1.0, n);
+  const double sigma = options.gps_vertical_sigma_m;
+  Eigen::Matrix2d slope_from_rotation;  // z x (wx, wy, 0) = (-wy, wx).
+  slope_from_rotation << 0.0, -1.0, 1.0, 0.0;
+  return slope_from_rotation.transpose() * spread * slope_from_rotation *
+         (independent / n) / (sigma * sigma);
+}
+
+// `fit` with the residuals and RMS of its frames recomputed at its pose.
+AlignmentResult WithResiduals(AlignmentResult fit,
+                              const std::vector<TimedCentre>& centres,
+                              const Trajectory& reference, double max_gap_s) {
+  std::map<int, const TimedCentre*> by_frame;
+  for (const TimedCentre& c : centres) by_frame[c.frame_index] = &c;
+  Trajectory sorted = reference;
+  std::sort(
+      sorted.begin(), sorted.end(),
+      [](const StampedPose& a, const StampedPose& b) { return a.t < b.t; });
+  fit.residuals_m.clear();
+  double sum_sq = 0.0;
+  for (const int frame : fit.frames_used) {
+    const TimedCentre& c = *by_frame.at(frame);
+    const auto p = PositionAt(sorted, c.t, max_gap_s);
+    if (!p) continue;
+    const double r = (fit.world_from_model * c.centre - *p).norm();
+    fit.residuals_m.push_back(r);
+    sum_sq += r * r;
+  }
+  if (!fit.residuals_m.empty()) {
+    fit.rms_m = std::sqrt(sum_sq / fit.residuals_m.size());
+  }
+  return fit;
+}
+
+}  // namespace
+
+AlignmentResult LevelWithCameras(AlignmentResult fit,
+                                 const std::vector<TimedCentre>& centres,
+                                 const Trajectory& gps,
+                                 const AlignmentOptions& options) {
+  if (!fit.ok || options.camera_tilt_sigma_rad <= 0.0 || centres.size() < 2) {
+    return fit;
+  }
+  const std::optional<Eigen::Vector3d> camera_tilt =
+      CameraTilt(fit.world_from_model, centres);
+  if (!camera_tilt) return fit;
+  std::vector<Eigen::Vector3d> world;
+  double first = centres.front().t, last = first;
+  for (const TimedCentre& c : centres) {
+    world.push_back(fit.world_from_model * c.centre);
+    first = std::min(first, c.t);
+    last = std::max(last, c.t);
+  }
+  const Eigen::Matrix2d track_info =
+      TrackTiltInformation(world, last - first, options);
+  const double s = options.camera_tilt_sigma_rad;
+  const Eigen::Matrix2d camera_info = Eigen::Matrix2d::Identity() / (s * s);
+  const Eigen::Vector2d turn = (track_info + camera_info)
+                                   .ldlt()
+                                   .solve(camera_info * camera_tilt->head<2>());
+  const Eigen::Quaterniond level(Eigen::AngleAxisd(
+      turn.norm(), turn.norm() > 0.0
+                       ? Eigen::Vector3d(turn.x(), turn.y(), 0.0).normalized()
+                       : Eigen::Vector3d::UnitX()));
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& w : world) centroid += w;
+  centroid /= static_cast<double>(world.size());
+  Sim3d& t = fit.world_from_model;
+  t.rotation = (level * t.rotation).normalized();
+  t.translation = level * (t.translation - centroid) + centroid;
+  fit.levelled_deg = turn.norm() * 180.0 / M_PI;
+  return WithResiduals(std::move(fit), centres, gps,
+                       options.gps_max_time_gap_s);
 }
 
 namespace {

@@ -90,6 +90,14 @@ struct AlignmentOptions {
   // distance: the landmarks' model positions must be at least this far
   // apart, relative to the mapped centres' extent (unitless).
   double min_landmark_separation = 1e-3;
+  // GPS fits take their vertical partly from the cameras (LevelWithCameras):
+  // the cameras' mean up axis is vertical to within camera_tilt_sigma_rad
+  // (a phone or dashboard camera's typical tilt; 0 keeps the track's own
+  // vertical), and the track's altitude errs by gps_vertical_sigma_m with
+  // errors that persist for gps_error_correlation_s (consumer GPS).
+  double camera_tilt_sigma_rad = 0.09;
+  double gps_vertical_sigma_m = 5.0;
+  double gps_error_correlation_s = 20.0;
   Sim3Options sim3;  // For survey-gt and control points.
 
   void Check() const;
@@ -125,6 +133,9 @@ struct AlignmentResult {
   double model_distance = 0.0;
   double taped_distance_m = 0.0;
   std::string orientation;
+  // gps: how far LevelWithCameras tilted the track's vertical toward the
+  // cameras', degrees.
+  double levelled_deg = 0.0;
 };
 
 // Position of `reference` at time t, interpolated between the bracketing
@@ -184,6 +195,22 @@ AlignmentResult AlignControlPoints(const std::vector<ControlPoint>& points,
 // video started that many seconds after the first fix).
 Trajectory GpsTrajectory(const GpxTrack& track, const GeoPoint& origin,
                          double time_offset_s = 0.0);
+
+// A fit of the mapped centres to GPS fixes (`gps`, on the video's clock)
+// with its tilt re-weighed between the track's and the cameras'. Consumer
+// GPS altitude cannot fix the tilt of a walk of tens of metres (a straight
+// one's roll not at all), while the cameras' mean up axis is vertical to
+// within their tilt. Each tilt's uncertainty weighs it: the track's is its
+// altitude error over the centres' horizontal spread along each direction,
+// with as many independent fixes as error correlation times fit in the
+// walk; the cameras' is options.camera_tilt_sigma_rad. The rotation is
+// about the centres' centroid; residuals and RMS are recomputed. Returns
+// `fit` unchanged when it failed, the cameras are not upright on average,
+// or camera_tilt_sigma_rad is 0.
+AlignmentResult LevelWithCameras(AlignmentResult fit,
+                                 const std::vector<TimedCentre>& centres,
+                                 const Trajectory& gps,
+                                 const AlignmentOptions& options);
 
 // A GPS clock offset found by EstimateGpsOffset.
 struct GpsOffsetEstimate {

@@ -723,6 +723,7 @@ std::string BuildReportJson(const BuildResult& r, const BuildOptions& options,
   if (!r.alignment.gps_offset_from.empty()) {
     j["alignment"]["gps_offset_s"] = r.alignment.gps_offset_s;
     j["alignment"]["gps_offset_from"] = r.alignment.gps_offset_from;
+    j["alignment"]["levelled_deg"] = r.alignment.levelled_deg;
     if (r.alignment.gps_offset_from == "estimated") {
       j["alignment"]["gps_offset_sigma_s"] = r.alignment.gps_offset_sigma_s;
     }

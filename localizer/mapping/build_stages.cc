@@ -265,14 +265,17 @@ AlignmentResult AlignToGps(const BuildInputs& inputs,
   } else {
     CheckGpsOverlap(inputs, centres, offset);
   }
-  AlignmentResult result =
-      AlignCentres(centres, GpsTrajectory(inputs.gpx, origin, offset), sim3,
-                   options.gps_max_time_gap_s, "gps");
+  const Trajectory gps = GpsTrajectory(inputs.gpx, origin, offset);
+  AlignmentResult result = LevelWithCameras(
+      AlignCentres(centres, gps, sim3, options.gps_max_time_gap_s, "gps"),
+      centres, gps, options);
   result.gps_offset_s = offset;
   result.gps_offset_from = from;
   result.gps_offset_sigma_s = sigma;
-  spdlog::info("build: GPS clock offset {:.2f} +- {:.2f} s ({})", offset, sigma,
-               from);
+  spdlog::info(
+      "build: GPS clock offset {:.2f} +- {:.2f} s ({}); vertical tilted {:.2f} "
+      "deg toward the cameras'",
+      offset, sigma, from, result.levelled_deg);
   return result;
 }
 

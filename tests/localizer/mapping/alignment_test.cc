@@ -352,6 +352,103 @@ TEST(AlignmentTest, GpsClockOffsetIsEstimated) {
   }
 }
 
+// Centres along `world_at` every 0.5 s for duration_s, mapped in
+// kWorldFromModel's model frame, each camera looking along the walk and
+// pitched down by pitch_rad; fixes at 1 Hz with `altitude_error(t)` added.
+struct LevelCase {
+  std::vector<TimedCentre> centres;
+  Trajectory gps;
+};
+
+template <typename Path, typename AltitudeError>
+LevelCase MakeLevelCase(Path world_at, double duration_s, double pitch_rad,
+                        AltitudeError altitude_error) {
+  LevelCase c;
+  const Sim3d model_from_world = kWorldFromModel.Inverse();
+  for (int i = 0; 0.5 * i <= duration_s; ++i) {
+    const double t = 0.5 * i;
+    const Eigen::Vector3d forward =
+        (world_at(t + 0.01) - world_at(t)).normalized();
+    const Eigen::Vector3d right =
+        forward.cross(Eigen::Vector3d::UnitZ()).normalized();
+    Eigen::Matrix3d world_from_cam;  // Columns: camera x (right), y (down), z.
+    world_from_cam.col(2) = forward;
+    world_from_cam.col(0) = right;
+    world_from_cam.col(1) = forward.cross(right);
+    const Eigen::Matrix3d pitched =
+        Eigen::AngleAxisd(-pitch_rad, right).toRotationMatrix() *
+        world_from_cam;
+    c.centres.push_back(
+        TimedCentre{i, t, model_from_world * world_at(t),
+                    model_from_world.rotation * Eigen::Quaterniond(pitched)});
+  }
+  for (int k = 0; k <= duration_s; ++k) {
+    StampedPose fix;
+    fix.t = k;
+    fix.world_from_cam.translation =
+        world_at(k) + Eigen::Vector3d(0.0, 0.0, altitude_error(k));
+    fix.has_rotation = false;
+    c.gps.push_back(fix);
+  }
+  return c;
+}
+
+// A 40 m straight walk whose GPS altitude drifts by 6 m (consumer GPS's
+// error persists for tens of seconds): the fit tilts the model to follow
+// it, which the cameras' mean up corrects, leaving their 3 degree pitch.
+TEST(AlignmentTest, LevelWithCamerasCorrectsTheTiltOfAShortWalk) {
+  const auto world_at = [](double t) {
+    return Eigen::Vector3d(1.3 * t, 0.05 * std::sin(2.0 * t), 1.5);
+  };
+  const LevelCase c =
+      MakeLevelCase(world_at, 30.0, 0.06, [](double t) { return 0.2 * t; });
+  Sim3Options sim3;
+  sim3.huber_m = 3.0;
+  const AlignmentOptions options;
+  const AlignmentResult raw =
+      AlignCentres(c.centres, c.gps, sim3, options.gps_max_time_gap_s, "gps");
+  ASSERT_TRUE(raw.ok) << raw.message;
+  const AlignmentResult level =
+      LevelWithCameras(raw, c.centres, c.gps, options);
+  ASSERT_TRUE(level.ok);
+  const auto tilt_deg = [](const AlignmentResult& r) {
+    const Eigen::Vector3d up =
+        (r.world_from_model.rotation * kWorldFromModel.rotation.inverse()) *
+        Eigen::Vector3d::UnitZ();
+    return std::acos(std::min(1.0, up.z())) * 180.0 / M_PI;
+  };
+  std::printf("short walk: tilt %.2f deg as fitted, %.2f deg levelled\n",
+              tilt_deg(raw), tilt_deg(level));
+  EXPECT_GT(tilt_deg(raw), 5.0);
+  EXPECT_LT(tilt_deg(level), 4.0);
+  EXPECT_GT(level.levelled_deg, 2.0);
+  EXPECT_EQ(level.residuals_m.size(), raw.residuals_m.size());
+  EXPECT_GT(level.rms_m, 0.0);
+  AlignmentOptions off = options;
+  off.camera_tilt_sigma_rad = 0.0;
+  EXPECT_EQ(LevelWithCameras(raw, c.centres, c.gps, off).levelled_deg, 0.0);
+}
+
+// A long loop's fixes fix the vertical far better than the cameras' 6
+// degree pitch does: levelling hardly moves it.
+TEST(AlignmentTest, LevelWithCamerasKeepsTheVerticalOfALongLoop) {
+  const auto world_at = [](double t) {
+    const double a = t / 100.0;
+    return Eigen::Vector3d(150.0 * std::sin(a), 150.0 * (1.0 - std::cos(a)),
+                           1.5);
+  };
+  const LevelCase c = MakeLevelCase(
+      world_at, 600.0, 0.1, [](double t) { return 3.0 * std::sin(t / 37.0); });
+  Sim3Options sim3;
+  sim3.huber_m = 3.0;
+  const AlignmentOptions options;
+  const AlignmentResult level = LevelWithCameras(
+      AlignCentres(c.centres, c.gps, sim3, options.gps_max_time_gap_s, "gps"),
+      c.centres, c.gps, options);
+  ASSERT_TRUE(level.ok) << level.message;
+  EXPECT_LT(level.levelled_deg, 0.5);
+}
+
 TEST(AlignmentTest, ParsesDistanceSpecs) {
   const AlignSpec d = AlignSpec::Parse("distance:P3,P7,10.25");
   EXPECT_EQ(d.method, AlignSpec::Method::kDistance);

@@ -136,11 +136,16 @@ DistanceSurvey MakeDistanceSurvey(bool steady = false) {
       2.5, Eigen::Quaterniond(Eigen::AngleAxisd(1.1, Eigen::Vector3d::UnitZ())),
       Eigen::Vector3d(4, -3, 0.5));
   const Sim3d model_from_world = d.world_from_model.Inverse();
+  // Upright cameras facing east: right is south, down is down.
+  Eigen::Matrix3d world_from_cam;
+  world_from_cam << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  const Eigen::Quaterniond model_from_cam =
+      model_from_world.rotation * Eigen::Quaterniond(world_from_cam);
   for (int i = 0; i <= 160; ++i) {
     const double t = 0.25 * i;
     const Eigen::Vector3d centre = model_from_world * world_at(t);
-    d.reconstruction.images[i] = ReconstructedImage{
-        i, Rigid3d(Eigen::Quaterniond::Identity(), centre).Inverse()};
+    d.reconstruction.images[i] =
+        ReconstructedImage{i, Rigid3d(model_from_cam, centre).Inverse()};
     d.frame_times[i] = t;
   }
   BuildInputs& in = d.inputs;
