@@ -138,8 +138,8 @@ void AlignmentOptions::Check() const {
               "alignment: gps offset steps must be > 0, fine <= coarse");
   CheckOption(gps_offset_max_sigma_s > 0.0,
               "alignment: gps_offset_max_sigma_s must be > 0");
-  CheckOption(camera_tilt_sigma_rad >= 0.0,
-              "alignment: camera_tilt_sigma_rad must be >= 0");
+  CheckOption(camera_tilt_deg >= 0.0 && camera_tilt_deg < 90.0,
+              "alignment: camera_tilt_deg must be in [0, 90)");
   CheckOption(gps_vertical_sigma_m > 0.0 && gps_error_correlation_s > 0.0,
               "alignment: gps_vertical_sigma_m and gps_error_correlation_s "
               "must be > 0");
@@ -490,7 +490,7 @@ AlignmentResult LevelWithCameras(AlignmentResult fit,
                                  const std::vector<TimedCentre>& centres,
                                  const Trajectory& gps,
                                  const AlignmentOptions& options) {
-  if (!fit.ok || options.camera_tilt_sigma_rad <= 0.0 || centres.size() < 2) {
+  if (!fit.ok || options.camera_tilt_deg <= 0.0 || centres.size() < 2) {
     return fit;
   }
   const std::optional<Eigen::Vector3d> camera_tilt =
@@ -505,7 +505,7 @@ AlignmentResult LevelWithCameras(AlignmentResult fit,
   }
   const Eigen::Matrix2d track_info =
       TrackTiltInformation(world, last - first, options);
-  const double s = options.camera_tilt_sigma_rad;
+  const double s = options.camera_tilt_deg * M_PI / 180.0;
   const Eigen::Matrix2d camera_info = Eigen::Matrix2d::Identity() / (s * s);
   const Eigen::Vector2d turn = (track_info + camera_info)
                                    .ldlt()

@@ -91,11 +91,12 @@ struct AlignmentOptions {
   // apart, relative to the mapped centres' extent (unitless).
   double min_landmark_separation = 1e-3;
   // GPS fits take their vertical partly from the cameras (LevelWithCameras):
-  // the cameras' mean up axis is vertical to within camera_tilt_sigma_rad
-  // (a phone or dashboard camera's typical tilt; 0 keeps the track's own
-  // vertical), and the track's altitude errs by gps_vertical_sigma_m with
-  // errors that persist for gps_error_correlation_s (consumer GPS).
-  double camera_tilt_sigma_rad = 0.09;
+  // the cameras' mean up axis is vertical to within camera_tilt_deg, degrees
+  // (an upright phone or vehicle camera's usual tilt; 0 keeps the track's
+  // own vertical, as for a camera that looks down), and the track's altitude
+  // errs by gps_vertical_sigma_m with errors that persist for
+  // gps_error_correlation_s (consumer GPS).
+  double camera_tilt_deg = 5.0;
   double gps_vertical_sigma_m = 5.0;
   double gps_error_correlation_s = 20.0;
   Sim3Options sim3;  // For survey-gt and control points.
@@ -203,10 +204,10 @@ Trajectory GpsTrajectory(const GpxTrack& track, const GeoPoint& origin,
 // within their tilt. Each tilt's uncertainty weighs it: the track's is its
 // altitude error over the centres' horizontal spread along each direction,
 // with as many independent fixes as error correlation times fit in the
-// walk; the cameras' is options.camera_tilt_sigma_rad. The rotation is
-// about the centres' centroid; residuals and RMS are recomputed. Returns
-// `fit` unchanged when it failed, the cameras are not upright on average,
-// or camera_tilt_sigma_rad is 0.
+// walk; the cameras' is options.camera_tilt_deg. The rotation is about the
+// centres' centroid; residuals and RMS are recomputed. Returns `fit`
+// unchanged when it failed, the cameras disagree on where up is (the mean of
+// their up axes shorter than 0.5), or camera_tilt_deg is 0.
 AlignmentResult LevelWithCameras(AlignmentResult fit,
                                  const std::vector<TimedCentre>& centres,
                                  const Trajectory& gps,

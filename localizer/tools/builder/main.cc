@@ -41,6 +41,12 @@ void AddFlags(CLI::App* app, Command* c) {
                   "gps: seconds the video started after the track's first fix, "
                   "or auto (estimated by the alignment); default: the video's "
                   "creation time, else the first fix");
+  app->add_option("--camera-tilt-deg", o.alignment.camera_tilt_deg,
+                  "gps: how far the cameras' mean up axis may be from "
+                  "vertical (degrees); a GPS fit's vertical is weighed "
+                  "against it; 0 keeps the track's vertical (cameras that "
+                  "look down)")
+      ->capture_default_str();
   app->add_option("--priors", o.priors,
                   "Positions for prior bundle adjustment: TUM (optional last "
                   "column: sigma, metres), GPX (.gpx) or survey-gt (the "

@@ -425,7 +425,7 @@ TEST(AlignmentTest, LevelWithCamerasCorrectsTheTiltOfAShortWalk) {
   EXPECT_EQ(level.residuals_m.size(), raw.residuals_m.size());
   EXPECT_GT(level.rms_m, 0.0);
   AlignmentOptions off = options;
-  off.camera_tilt_sigma_rad = 0.0;
+  off.camera_tilt_deg = 0.0;
   EXPECT_EQ(LevelWithCameras(raw, c.centres, c.gps, off).levelled_deg, 0.0);
 }
 
