@@ -45,6 +45,11 @@ datasets:
 # --force, writing a model that fails vl-build's checks; priors: survey-gt
 # passes --priors survey-gt (the survey's ground truth as priors for the bundle
 # adjustment) and prior_sigma_m: S --prior-sigma-m S (kitti-priors.yaml).
+# With align: "distance:A,B,METRES", orient: gps passes --orient gps (the
+# dataset's survey track orients the scaled model on Earth, so that ground
+# truth clicked at landmarks in ENU metres scores it); gps_offset: auto | S
+# passes --gps-offset (default: the video's creation time, else the first
+# fix).
 build: {frame_step: 10, window: 300, align: survey-gt, force: false}
 
 # Every combination of these lists is one run (defaults: one compression

@@ -168,6 +168,11 @@ Job BuildJob(const std::string& name, const DatasetInput& dataset,
     args.insert(args.end(),
                 {"--prior-sigma-m", FormatThreshold(build.prior_sigma_m)});
   }
+  if (!build.orient.empty())
+    args.insert(args.end(), {"--orient", build.orient});
+  if (!build.gps_offset.empty()) {
+    args.insert(args.end(), {"--gps-offset", build.gps_offset});
+  }
   const std::string setting = CompressionName(compression);
   Job job = CommandJob("model " + name + " " + setting, JobKind::kModel,
                        vl_build, std::move(args), 0, {dataset.hash});

@@ -10,6 +10,7 @@
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
 #include "localizer/geometry/camera.h"
+#include "localizer/mapping/alignment.h"
 
 namespace vl {
 namespace {
@@ -399,6 +400,16 @@ void Scenario::Check() const {
   CheckOption(build.prior_sigma_m >= 0.0, "build.prior_sigma_m must be >= 0");
   CheckOption(build.prior_sigma_m == 0.0 || !build.priors.empty(),
               "build.prior_sigma_m needs build.priors");
+  CheckOption(
+      build.orient.empty() || build.orient == "none" || build.orient == "gps",
+      "build.orient must be none or gps (the dataset's survey track)");
+  CheckOption(build.orient != "gps" || build.align.rfind("distance:", 0) == 0,
+              "build.orient gps needs build.align distance:A,B,METRES");
+  try {
+    GpsOffsetSpec::Parse(build.gps_offset);
+  } catch (const UsageError&) {
+    throw ConfigError("build.gps_offset must be auto or a number of seconds");
+  }
   sweep.Check();
   for (const ScenarioDataset& d : datasets) {
     if (d.sweep) d.sweep->Check();
@@ -471,9 +482,9 @@ Scenario ParseScenario(const std::string& text,
         ReadDataset(r, datasets[i], static_cast<int>(i), s.sweep));
   }
   if (const YAML::Node build = root["build"]) {
-    r.CheckMap(
-        build, "build",
-        {"frame_step", "window", "align", "force", "priors", "prior_sigma_m"});
+    r.CheckMap(build, "build",
+               {"frame_step", "window", "align", "force", "priors",
+                "prior_sigma_m", "orient", "gps_offset"});
     r.Optional(build, "build", "frame_step", "an integer", &s.build.frame_step);
     r.Optional(build, "build", "window", "an integer", &s.build.window);
     r.Optional(build, "build", "align", "a string", &s.build.align);
@@ -481,6 +492,9 @@ Scenario ParseScenario(const std::string& text,
     r.Optional(build, "build", "priors", "a string", &s.build.priors);
     r.Optional(build, "build", "prior_sigma_m", "a number",
                &s.build.prior_sigma_m);
+    r.Optional(build, "build", "orient", "a string", &s.build.orient);
+    r.Optional(build, "build", "gps_offset", "a string or number",
+               &s.build.gps_offset);
   }
   s.metrics = ReadScoring(r, root);
   if (const YAML::Node expect = root["expect"]) {

@@ -211,6 +211,8 @@ json SettingsJson(const RunSettings& s) {
   if (s.build.force) j["force"] = true;
   if (!s.build.priors.empty()) j["priors"] = s.build.priors;
   if (s.build.prior_sigma_m > 0.0) j["prior_sigma_m"] = s.build.prior_sigma_m;
+  if (!s.build.orient.empty()) j["orient"] = s.build.orient;
+  if (!s.build.gps_offset.empty()) j["gps_offset"] = s.build.gps_offset;
   if (!s.publish.empty()) j["publish"] = s.publish;
   if (s.leave_one_out) j["leave_one_out"] = true;
   return j;
@@ -232,6 +234,8 @@ RunSettings SettingsFromJson(const json& j) {
   Read(j, "force", &s.build.force);
   Read(j, "priors", &s.build.priors);
   Read(j, "prior_sigma_m", &s.build.prior_sigma_m);
+  Read(j, "orient", &s.build.orient);
+  Read(j, "gps_offset", &s.build.gps_offset);
   Read(j, "leave_one_out", &s.leave_one_out);
   return s;
 }

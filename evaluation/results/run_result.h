@@ -31,6 +31,12 @@ struct BuildSettings {
   // vl-build --prior-sigma-m, metres; 0 leaves vl-build's default (a TUM
   // track's 0.05 m).
   double prior_sigma_m = 0.0;
+  // vl-build --orient: empty (vl-build's default, none) or "gps" (the
+  // dataset's survey track orients a distance-scaled model).
+  std::string orient;
+  // vl-build --gps-offset: empty (the video's creation time, else the first
+  // fix), "auto" or seconds.
+  std::string gps_offset;
 };
 
 // One model-compression setting (vl-build --min-frames, --descriptors).

@@ -59,15 +59,15 @@ AlignSpec AlignSpec::Parse(const std::string& text) {
   } else if (text.rfind("control:", 0) == 0 && text.size() > 8) {
     spec.method = Method::kControl;
     spec.file = text.substr(8);
-  } else if (text.rfind("gps:", 0) == 0 && text.size() > 4) {
+  } else if (text == "gps" || (text.rfind("gps:", 0) == 0 && text.size() > 4)) {
     spec.method = Method::kGps;
-    spec.file = text.substr(4);
+    if (text != "gps") spec.file = text.substr(4);
   } else if (text.rfind("distance:", 0) == 0) {
     spec.method = Method::kDistance;
     ParseDistance(text, &spec);
   } else {
     throw UsageError(
-        "--align must be survey-gt, none, control:FILE, gps:FILE or "
+        "--align must be survey-gt, none, control:FILE, gps[:FILE] or "
         "distance:A,B,METRES, not '" +
         text + "'");
   }
@@ -77,12 +77,13 @@ AlignSpec AlignSpec::Parse(const std::string& text) {
 OrientSpec OrientSpec::Parse(const std::string& text) {
   OrientSpec spec;
   if (text.empty() || text == "none") return spec;
-  if (text.rfind("gps:", 0) == 0 && text.size() > 4) {
+  if (text == "gps" || (text.rfind("gps:", 0) == 0 && text.size() > 4)) {
     spec.gps = true;
-    spec.file = text.substr(4);
+    if (text != "gps") spec.file = text.substr(4);
     return spec;
   }
-  throw UsageError("--orient must be none or gps:FILE, not '" + text + "'");
+  throw UsageError("--orient must be none, gps or gps:FILE, not '" + text +
+                   "'");
 }
 
 std::string AlignSpec::Name() const {

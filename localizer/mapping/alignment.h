@@ -18,12 +18,12 @@
 
 namespace vl {
 
-// `--align` of vl-build: survey-gt | none | control:FILE | gps:FILE |
-// distance:A,B,METRES.
+// `--align` of vl-build: survey-gt | none | control:FILE | gps[:FILE] |
+// distance:A,B,METRES. gps without a file is the dataset's survey track.
 struct AlignSpec {
   enum class Method { kNone, kSurveyGt, kControl, kGps, kDistance };
   Method method = Method::kSurveyGt;
-  std::filesystem::path file;  // For control: and gps:.
+  std::filesystem::path file;  // For control: and gps: (empty: the dataset's).
   // distance: the ids of two landmarks of the manifest and the taped
   // distance between the points where the survey passed them (metres).
   std::string landmark_a, landmark_b;
@@ -37,13 +37,13 @@ struct AlignSpec {
 };
 
 // `--orient` of vl-build, for distance alignment: none (the scaled model
-// keeps the mapper's axes and origin) | gps:FILE (rotation and translation
+// keeps the mapper's axes and origin) | gps[:FILE] (rotation and translation
 // fitted to the GPS track, the scale kept from the distance).
 struct OrientSpec {
   bool gps = false;
-  std::filesystem::path file;  // For gps:.
+  std::filesystem::path file;  // For gps: (empty: the dataset's track).
 
-  // "" or "none", or gps:FILE; throws UsageError for anything else.
+  // "" or "none", gps or gps:FILE; throws UsageError for anything else.
   static OrientSpec Parse(const std::string& text);
 };
 

@@ -351,6 +351,13 @@ BuildInputs ReadBuildInputs(const BuildOptions& options) {
   if (uses_gps) {
     inputs.gps_file =
         inputs.orient.gps ? inputs.orient.file : inputs.align.file;
+    if (inputs.gps_file.empty()) {  // gps alone: the dataset's own track.
+      if (manifest.survey.gps.empty()) {
+        throw ConfigError("--align/--orient gps: " + manifest.file.string() +
+                          " gives the survey no gps track");
+      }
+      inputs.gps_file = manifest.survey.gps;
+    }
     inputs.gpx = ReadGpx(inputs.gps_file);
     StartGpsClock(&inputs);
   }

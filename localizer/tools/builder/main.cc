@@ -30,13 +30,16 @@ void AddFlags(CLI::App* app, Command* c) {
   app->add_option("--dataset", o.dataset, "dataset.yaml")->required();
   app->add_option("--out", c->out, "Model file to write (.vlm)")->required();
   app->add_option("--align", o.align,
-                  "survey-gt | none | control:FILE | gps:FILE | "
+                  "survey-gt | none | control:FILE | gps[:FILE] (without FILE: "
+                  "the dataset's survey gps) | "
                   "distance:A,B,METRES (scale from the taped distance between "
                   "landmarks A and B, passed at the survey's clicks)")
       ->capture_default_str();
-  app->add_option("--orient", o.orient,
-                  "distance: none (the scaled model keeps the mapper's axes) | "
-                  "gps:FILE (rotation and position from the GPS track)");
+  app->add_option(
+      "--orient", o.orient,
+      "distance: none (the scaled model keeps the mapper's axes) | "
+      "gps[:FILE] (rotation and position from the GPS track; without "
+      "FILE the dataset's survey gps)");
   app->add_option("--gps-offset", o.gps_offset,
                   "gps: seconds the video started after the track's first fix, "
                   "or auto (estimated by the alignment); default: the video's "

@@ -111,6 +111,33 @@ TEST(JobKeyTest, PriorsBuildPassesPriorsAndSigmaAndHasItsOwnKey) {
   EXPECT_NE(priors.key, sigma.key);
 }
 
+// build.orient and build.gps_offset are vl-build --orient and --gps-offset,
+// and a model of their own.
+TEST(JobKeyTest, OrientedBuildPassesOrientAndOffsetAndHasItsOwnKey) {
+  BuildSettings build;
+  build.align = "distance:P1,P2,10";
+  const DatasetInput dataset{"/tmp/bench/cache/datasets/d-1/dataset.yaml",
+                             "aaaa"};
+  const Job local =
+      BuildJob("d", dataset, build, Compression{}, 2, kBuild, "/tmp/bench");
+  build.orient = "gps";
+  build.gps_offset = "auto";
+  const Job oriented =
+      BuildJob("d", dataset, build, Compression{}, 2, kBuild, "/tmp/bench");
+  EXPECT_EQ(std::count(local.argv.begin(), local.argv.end(), "--orient"), 0);
+  EXPECT_EQ(std::count(local.argv.begin(), local.argv.end(), "--gps-offset"),
+            0);
+  const auto o =
+      std::find(oriented.argv.begin(), oriented.argv.end(), "--orient");
+  ASSERT_NE(o, oriented.argv.end());
+  EXPECT_EQ(*std::next(o), "gps");
+  const auto g =
+      std::find(oriented.argv.begin(), oriented.argv.end(), "--gps-offset");
+  ASSERT_NE(g, oriented.argv.end());
+  EXPECT_EQ(*std::next(g), "auto");
+  EXPECT_NE(local.key, oriented.key);
+}
+
 TEST(JobKeyTest, ToolInputsAndCoresChangeTheKey) {
   RunSettings s;
   const Job base = Localize("/tmp/bench", s);

@@ -330,6 +330,22 @@ TEST(ScenarioTest, InvalidValuesAreRejected) {
       kFile);
   EXPECT_EQ(priors.build.priors, "survey-gt");
   EXPECT_DOUBLE_EQ(priors.build.prior_sigma_m, 0.05);
+  const Scenario oriented = ParseScenario(
+      base +
+          "    manifest: a.yaml\nbuild: {align: \"distance:P1,P2,10\", "
+          "orient: gps, gps_offset: 6.4}\n",
+      kFile);
+  EXPECT_EQ(oriented.build.orient, "gps");
+  EXPECT_EQ(oriented.build.gps_offset, "6.4");
+  EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\nbuild: {orient: north}\n")
+                .find("build.orient"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\nbuild: {orient: gps}\n")
+                .find("needs build.align distance"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\nbuild: {gps_offset: soon}\n")
+                .find("build.gps_offset"),
+            std::string::npos);
   EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\nsweep: {publish: [now]}\n")
                 .find("sweep.publish"),
             std::string::npos);

@@ -160,6 +160,19 @@ TEST(ResultJsonTest, ForcedBuildRoundTrips) {
   EXPECT_TRUE(RunResultFromJson(j).settings.build.force);
 }
 
+// A GPS-oriented build's settings are written only when set, and read back.
+TEST(ResultJsonTest, OrientedBuildRoundTrips) {
+  RunResult run = FullRun();
+  EXPECT_FALSE(ToJson(run)["settings"].contains("orient"));
+  EXPECT_FALSE(ToJson(run)["settings"].contains("gps_offset"));
+  run.settings.build.orient = "gps";
+  run.settings.build.gps_offset = "auto";
+  const json j = ToJson(run);
+  EXPECT_EQ(j["settings"]["orient"], "gps");
+  EXPECT_EQ(RunResultFromJson(j).settings.build.orient, "gps");
+  EXPECT_EQ(RunResultFromJson(j).settings.build.gps_offset, "auto");
+}
+
 TEST(ResultJsonTest, ReadsTheUnversionedForm) {
   const fs::path baseline = fs::path(VL_SOURCE_DIR) / "reports" / "baseline";
   // Baselines measured before results.json had a schema_version.

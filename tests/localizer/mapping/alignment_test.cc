@@ -49,6 +49,9 @@ TEST(AlignmentTest, ParsesSpecs) {
   EXPECT_EQ(c.file, "a/b.csv");
   EXPECT_EQ(AlignSpec::Parse("gps:x.gpx").Name(), "gps");
   EXPECT_THROW(AlignSpec::Parse("gps:"), UsageError);
+  // gps alone: the dataset's survey track.
+  EXPECT_EQ(AlignSpec::Parse("gps").method, AlignSpec::Method::kGps);
+  EXPECT_TRUE(AlignSpec::Parse("gps").file.empty());
   EXPECT_THROW(AlignSpec::Parse("survey"), UsageError);
 }
 
@@ -469,6 +472,8 @@ TEST(AlignmentTest, ParsesDistanceSpecs) {
   EXPECT_TRUE(o.gps);
   EXPECT_EQ(o.file, "a.gpx");
   EXPECT_THROW(OrientSpec::Parse("gps:"), UsageError);
+  EXPECT_TRUE(OrientSpec::Parse("gps").gps);
+  EXPECT_TRUE(OrientSpec::Parse("gps").file.empty());
   EXPECT_THROW(OrientSpec::Parse("north"), UsageError);
 }
 

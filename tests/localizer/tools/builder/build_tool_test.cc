@@ -119,6 +119,37 @@ TEST_F(BuildToolTest, MissingDatasetExitsOneWithoutModel) {
   EXPECT_NE(log.find("none.yaml"), std::string::npos) << log;
 }
 
+// --align gps and --orient gps without a file take the dataset's survey
+// track: a dataset without one is an error naming it, before any work.
+TEST_F(BuildToolTest, GpsWithoutAFileNeedsTheDatasetsTrack) {
+  fs::create_directories(dir_ / "images");
+  std::ofstream(dir_ / "camera.yaml")
+      << "model: PINHOLE\nwidth: 64\nheight: 48\nfx: 50\nfy: 50\ncx: 32\n"
+         "cy: 24\n";
+  std::ofstream(dir_ / "dataset.yaml")
+      << "name: no-gps\ncamera: camera.yaml\ngeo_origin: {lat: 41.87, lon: "
+         "-87.65, alt: 180}\nsurvey:\n  video: images\n  fps: 10\n"
+         "queries: []\n";
+  for (const std::vector<std::string>& align :
+       {std::vector<std::string>{"--align", "gps"},
+        std::vector<std::string>{"--align", "distance:A,B,10", "--orient",
+                                 "gps"}}) {
+    std::vector<std::string> args = {"--dataset",
+                                     (dir_ / "dataset.yaml").string(), "--out",
+                                     (dir_ / "m.vlm").string()};
+    args.insert(args.end(), align.begin(), align.end());
+    const int code = RunBuild(args, dir_ / "log");
+    const std::string log = ReadFile(dir_ / "log");
+    EXPECT_EQ(code, 1) << log;
+    EXPECT_FALSE(fs::exists(dir_ / "m.vlm"));
+    if (align.size() == 2) {
+      EXPECT_NE(log.find("dataset.yaml gives the survey no gps track"),
+                std::string::npos)
+          << log;
+    }
+  }
+}
+
 TEST_F(BuildToolTest, UnwritableOutputExitsOne) {
   if (!MakeKitti(4)) GTEST_SKIP() << "KITTI data not found under " << DataDir();
   EXPECT_EQ(RunBuild({"--dataset", (dir_ / "dataset.yaml").string(), "--out",
