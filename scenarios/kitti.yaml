@@ -19,6 +19,14 @@
 # Each run's page marks both methods' tail frames (above their own p95): they
 # are where the map drifted, at its start and end, the same frames for vl and
 # for COLMAP; scenarios/kitti-priors.yaml builds the model with survey priors.
+# vl's median follows the map's own drift, which moves with vl-build's
+# kd-tree seed (--seed; vl-bench builds with 0) by more than the margin of
+# peer_median_ratio: `vl-build --dataset out/data/kitti-07/dataset.yaml
+# --align survey-gt --frame-step 1 --window 10 --seed N` for N = 0 to 3,
+# localized and scored as in localizer/tools/localize/README.md, gives
+# medians 0.142, 0.128, 0.152 and 0.135 m (p95 1.28-1.31 m; the models' own
+# median alignment residuals 0.121, 0.105, 0.137 and 0.115 m) beside
+# COLMAP's 0.113 m.
 name: kitti
 datasets:
   - name: kitti-07
