@@ -139,6 +139,7 @@ void AlignmentOptions::Check() const {
               "alignment: gps offset steps must be > 0, fine <= coarse");
   CheckOption(gps_offset_max_sigma_s > 0.0,
               "alignment: gps_offset_max_sigma_s must be > 0");
+  CheckOption(gps_up_lever_m >= 0.0, "alignment: gps_up_lever_m must be >= 0");
   CheckOption(camera_tilt_deg >= 0.0 && camera_tilt_deg < 90.0,
               "alignment: camera_tilt_deg must be in [0, 90)");
   CheckOption(gps_vertical_sigma_m > 0.0 && gps_error_correlation_s > 0.0,
@@ -249,43 +250,58 @@ AlignmentResult WithFrames(AlignmentResult result, std::vector<int> frames) {
   return result;
 }
 
-}  // namespace
+// Mapped centres paired with the reference's positions at their times.
+struct CentrePairs {
+  std::vector<Eigen::Vector3d> src, dst;
+  std::vector<Eigen::Quaterniond> src_rotation;  // model_from_cam.
+  std::vector<Eigen::Quaterniond> dst_rotation;  // Identity where none.
+  std::vector<int> frames;
+  bool all_oriented = true;  // The reference had a rotation at every pair.
+};
 
-AlignmentResult AlignCentres(const std::vector<TimedCentre>& centres,
-                             const Trajectory& reference,
-                             const Sim3Options& sim3, double max_time_gap_s,
-                             const std::string& method,
-                             double orientation_lever_m) {
+CentrePairs PairCentres(const std::vector<TimedCentre>& centres,
+                        const Trajectory& reference, double max_time_gap_s) {
   Trajectory sorted = reference;
   std::sort(
       sorted.begin(), sorted.end(),
       [](const StampedPose& a, const StampedPose& b) { return a.t < b.t; });
-  std::vector<Eigen::Vector3d> src, dst;
-  std::vector<Eigen::Quaterniond> src_rotation, dst_rotation;
-  std::vector<int> frames;
-  bool all_oriented = true;
+  CentrePairs pairs;
   for (const TimedCentre& c : centres) {
     const auto p = PositionAt(sorted, c.t, max_time_gap_s);
     if (!p) continue;
     // Frames beyond the last reference sample all get its position: keep one,
     // as repeated targets carry no information and make the fit degenerate.
-    if (std::find(dst.begin(), dst.end(), *p) != dst.end()) continue;
-    src.push_back(c.centre);
-    dst.push_back(*p);
-    frames.push_back(c.frame_index);
+    if (std::find(pairs.dst.begin(), pairs.dst.end(), *p) != pairs.dst.end()) {
+      continue;
+    }
+    pairs.src.push_back(c.centre);
+    pairs.dst.push_back(*p);
+    pairs.frames.push_back(c.frame_index);
     const auto pose = PoseAt(sorted, c.t, max_time_gap_s);
-    all_oriented = all_oriented && pose.has_value();
-    src_rotation.push_back(c.model_from_cam);
-    dst_rotation.push_back(pose ? pose->rotation
-                                : Eigen::Quaterniond::Identity());
+    pairs.all_oriented = pairs.all_oriented && pose.has_value();
+    pairs.src_rotation.push_back(c.model_from_cam);
+    pairs.dst_rotation.push_back(pose ? pose->rotation
+                                      : Eigen::Quaterniond::Identity());
   }
+  return pairs;
+}
+
+// Unit directions at one pair, in the model frame and in the world, whose
+// tips at a lever's length are fitted beside the centres.
+struct PairDirections {
+  std::vector<Eigen::Vector3d> model, world;
+};
+
+// The fit of the pairs' centres and their directions' tips at lever_m
+// (world metres; the centres' spread scales it into the model frame, even
+// for collinear centres). Residuals and RMS are of the centres only.
+AlignmentResult FitWithLevers(const CentrePairs& pairs,
+                              const std::vector<PairDirections>& directions,
+                              double lever_m, const Sim3Options& sim3,
+                              const std::string& method) {
+  const std::vector<Eigen::Vector3d>& src = pairs.src;
+  const std::vector<Eigen::Vector3d>& dst = pairs.dst;
   const int used = static_cast<int>(src.size());
-  if (!all_oriented || orientation_lever_m <= 0.0 || src.size() < 3) {
-    return WithFrames(FromSim3(EstimateSim3(src, dst, sim3), method, used),
-                      std::move(frames));
-  }
-  // The spread of the centres fixes the scale of the lever in the model
-  // frame (even for collinear centres); the axis tips then fix the rotation.
   const Eigen::Vector3d src_mean = Mean(src), dst_mean = Mean(dst);
   double src_spread = 0.0, dst_spread = 0.0;
   for (std::size_t i = 0; i < src.size(); ++i) {
@@ -294,16 +310,14 @@ AlignmentResult AlignCentres(const std::vector<TimedCentre>& centres,
   }
   if (src_spread <= 0.0 || dst_spread <= 0.0) {
     return WithFrames(FromSim3(EstimateSim3(src, dst, sim3), method, used),
-                      std::move(frames));
+                      pairs.frames);
   }
-  const double model_lever =
-      orientation_lever_m * std::sqrt(src_spread / dst_spread);
+  const double model_lever = lever_m * std::sqrt(src_spread / dst_spread);
   std::vector<Eigen::Vector3d> src_all = src, dst_all = dst;
   for (std::size_t i = 0; i < src.size(); ++i) {
-    for (int axis = 0; axis < 3; ++axis) {
-      const Eigen::Vector3d e = Eigen::Vector3d::Unit(axis);
-      src_all.push_back(src[i] + model_lever * (src_rotation[i] * e));
-      dst_all.push_back(dst[i] + orientation_lever_m * (dst_rotation[i] * e));
+    for (std::size_t k = 0; k < directions[i].model.size(); ++k) {
+      src_all.push_back(src[i] + model_lever * directions[i].model[k]);
+      dst_all.push_back(dst[i] + lever_m * directions[i].world[k]);
     }
   }
   Sim3Result fit = EstimateSim3(src_all, dst_all, sim3);
@@ -319,7 +333,62 @@ AlignmentResult AlignCentres(const std::vector<TimedCentre>& centres,
     }
     fit.rms_m = std::sqrt(sum_sq / src.size());
   }
-  return WithFrames(FromSim3(fit, method, used), std::move(frames));
+  return WithFrames(FromSim3(fit, method, used), pairs.frames);
+}
+
+// Image rows grow downwards: a camera's up is its -y axis.
+Eigen::Vector3d CameraUp(const Eigen::Quaterniond& frame_from_cam) {
+  return frame_from_cam * -Eigen::Vector3d::UnitY();
+}
+
+}  // namespace
+
+AlignmentResult AlignCentres(const std::vector<TimedCentre>& centres,
+                             const Trajectory& reference,
+                             const Sim3Options& sim3, double max_time_gap_s,
+                             const std::string& method,
+                             double orientation_lever_m) {
+  const CentrePairs pairs = PairCentres(centres, reference, max_time_gap_s);
+  if (!pairs.all_oriented || orientation_lever_m <= 0.0 ||
+      pairs.src.size() < 3) {
+    return WithFrames(FromSim3(EstimateSim3(pairs.src, pairs.dst, sim3), method,
+                               static_cast<int>(pairs.src.size())),
+                      pairs.frames);
+  }
+  // Each camera's axes, in the model and as the reference has them.
+  std::vector<PairDirections> axes(pairs.src.size());
+  for (std::size_t i = 0; i < pairs.src.size(); ++i) {
+    for (int axis = 0; axis < 3; ++axis) {
+      const Eigen::Vector3d e = Eigen::Vector3d::Unit(axis);
+      axes[i].model.push_back(pairs.src_rotation[i] * e);
+      axes[i].world.push_back(pairs.dst_rotation[i] * e);
+    }
+  }
+  return FitWithLevers(pairs, axes, orientation_lever_m, sim3, method);
+}
+
+AlignmentResult AlignCentresUpright(const std::vector<TimedCentre>& centres,
+                                    const Trajectory& reference,
+                                    const Sim3Options& sim3,
+                                    double max_time_gap_s,
+                                    const std::string& method,
+                                    double up_lever_m) {
+  const CentrePairs pairs = PairCentres(centres, reference, max_time_gap_s);
+  Eigen::Vector3d mean_up = Eigen::Vector3d::Zero();
+  for (const Eigen::Quaterniond& r : pairs.src_rotation) mean_up += CameraUp(r);
+  const bool agree =
+      !pairs.src.empty() && mean_up.norm() >= 0.5 * pairs.src.size();
+  if (!agree || up_lever_m <= 0.0 || pairs.src.size() < 3) {
+    return WithFrames(FromSim3(EstimateSim3(pairs.src, pairs.dst, sim3), method,
+                               static_cast<int>(pairs.src.size())),
+                      pairs.frames);
+  }
+  std::vector<PairDirections> up(pairs.src.size());
+  for (std::size_t i = 0; i < pairs.src.size(); ++i) {
+    up[i].model.push_back(CameraUp(pairs.src_rotation[i]));
+    up[i].world.push_back(Eigen::Vector3d::UnitZ());
+  }
+  return FitWithLevers(pairs, up, up_lever_m, sim3, method);
 }
 
 namespace {
@@ -422,9 +491,7 @@ std::optional<Eigen::Vector3d> CameraTilt(
     const Sim3d& world_from_model, const std::vector<TimedCentre>& centres) {
   Eigen::Vector3d up = Eigen::Vector3d::Zero();
   for (const TimedCentre& c : centres) {
-    // Image rows grow downwards: the camera's up is its -y axis.
-    up += world_from_model.rotation *
-          (c.model_from_cam * -Eigen::Vector3d::UnitY());
+    up += world_from_model.rotation * CameraUp(c.model_from_cam);
   }
   up /= static_cast<double>(centres.size());
   if (!(up.norm() >= 0.5)) return std::nullopt;

@@ -97,6 +97,10 @@ struct AlignmentOptions {
   // errs by gps_vertical_sigma_m with errors that persist for
   // gps_error_correlation_s (consumer GPS).
   double camera_tilt_deg = 5.0;
+  // GPS fits hold each camera's up axis to the world's by its tip at this
+  // lever (metres; AlignCentresUpright): enough to fix a straight walk's
+  // roll, small beside metre-level GPS residuals elsewhere. 0: not held.
+  double gps_up_lever_m = 1.0;
   double gps_vertical_sigma_m = 5.0;
   double gps_error_correlation_s = 20.0;
   Sim3Options sim3;  // For survey-gt and control points.
@@ -165,6 +169,18 @@ AlignmentResult AlignCentres(const std::vector<TimedCentre>& centres,
                              const Sim3Options& sim3, double max_time_gap_s,
                              const std::string& method,
                              double orientation_lever_m = 1.0);
+
+// As AlignCentres for a position-only reference (GPS), each camera's up axis
+// (its -y) also held to the world's up (+z) by its tip at up_lever_m (world
+// metres). A straight walk's centres leave the roll about their line free,
+// and GPS has no orientation to fix it; upright cameras do. Cameras that
+// disagree on up (the mean of their up axes shorter than 0.5) add nothing.
+AlignmentResult AlignCentresUpright(const std::vector<TimedCentre>& centres,
+                                    const Trajectory& reference,
+                                    const Sim3Options& sim3,
+                                    double max_time_gap_s,
+                                    const std::string& method,
+                                    double up_lever_m);
 
 // Pose of `reference` at time t (slerp between the bracketing poses), under
 // the same rules as PositionAt. nullopt for position-only references.

@@ -267,7 +267,8 @@ AlignmentResult AlignToGps(const BuildInputs& inputs,
   }
   const Trajectory gps = GpsTrajectory(inputs.gpx, origin, offset);
   AlignmentResult result = LevelWithCameras(
-      AlignCentres(centres, gps, sim3, options.gps_max_time_gap_s, "gps"),
+      AlignCentresUpright(centres, gps, sim3, options.gps_max_time_gap_s, "gps",
+                          options.gps_up_lever_m),
       centres, gps, options);
   result.gps_offset_s = offset;
   result.gps_offset_from = from;

@@ -432,6 +432,43 @@ TEST(AlignmentTest, LevelWithCamerasCorrectsTheTiltOfAShortWalk) {
   EXPECT_EQ(LevelWithCameras(raw, c.centres, c.gps, off).levelled_deg, 0.0);
 }
 
+// A walk along a straight line leaves the roll about it free: the plain
+// fit refuses it as collinear, while upright cameras fix it.
+TEST(AlignmentTest, UprightCamerasFixTheRollOfAStraightWalk) {
+  const auto world_at = [](double t) {
+    return Eigen::Vector3d(1.3 * t, 0.0, 1.5);
+  };
+  const LevelCase c = MakeLevelCase(
+      world_at, 40.0, 0.06, [](double t) { return 2.0 * std::sin(t / 7.0); });
+  Sim3Options sim3;
+  sim3.huber_m = 3.0;
+  const AlignmentOptions options;
+  EXPECT_FALSE(
+      AlignCentres(c.centres, c.gps, sim3, options.gps_max_time_gap_s, "gps")
+          .ok);
+  const AlignmentResult upright = LevelWithCameras(
+      AlignCentresUpright(c.centres, c.gps, sim3, options.gps_max_time_gap_s,
+                          "gps", options.gps_up_lever_m),
+      c.centres, c.gps, options);
+  ASSERT_TRUE(upright.ok) << upright.message;
+  const double error_deg = upright.world_from_model.rotation.angularDistance(
+                               kWorldFromModel.rotation) *
+                           180.0 / M_PI;
+  std::printf("straight walk: rotation %.2f deg from the truth\n", error_deg);
+  EXPECT_LT(error_deg, 4.0);  // The cameras' 3.4 degree pitch, at most.
+  EXPECT_NEAR(upright.world_from_model.scale, kWorldFromModel.scale,
+              0.05 * kWorldFromModel.scale);
+  // Cameras lying every which way fix nothing: collinear again.
+  LevelCase tumbling = c;
+  for (std::size_t i = 0; i < tumbling.centres.size(); ++i) {
+    tumbling.centres[i].model_from_cam = Eigen::Quaterniond(
+        Eigen::AngleAxisd(2.1 * i, Eigen::Vector3d::UnitX()));
+  }
+  EXPECT_FALSE(AlignCentresUpright(tumbling.centres, tumbling.gps, sim3,
+                                   options.gps_max_time_gap_s, "gps", 1.0)
+                   .ok);
+}
+
 // A long loop's fixes fix the vertical far better than the cameras' 6
 // degree pitch does: levelling hardly moves it.
 TEST(AlignmentTest, LevelWithCamerasKeepsTheVerticalOfALongLoop) {
