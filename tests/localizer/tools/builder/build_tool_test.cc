@@ -2,6 +2,8 @@
 // frames of sequence 07, every 2nd) through COLMAP to a model, the aliased
 // synthetic street repaired or refused, and the exit codes and
 // no-partial-output guarantees on bad input.
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -423,6 +425,51 @@ TEST_F(BuildToolTest, AliasedStreetIsRepairedOrRefused) {
     EXPECT_LE(report["two_view_consistency"]["disagreeing_pairs"].get<double>(),
               0.02 * report["two_view_consistency"]["pairs"].get<double>());
   }
+}
+
+// A straight street aligned by its consumer GPS log alone (--align gps, the
+// dataset's track): the fit leaves the roll about the street free and the
+// tilt to the altitude noise, which the upright cameras fix, so the mapped
+// cameras stand upright in the world (the synthetic camera pitches 3.4 deg).
+TEST_F(BuildToolTest, GpsAlignedStreetStandsUpright) {
+  if (!ColmapAvailable()) GTEST_SKIP() << "colmap not installed";
+  ProcessOptions synth;
+  synth.argv = {(fs::path(VL_BINARY_DIR) / "bin" / "vl-synth").string(),
+                "--world",
+                "street",
+                "--quick",
+                "--survey-only",
+                "--threads",
+                "2",
+                "--out",
+                (dir_ / "street").string()};
+  synth.log_file = dir_ / "synth.log";
+  ASSERT_TRUE(RunProcess(synth).ok()) << ReadFile(dir_ / "synth.log");
+  ASSERT_EQ(
+      RunBuild({"--dataset", (dir_ / "street" / "dataset.yaml").string(),
+                "--out", (dir_ / "m.vlm").string(), "--report",
+                (dir_ / "b.json").string(), "--align", "gps", "--threads", "2"},
+               dir_ / "log"),
+      0)
+      << ReadFile(dir_ / "log");
+  const nlohmann::json report =
+      nlohmann::json::parse(ReadFile(dir_ / "b.json"));
+  EXPECT_EQ(report["alignment"]["method"], "gps");
+  EXPECT_TRUE(report["alignment"].contains("levelled_deg"));
+  const Model model = LoadModel(dir_ / "m.vlm");
+  ASSERT_FALSE(model.frames.empty());
+  Eigen::Vector3d up = Eigen::Vector3d::Zero();
+  for (const ModelFrame& f : model.frames) {
+    const Eigen::Quaterniond model_from_cam =
+        f.cam_from_model.Inverse().rotation;
+    up += model.world_from_model.rotation *
+          (model_from_cam * -Eigen::Vector3d::UnitY());
+  }
+  const double tilt_deg =
+      std::acos(std::clamp(up.normalized().z(), -1.0, 1.0)) * 180.0 / M_PI;
+  std::printf("gps-aligned street: cameras' mean up %.2f deg from vertical\n",
+              tilt_deg);
+  EXPECT_LT(tilt_deg, 6.0);
 }
 
 TEST_F(BuildToolTest, BadMapperInitIsAUsageError) {
