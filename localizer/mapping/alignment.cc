@@ -286,6 +286,14 @@ CentrePairs PairCentres(const std::vector<TimedCentre>& centres,
   return pairs;
 }
 
+// The Sim3 fit of the pairs' centres alone.
+AlignmentResult PlainFit(const CentrePairs& pairs, const Sim3Options& sim3,
+                         const std::string& method) {
+  return WithFrames(FromSim3(EstimateSim3(pairs.src, pairs.dst, sim3), method,
+                             static_cast<int>(pairs.src.size())),
+                    pairs.frames);
+}
+
 // Unit directions at one pair, in the model frame and in the world, whose
 // tips at a lever's length are fitted beside the centres.
 struct PairDirections {
@@ -309,8 +317,7 @@ AlignmentResult FitWithLevers(const CentrePairs& pairs,
     dst_spread += (dst[i] - dst_mean).squaredNorm();
   }
   if (src_spread <= 0.0 || dst_spread <= 0.0) {
-    return WithFrames(FromSim3(EstimateSim3(src, dst, sim3), method, used),
-                      pairs.frames);
+    return PlainFit(pairs, sim3, method);
   }
   const double model_lever = lever_m * std::sqrt(src_spread / dst_spread);
   std::vector<Eigen::Vector3d> src_all = src, dst_all = dst;
@@ -336,9 +343,19 @@ AlignmentResult FitWithLevers(const CentrePairs& pairs,
   return WithFrames(FromSim3(fit, method, used), pairs.frames);
 }
 
-// Image rows grow downwards: a camera's up is its -y axis.
-Eigen::Vector3d CameraUp(const Eigen::Quaterniond& frame_from_cam) {
-  return frame_from_cam * -Eigen::Vector3d::UnitY();
+// The cameras' mean up axis (image rows grow downwards: a camera's up is its
+// -y axis) in the frame they are given in, as a unit vector; nullopt when
+// they disagree on where up is (the mean of their up axes shorter than 0.5).
+std::optional<Eigen::Vector3d> AgreedUp(
+    const std::vector<Eigen::Quaterniond>& frame_from_cam) {
+  if (frame_from_cam.empty()) return std::nullopt;
+  Eigen::Vector3d up = Eigen::Vector3d::Zero();
+  for (const Eigen::Quaterniond& r : frame_from_cam) {
+    up += r * -Eigen::Vector3d::UnitY();
+  }
+  up /= static_cast<double>(frame_from_cam.size());
+  if (!(up.norm() >= 0.5)) return std::nullopt;
+  return up.normalized();
 }
 
 }  // namespace
@@ -351,9 +368,7 @@ AlignmentResult AlignCentres(const std::vector<TimedCentre>& centres,
   const CentrePairs pairs = PairCentres(centres, reference, max_time_gap_s);
   if (!pairs.all_oriented || orientation_lever_m <= 0.0 ||
       pairs.src.size() < 3) {
-    return WithFrames(FromSim3(EstimateSim3(pairs.src, pairs.dst, sim3), method,
-                               static_cast<int>(pairs.src.size())),
-                      pairs.frames);
+    return PlainFit(pairs, sim3, method);
   }
   // Each camera's axes, in the model and as the reference has them.
   std::vector<PairDirections> axes(pairs.src.size());
@@ -374,18 +389,13 @@ AlignmentResult AlignCentresUpright(const std::vector<TimedCentre>& centres,
                                     const std::string& method,
                                     double up_lever_m) {
   const CentrePairs pairs = PairCentres(centres, reference, max_time_gap_s);
-  Eigen::Vector3d mean_up = Eigen::Vector3d::Zero();
-  for (const Eigen::Quaterniond& r : pairs.src_rotation) mean_up += CameraUp(r);
-  const bool agree =
-      !pairs.src.empty() && mean_up.norm() >= 0.5 * pairs.src.size();
-  if (!agree || up_lever_m <= 0.0 || pairs.src.size() < 3) {
-    return WithFrames(FromSim3(EstimateSim3(pairs.src, pairs.dst, sim3), method,
-                               static_cast<int>(pairs.src.size())),
-                      pairs.frames);
+  if (!AgreedUp(pairs.src_rotation) || up_lever_m <= 0.0 ||
+      pairs.src.size() < 3) {
+    return PlainFit(pairs, sim3, method);
   }
   std::vector<PairDirections> up(pairs.src.size());
   for (std::size_t i = 0; i < pairs.src.size(); ++i) {
-    up[i].model.push_back(CameraUp(pairs.src_rotation[i]));
+    up[i].model.push_back(pairs.src_rotation[i] * -Eigen::Vector3d::UnitY());
     up[i].world.push_back(Eigen::Vector3d::UnitZ());
   }
   return FitWithLevers(pairs, up, up_lever_m, sim3, method);
@@ -485,17 +495,15 @@ Trajectory GpsTrajectory(const GpxTrack& track, const GeoPoint& origin,
 namespace {
 
 // The rotation vector (horizontal) that turns the cameras' mean up axis in
-// the world to vertical, or nullopt when they disagree on where up is (the
-// mean of their unit up axes shorter than 0.5).
+// the world to vertical, or nullopt when they disagree on where up is.
 std::optional<Eigen::Vector3d> CameraTilt(
     const Sim3d& world_from_model, const std::vector<TimedCentre>& centres) {
-  Eigen::Vector3d up = Eigen::Vector3d::Zero();
-  for (const TimedCentre& c : centres) {
-    up += world_from_model.rotation * CameraUp(c.model_from_cam);
-  }
-  up /= static_cast<double>(centres.size());
-  if (!(up.norm() >= 0.5)) return std::nullopt;
-  up.normalize();
+  std::vector<Eigen::Quaterniond> model_from_cam;
+  for (const TimedCentre& c : centres)
+    model_from_cam.push_back(c.model_from_cam);
+  const std::optional<Eigen::Vector3d> model_up = AgreedUp(model_from_cam);
+  if (!model_up) return std::nullopt;
+  const Eigen::Vector3d up = world_from_model.rotation * *model_up;
   const Eigen::Vector3d axis = up.cross(Eigen::Vector3d::UnitZ());
   if (axis.norm() < 1e-12) return Eigen::Vector3d::Zero();
   return axis.normalized() * std::acos(std::clamp(up.z(), -1.0, 1.0));
@@ -508,9 +516,7 @@ std::optional<Eigen::Vector3d> CameraTilt(
 Eigen::Matrix2d TrackTiltInformation(const std::vector<Eigen::Vector3d>& world,
                                      double duration_s,
                                      const AlignmentOptions& options) {
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& w : world) mean += w;
-  mean /= static_cast<double>(world.size());
+  const Eigen::Vector3d mean = Mean(world);
   Eigen::Matrix2d spread = Eigen::Matrix2d::Zero();
   for (const Eigen::Vector3d& w : world) {
     const Eigen::Vector2d h = (w - mean).head<2>();
@@ -582,9 +588,7 @@ AlignmentResult LevelWithCameras(AlignmentResult fit,
       turn.norm(), turn.norm() > 0.0
                        ? Eigen::Vector3d(turn.x(), turn.y(), 0.0).normalized()
                        : Eigen::Vector3d::UnitX()));
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& w : world) centroid += w;
-  centroid /= static_cast<double>(world.size());
+  const Eigen::Vector3d centroid = Mean(world);
   Sim3d& t = fit.world_from_model;
   t.rotation = (level * t.rotation).normalized();
   t.translation = level * (t.translation - centroid) + centroid;
@@ -594,6 +598,9 @@ AlignmentResult LevelWithCameras(AlignmentResult fit,
 }
 
 namespace {
+
+// Parameters of a fit at a clock offset: the similarity's 7 and the offset.
+constexpr int kOffsetFitParameters = 8;
 
 // One fit of the GPS fixes to the centres at a clock offset.
 struct OffsetFit {
@@ -611,17 +618,27 @@ struct OffsetFit {
 // the fixes interpolated at its time would weight a fix by how many frames
 // fall near it, which changes with the offset and biases the search. With
 // `only`, fixes whose flag is false are skipped.
+// The centre at time t between two mapped frames within max_gap_s of it, or
+// nullopt (never one frame's position alone, nor beyond the ends).
+std::optional<Eigen::Vector3d> CentreBetweenFrames(
+    const Trajectory& centre_track, double t, double max_gap_s) {
+  const auto br = FindBracket(centre_track, t, max_gap_s,
+                              /*extrapolate=*/false);
+  if (!br || br->a == br->b) return std::nullopt;
+  return (1.0 - br->w) * br->a->world_from_cam.translation +
+         br->w * br->b->world_from_cam.translation;
+}
+
 OffsetFit FitAtOffset(const Trajectory& centre_track, const Trajectory& gps,
                       double offset, const Sim3Options& sim3, double max_gap_s,
                       const std::vector<bool>* only = nullptr) {
   std::vector<Eigen::Vector3d> src, dst;
   for (std::size_t k = 0; k < gps.size(); ++k) {
     if (only != nullptr && !(*only)[k]) continue;
-    const auto br = FindBracket(centre_track, gps[k].t - offset, max_gap_s,
-                                /*extrapolate=*/false);
-    if (!br || br->a == br->b) continue;
-    src.push_back((1.0 - br->w) * br->a->world_from_cam.translation +
-                  br->w * br->b->world_from_cam.translation);
+    const auto centre =
+        CentreBetweenFrames(centre_track, gps[k].t - offset, max_gap_s);
+    if (!centre) continue;
+    src.push_back(*centre);
     dst.push_back(gps[k].world_from_cam.translation);
   }
   const AlignmentResult r = FromSim3(EstimateSim3(src, dst, sim3), "gps",
@@ -636,13 +653,9 @@ std::vector<bool> FixesPairedThroughout(const Trajectory& centre_track,
                                         double last, double max_gap_s) {
   std::vector<bool> paired(gps.size(), false);
   for (std::size_t k = 0; k < gps.size(); ++k) {
-    bool both = true;
-    for (const double offset : {first, last}) {
-      const auto br = FindBracket(centre_track, gps[k].t - offset, max_gap_s,
-                                  /*extrapolate=*/false);
-      both = both && br && br->a != br->b;
-    }
-    paired[k] = both;
+    paired[k] =
+        CentreBetweenFrames(centre_track, gps[k].t - first, max_gap_s) &&
+        CentreBetweenFrames(centre_track, gps[k].t - last, max_gap_s);
   }
   return paired;
 }
@@ -680,22 +693,27 @@ std::vector<OffsetFit> Eligible(const std::vector<OffsetFit>& fits, int most) {
   return kept;
 }
 
+// The fit of least RMS among `fits` (not empty).
+const OffsetFit& LeastRms(const std::vector<OffsetFit>& fits) {
+  return *std::min_element(
+      fits.begin(), fits.end(),
+      [](const OffsetFit& a, const OffsetFit& b) { return a.rms_m < b.rms_m; });
+}
+
 // The offset and its standard error from the parabola fitted to the sum of
 // squared residuals over the fine search (one set of fixes): near its
 // minimum the sum is c (offset - best)^2 + const, and the offset's variance
 // is the residuals' variance over c. A parabola that does not open upwards
 // means the fixes do not fix the offset: sigma is infinite.
 GpsOffsetEstimate OffsetFromParabola(const std::vector<OffsetFit>& fits) {
-  const OffsetFit* best = &fits.front();
-  for (const OffsetFit& f : fits) {
-    if (f.rms_m < best->rms_m) best = &f;
-  }
+  const OffsetFit* best = &LeastRms(fits);
   GpsOffsetEstimate estimate;
   estimate.offset_s = best->offset_s;
   estimate.fixes = best->used;
   estimate.sigma_s = std::numeric_limits<double>::infinity();
-  constexpr int kParameters = 8;  // The similarity's 7 and the offset.
-  if (fits.size() < 3 || 3 * best->used <= kParameters) return estimate;
+  if (fits.size() < 3 || 3 * best->used <= kOffsetFitParameters) {
+    return estimate;
+  }
   Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
   Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
   for (const OffsetFit& f : fits) {
@@ -710,8 +728,8 @@ GpsOffsetEstimate OffsetFromParabola(const std::vector<OffsetFit>& fits) {
   estimate.offset_s =
       std::clamp(best->offset_s - abc[1] / (2.0 * abc[2]), low, high);
   // Each fix gives three residuals.
-  const double variance =
-      best->rms_m * best->rms_m * best->used / (3 * best->used - kParameters);
+  const double variance = best->rms_m * best->rms_m * best->used /
+                          (3 * best->used - kOffsetFitParameters);
   estimate.sigma_s = std::sqrt(variance / abc[2]);
   return estimate;
 }
@@ -723,12 +741,8 @@ GpsOffsetEstimate OffsetFromParabola(const std::vector<OffsetFit>& fits) {
 // offsets, and the local standard error cannot say so. NaN if none.
 double RivalOffset(const std::vector<OffsetFit>& coarse_fits,
                    const GpsOffsetEstimate& estimate, double coarse_s) {
-  const OffsetFit* best = &coarse_fits.front();
-  for (const OffsetFit& f : coarse_fits) {
-    if (f.rms_m < best->rms_m) best = &f;
-  }
-  constexpr int kParameters = 8;
-  const double dof = 3.0 * best->used - kParameters;
+  const OffsetFit* best = &LeastRms(coarse_fits);
+  const double dof = 3.0 * best->used - kOffsetFitParameters;
   const double radius = 4.0 * estimate.sigma_s + coarse_s;
   double rival = std::numeric_limits<double>::quiet_NaN();
   double rival_excess = 9.0;
@@ -767,9 +781,7 @@ std::optional<GpsOffsetEstimate> EstimateGpsOffset(
     }
     return std::nullopt;
   }
-  const OffsetFit& best = *std::min_element(
-      rough.begin(), rough.end(),
-      [](const OffsetFit& a, const OffsetFit& b) { return a.rms_m < b.rms_m; });
+  const OffsetFit& best = LeastRms(rough);
   // The fine search about the best coarse offset, widened and recentred
   // while the parabola's minimum falls near its edge or its standard error
   // is wide against it (metre-level noise: about half a second).

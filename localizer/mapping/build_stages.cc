@@ -218,6 +218,44 @@ void CheckGpsOverlap(const BuildInputs& inputs,
   throw FileError(inputs.gps_file.string(), text);
 }
 
+// --gps-offset auto: the offset the survey's fit finds from `start_s`,
+// refused, naming the GPX, when none fits or the survey does not fix it (its
+// standard error is over gps_offset_max_sigma_s, or another offset fits as
+// well).
+GpsOffsetEstimate EstimatedGpsOffset(const BuildInputs& inputs,
+                                     const std::vector<TimedCentre>& centres,
+                                     double start_s, const Sim3Options& sim3,
+                                     const AlignmentOptions& options) {
+  std::string why;
+  const std::optional<GpsOffsetEstimate> found =
+      EstimateGpsOffset(centres, inputs.gpx, *inputs.manifest.geo_origin,
+                        start_s, sim3, options, &why);
+  const std::string file = inputs.gps_file.string();
+  if (!found) {
+    throw FileError(file, "no GPS clock offset within " +
+                              FormatGeneral(options.gps_offset_range_s, 6) +
+                              " s of the start fits the survey (" + why + ")");
+  }
+  std::string unfixed;
+  if (!(found->sigma_s <= options.gps_offset_max_sigma_s)) {
+    unfixed = " (" + FormatFixed(found->offset_s, 2) + " +- " +
+              FormatFixed(found->sigma_s, 2) + " s, more than " +
+              FormatGeneral(options.gps_offset_max_sigma_s, 6) + " s)";
+  } else if (std::isfinite(found->rival_s)) {
+    unfixed = ": " + FormatFixed(found->rival_s, 2) +
+              " s fits it nearly as well as " +
+              FormatFixed(found->offset_s, 2) + " s";
+  }
+  if (!unfixed.empty()) {
+    throw FileError(file,
+                    "the survey does not fix the GPS clock offset" + unfixed +
+                        "; the walk hardly turns or changes speed: give "
+                        "--gps-offset SECONDS, or leave it out to use the "
+                        "video's creation time");
+  }
+  return *found;
+}
+
 AlignmentResult AlignToGps(const BuildInputs& inputs,
                            const std::vector<TimedCentre>& centres,
                            const AlignmentOptions& options) {
@@ -229,38 +267,10 @@ AlignmentResult AlignToGps(const BuildInputs& inputs,
   std::string from = inputs.gps_start_offset_from;
   double sigma = 0.0;  // The estimate's standard error; 0 when given.
   if (inputs.gps_offset.mode == GpsOffsetSpec::Mode::kEstimate) {
-    std::string why;
-    const std::optional<GpsOffsetEstimate> found = EstimateGpsOffset(
-        centres, inputs.gpx, origin, offset, sim3, options, &why);
-    if (!found) {
-      throw FileError(inputs.gps_file.string(),
-                      "no GPS clock offset within " +
-                          FormatGeneral(options.gps_offset_range_s, 6) +
-                          " s of the start fits the survey (" + why + ")");
-    }
-    if (!(found->sigma_s <= options.gps_offset_max_sigma_s)) {
-      throw FileError(
-          inputs.gps_file.string(),
-          "the survey does not fix the GPS clock offset (" +
-              FormatFixed(found->offset_s, 2) + " +- " +
-              FormatFixed(found->sigma_s, 2) + " s, more than " +
-              FormatGeneral(options.gps_offset_max_sigma_s, 6) +
-              " s): the walk hardly turns or changes speed; give "
-              "--gps-offset SECONDS, or leave it out to use the video's "
-              "creation time");
-    }
-    if (std::isfinite(found->rival_s)) {
-      throw FileError(
-          inputs.gps_file.string(),
-          "the survey does not fix the GPS clock offset: " +
-              FormatFixed(found->rival_s, 2) + " s fits it nearly as well as " +
-              FormatFixed(found->offset_s, 2) +
-              " s (the walk hardly turns or changes speed); give "
-              "--gps-offset SECONDS, or leave it out to use the video's "
-              "creation time");
-    }
-    offset = found->offset_s;
-    sigma = found->sigma_s;
+    const GpsOffsetEstimate found =
+        EstimatedGpsOffset(inputs, centres, offset, sim3, options);
+    offset = found.offset_s;
+    sigma = found.sigma_s;
     from = "estimated";
   } else {
     CheckGpsOverlap(inputs, centres, offset);

@@ -38,6 +38,24 @@ int RunBuild(const std::vector<std::string>& args, const fs::path& log) {
   return RunProcess(po).exit_code;
 }
 
+// vl-synth's quick street survey (2 threads) with `extra` flags into `out`,
+// its output in out + ".log"; true if it succeeded.
+bool RunSynth(const std::vector<std::string>& extra, const fs::path& out) {
+  ProcessOptions po;
+  po.argv = {(fs::path(VL_BINARY_DIR) / "bin" / "vl-synth").string(),
+             "--world",
+             "street",
+             "--quick",
+             "--survey-only",
+             "--threads",
+             "2",
+             "--out",
+             out.string()};
+  po.argv.insert(po.argv.end(), extra.begin(), extra.end());
+  po.log_file = out.string() + ".log";
+  return RunProcess(po).ok();
+}
+
 bool ColmapAvailable() {
   ProcessOptions po;
   po.argv = {"colmap", "-h"};
@@ -381,21 +399,8 @@ TEST_F(BuildToolTest, FailingModelIsRepairedOrRefused) {
 // the repair is in the report.
 TEST_F(BuildToolTest, AliasedStreetIsRepairedOrRefused) {
   if (!ColmapAvailable()) GTEST_SKIP() << "colmap not installed";
-  ProcessOptions synth;
-  synth.argv = {(fs::path(VL_BINARY_DIR) / "bin" / "vl-synth").string(),
-                "--world",
-                "street",
-                "--aliased",
-                "--quick",
-                "--length-m",
-                "40",
-                "--survey-only",
-                "--threads",
-                "2",
-                "--out",
-                (dir_ / "aliased").string()};
-  synth.log_file = dir_ / "synth.log";
-  ASSERT_TRUE(RunProcess(synth).ok()) << ReadFile(dir_ / "synth.log");
+  ASSERT_TRUE(RunSynth({"--aliased", "--length-m", "40"}, dir_ / "aliased"))
+      << ReadFile(dir_ / "aliased.log");
   const int code = RunBuild(
       {"--dataset", (dir_ / "aliased" / "dataset.yaml").string(), "--out",
        (dir_ / "m.vlm").string(), "--report", (dir_ / "b.json").string(),
@@ -433,18 +438,7 @@ TEST_F(BuildToolTest, AliasedStreetIsRepairedOrRefused) {
 // cameras stand upright in the world (the synthetic camera pitches 3.4 deg).
 TEST_F(BuildToolTest, GpsAlignedStreetStandsUpright) {
   if (!ColmapAvailable()) GTEST_SKIP() << "colmap not installed";
-  ProcessOptions synth;
-  synth.argv = {(fs::path(VL_BINARY_DIR) / "bin" / "vl-synth").string(),
-                "--world",
-                "street",
-                "--quick",
-                "--survey-only",
-                "--threads",
-                "2",
-                "--out",
-                (dir_ / "street").string()};
-  synth.log_file = dir_ / "synth.log";
-  ASSERT_TRUE(RunProcess(synth).ok()) << ReadFile(dir_ / "synth.log");
+  ASSERT_TRUE(RunSynth({}, dir_ / "street")) << ReadFile(dir_ / "street.log");
   ASSERT_EQ(
       RunBuild({"--dataset", (dir_ / "street" / "dataset.yaml").string(),
                 "--out", (dir_ / "m.vlm").string(), "--report",
