@@ -114,5 +114,12 @@ bins: [[0.25, 2], [0.5, 5], [5, 10]]
 #   (fraction of late matches lost); lower bounds availability (fraction of
 #   ground-truth times with a published pose younger than 0.5 s) and
 #   device_poses_per_s (poses per emulated device second).
+# relative_to: DATASET (or {dataset, query, mode}) makes every bound of an
+# entry a factor of the same figure of that dataset's run in the same
+# setting and this run of the scenario: median_m: 1.5 is "at most 1.5 times
+# its median"; a query or mode given there is used instead of the gated
+# run's own.
 expect:
   - {dataset: street, query: same-day, median_m: 0.15, coverage: 0.95}
+  - {dataset: street, query: different-day, median_m: 8,
+     relative_to: {dataset: street, query: same-day}}

@@ -31,14 +31,14 @@ sweep:
   mode: [offline, realtime]
 # The phone targets, on both imports and in both modes: different-day median
 # <= 0.30 m and >= 95 % of ground-truth frames with a pose; same-day median
-# <= 1.5x the clean street's same-day median (1.5 times the street's offline
-# same-day median in a run of this scenario).
+# <= 1.5x the clean street's same-day median in the same mode and run of this
+# scenario (relative_to).
 expect:
-  - {dataset: phone-calibrated, query: same-day, median_m: 0.046,
-     coverage: 0.95}
-  - {dataset: phone-calibrated, query: different-day, median_m: 0.30,
-     coverage: 0.95}
-  - {dataset: phone-self-calibrated, query: same-day, median_m: 0.046,
-     coverage: 0.95}
-  - {dataset: phone-self-calibrated, query: different-day, median_m: 0.30,
-     coverage: 0.95}
+  - {dataset: phone-calibrated, query: same-day, relative_to: street,
+     median_m: 1.5}
+  - {dataset: phone-calibrated, coverage: 0.95}
+  - {dataset: phone-calibrated, query: different-day, median_m: 0.30}
+  - {dataset: phone-self-calibrated, query: same-day, relative_to: street,
+     median_m: 1.5}
+  - {dataset: phone-self-calibrated, coverage: 0.95}
+  - {dataset: phone-self-calibrated, query: different-day, median_m: 0.30}

@@ -40,43 +40,119 @@ std::optional<double> MedianOf(const MetricDefinition& metric,
   return Percentile(values, 0.5);
 }
 
+// The runs `e.relative_to` compares `run` with: its setting on the
+// reference dataset and query (and mode, when given), the repeats included.
+std::vector<const RunResult*> ReferenceRuns(const ExpectationReference& ref,
+                                            const RunResult& run,
+                                            const ScenarioResult& results) {
+  RunSettings wanted = run.settings;
+  if (ref.mode && *ref.mode != wanted.mode) {
+    wanted.mode = *ref.mode;
+    // Slowdown and publish policy are real-time axes (offline runs are made
+    // at slowdown 1): a real-time run's offline reference has neither.
+    if (wanted.mode == "offline") {
+      wanted.slowdown = 1.0;
+      wanted.publish.clear();
+    }
+  }
+  const std::string& query = ref.query.empty() ? run.query : ref.query;
+  std::vector<const RunResult*> reference;
+  for (const RunResult& r : results.runs) {
+    if (r.dataset == ref.dataset && r.query == query &&
+        SameSetting(r.settings, wanted)) {
+      reference.push_back(&r);
+    }
+  }
+  return reference;
+}
+
+// The first run of `group` that did not complete, if any.
+const RunResult* FirstFailed(const std::vector<const RunResult*>& group) {
+  for (const RunResult* run : group) {
+    if (!run->ok()) return run;
+  }
+  return nullptr;
+}
+
+// "did not complete (its error)".
+std::string NotCompleted(const RunResult& run) {
+  return "did not complete (" +
+         (run.error.empty() ? std::string("unknown") : run.error) + ")";
+}
+
+// One figure of a group against its bound (absolute, or a factor of the
+// reference group's figure); appends the failure, if any.
+void CheckFigure(const MetricDefinition& metric, double bound,
+                 const std::vector<const RunResult*>& group,
+                 const std::vector<const RunResult*>& reference, GateFailure m,
+                 std::vector<GateFailure>* failures) {
+  m.figure = metric.key;
+  m.upper = metric.bound == MetricBound::kUpper;
+  m.bound = bound;
+  if (!reference.empty()) {
+    const std::optional<double> base = MedianOf(metric, reference);
+    if (!base) {
+      m.problem =
+          "reference run " + m.reference_run + " has no figure " + metric.key;
+      failures->push_back(m);
+      return;
+    }
+    m.factor = bound;
+    m.reference = *base;
+    m.bound = bound * *base;
+  }
+  const std::optional<double> achieved = MedianOf(metric, group);
+  if (!achieved) {
+    m.problem = "has no figure " + metric.key;
+    failures->push_back(m);
+    return;
+  }
+  m.achieved = *achieved;
+  if (m.upper ? m.achieved > m.bound : m.achieved < m.bound) {
+    failures->push_back(m);
+  }
+}
+
 // The failures of one group (a run, or the repeats of a setting, whose
 // medians are gated) against one expectation, in table order.
 void CheckGroup(const Expectation& e,
                 const std::vector<const RunResult*>& group,
-                const MetricTable& table, std::vector<GateFailure>* failures) {
+                const ScenarioResult& results, const MetricTable& table,
+                std::vector<GateFailure>* failures) {
   GateFailure f;
   f.run_id = group[0]->id;
   if (group.size() > 1) {
     f.run_id += " (median of " + std::to_string(group.size()) + " repeats)";
   }
   f.line = e.line;
-  for (const RunResult* run : group) {
-    if (run->ok()) continue;
-    f.run_id = run->id;
-    f.problem = "did not complete (" +
-                (run->error.empty() ? std::string("unknown") : run->error) +
-                ")";
+  if (const RunResult* failed = FirstFailed(group)) {
+    f.run_id = failed->id;
+    f.problem = NotCompleted(*failed);
     failures->push_back(f);
     return;
+  }
+  std::vector<const RunResult*> reference;
+  if (e.relative_to) {
+    reference = ReferenceRuns(*e.relative_to, *group[0], results);
+    if (reference.empty()) {
+      f.problem = "has no reference run (" + e.relative_to->dataset + " " +
+                  (e.relative_to->query.empty() ? group[0]->query
+                                                : e.relative_to->query) +
+                  " " + SettingLabel(group[0]->settings) + ")";
+      failures->push_back(f);
+      return;
+    }
+    f.reference_run = reference[0]->id;
+    if (const RunResult* failed = FirstFailed(reference)) {
+      f.problem = "reference run " + failed->id + " " + NotCompleted(*failed);
+      failures->push_back(f);
+      return;
+    }
   }
   for (const MetricDefinition& metric : table) {
     const auto bound = e.bounds.find(metric.key);
     if (bound == e.bounds.end()) continue;
-    GateFailure m = f;
-    m.figure = metric.key;
-    m.bound = bound->second;
-    m.upper = metric.bound == MetricBound::kUpper;
-    const std::optional<double> achieved = MedianOf(metric, group);
-    if (!achieved) {
-      m.problem = "has no figure " + metric.key;
-      failures->push_back(m);
-      continue;
-    }
-    m.achieved = *achieved;
-    if (m.upper ? m.achieved > m.bound : m.achieved < m.bound) {
-      failures->push_back(m);
-    }
+    CheckFigure(metric, bound->second, group, reference, f, failures);
   }
 }
 
@@ -100,11 +176,16 @@ std::string GateFailure::Describe() const {
                   (run_id.empty() ? problem : ": " + problem).c_str());
   } else {
     const double shortfall = upper ? achieved - bound : bound - achieved;
+    char relative[256] = "";
+    if (factor) {
+      std::snprintf(relative, sizeof(relative), "%.4gx %s's %.4g; ", *factor,
+                    reference_run.c_str(), reference);
+    }
     std::snprintf(buffer, sizeof(buffer),
-                  "run %s: %s = %.4g, expected %s %.4g (short by %.4g; "
+                  "run %s: %s = %.4g, expected %s %.4g (%sshort by %.4g; "
                   "expectation on line %d)",
                   run_id.c_str(), figure.c_str(), achieved,
-                  upper ? "<=" : ">=", bound, shortfall, line);
+                  upper ? "<=" : ">=", bound, relative, shortfall, line);
   }
   return buffer;
 }
@@ -115,7 +196,9 @@ std::vector<GateFailure> CheckExpectations(const Scenario& scenario,
   std::vector<GateFailure> failures;
   for (const Expectation& e : scenario.expect) {
     const auto groups = Groups(e, results);
-    for (const auto& group : groups) CheckGroup(e, group, table, &failures);
+    for (const auto& group : groups) {
+      CheckGroup(e, group, results, table, &failures);
+    }
     if (groups.empty()) {
       GateFailure f;
       f.line = e.line;

@@ -213,12 +213,29 @@ ScenarioDataset ReadDataset(const Reader& r, const YAML::Node& node, int i,
   return d;
 }
 
-// Keys other than dataset and query are the metric table's.
+// relative_to: street, or relative_to: {dataset: street, query: same-day,
+// mode: offline}.
+ExpectationReference ReadReference(const Reader& r, const YAML::Node& node,
+                                   const std::string& key) {
+  ExpectationReference reference;
+  if (node.IsScalar()) {
+    reference.dataset = r.As<std::string>(node, key, "a dataset name");
+    return reference;
+  }
+  r.CheckMap(node, key, {"dataset", "query", "mode"});
+  if (!node["dataset"]) r.Fail(node, key + ".dataset", "is required");
+  r.Optional(node, key, "dataset", "a string", &reference.dataset);
+  r.Optional(node, key, "query", "a string", &reference.query);
+  r.Optional(node, key, "mode", "offline or realtime", &reference.mode);
+  return reference;
+}
+
+// Keys other than the selectors and relative_to are the metric table's.
 Expectation ReadExpectation(const Reader& r, const YAML::Node& node, int i,
                             const MetricTable& metrics) {
   const std::string key = "expect[" + std::to_string(i) + "]";
-  std::set<std::string> allowed = {"dataset", "query", "mode", "slowdown",
-                                   "cores"};
+  std::set<std::string> allowed = {"dataset",  "query", "mode",
+                                   "slowdown", "cores", "relative_to"};
   for (const MetricDefinition& m : metrics) allowed.insert(m.key);
   r.CheckMap(node, key, allowed);
   Expectation e;
@@ -229,10 +246,21 @@ Expectation ReadExpectation(const Reader& r, const YAML::Node& node, int i,
   r.Optional(node, key, "mode", "offline or realtime", &e.mode);
   r.Optional(node, key, "slowdown", "a number >= 1", &e.slowdown);
   r.Optional(node, key, "cores", "an integer", &e.cores);
+  if (node["relative_to"]) {
+    e.relative_to = ReadReference(r, node["relative_to"], key + ".relative_to");
+  }
   for (const MetricDefinition& m : metrics) {
     const YAML::Node value = node[m.key];
     if (!value) continue;
     const std::string name = key + "." + m.key;
+    if (e.relative_to) {
+      const double factor = r.As<double>(value, name, "a factor > 0");
+      if (!(factor > 0.0 && std::isfinite(factor))) {
+        r.Fail(value, name, "must be a factor > 0 (relative_to is set)");
+      }
+      e.bounds[m.key] = factor;
+      continue;
+    }
     const double bound = r.As<double>(value, name, UnitDescription(m.unit));
     if (m.unit == MetricUnit::kFraction && !(bound >= 0.0 && bound <= 1.0)) {
       r.Fail(value, name, "must be " + UnitDescription(m.unit));
@@ -438,6 +466,19 @@ void Scenario::Check() const {
                 where + " names unknown dataset '" + e.dataset + "'");
     CheckOption(!e.mode || *e.mode == "offline" || *e.mode == "realtime",
                 where + ": mode must be offline or realtime");
+    if (const auto& ref = e.relative_to) {
+      CheckOption(
+          names.count(ref->dataset),
+          where + ": relative_to names unknown dataset '" + ref->dataset + "'");
+      CheckOption(
+          !ref->mode || *ref->mode == "offline" || *ref->mode == "realtime",
+          where + ": relative_to.mode must be offline or realtime");
+      CheckOption(ref->dataset != e.dataset || !ref->query.empty() ||
+                      ref->mode.has_value(),
+                  where +
+                      ": relative_to names the expectation's own runs "
+                      "(give another dataset, a query or a mode)");
+    }
     for (const auto& [key, bound] : e.bounds) {
       CheckOption(FindMetric(table, key) != nullptr,
                   where + " bounds unknown figure '" + key + "'");

@@ -66,6 +66,15 @@ struct ScenarioDataset {
   std::optional<Sweep> sweep;
 };
 
+// The runs an expectation's bounds are factors of (`relative_to:`): the
+// gated run's setting on another dataset (and query, and mode, when given).
+struct ExpectationReference {
+  std::string dataset;
+  std::string query;  // Empty = the gated run's query.
+  // "offline" or "realtime"; unset = the gated run's mode.
+  std::optional<std::string> mode;
+};
+
 // The CI gate: every run of `dataset` (and `query`, when given) must meet each
 // bound that is set.
 // The bounds of a real-time setting gate the median of its repeats.
@@ -81,6 +90,11 @@ struct Expectation {
   // Metric key (RunMetricTable: "median_m", "coverage", ...) -> bound: an
   // upper bound for errors and ratios, a lower one for fractions.
   std::map<std::string, double> bounds;
+  // Set: each bound is a factor (> 0) of the reference runs' figure, so
+  // that `median_m: 1.5` gates a run at 1.5 times the reference's median
+  // in the same run of the scenario, not at a number copied from an
+  // earlier one.
+  std::optional<ExpectationReference> relative_to;
 };
 
 // A system scored beside vl on every dataset and query (`methods:`): vl

@@ -255,5 +255,151 @@ TEST(GateTest, EveryFigureOfTheMetricTableIsParsedAndGated) {
   }
 }
 
+// Two datasets, each with an offline run and three real-time repeats per
+// query: the phone against the clean street of the same route.
+json PhoneBesideStreet() {
+  const auto run = [](const std::string& dataset, const std::string& query,
+                      const std::string& mode, int repeat, double median,
+                      double coverage) {
+    const std::string id = dataset + "_" + query + "_" + mode +
+                           (repeat ? "_r" + std::to_string(repeat) : "");
+    return json{{"id", id},
+                {"dataset", dataset},
+                {"query", query},
+                {"status", "ok"},
+                {"settings", {{"mode", mode}, {"repeat", repeat}}},
+                {"position_error_m", {{"median", median}}},
+                {"coverage", coverage}};
+  };
+  json runs = json::array();
+  for (const std::string query : {"same-day", "different-day"}) {
+    const double scale = query == "same-day" ? 1.0 : 4.0;
+    runs.push_back(run("street", query, "offline", 0, 0.030 * scale, 1.0));
+    runs.push_back(run("phone", query, "offline", 0, 0.040 * scale, 0.99));
+    for (int r = 0; r < 3; ++r) {
+      runs.push_back(run("street", query, "realtime", r,
+                         (0.020 + 0.002 * r) * scale, 0.98));
+      runs.push_back(run("phone", query, "realtime", r, 0.033 * scale, 0.97));
+    }
+  }
+  return {{"runs", runs}};
+}
+
+Scenario PhoneScenario(const std::string& expect) {
+  return ParseScenario(
+      "name: x\ndatasets:\n  - name: street\n    manifest: a.yaml\n"
+      "  - name: phone\n    manifest: b.yaml\nexpect:\n" +
+          expect,
+      "/tmp/x.yaml");
+}
+
+// relative_to: each bound is a factor of the same setting's figure on the
+// reference dataset, the median of its repeats, in the same results.
+TEST(GateTest, RelativeBoundsAreFactorsOfTheReferenceRuns) {
+  const ScenarioResult results = Typed(PhoneBesideStreet());
+  // Offline 0.040 <= 1.5 x 0.030; real time 0.033 <= 1.5 x 0.022 (the
+  // street's median repeat); coverage 0.99 >= 0.98 x 1.0, 0.97 >= 0.98 x 0.98.
+  EXPECT_TRUE(CheckExpectations(
+                  PhoneScenario("  - {dataset: phone, relative_to: street, "
+                                "median_m: 1.5, coverage: 0.98}\n"),
+                  results)
+                  .empty());
+  // 0.040 > 1.3 x 0.030 offline; 0.033 > 1.3 x 0.022 in real time.
+  const auto failures =
+      CheckExpectations(PhoneScenario("  - {dataset: phone, query: same-day, "
+                                      "relative_to: street, median_m: 1.3}\n"),
+                        results);
+  ASSERT_EQ(failures.size(), 2u);
+  EXPECT_EQ(failures[0].run_id, "phone_same-day_offline");
+  EXPECT_EQ(failures[0].reference_run, "street_same-day_offline");
+  const std::string text = failures[0].Describe();
+  EXPECT_NE(text.find("median_m = 0.04, expected <= 0.039 (1.3x "
+                      "street_same-day_offline's 0.03; short by 0.001"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(failures[1].run_id,
+            "phone_same-day_realtime (median of 3 repeats)");
+  EXPECT_EQ(failures[1].reference_run, "street_same-day_realtime");
+  EXPECT_NEAR(failures[1].reference, 0.022, 1e-12);
+  EXPECT_NEAR(failures[1].bound, 1.3 * 0.022, 1e-12);
+}
+
+// The reference may pin its query and mode: the phone's real-time runs
+// against the street's offline same-day median, every query against one.
+TEST(GateTest, RelativeBoundsMayPinTheReferencesQueryAndMode) {
+  const ScenarioResult results = Typed(PhoneBesideStreet());
+  const auto failures = CheckExpectations(
+      PhoneScenario("  - {dataset: phone, mode: realtime, median_m: 1.5,\n"
+                    "     relative_to: {dataset: street, query: same-day, "
+                    "mode: offline}}\n"),
+      results);
+  // Same-day 0.033 <= 0.045; different-day 0.132 > 0.045.
+  ASSERT_EQ(failures.size(), 1u);
+  EXPECT_EQ(failures[0].run_id,
+            "phone_different-day_realtime (median of 3 repeats)");
+  EXPECT_EQ(failures[0].reference_run, "street_same-day_offline");
+  // A query of the expectation's own dataset is a reference too.
+  EXPECT_TRUE(CheckExpectations(
+                  PhoneScenario("  - {dataset: phone, query: different-day, "
+                                "median_m: 4.1, relative_to: {dataset: phone, "
+                                "query: same-day}}\n"),
+                  results)
+                  .empty());
+}
+
+TEST(GateTest, MissingOrFailedReferenceRunsFail) {
+  json results = PhoneBesideStreet();
+  json kept = json::array();
+  for (const json& run : results["runs"]) {
+    if (!(run["dataset"] == "street" && run["query"] == "different-day")) {
+      kept.push_back(run);
+    }
+  }
+  results["runs"] = kept;
+  const auto missing = CheckExpectations(
+      PhoneScenario("  - {dataset: phone, query: different-day, mode: "
+                    "offline, relative_to: street, median_m: 1.5}\n"),
+      Typed(results));
+  ASSERT_EQ(missing.size(), 1u);
+  EXPECT_NE(
+      missing[0].Describe().find("has no reference run (street different-day"),
+      std::string::npos)
+      << missing[0].Describe();
+  results["runs"][0]["status"] = "failed";  // street same-day offline
+  results["runs"][0]["error"] = "vl-build failed (exit 1)";
+  const auto failed = CheckExpectations(
+      PhoneScenario("  - {dataset: phone, query: same-day, mode: offline, "
+                    "relative_to: street, median_m: 1.5}\n"),
+      Typed(results));
+  ASSERT_EQ(failed.size(), 1u);
+  EXPECT_NE(failed[0].Describe().find(
+                "reference run street_same-day_offline did not complete "
+                "(vl-build failed"),
+            std::string::npos)
+      << failed[0].Describe();
+}
+
+TEST(GateTest, RelativeExpectationsAreChecked) {
+  EXPECT_THROW(PhoneScenario("  - {dataset: phone, relative_to: cafe, "
+                             "median_m: 1.5}\n"),
+               FileError);
+  EXPECT_THROW(PhoneScenario("  - {dataset: phone, relative_to: phone, "
+                             "median_m: 1.5}\n"),
+               FileError);
+  EXPECT_THROW(PhoneScenario("  - {dataset: phone, relative_to: street, "
+                             "median_m: 0}\n"),
+               FileError);
+  EXPECT_THROW(PhoneScenario("  - {dataset: phone, relative_to: {query: a}, "
+                             "median_m: 1.5}\n"),
+               FileError);
+  EXPECT_THROW(PhoneScenario("  - {dataset: phone, relative_to: {dataset: "
+                             "street, mode: fast}, median_m: 1.5}\n"),
+               FileError);
+  // A factor is not a fraction: coverage may be bounded at 1.02x.
+  EXPECT_NO_THROW(
+      PhoneScenario("  - {dataset: phone, relative_to: street, "
+                    "coverage: 1.02}\n"));
+}
+
 }  // namespace
 }  // namespace vl

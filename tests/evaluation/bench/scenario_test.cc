@@ -45,11 +45,17 @@ TEST(ScenarioTest, ExampleParsesWithAllKeys) {
   EXPECT_EQ(s.sweep.mode.size(), 2u);
   EXPECT_EQ(s.sweep.gate, (std::vector<std::string>{"joint", "per-component"}));
   EXPECT_FALSE(s.build.force);
-  ASSERT_EQ(s.expect.size(), 1u);
+  ASSERT_EQ(s.expect.size(), 2u);
   EXPECT_EQ(s.expect[0].query, "same-day");
   EXPECT_DOUBLE_EQ(s.expect[0].bounds.at("median_m"), 0.15);
   EXPECT_FALSE(s.expect[0].bounds.count("p95_m"));
+  EXPECT_FALSE(s.expect[0].relative_to);
   EXPECT_GT(s.expect[0].line, 1);
+  ASSERT_TRUE(s.expect[1].relative_to);
+  EXPECT_EQ(s.expect[1].relative_to->dataset, "street");
+  EXPECT_EQ(s.expect[1].relative_to->query, "same-day");
+  EXPECT_FALSE(s.expect[1].relative_to->mode);
+  EXPECT_DOUBLE_EQ(s.expect[1].bounds.at("median_m"), 8.0);
 }
 
 TEST(ScenarioTest, EveryShippedScenarioParses) {
