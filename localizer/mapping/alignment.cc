@@ -629,21 +629,96 @@ std::optional<Eigen::Vector3d> CentreBetweenFrames(
          br->w * br->b->world_from_cam.translation;
 }
 
-OffsetFit FitAtOffset(const Trajectory& centre_track, const Trajectory& gps,
-                      double offset, const Sim3Options& sim3, double max_gap_s,
-                      const std::vector<bool>* only = nullptr) {
-  std::vector<Eigen::Vector3d> src, dst;
+// The fixes paired with centres at one offset, in the fixes' order.
+struct PairedFixes {
+  std::vector<std::size_t> fix;      // Index into the track.
+  std::vector<Eigen::Vector3d> src;  // Centre, model frame.
+  std::vector<Eigen::Vector3d> dst;  // Fix, world frame.
+};
+
+PairedFixes PairFixes(const Trajectory& centre_track, const Trajectory& gps,
+                      double offset, double max_gap_s,
+                      const std::vector<bool>* only) {
+  PairedFixes pairs;
   for (std::size_t k = 0; k < gps.size(); ++k) {
     if (only != nullptr && !(*only)[k]) continue;
     const auto centre =
         CentreBetweenFrames(centre_track, gps[k].t - offset, max_gap_s);
     if (!centre) continue;
-    src.push_back(*centre);
-    dst.push_back(gps[k].world_from_cam.translation);
+    pairs.fix.push_back(k);
+    pairs.src.push_back(*centre);
+    pairs.dst.push_back(gps[k].world_from_cam.translation);
   }
-  const AlignmentResult r = FromSim3(EstimateSim3(src, dst, sim3), "gps",
-                                     static_cast<int>(src.size()));
+  return pairs;
+}
+
+OffsetFit FitAtOffset(const Trajectory& centre_track, const Trajectory& gps,
+                      double offset, const Sim3Options& sim3, double max_gap_s,
+                      const std::vector<bool>* only = nullptr) {
+  const PairedFixes pairs =
+      PairFixes(centre_track, gps, offset, max_gap_s, only);
+  const AlignmentResult r = FromSim3(EstimateSim3(pairs.src, pairs.dst, sim3),
+                                     "gps", static_cast<int>(pairs.src.size()));
   return OffsetFit{offset, r.points_used, r.rms_m, r.ok, r.message};
+}
+
+// Lag-one correlation of a series of vectors about their mean, pooled over
+// the axes, clamped to [0, 0.99].
+double LagOneCorrelation(const std::vector<Eigen::Vector3d>& series) {
+  if (series.size() < 3) return 0.0;
+  const Eigen::Vector3d mean = Mean(series);
+  double lagged = 0.0, total = 0.0;
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    total += (series[i] - mean).squaredNorm();
+    if (i + 1 < series.size()) {
+      lagged += (series[i] - mean).dot(series[i + 1] - mean);
+    }
+  }
+  return total > 0.0 ? std::clamp(lagged / total, 0.0, 0.99) : 0.0;
+}
+
+// How much drifting GPS error widens the offset's variance over that of
+// independent fixes, which the parabola assumes. Consumer GPS errors drift
+// over tens of seconds, so neighbouring fixes share most of theirs. With
+// fix errors correlated rho^|i-j| (rho: the fit's residuals' lag-one
+// correlation, in fix order), a least-squares offset's variance grows by
+// sum_ij rho^|i-j| x_i.x_j / sum_i x_i.x_i, where x_i, the centres'
+// velocity at fix i about its mean, is how fix i's residual moves with the
+// offset. 1 for independent errors; *rho gets the correlation.
+double DriftInflation(const Trajectory& centre_track, const Trajectory& gps,
+                      double offset, const Sim3Options& sim3, double max_gap_s,
+                      const std::vector<bool>* only, double* rho) {
+  *rho = 0.0;
+  const PairedFixes pairs =
+      PairFixes(centre_track, gps, offset, max_gap_s, only);
+  const Sim3Result fit = EstimateSim3(pairs.src, pairs.dst, sim3);
+  if (!fit.ok()) return 1.0;
+  std::vector<Eigen::Vector3d> residuals, velocity;
+  constexpr double kHalfStepS = 0.5;
+  for (std::size_t i = 0; i < pairs.fix.size(); ++i) {
+    residuals.push_back(pairs.dst[i] - fit.dst_from_src * pairs.src[i]);
+    const double t = gps[pairs.fix[i]].t - offset;
+    const auto ahead =
+        CentreBetweenFrames(centre_track, t + kHalfStepS, max_gap_s);
+    const auto behind =
+        CentreBetweenFrames(centre_track, t - kHalfStepS, max_gap_s);
+    velocity.push_back(ahead.value_or(pairs.src[i]) -
+                       behind.value_or(pairs.src[i]));
+  }
+  *rho = LagOneCorrelation(residuals);
+  const Eigen::Vector3d mean = Mean(velocity);
+  for (Eigen::Vector3d& v : velocity) v -= mean;
+  double correlated = 0.0, independent = 0.0;
+  for (std::size_t i = 0; i < velocity.size(); ++i) {
+    independent += velocity[i].squaredNorm();
+    double weight = 1.0;
+    for (std::size_t j = i; j < velocity.size() && weight > 1e-4; ++j) {
+      correlated +=
+          (j == i ? 1.0 : 2.0) * weight * velocity[i].dot(velocity[j]);
+      weight *= *rho;
+    }
+  }
+  return independent > 0.0 ? std::max(1.0, correlated / independent) : 1.0;
 }
 
 // The fixes paired at both ends of [first, last]: one set for a fine search,
@@ -736,11 +811,13 @@ GpsOffsetEstimate OffsetFromParabola(const std::vector<OffsetFit>& fits) {
 
 // A coarse offset well away from the estimate (beyond 4 standard errors)
 // whose fit is nearly as good: within 3 standard deviations in likelihood,
-// the sum of squares larger by less than 9 residual variances. A walk whose
+// the sum of squares larger by less than 9 residual variances (times the
+// drift inflation, as the offset's variance). A walk whose
 // sway repeats, or a steady straight one, fits its fixes as well at several
 // offsets, and the local standard error cannot say so. NaN if none.
 double RivalOffset(const std::vector<OffsetFit>& coarse_fits,
-                   const GpsOffsetEstimate& estimate, double coarse_s) {
+                   const GpsOffsetEstimate& estimate, double coarse_s,
+                   double inflation) {
   const OffsetFit* best = &LeastRms(coarse_fits);
   const double dof = 3.0 * best->used - kOffsetFitParameters;
   const double radius = 4.0 * estimate.sigma_s + coarse_s;
@@ -749,7 +826,8 @@ double RivalOffset(const std::vector<OffsetFit>& coarse_fits,
   for (const OffsetFit& f : coarse_fits) {
     if (std::abs(f.offset_s - estimate.offset_s) <= radius) continue;
     const double excess =
-        (f.rms_m * f.rms_m / (best->rms_m * best->rms_m) - 1.0) * dof;
+        (f.rms_m * f.rms_m / (best->rms_m * best->rms_m) - 1.0) * dof /
+        inflation;
     if (excess < rival_excess) {
       rival_excess = excess;
       rival = f.offset_s;
@@ -811,7 +889,11 @@ std::optional<GpsOffsetEstimate> EstimateGpsOffset(
     }
     return std::nullopt;
   }
-  estimate.rival_s = RivalOffset(rough, estimate, coarse);
+  const double inflation =
+      DriftInflation(centre_track, gps, estimate.offset_s, sim3, gap, nullptr,
+                     &estimate.fix_correlation);
+  estimate.sigma_s *= std::sqrt(inflation);
+  estimate.rival_s = RivalOffset(rough, estimate, coarse, inflation);
   return estimate;
 }
 

@@ -133,6 +133,9 @@ struct AlignmentResult {
   // gps: the estimated offset's standard error, seconds (0 when not
   // estimated).
   double gps_offset_sigma_s = 0.0;
+  // gps, estimated: the fit residuals' correlation from fix to fix, which
+  // widened the standard error (GpsOffsetEstimate::fix_correlation).
+  double gps_fix_correlation = 0.0;
   // distance: the landmarks' distance in the model frame (model units) and
   // the taped one (metres); orientation "none" or "gps".
   double model_distance = 0.0;
@@ -236,6 +239,9 @@ struct GpsOffsetEstimate {
   // residuals, seconds; infinite when the fixes do not fix the offset.
   double sigma_s = 0.0;
   int fixes = 0;  // GPS fixes paired with mapped frames in the fine search.
+  // Lag-one correlation of the fit's residuals from fix to fix (consumer
+  // GPS drifts), by which sigma_s was widened over independent fixes'.
+  double fix_correlation = 0.0;
   // An offset well away from offset_s (beyond 4 sigma) that fits the fixes
   // nearly as well (seconds), or NaN: the offset is then ambiguous.
   double rival_s = std::numeric_limits<double>::quiet_NaN();

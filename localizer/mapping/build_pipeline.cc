@@ -726,6 +726,7 @@ std::string BuildReportJson(const BuildResult& r, const BuildOptions& options,
     j["alignment"]["levelled_deg"] = r.alignment.levelled_deg;
     if (r.alignment.gps_offset_from == "estimated") {
       j["alignment"]["gps_offset_sigma_s"] = r.alignment.gps_offset_sigma_s;
+      j["alignment"]["gps_fix_correlation"] = r.alignment.gps_fix_correlation;
     }
   }
   if (r.alignment.method == "distance") {

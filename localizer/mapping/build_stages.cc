@@ -249,7 +249,8 @@ GpsOffsetEstimate EstimatedGpsOffset(const BuildInputs& inputs,
   if (!unfixed.empty()) {
     throw FileError(file,
                     "the survey does not fix the GPS clock offset" + unfixed +
-                        "; the walk hardly turns or changes speed: give "
+                        "; the walk hardly turns or changes speed for "
+                        "fixes this noisy: give "
                         "--gps-offset SECONDS, or leave it out to use the "
                         "video's creation time");
   }
@@ -265,12 +266,10 @@ AlignmentResult AlignToGps(const BuildInputs& inputs,
   const GeoPoint& origin = *inputs.manifest.geo_origin;
   double offset = inputs.gps_start_offset_s;
   std::string from = inputs.gps_start_offset_from;
-  double sigma = 0.0;  // The estimate's standard error; 0 when given.
+  GpsOffsetEstimate found;  // sigma_s 0 when the offset is given.
   if (inputs.gps_offset.mode == GpsOffsetSpec::Mode::kEstimate) {
-    const GpsOffsetEstimate found =
-        EstimatedGpsOffset(inputs, centres, offset, sim3, options);
+    found = EstimatedGpsOffset(inputs, centres, offset, sim3, options);
     offset = found.offset_s;
-    sigma = found.sigma_s;
     from = "estimated";
   } else {
     CheckGpsOverlap(inputs, centres, offset);
@@ -282,11 +281,12 @@ AlignmentResult AlignToGps(const BuildInputs& inputs,
       centres, gps, options);
   result.gps_offset_s = offset;
   result.gps_offset_from = from;
-  result.gps_offset_sigma_s = sigma;
+  result.gps_offset_sigma_s = found.sigma_s;
+  result.gps_fix_correlation = found.fix_correlation;
   spdlog::info(
       "build: GPS clock offset {:.2f} +- {:.2f} s ({}); vertical tilted {:.2f} "
       "deg toward the cameras'",
-      offset, sigma, from, result.levelled_deg);
+      offset, found.sigma_s, from, result.levelled_deg);
   return result;
 }
 

@@ -1,5 +1,6 @@
 #include "localizer/mapping/alignment.h"
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -233,10 +234,12 @@ TEST(AlignmentTest, ParsesGpsOffsets) {
 // A walk that turns and changes speed, mapped at 5 Hz in the model frame;
 // 1 Hz GPS fixes with Gaussian noise of noise_m per horizontal axis (twice
 // that vertically, as consumer GPS), the video started `offset_s` after the
-// first fix.
+// first fix. With correlation_s > 0 the noise is a stationary first-order
+// Gauss-Markov process of that time constant (consumer GPS's drift), else
+// independent from fix to fix.
 void MakeGpsWalk(double offset_s, double noise_m, unsigned seed,
                  std::vector<TimedCentre>* centres, GpxTrack* track,
-                 const GeoPoint& origin) {
+                 const GeoPoint& origin, double correlation_s = 0.0) {
   const auto world_at = [](double t) {
     // Along x, then curving north; speed 0.2 to 2.6 m/s.
     const double s = 1.4 * t + 6.0 * std::sin(t / 5.0);
@@ -252,11 +255,19 @@ void MakeGpsWalk(double offset_s, double noise_m, unsigned seed,
   const EnuFrame enu(origin);
   std::mt19937 random(seed);
   std::normal_distribution<double> noise(0.0, noise_m);
+  const double rho = correlation_s > 0.0 ? std::exp(-1.0 / correlation_s) : 0;
+  const Eigen::Vector3d axis_scale(1.0, 1.0, 2.0);
+  // Drawn x, y, z in turn (an initializer list is evaluated in order).
+  const auto draw = [&] {
+    const std::array<double, 3> xyz = {noise(random), noise(random),
+                                       noise(random)};
+    return Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
+  };
+  Eigen::Vector3d error = draw();
   for (int k = 0; k <= 75; ++k) {
-    Eigen::Vector3d p = world_at(k - offset_s);
-    p.x() += noise(random);
-    p.y() += noise(random);
-    p.z() += 2.0 * noise(random);
+    if (k > 0) error = rho * error + std::sqrt(1.0 - rho * rho) * draw();
+    const Eigen::Vector3d p =
+        world_at(k - offset_s) + axis_scale.cwiseProduct(error);
     track->points.push_back(GpxPoint{enu.ToGeo(p), 1.7e9 + k});
   }
 }
@@ -353,6 +364,31 @@ TEST(AlignmentTest, GpsClockOffsetIsEstimated) {
           << noise_m << " m, seed " << seed;
     }
   }
+}
+
+// Consumer GPS errors drift over tens of seconds, so neighbouring fixes
+// share most of theirs: the offset's standard error must say so, and cover
+// the offset's true error about as often as a standard error should.
+TEST(AlignmentTest, GpsClockOffsetStandardErrorCoversDriftingErrors) {
+  const GeoPoint origin{41.8708, -87.6505, 181.0};
+  Sim3Options sim3;
+  sim3.huber_m = 3.0;
+  const AlignmentOptions options;
+  int covered = 0, seeds = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed, ++seeds) {
+    std::vector<TimedCentre> centres;
+    GpxTrack track;
+    MakeGpsWalk(6.4, 2.0, seed, &centres, &track, origin, 20.0);
+    const std::optional<GpsOffsetEstimate> estimate =
+        EstimateGpsOffset(centres, track, origin, 0.0, sim3, options);
+    ASSERT_TRUE(estimate.has_value()) << "seed " << seed;
+    const double error = estimate->offset_s - 6.4;
+    std::printf("drifting noise, seed %u: offset error %+.3f s, sigma %.3f s\n",
+                seed, error, estimate->sigma_s);
+    if (std::abs(error) <= 2.0 * estimate->sigma_s) ++covered;
+  }
+  std::printf("within 2 sigma: %d of %d\n", covered, seeds);
+  EXPECT_GE(covered, 16);  // 95% expected; 16 of 20 or more at 99% odds.
 }
 
 // Centres along `world_at` every 0.5 s for duration_s, mapped in
