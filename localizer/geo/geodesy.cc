@@ -193,6 +193,13 @@ GpxTrack ReadGpx(const std::filesystem::path& path) {
         throw FileError(file, where + ": <time> '" + time.child_value() +
                                   "' is not an ISO 8601 UTC time");
       }
+      // Interpolating between fixes needs their times to rise.
+      if (!track.points.empty() && !(point.t > track.points.back().t)) {
+        throw FileError(file, where + ": <time> '" + time.child_value() +
+                                  (point.t == track.points.back().t
+                                       ? "' repeats the previous fix's time"
+                                       : "' is before the previous fix's"));
+      }
       track.points.push_back(point);
       ++index;
     }

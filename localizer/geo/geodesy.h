@@ -47,8 +47,9 @@ struct GpxTrack {
 };
 
 // GPX 1.1 track (trk/trkseg/trkpt with lat, lon, ele, time, and optional
-// hdop and accuracy extension). Read accepts every trkseg of the first trk;
-// errors name the file and the element. Write writes each one that is set.
+// hdop and accuracy extension). Read accepts every trkseg of the first trk,
+// whose times must rise from fix to fix; errors name the file and the
+// element. Write writes each one that is set.
 GpxTrack ReadGpx(const std::filesystem::path& path);
 void WriteGpx(const std::filesystem::path& path, const GpxTrack& track);
 

@@ -623,7 +623,13 @@ AlignmentResult AlignToWorld(const BuildInputs& inputs,
           inputs, CameraCentres(reconstruction, frame_times), options);
       break;
   }
-  if (!alignment.ok) throw Error(alignment.message);
+  if (!alignment.ok) {
+    // A fit the GPS track cannot give is that file's problem.
+    if (inputs.align.method == AlignSpec::Method::kGps) {
+      throw FileError(inputs.gps_file.string(), alignment.message);
+    }
+    throw Error(alignment.message);
+  }
   return alignment;
 }
 

@@ -170,6 +170,21 @@ TEST(Gpx, MalformedFilesNameFileAndElement) {
       "<trkpt lat=\"1\" lon=\"1\"><time>yesterday</time></trkpt>" + tail);
   EXPECT_NE(e.find("<trkpt> 1"), std::string::npos) << e;
   EXPECT_NE(e.find("yesterday"), std::string::npos) << e;
+  const std::string fix_at_10 =
+      "<trkpt lat=\"1\" lon=\"1\"><time>2020-01-01T00:00:10Z</time></trkpt>";
+  e = error_of(head + fix_at_10 +
+               "<trkpt lat=\"1\" lon=\"1\"><time>2020-01-01T00:00:09Z</time>"
+               "</trkpt>" +
+               tail);
+  EXPECT_NE(e.find("<trkpt> 1: <time> '2020-01-01T00:00:09Z' is before the "
+                   "previous fix's"),
+            std::string::npos)
+      << e;
+  e = error_of(head + fix_at_10 + fix_at_10 + tail);
+  EXPECT_NE(e.find("<trkpt> 1: <time> '2020-01-01T00:00:10Z' repeats the "
+                   "previous fix's time"),
+            std::string::npos)
+      << e;
   e = error_of(
       head +
       "<trkpt lat=\"95\" lon=\"1\"><time>2020-01-01T00:00:00Z</time></trkpt>" +

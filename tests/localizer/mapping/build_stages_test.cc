@@ -232,6 +232,23 @@ TEST(BuildStagesTest, GpsClockOffsetOfASteadyStraightWalkIsRefused) {
                   .ok);
 }
 
+// A track too short to fit is the GPX file's problem, and the error says
+// which file.
+TEST(BuildStagesTest, GpsAlignmentThatCannotFitNamesTheTrack) {
+  DistanceSurvey d = MakeDistanceSurvey();
+  d.inputs.align = AlignSpec::Parse("gps:survey.gpx");
+  d.inputs.gpx.points.resize(1);
+  try {
+    AlignToWorld(d.inputs, d.reconstruction, d.frame_times, AlignmentOptions{});
+    FAIL() << "one fix aligned the model";
+  } catch (const FileError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("survey.gpx: ", 0), 0u) << what;
+    EXPECT_NE(what.find("need at least 3 point pairs"), std::string::npos)
+        << what;
+  }
+}
+
 // The scene's reconstruction (world frame) with exact tracks and a camera
 // path drifted off the straight true one (a sideways bow), as SfM leaves
 // it for priors to correct.
