@@ -44,9 +44,10 @@ expect:
 # Ten times slower, where every stage's cost counts: frames arrive every
 # 3.3 ms of wall clock, so the pose rate follows the cost of tracking and
 # the pose, and availability and live error follow matching's latency (the
-# first pose waits for the first match). On a 2-core machine shared with
-# niced builds the repeats gave 13.7-14.9 device poses/s, availability
-# 0.80-0.85 and live medians 0.09-0.18 m; with tracking made 3x slower
-# 5.2-7.6 poses/s and availability 0.25-0.54, which fail these bounds.
+# first pose waits for the first match). The pose rate follows the
+# machine's speed: on 2-core machines the repeats' median has been 10.6 to
+# 14.8 device poses/s (availability 0.76-0.85, live medians 0.09-0.18 m);
+# with tracking made 3x slower 5.2-7.6 poses/s and availability 0.25-0.54,
+# which fail these bounds.
   - {dataset: street-full, slowdown: 10, live_median_m: 0.40,
-     availability: 0.65, device_poses_per_s: 10}
+     availability: 0.65, device_poses_per_s: 8}
