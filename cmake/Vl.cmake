@@ -101,10 +101,8 @@ endfunction()
 function(vl_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
-  target_compile_definitions(${name} PRIVATE
-    VL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    VL_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} vl_test_paths GTest::gtest
+                        GTest::gtest_main GTest::gmock)
   # One label per test: gtest_discover_tests writes PROPERTIES values
   # unquoted, so a list would be split into separate properties.
   set(labels unit)

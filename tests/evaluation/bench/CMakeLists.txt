@@ -10,10 +10,8 @@ vl_test(bench_statistics_test
 # starts around the test binary and stops (./vl.sh slurm-test). Not a
 # vl_test: the binary runs only inside that script; 77 = skipped.
 add_executable(slurm_sweep_test slurm_sweep_test.cc)
-target_link_libraries(slurm_sweep_test PRIVATE vl_base
+target_link_libraries(slurm_sweep_test PRIVATE vl_base vl_test_paths
   nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
-target_compile_definitions(slurm_sweep_test PRIVATE
-  VL_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VL_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_test(NAME SlurmSweep
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh
     $<TARGET_FILE:slurm_sweep_test>)

@@ -6,12 +6,14 @@
 #include <fstream>
 #include <string>
 
+#include "tests/localizer/base/build_paths.h"
+
 // Helpers for tests that run vl-bench against the fake tools of fake_tools/.
 namespace vl::testing {
 
 inline std::filesystem::path FakeToolsDir() {
-  return std::filesystem::path(VL_SOURCE_DIR) / "tests" / "evaluation" /
-         "bench" / "fake_tools";
+  return vl::testing_util::SourceDir() / "tests" / "evaluation" / "bench" /
+         "fake_tools";
 }
 
 // A fresh, empty folder under the system temp folder.

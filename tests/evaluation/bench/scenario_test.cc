@@ -6,6 +6,7 @@
 
 #include "evaluation/bench/plan.h"
 #include "localizer/base/error.h"
+#include "tests/localizer/base/build_paths.h"
 
 namespace vl {
 namespace {
@@ -23,8 +24,8 @@ std::string ErrorOf(const std::string& text) {
 }
 
 TEST(ScenarioTest, ExampleParsesWithAllKeys) {
-  const Scenario s = ReadScenario(std::filesystem::path(VL_SOURCE_DIR) /
-                                  "scenarios" / "example.yaml");
+  const Scenario s = ReadScenario(vl::testing_util::SourceDir() / "scenarios" /
+                                  "example.yaml");
   EXPECT_EQ(s.name, "example");
   ASSERT_EQ(s.datasets.size(), 2u);
   EXPECT_FALSE(s.datasets[0].sweep);
@@ -61,7 +62,7 @@ TEST(ScenarioTest, ExampleParsesWithAllKeys) {
 TEST(ScenarioTest, EveryShippedScenarioParses) {
   int n = 0;
   for (const auto& entry : std::filesystem::directory_iterator(
-           std::filesystem::path(VL_SOURCE_DIR) / "scenarios")) {
+           vl::testing_util::SourceDir() / "scenarios")) {
     if (entry.path().extension() != ".yaml") continue;
     SCOPED_TRACE(entry.path().string());
     EXPECT_NO_THROW(ReadScenario(entry.path()));

@@ -16,6 +16,7 @@
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
 #include "tests/evaluation/bench/fake_bench.h"
+#include "tests/localizer/base/build_paths.h"
 
 namespace vl {
 namespace {
@@ -33,16 +34,15 @@ class SlurmExecutorTest : public ::testing::Test {
     fs::create_directories(queue_);
     ::setenv("VL_FAKE_SLURM", queue_.c_str(), 1);
     path_ = std::getenv("PATH");
-    const fs::path fakes = fs::path(VL_SOURCE_DIR) / "tests" / "evaluation" /
-                           "bench" / "fake_slurm";
+    const fs::path fakes = vl::testing_util::SourceDir() / "tests" /
+                           "evaluation" / "bench" / "fake_slurm";
     ::setenv("PATH", (fakes.string() + ":" + path_).c_str(), 1);
     testing::WriteText(dir_ / "fake.yaml", testing::FakeScenario());
     scenario_ = ReadScenario(dir_ / "fake.yaml");
     options_.out_dir = dir_ / "out";
     options_.tools_dir = testing::FakeToolsDir();
     options_.executor = "slurm";
-    options_.slurm.job_runner =
-        fs::path(VL_BINARY_DIR) / "bin" / "vl-bench-job";
+    options_.slurm.job_runner = vl::testing_util::ToolPath("vl-bench-job");
     options_.slurm.poll_s = 0.05;
   }
   void TearDown() override {

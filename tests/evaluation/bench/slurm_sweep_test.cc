@@ -32,6 +32,7 @@
 #include "localizer/base/csv.h"
 #include "localizer/base/file_util.h"
 #include "localizer/base/process.h"
+#include "tests/localizer/base/build_paths.h"
 
 namespace vl {
 namespace {
@@ -48,8 +49,8 @@ fs::path Work() { return std::getenv("VL_SLURM_WORK"); }
 ProcessResult Bench(const fs::path& out, std::vector<std::string> extra,
                     std::function<void(int)> on_start = {}) {
   ProcessOptions po;
-  po.argv = {(fs::path(VL_BINARY_DIR) / "bin" / "vl-bench").string(),
-             (fs::path(VL_SOURCE_DIR) / "scenarios" / "ci.yaml").string(),
+  po.argv = {vl::testing_util::ToolPath("vl-bench").string(),
+             (vl::testing_util::SourceDir() / "scenarios" / "ci.yaml").string(),
              "--out", out.string()};
   po.argv.insert(po.argv.end(), extra.begin(), extra.end());
   po.log_file = out.string() + ".log";

@@ -11,6 +11,7 @@
 #include "localizer/dataset/manifest.h"
 #include "localizer/geometry/camera.h"
 #include "localizer/geometry/tum.h"
+#include "tests/localizer/base/build_paths.h"
 #include "tests/localizer/base/temp_dir.h"
 
 namespace vl {
@@ -21,7 +22,7 @@ fs::path DataDir() {
   const char* env = std::getenv("VL_DATA_DIR");
   return env != nullptr
              ? fs::path(env)
-             : fs::path(VL_SOURCE_DIR) / ".." / "shared" / "datasets";
+             : vl::testing_util::SourceDir() / ".." / "shared" / "datasets";
 }
 
 TEST(SharedData, KittiSequence07) {

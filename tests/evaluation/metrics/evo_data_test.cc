@@ -13,6 +13,7 @@
 
 #include "evaluation/metrics/trajectory_evaluation.h"
 #include "localizer/geometry/tum.h"
+#include "tests/localizer/base/build_paths.h"
 
 namespace vl {
 namespace {
@@ -22,7 +23,7 @@ fs::path EvoDir() {
   const char* env = std::getenv("VL_DATA_DIR");
   return (env != nullptr
               ? fs::path(env)
-              : fs::path(VL_SOURCE_DIR) / ".." / "shared" / "datasets") /
+              : vl::testing_util::SourceDir() / ".." / "shared" / "datasets") /
          "evo";
 }
 

@@ -8,6 +8,7 @@
 #include "evaluation/results/metric_table.h"
 #include "localizer/base/csv.h"
 #include "tests/evaluation/report/report_fixture.h"
+#include "tests/localizer/base/build_paths.h"
 
 namespace vl {
 namespace {
@@ -308,7 +309,7 @@ TEST_F(ReportTest, RunsTableColumnsComeFromTheMetricTable) {
 // The committed baselines are of the unversioned form: read as the
 // baseline, their runs are compared figure by figure.
 TEST_F(ReportTest, BaselineOfTheUnversionedFormIsCompared) {
-  const fs::path old = fs::path(VL_SOURCE_DIR) / "reports" / "baseline";
+  const fs::path old = vl::testing_util::SourceDir() / "reports" / "baseline";
   const ScenarioResult ci = ReadScenarioResult(old / "results.json");
   ReportOptions options;
   options.baseline = old / "results.json";

@@ -7,6 +7,7 @@
 #include "evaluation/results/provenance.h"
 #include "evaluation/results/result_json.h"
 #include "localizer/base/error.h"
+#include "tests/localizer/base/build_paths.h"
 
 namespace vl {
 namespace {
@@ -78,7 +79,7 @@ TEST(MergeTest, TwoRunsOfOneScenarioMakeOneResultWithAbsolutePaths) {
 }
 
 TEST(ProvenanceTest, DateAndMachineAlwaysCommitInAGitTree) {
-  const Provenance p = CurrentProvenance(VL_SOURCE_DIR);
+  const Provenance p = CurrentProvenance(vl::testing_util::SourceDir());
   EXPECT_EQ(p.date.size(), 20u);  // 2026-01-31T12:00:00Z
   EXPECT_EQ(p.date.back(), 'Z');
   EXPECT_NE(p.machine.find("cpus"), std::string::npos);

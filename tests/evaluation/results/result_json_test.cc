@@ -6,6 +6,7 @@
 
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
+#include "tests/localizer/base/build_paths.h"
 
 namespace vl {
 namespace {
@@ -174,7 +175,8 @@ TEST(ResultJsonTest, OrientedBuildRoundTrips) {
 }
 
 TEST(ResultJsonTest, ReadsTheUnversionedForm) {
-  const fs::path baseline = fs::path(VL_SOURCE_DIR) / "reports" / "baseline";
+  const fs::path baseline =
+      vl::testing_util::SourceDir() / "reports" / "baseline";
   // Baselines measured before results.json had a schema_version.
   for (const fs::path& file : {baseline / "outdoor" / "results.json",
                                baseline / "indoor" / "results.json"}) {

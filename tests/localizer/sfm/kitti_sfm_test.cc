@@ -20,6 +20,7 @@
 #include "localizer/matching/matching.h"
 #include "localizer/sfm/colmap_database.h"
 #include "localizer/sfm/colmap_model.h"
+#include "tests/localizer/base/build_paths.h"
 
 namespace vl {
 namespace {
@@ -33,7 +34,7 @@ double Seconds(Clock::time_point since) {
 
 fs::path DataDir() {
   if (const char* env = std::getenv("VL_DATA_DIR")) return env;
-  return fs::path(VL_SOURCE_DIR) / ".." / "shared" / "datasets";
+  return vl::testing_util::SourceDir() / ".." / "shared" / "datasets";
 }
 
 // Camera centres of the KITTI ground truth (3x4 world_from_cam per line).

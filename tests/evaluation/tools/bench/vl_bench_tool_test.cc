@@ -8,6 +8,7 @@
 #include "localizer/base/file_util.h"
 #include "localizer/base/process.h"
 #include "tests/evaluation/bench/fake_bench.h"
+#include "tests/localizer/base/build_paths.h"
 
 namespace vl {
 namespace {
@@ -26,7 +27,7 @@ class VlBenchToolTest : public ::testing::Test {
     const fs::path scenario = dir_ / "fake.yaml";
     testing::WriteText(scenario, testing::FakeScenario(expect));
     ProcessOptions po;
-    po.argv = {std::string(VL_BINARY_DIR) + "/bin/vl-bench",
+    po.argv = {vl::testing_util::ToolPath("vl-bench").string(),
                scenario.string(),
                "--out",
                (dir_ / "out").string(),
@@ -82,10 +83,10 @@ TEST_F(VlBenchToolTest, GateExitsThreeWhenAnExpectationIsTightened) {
 
 TEST_F(VlBenchToolTest, UsageAndScenarioErrors) {
   ProcessOptions po;
-  po.argv = {std::string(VL_BINARY_DIR) + "/bin/vl-bench", "--bogus"};
+  po.argv = {vl::testing_util::ToolPath("vl-bench").string(), "--bogus"};
   po.log_file = dir_ / "usage.txt";
   EXPECT_EQ(RunProcess(po).exit_code, 2);
-  po.argv = {std::string(VL_BINARY_DIR) + "/bin/vl-bench", "--help"};
+  po.argv = {vl::testing_util::ToolPath("vl-bench").string(), "--help"};
   EXPECT_EQ(RunProcess(po).exit_code, 0);
   EXPECT_EQ(Bench("bogus_key: 1\n"), 1);
   EXPECT_NE(output_.find("line 12: 'bogus_key'"), std::string::npos) << output_;

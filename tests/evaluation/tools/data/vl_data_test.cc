@@ -11,6 +11,7 @@
 #include "localizer/base/file_util.h"
 #include "localizer/base/process.h"
 #include "localizer/dataset/manifest.h"
+#include "tests/localizer/base/build_paths.h"
 #include "tests/localizer/base/run_tool.h"
 #include "tests/localizer/base/temp_dir.h"
 
@@ -19,7 +20,8 @@ namespace {
 namespace fs = std::filesystem;
 
 ProcessResult VlData(const std::vector<std::string>& args) {
-  return testing_util::RunTool(VL_DATA_TOOL, args);
+  return testing_util::RunTool(vl::testing_util::ToolPath("vl-data").string(),
+                               args);
 }
 
 std::vector<std::string> With(std::vector<std::string> args,

@@ -12,6 +12,7 @@
 #include "localizer/base/file_util.h"
 #include "localizer/base/process.h"
 #include "localizer/geometry/trajectory_io.h"
+#include "tests/localizer/base/build_paths.h"
 #include "tests/localizer/base/temp_dir.h"
 
 namespace vl {
@@ -40,7 +41,7 @@ class VlEval : public ::testing::Test {
   // shell.
   int Run(const std::string& args) {
     ProcessOptions options;
-    options.argv = {VL_EVAL_TOOL};
+    options.argv = {vl::testing_util::ToolPath("vl-eval").string()};
     std::istringstream in(args);
     for (std::string word; in >> word;) options.argv.push_back(word);
     options.capture_stdout = options.capture_stderr = true;

@@ -11,6 +11,7 @@
 
 #include "localizer/base/process.h"
 #include "localizer/model/model.h"
+#include "tests/localizer/base/build_paths.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -31,7 +32,7 @@ class VlAnnotate : public ::testing::Test {
   // Runs the tool; returns its exit code and keeps its stderr in err_.
   int Run(const std::vector<std::string>& args) {
     vl::ProcessOptions po;
-    po.argv = {std::string(VL_BINARY_DIR) + "/bin/vl-annotate"};
+    po.argv = {vl::testing_util::ToolPath("vl-annotate").string()};
     po.argv.insert(po.argv.end(), args.begin(), args.end());
     po.capture_stdout = po.capture_stderr = true;
     const vl::ProcessResult r = vl::RunProcess(po);

@@ -15,6 +15,7 @@
 #include "localizer/geo/geodesy.h"
 #include "localizer/geometry/camera.h"
 #include "localizer/geometry/tum.h"
+#include "tests/localizer/base/build_paths.h"
 #include "tests/localizer/base/run_tool.h"
 #include "tests/localizer/base/temp_dir.h"
 
@@ -22,8 +23,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kTool = VL_BINARY_DIR "/bin/vl-synth";
-const std::string kCheckTool = VL_BINARY_DIR "/bin/vl-synth-check";
+const std::string kTool = vl::testing_util::ToolPath("vl-synth").string();
+const std::string kCheckTool =
+    vl::testing_util::ToolPath("vl-synth-check").string();
 
 using vl::testing_util::RunTool;
 

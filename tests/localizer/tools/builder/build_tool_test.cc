@@ -16,17 +16,18 @@
 #include "localizer/base/file_util.h"
 #include "localizer/base/process.h"
 #include "localizer/model/model.h"
+#include "tests/localizer/base/build_paths.h"
 
 namespace vl {
 namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kTool = fs::path(VL_BINARY_DIR) / "bin" / "vl-build";
+const fs::path kTool = vl::testing_util::ToolPath("vl-build");
 
 fs::path DataDir() {
   if (const char* env = std::getenv("VL_DATA_DIR")) return env;
-  return fs::path(VL_SOURCE_DIR) / ".." / "shared" / "datasets";
+  return vl::testing_util::SourceDir() / ".." / "shared" / "datasets";
 }
 
 // Runs vl-build with stdout and stderr in `log`; returns its exit code.
@@ -42,7 +43,7 @@ int RunBuild(const std::vector<std::string>& args, const fs::path& log) {
 // its output in out + ".log"; true if it succeeded.
 bool RunSynth(const std::vector<std::string>& extra, const fs::path& out) {
   ProcessOptions po;
-  po.argv = {(fs::path(VL_BINARY_DIR) / "bin" / "vl-synth").string(),
+  po.argv = {vl::testing_util::ToolPath("vl-synth").string(),
              "--world",
              "street",
              "--quick",

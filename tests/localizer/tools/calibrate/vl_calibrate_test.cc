@@ -14,6 +14,7 @@
 #include "localizer/base/file_util.h"
 #include "localizer/base/process.h"
 #include "localizer/geometry/camera.h"
+#include "tests/localizer/base/build_paths.h"
 #include "tests/localizer/calibration/board_views.h"
 
 namespace vl {
@@ -22,7 +23,7 @@ namespace fs = std::filesystem;
 
 ProcessResult Calibrate(std::vector<std::string> args) {
   ProcessOptions options;
-  options.argv = {std::string(VL_BINARY_DIR) + "/bin/vl-calibrate"};
+  options.argv = {vl::testing_util::ToolPath("vl-calibrate").string()};
   options.argv.insert(options.argv.end(), args.begin(), args.end());
   options.capture_stdout = true;
   options.capture_stderr = true;

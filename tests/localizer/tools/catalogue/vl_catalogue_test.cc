@@ -20,6 +20,7 @@
 #include "localizer/geo/geodesy.h"
 #include "localizer/geometry/tum.h"
 #include "localizer/model/model.h"
+#include "tests/localizer/base/build_paths.h"
 #include "tests/localizer/model/test_util.h"
 
 namespace vl {
@@ -28,12 +29,12 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path Bin(const std::string& tool) {
-  return fs::path(VL_BINARY_DIR) / "bin" / tool;
+  return vl::testing_util::ToolPath(tool);
 }
 
 fs::path DataDir() {
   if (const char* env = std::getenv("VL_DATA_DIR")) return env;
-  return fs::path(VL_SOURCE_DIR) / ".." / "shared" / "datasets";
+  return vl::testing_util::SourceDir() / ".." / "shared" / "datasets";
 }
 
 ProcessResult RunTool(const std::string& tool,

@@ -20,6 +20,7 @@
 #include "localizer/geometry/tum.h"
 #include "localizer/model/catalogue.h"
 #include "localizer/model/model.h"
+#include "tests/localizer/base/build_paths.h"
 #include "tests/localizer/pipeline/planar_scene.h"
 
 namespace vl {
@@ -29,7 +30,7 @@ namespace fs = std::filesystem;
 
 int Localize(const std::vector<std::string>& args) {
   ProcessOptions po;
-  po.argv = {std::string(VL_BINARY_DIR) + "/bin/vl-localize"};
+  po.argv = {vl::testing_util::ToolPath("vl-localize").string()};
   po.argv.insert(po.argv.end(), args.begin(), args.end());
   po.capture_stdout = po.capture_stderr = true;
   return RunProcess(po).exit_code;
@@ -54,7 +55,7 @@ int LocalizeLine(const std::string& args) { return Localize(Words(args)); }
 // The run's exit code and what it printed, for messages.
 ProcessResult RunLocalize(const std::string& args) {
   ProcessOptions options;
-  options.argv = {std::string(VL_BINARY_DIR) + "/bin/vl-localize"};
+  options.argv = {vl::testing_util::ToolPath("vl-localize").string()};
   const std::vector<std::string> words = Words(args);
   options.argv.insert(options.argv.end(), words.begin(), words.end());
   options.capture_stdout = true;
