@@ -119,8 +119,12 @@ struct TimedCentre {
 
 struct AlignmentResult {
   bool ok = false;
-  std::string method;               // As AlignSpec::Name().
-  std::string message;              // Why it failed; empty when ok.
+  std::string method;   // As AlignSpec::Name().
+  std::string message;  // Why it failed; empty when ok.
+  // The file the fit was made to (ground truth, control points, GPX or
+  // landmark passes), which a failure is reported against; filled by the
+  // build stage that read it, empty when there is none.
+  std::filesystem::path source_file;
   Sim3d world_from_model;           // Identity unless ok.
   int points_used = 0;              // Correspondences in the fit.
   std::vector<double> residuals_m;  // Per correspondence, metres.

@@ -279,6 +279,7 @@ AlignmentResult AlignToGps(const BuildInputs& inputs,
       AlignCentresUpright(centres, gps, sim3, options.gps_max_time_gap_s, "gps",
                           options.gps_up_lever_m),
       centres, gps, options);
+  result.source_file = inputs.gps_file;
   result.gps_offset_s = offset;
   result.gps_offset_from = from;
   result.gps_offset_sigma_s = found.sigma_s;
@@ -312,6 +313,8 @@ AlignmentResult AlignToDistance(const BuildInputs& inputs,
                                 const AlignmentOptions& options) {
   AlignmentResult scaled =
       AlignDistance(centres, inputs.passes, inputs.align, options);
+  // The passes' times, which place the landmarks, are the survey's clicks.
+  scaled.source_file = inputs.manifest.survey.clicks;
   if (!scaled.ok || !inputs.orient.gps) return scaled;
   const double scale = scaled.world_from_model.scale;
   std::vector<TimedCentre> metric = centres;
@@ -609,10 +612,12 @@ AlignmentResult AlignToWorld(const BuildInputs& inputs,
       alignment = AlignCentres(CameraCentres(reconstruction, frame_times),
                                inputs.survey_gt, options.sim3,
                                options.max_time_gap_s, "survey-gt");
+      alignment.source_file = inputs.manifest.survey.ground_truth;
       break;
     case AlignSpec::Method::kControl:
       alignment = AlignControlPoints(inputs.control,
                                      *inputs.manifest.geo_origin, options.sim3);
+      alignment.source_file = inputs.align.file;
       break;
     case AlignSpec::Method::kGps:
       alignment = AlignToGps(inputs, CameraCentres(reconstruction, frame_times),
@@ -624,9 +629,9 @@ AlignmentResult AlignToWorld(const BuildInputs& inputs,
       break;
   }
   if (!alignment.ok) {
-    // A fit the GPS track cannot give is that file's problem.
-    if (inputs.align.method == AlignSpec::Method::kGps) {
-      throw FileError(inputs.gps_file.string(), alignment.message);
+    // A fit the input cannot give is that file's problem.
+    if (!alignment.source_file.empty()) {
+      throw FileError(alignment.source_file.string(), alignment.message);
     }
     throw Error(alignment.message);
   }

@@ -249,6 +249,43 @@ TEST(BuildStagesTest, GpsAlignmentThatCannotFitNamesTheTrack) {
   }
 }
 
+// Control points that cannot fix a similarity (all on one line) are the
+// control file's problem, and the error says which file.
+TEST(BuildStagesTest, ControlAlignmentThatCannotFitNamesTheFile) {
+  DistanceSurvey d = MakeDistanceSurvey();
+  d.inputs.align = AlignSpec::Parse("control:control.csv");
+  const EnuFrame enu(*d.inputs.manifest.geo_origin);
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d xyz(k, 0.0, 0.0);
+    d.inputs.control.push_back(
+        ControlPoint{"C" + std::to_string(k), xyz, enu.ToGeo(2.0 * xyz)});
+  }
+  try {
+    AlignToWorld(d.inputs, d.reconstruction, d.frame_times, AlignmentOptions{});
+    FAIL() << "collinear control points aligned the model";
+  } catch (const FileError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("control.csv: control alignment failed", 0), 0u)
+        << what;
+  }
+}
+
+// Landmark passes clicked where nothing was mapped are the clicks file's
+// problem.
+TEST(BuildStagesTest, DistanceAlignmentThatCannotPlaceAPassNamesTheClicks) {
+  DistanceSurvey d = MakeDistanceSurvey();
+  d.inputs.manifest.survey.clicks = "survey_clicks.csv";
+  d.inputs.passes[1].t = 500.0;  // Long after the last frame (40 s).
+  try {
+    AlignToWorld(d.inputs, d.reconstruction, d.frame_times, AlignmentOptions{});
+    FAIL() << "a pass outside the survey placed a landmark";
+  } catch (const FileError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("survey_clicks.csv: distance alignment: ", 0), 0u)
+        << what;
+  }
+}
+
 // The scene's reconstruction (world frame) with exact tracks and a camera
 // path drifted off the straight true one (a sideways bow), as SfM leaves
 // it for priors to correct.
