@@ -486,6 +486,27 @@ void Scenario::Check() const {
   }
 }
 
+namespace {
+
+// build: the vl-build settings every model of the scenario is built with.
+BuildSettings ReadBuildSettings(const Reader& r, const YAML::Node& build) {
+  BuildSettings b;
+  r.CheckMap(build, "build",
+             {"frame_step", "window", "align", "force", "priors",
+              "prior_sigma_m", "orient", "gps_offset"});
+  r.Optional(build, "build", "frame_step", "an integer", &b.frame_step);
+  r.Optional(build, "build", "window", "an integer", &b.window);
+  r.Optional(build, "build", "align", "a string", &b.align);
+  r.Optional(build, "build", "force", "true or false", &b.force);
+  r.Optional(build, "build", "priors", "a string", &b.priors);
+  r.Optional(build, "build", "prior_sigma_m", "a number", &b.prior_sigma_m);
+  r.Optional(build, "build", "orient", "a string", &b.orient);
+  r.Optional(build, "build", "gps_offset", "a string or number", &b.gps_offset);
+  return b;
+}
+
+}  // namespace
+
 Scenario ParseScenario(const std::string& text,
                        const std::filesystem::path& file) {
   const Reader r(file);
@@ -523,19 +544,7 @@ Scenario ParseScenario(const std::string& text,
         ReadDataset(r, datasets[i], static_cast<int>(i), s.sweep));
   }
   if (const YAML::Node build = root["build"]) {
-    r.CheckMap(build, "build",
-               {"frame_step", "window", "align", "force", "priors",
-                "prior_sigma_m", "orient", "gps_offset"});
-    r.Optional(build, "build", "frame_step", "an integer", &s.build.frame_step);
-    r.Optional(build, "build", "window", "an integer", &s.build.window);
-    r.Optional(build, "build", "align", "a string", &s.build.align);
-    r.Optional(build, "build", "force", "true or false", &s.build.force);
-    r.Optional(build, "build", "priors", "a string", &s.build.priors);
-    r.Optional(build, "build", "prior_sigma_m", "a number",
-               &s.build.prior_sigma_m);
-    r.Optional(build, "build", "orient", "a string", &s.build.orient);
-    r.Optional(build, "build", "gps_offset", "a string or number",
-               &s.build.gps_offset);
+    s.build = ReadBuildSettings(r, build);
   }
   s.metrics = ReadScoring(r, root);
   if (const YAML::Node expect = root["expect"]) {
