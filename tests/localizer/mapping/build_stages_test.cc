@@ -232,21 +232,26 @@ TEST(BuildStagesTest, GpsClockOffsetOfASteadyStraightWalkIsRefused) {
                   .ok);
 }
 
+// The FileError AlignToWorld throws on the survey's inputs ("" if none).
+std::string AlignmentFileError(const DistanceSurvey& d) {
+  try {
+    AlignToWorld(d.inputs, d.reconstruction, d.frame_times, AlignmentOptions{});
+  } catch (const FileError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 // A track too short to fit is the GPX file's problem, and the error says
 // which file.
 TEST(BuildStagesTest, GpsAlignmentThatCannotFitNamesTheTrack) {
   DistanceSurvey d = MakeDistanceSurvey();
   d.inputs.align = AlignSpec::Parse("gps:survey.gpx");
   d.inputs.gpx.points.resize(1);
-  try {
-    AlignToWorld(d.inputs, d.reconstruction, d.frame_times, AlignmentOptions{});
-    FAIL() << "one fix aligned the model";
-  } catch (const FileError& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(what.rfind("survey.gpx: ", 0), 0u) << what;
-    EXPECT_NE(what.find("need at least 3 point pairs"), std::string::npos)
-        << what;
-  }
+  const std::string what = AlignmentFileError(d);
+  EXPECT_EQ(what.rfind("survey.gpx: ", 0), 0u) << what;
+  EXPECT_NE(what.find("need at least 3 point pairs"), std::string::npos)
+      << what;
 }
 
 // Control points that cannot fix a similarity (all on one line) are the
@@ -260,14 +265,8 @@ TEST(BuildStagesTest, ControlAlignmentThatCannotFitNamesTheFile) {
     d.inputs.control.push_back(
         ControlPoint{"C" + std::to_string(k), xyz, enu.ToGeo(2.0 * xyz)});
   }
-  try {
-    AlignToWorld(d.inputs, d.reconstruction, d.frame_times, AlignmentOptions{});
-    FAIL() << "collinear control points aligned the model";
-  } catch (const FileError& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(what.rfind("control.csv: control alignment failed", 0), 0u)
-        << what;
-  }
+  const std::string what = AlignmentFileError(d);
+  EXPECT_EQ(what.rfind("control.csv: control alignment failed", 0), 0u) << what;
 }
 
 // Landmark passes clicked where nothing was mapped are the clicks file's
@@ -276,14 +275,9 @@ TEST(BuildStagesTest, DistanceAlignmentThatCannotPlaceAPassNamesTheClicks) {
   DistanceSurvey d = MakeDistanceSurvey();
   d.inputs.manifest.survey.clicks = "survey_clicks.csv";
   d.inputs.passes[1].t = 500.0;  // Long after the last frame (40 s).
-  try {
-    AlignToWorld(d.inputs, d.reconstruction, d.frame_times, AlignmentOptions{});
-    FAIL() << "a pass outside the survey placed a landmark";
-  } catch (const FileError& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(what.rfind("survey_clicks.csv: distance alignment: ", 0), 0u)
-        << what;
-  }
+  const std::string what = AlignmentFileError(d);
+  EXPECT_EQ(what.rfind("survey_clicks.csv: distance alignment: ", 0), 0u)
+      << what;
 }
 
 // The scene's reconstruction (world frame) with exact tracks and a camera
