@@ -49,7 +49,9 @@ datasets:
 # dataset's survey track orients the scaled model on Earth, so that ground
 # truth clicked at landmarks in ENU metres scores it); gps_offset: auto | S
 # passes --gps-offset (default: the video's creation time, else the first
-# fix).
+# fix). sift_contrast: C passes --sift-contrast C, the survey's SIFT contrast
+# threshold (kitti.yaml). window: 0 leaves vl-build's default window (10 s of
+# video and 14 m of travel) instead of a number of frames.
 build: {frame_step: 10, window: 300, align: survey-gt, force: false}
 
 # Every combination of these lists is one run (defaults: one compression

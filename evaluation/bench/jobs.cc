@@ -155,11 +155,13 @@ Job BuildJob(const std::string& name, const DatasetInput& dataset,
       "--out",         kOut + "/model.vlm",
       "--align",       build.align,
       "--frame-step",  std::to_string(build.frame_step),
-      "--window",      std::to_string(build.window),
       "--min-frames",  std::to_string(std::max(1, compression.min_frames)),
       "--descriptors", compression.descriptors,
       "--report",      kOut + "/build.json",
       "--threads",     std::to_string(threads)};
+  if (build.window > 0) {
+    args.insert(args.end(), {"--window", std::to_string(build.window)});
+  }
   if (build.force) args.push_back("--force");
   if (dataset.self_calibration) args.push_back("--refine-intrinsics");
   if (!build.priors.empty())
@@ -172,6 +174,10 @@ Job BuildJob(const std::string& name, const DatasetInput& dataset,
     args.insert(args.end(), {"--orient", build.orient});
   if (!build.gps_offset.empty()) {
     args.insert(args.end(), {"--gps-offset", build.gps_offset});
+  }
+  if (build.sift_contrast > 0.0) {
+    args.insert(args.end(),
+                {"--sift-contrast", FormatThreshold(build.sift_contrast)});
   }
   const std::string setting = CompressionName(compression);
   Job job = CommandJob("model " + name + " " + setting, JobKind::kModel,

@@ -422,10 +422,13 @@ void Scenario::Check() const {
   CheckOption(!name.empty(), "scenario needs a name");
   CheckOption(!datasets.empty(), "scenario needs at least one dataset");
   CheckOption(build.frame_step >= 1, "build.frame_step must be >= 1");
-  CheckOption(build.window >= 1, "build.window must be >= 1");
+  CheckOption(build.window >= 0,
+              "build.window must be >= 0 (0: vl-build's default window)");
   CheckOption(build.priors.empty() || build.priors == "survey-gt",
               "build.priors must be survey-gt or absent");
   CheckOption(build.prior_sigma_m >= 0.0, "build.prior_sigma_m must be >= 0");
+  CheckOption(build.sift_contrast >= 0.0 && build.sift_contrast < 1.0,
+              "build.sift_contrast must be in [0, 1) (0: vl-build's default)");
   CheckOption(build.prior_sigma_m == 0.0 || !build.priors.empty(),
               "build.prior_sigma_m needs build.priors");
   CheckOption(
@@ -493,7 +496,7 @@ BuildSettings ReadBuildSettings(const Reader& r, const YAML::Node& build) {
   BuildSettings b;
   r.CheckMap(build, "build",
              {"frame_step", "window", "align", "force", "priors",
-              "prior_sigma_m", "orient", "gps_offset"});
+              "prior_sigma_m", "orient", "gps_offset", "sift_contrast"});
   r.Optional(build, "build", "frame_step", "an integer", &b.frame_step);
   r.Optional(build, "build", "window", "an integer", &b.window);
   r.Optional(build, "build", "align", "a string", &b.align);
@@ -502,6 +505,7 @@ BuildSettings ReadBuildSettings(const Reader& r, const YAML::Node& build) {
   r.Optional(build, "build", "prior_sigma_m", "a number", &b.prior_sigma_m);
   r.Optional(build, "build", "orient", "a string", &b.orient);
   r.Optional(build, "build", "gps_offset", "a string or number", &b.gps_offset);
+  r.Optional(build, "build", "sift_contrast", "a number", &b.sift_contrast);
   return b;
 }
 

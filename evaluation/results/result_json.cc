@@ -213,6 +213,7 @@ json SettingsJson(const RunSettings& s) {
   if (s.build.prior_sigma_m > 0.0) j["prior_sigma_m"] = s.build.prior_sigma_m;
   if (!s.build.orient.empty()) j["orient"] = s.build.orient;
   if (!s.build.gps_offset.empty()) j["gps_offset"] = s.build.gps_offset;
+  if (s.build.sift_contrast > 0.0) j["sift_contrast"] = s.build.sift_contrast;
   if (!s.publish.empty()) j["publish"] = s.publish;
   if (s.leave_one_out) j["leave_one_out"] = true;
   return j;
@@ -236,6 +237,7 @@ RunSettings SettingsFromJson(const json& j) {
   Read(j, "prior_sigma_m", &s.build.prior_sigma_m);
   Read(j, "orient", &s.build.orient);
   Read(j, "gps_offset", &s.build.gps_offset);
+  Read(j, "sift_contrast", &s.build.sift_contrast);
   Read(j, "leave_one_out", &s.leave_one_out);
   return s;
 }

@@ -21,8 +21,10 @@ namespace vl {
 
 // vl-build settings shared by every model of a sweep.
 struct BuildSettings {
-  int frame_step = 10;              // Survey frames between selected frames.
-  int window = 300;                 // Frames of the matching window.
+  int frame_step = 10;  // Survey frames between selected frames.
+  // vl-build --window, video frames; 0 leaves vl-build's default window
+  // (10 s of video and 14 m of travel).
+  int window = 300;
   std::string align = "survey-gt";  // vl-build --align value.
   bool force = false;  // vl-build --force: keep a model failing its checks.
   // vl-build --priors: empty (none) or "survey-gt" (the survey's ground
@@ -37,6 +39,9 @@ struct BuildSettings {
   // vl-build --gps-offset: empty (the video's creation time, else the first
   // fix), "auto" or seconds.
   std::string gps_offset;
+  // vl-build --sift-contrast, the survey's SIFT contrast threshold (OpenCV's,
+  // unitless); 0 leaves vl-build's default.
+  double sift_contrast = 0.0;
 };
 
 // One model-compression setting (vl-build --min-frames, --descriptors).

@@ -138,6 +138,45 @@ TEST(JobKeyTest, OrientedBuildPassesOrientAndOffsetAndHasItsOwnKey) {
   EXPECT_NE(local.key, oriented.key);
 }
 
+// build.sift_contrast is vl-build --sift-contrast (left out at 0, vl-build's
+// default), and a model of its own.
+TEST(JobKeyTest, SiftContrastIsPassedAndHasItsOwnKey) {
+  BuildSettings build;
+  const DatasetInput dataset{"/tmp/bench/cache/datasets/d-1/dataset.yaml",
+                             "aaaa"};
+  const Job plain =
+      BuildJob("d", dataset, build, Compression{}, 2, kBuild, "/tmp/bench");
+  build.sift_contrast = 0.02;
+  const Job low =
+      BuildJob("d", dataset, build, Compression{}, 2, kBuild, "/tmp/bench");
+  EXPECT_EQ(std::count(plain.argv.begin(), plain.argv.end(), "--sift-contrast"),
+            0);
+  const auto c = std::find(low.argv.begin(), low.argv.end(), "--sift-contrast");
+  ASSERT_NE(c, low.argv.end());
+  EXPECT_EQ(*std::next(c), "0.02");
+  EXPECT_NE(plain.key, low.key);
+}
+
+// build.window is vl-build --window in frames; 0 leaves vl-build's default
+// window (seconds and metres), with a model of its own.
+TEST(JobKeyTest, WindowZeroLeavesVlBuildsDefault) {
+  BuildSettings build;
+  const DatasetInput dataset{"/tmp/bench/cache/datasets/d-1/dataset.yaml",
+                             "aaaa"};
+  const Job frames =
+      BuildJob("d", dataset, build, Compression{}, 2, kBuild, "/tmp/bench");
+  const auto w = std::find(frames.argv.begin(), frames.argv.end(), "--window");
+  ASSERT_NE(w, frames.argv.end());
+  EXPECT_EQ(*std::next(w), "300");
+  build.window = 0;
+  const Job by_default =
+      BuildJob("d", dataset, build, Compression{}, 2, kBuild, "/tmp/bench");
+  EXPECT_EQ(
+      std::count(by_default.argv.begin(), by_default.argv.end(), "--window"),
+      0);
+  EXPECT_NE(frames.key, by_default.key);
+}
+
 TEST(JobKeyTest, ToolInputsAndCoresChangeTheKey) {
   RunSettings s;
   const Job base = Localize("/tmp/bench", s);

@@ -353,6 +353,25 @@ TEST(ScenarioTest, InvalidValuesAreRejected) {
   EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\nbuild: {gps_offset: soon}\n")
                 .find("build.gps_offset"),
             std::string::npos);
+  EXPECT_DOUBLE_EQ(
+      ParseScenario(
+          base + "    manifest: a.yaml\nbuild: {sift_contrast: 0.02}\n", kFile)
+          .build.sift_contrast,
+      0.02);
+  EXPECT_EQ(
+      ParseScenario(base + "    manifest: a.yaml\nbuild: {window: 0}\n", kFile)
+          .build.window,
+      0);
+  EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\nbuild: {window: -1}\n")
+                .find("build.window"),
+            std::string::npos);
+  for (const char* bad : {"-0.01", "1.5", ".nan", "low"}) {
+    EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\nbuild: {sift_contrast: " +
+                      bad + "}\n")
+                  .find("sift_contrast"),
+              std::string::npos)
+        << bad;
+  }
   EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\nsweep: {publish: [now]}\n")
                 .find("sweep.publish"),
             std::string::npos);

@@ -174,6 +174,15 @@ TEST(ResultJsonTest, OrientedBuildRoundTrips) {
   EXPECT_EQ(RunResultFromJson(j).settings.build.gps_offset, "auto");
 }
 
+// The survey's SIFT contrast is written only when set, and read back.
+TEST(ResultJsonTest, SiftContrastRoundTrips) {
+  RunResult run = FullRun();
+  EXPECT_FALSE(ToJson(run)["settings"].contains("sift_contrast"));
+  run.settings.build.sift_contrast = 0.02;
+  EXPECT_DOUBLE_EQ(RunResultFromJson(ToJson(run)).settings.build.sift_contrast,
+                   0.02);
+}
+
 TEST(ResultJsonTest, ReadsTheUnversionedForm) {
   const fs::path baseline =
       vl::testing_util::SourceDir() / "reports" / "baseline";
