@@ -10,8 +10,8 @@ name: kitti-priors
 datasets:
   - name: kitti-07
     manifest: ../out/data/kitti-07/dataset.yaml
-build: {frame_step: 1, window: 10, align: survey-gt, priors: survey-gt,
-        prior_sigma_m: 0.05}
+build: {frame_step: 1, window: 0, align: survey-gt, sift_contrast: 0.02,
+        priors: survey-gt, prior_sigma_m: 0.05}
 sweep:
   compression:
     - {min_frames: 0, descriptors: all}

@@ -19,19 +19,29 @@
 # Each run's page marks both methods' tail frames (above their own p95): they
 # are where the map drifted, at its start and end, the same frames for vl and
 # for COLMAP; scenarios/kitti-priors.yaml builds the model with survey priors.
-# vl's median follows the map's own drift, which moves with vl-build's
-# kd-tree seed (--seed; vl-bench builds with 0) by more than the margin of
-# peer_median_ratio: `vl-build --dataset out/data/kitti-07/dataset.yaml
-# --align survey-gt --frame-step 1 --window 10 --seed N` for N = 0 to 3,
-# localized and scored as in localizer/tools/localize/README.md, gives
-# medians 0.142, 0.128, 0.152 and 0.135 m (p95 1.28-1.31 m; the models' own
-# median alignment residuals 0.121, 0.105, 0.137 and 0.115 m) beside
-# COLMAP's 0.113 m.
+# Two build settings differ from vl-build's defaults. The matching window is
+# vl-build's own (window: 0, 10 s of video and 14 m of travel), and the
+# survey's SIFT contrast threshold is 0.02, as much as COLMAP's extractor
+# detects, instead of OpenCV's 0.04: on KITTI's grey frames the map gains
+# points (8288 -> 10724 at seed 0) and its median alignment residual, which
+# vl's median follows, falls (0.121 -> 0.103 m). `vl-build --dataset
+# out/data/kitti-07/dataset.yaml --align
+# survey-gt --frame-step 1 --sift-contrast 0.02 --seed N` for N = 0 to 3
+# (vl-bench builds with 0), localized and scored as in
+# localizer/tools/localize/README.md, gives medians 0.119, 0.122, 0.113 and
+# 0.120 m; at 0.04, 0.142, 0.128, 0.152 and 0.135 m; at 0.02 with --window 10,
+# 0.129, 0.139 and 0.127 m (N = 0 to 2). It is not vl-build's default because
+# the synthetic street loses by it: vl-synth --world street --seed 1, built
+# with --frame-step 10 --window 300 and localized offline, gives same-day
+# 0.032 -> 0.036 m and different-day 0.056 -> 0.063 m at 0.02.
+# COLMAP's own figures move from run to run of this scenario (its mapper runs
+# threads): two runs of the same peer gave medians 0.108 and 0.125 m, p95
+# 1.31 and 24.1 m; reports/baseline/kitti/ holds the second.
 name: kitti
 datasets:
   - name: kitti-07
     manifest: ../out/data/kitti-07/dataset.yaml
-build: {frame_step: 1, window: 10, align: survey-gt}
+build: {frame_step: 1, window: 0, align: survey-gt, sift_contrast: 0.02}
 sweep:
   compression:
     - {min_frames: 0, descriptors: all}
