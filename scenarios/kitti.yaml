@@ -34,9 +34,9 @@
 # the synthetic street loses by it: vl-synth --world street --seed 1, built
 # with --frame-step 10 --window 300 and localized offline, gives same-day
 # 0.032 -> 0.036 m and different-day 0.056 -> 0.063 m at 0.02.
-# COLMAP's own figures move from run to run of this scenario (its mapper runs
-# threads): two runs of the same peer gave medians 0.108 and 0.125 m, p95
-# 1.31 and 24.1 m; reports/baseline/kitti/ holds the second.
+# COLMAP's own figures move from run to run of this scenario, though its
+# --random_seed is fixed: two runs of the same peer gave medians 0.108 and
+# 0.125 m, p95 1.31 and 24.1 m; reports/baseline/kitti/ holds the second.
 name: kitti
 datasets:
   - name: kitti-07
