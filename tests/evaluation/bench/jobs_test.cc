@@ -1,6 +1,8 @@
 #include "evaluation/bench/jobs.h"
 
 #include <algorithm>
+#include <optional>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -111,30 +113,35 @@ TEST(JobKeyTest, PriorsBuildPassesPriorsAndSigmaAndHasItsOwnKey) {
   EXPECT_NE(priors.key, sigma.key);
 }
 
+// The model job of dataset "d" built with `build`.
+Job ModelJob(const BuildSettings& build) {
+  const DatasetInput dataset{"/tmp/bench/cache/datasets/d-1/dataset.yaml",
+                             "aaaa"};
+  return BuildJob("d", dataset, build, Compression{}, 2, kBuild, "/tmp/bench");
+}
+
+// The value after `flag` on the job's command line; nullopt without the flag.
+std::optional<std::string> ArgAfter(const Job& job, const std::string& flag) {
+  const auto it = std::find(job.argv.begin(), job.argv.end(), flag);
+  if (it == job.argv.end() || std::next(it) == job.argv.end()) {
+    return std::nullopt;
+  }
+  return *std::next(it);
+}
+
 // build.orient and build.gps_offset are vl-build --orient and --gps-offset,
 // and a model of their own.
 TEST(JobKeyTest, OrientedBuildPassesOrientAndOffsetAndHasItsOwnKey) {
   BuildSettings build;
   build.align = "distance:P1,P2,10";
-  const DatasetInput dataset{"/tmp/bench/cache/datasets/d-1/dataset.yaml",
-                             "aaaa"};
-  const Job local =
-      BuildJob("d", dataset, build, Compression{}, 2, kBuild, "/tmp/bench");
+  const Job local = ModelJob(build);
   build.orient = "gps";
   build.gps_offset = "auto";
-  const Job oriented =
-      BuildJob("d", dataset, build, Compression{}, 2, kBuild, "/tmp/bench");
-  EXPECT_EQ(std::count(local.argv.begin(), local.argv.end(), "--orient"), 0);
-  EXPECT_EQ(std::count(local.argv.begin(), local.argv.end(), "--gps-offset"),
-            0);
-  const auto o =
-      std::find(oriented.argv.begin(), oriented.argv.end(), "--orient");
-  ASSERT_NE(o, oriented.argv.end());
-  EXPECT_EQ(*std::next(o), "gps");
-  const auto g =
-      std::find(oriented.argv.begin(), oriented.argv.end(), "--gps-offset");
-  ASSERT_NE(g, oriented.argv.end());
-  EXPECT_EQ(*std::next(g), "auto");
+  const Job oriented = ModelJob(build);
+  EXPECT_EQ(ArgAfter(local, "--orient"), std::nullopt);
+  EXPECT_EQ(ArgAfter(local, "--gps-offset"), std::nullopt);
+  EXPECT_EQ(ArgAfter(oriented, "--orient"), "gps");
+  EXPECT_EQ(ArgAfter(oriented, "--gps-offset"), "auto");
   EXPECT_NE(local.key, oriented.key);
 }
 
@@ -142,18 +149,11 @@ TEST(JobKeyTest, OrientedBuildPassesOrientAndOffsetAndHasItsOwnKey) {
 // default), and a model of its own.
 TEST(JobKeyTest, SiftContrastIsPassedAndHasItsOwnKey) {
   BuildSettings build;
-  const DatasetInput dataset{"/tmp/bench/cache/datasets/d-1/dataset.yaml",
-                             "aaaa"};
-  const Job plain =
-      BuildJob("d", dataset, build, Compression{}, 2, kBuild, "/tmp/bench");
+  const Job plain = ModelJob(build);
   build.sift_contrast = 0.02;
-  const Job low =
-      BuildJob("d", dataset, build, Compression{}, 2, kBuild, "/tmp/bench");
-  EXPECT_EQ(std::count(plain.argv.begin(), plain.argv.end(), "--sift-contrast"),
-            0);
-  const auto c = std::find(low.argv.begin(), low.argv.end(), "--sift-contrast");
-  ASSERT_NE(c, low.argv.end());
-  EXPECT_EQ(*std::next(c), "0.02");
+  const Job low = ModelJob(build);
+  EXPECT_EQ(ArgAfter(plain, "--sift-contrast"), std::nullopt);
+  EXPECT_EQ(ArgAfter(low, "--sift-contrast"), "0.02");
   EXPECT_NE(plain.key, low.key);
 }
 
@@ -161,19 +161,11 @@ TEST(JobKeyTest, SiftContrastIsPassedAndHasItsOwnKey) {
 // window (seconds and metres), with a model of its own.
 TEST(JobKeyTest, WindowZeroLeavesVlBuildsDefault) {
   BuildSettings build;
-  const DatasetInput dataset{"/tmp/bench/cache/datasets/d-1/dataset.yaml",
-                             "aaaa"};
-  const Job frames =
-      BuildJob("d", dataset, build, Compression{}, 2, kBuild, "/tmp/bench");
-  const auto w = std::find(frames.argv.begin(), frames.argv.end(), "--window");
-  ASSERT_NE(w, frames.argv.end());
-  EXPECT_EQ(*std::next(w), "300");
+  const Job frames = ModelJob(build);
   build.window = 0;
-  const Job by_default =
-      BuildJob("d", dataset, build, Compression{}, 2, kBuild, "/tmp/bench");
-  EXPECT_EQ(
-      std::count(by_default.argv.begin(), by_default.argv.end(), "--window"),
-      0);
+  const Job by_default = ModelJob(build);
+  EXPECT_EQ(ArgAfter(frames, "--window"), "300");
+  EXPECT_EQ(ArgAfter(by_default, "--window"), std::nullopt);
   EXPECT_NE(frames.key, by_default.key);
 }
 
