@@ -299,7 +299,12 @@ void SlurmSweep::TakeOverEarlierJobs() {
   std::vector<std::string> live;
   for (std::size_t i : earlier) {
     const std::string id = LiveJobOf(i, *queue);
-    if (id.empty()) continue;
+    if (id.empty()) {
+      // It may have ended after Run looked for its record and before this
+      // look at the queue; a job's record is written before it leaves it.
+      outcomes_[i] = CachedOutcome(jobs_[i]);
+      continue;
+    }
     if (!options_.resume) {
       live.push_back(id);
       continue;

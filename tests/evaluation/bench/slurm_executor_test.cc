@@ -219,5 +219,21 @@ TEST_F(SlurmExecutorTest, TakesOverAJobSubmittedButNotLogged) {
   EXPECT_FALSE(fs::exists(queue_ / (id + ".polls")));
 }
 
+TEST_F(SlurmExecutorTest, AJobEndingAsTheResumeLooksIsNotSubmittedAgain) {
+  RunScenario(scenario_, options_);
+  // vl-bench died while a run was out, and the run ends just as the resumed
+  // vl-bench first looks at the queue (after it looked for the run's record).
+  const std::string id = SlurmIdOf("run " + std::string(kRun));
+  fs::remove_all(options_.out_dir / "runs" / kRun);
+  testing::WriteText(queue_ / id, "RUNNING\n");
+  testing::WriteText(queue_ / (id + ".polls"), "1\n");
+  options_.resume = true;
+  const ScenarioResult results = RunScenario(scenario_, options_);
+  for (const RunResult& r : results.runs) EXPECT_TRUE(r.ok()) << r.id;
+  EXPECT_EQ(Submitted().size(), 11u);
+  EXPECT_EQ(SlurmIdOf("run " + std::string(kRun)), id);
+  EXPECT_TRUE(fs::exists(options_.out_dir / "runs" / kRun / "job.json"));
+}
+
 }  // namespace
 }  // namespace vl

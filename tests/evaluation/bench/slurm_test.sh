@@ -41,10 +41,14 @@ fi
 export SLURM_CONF
 export VL_SLURM_WORK=$work/runs
 mkdir -p "$VL_SLURM_WORK"
-"$test_bin" "$@"
-status=$?
+"$test_bin" "$@" 2>&1 | tee "$work/test.out"
+status=${PIPESTATUS[0]}
 if [ "$status" -ne 0 ]; then
   echo "slurm_sweep_test failed ($status); the cluster's logs:"
   tail -n 20 "$work"/cluster/*.log "$work"/runs/*.log 2>/dev/null
+  # Last, where a truncated CI log still shows them: the test's failures.
+  echo "slurm_sweep_test's failures:"
+  grep -A 12 ': Failure$' "$work/test.out" | cut -c 1-400
+  grep '^\[  FAILED  \]' "$work/test.out"
 fi
 exit "$status"
