@@ -2,8 +2,9 @@
 // machine that slurm_test.sh starts (it sets SLURM_CONF and VL_SLURM_WORK,
 // a scratch folder) and stops. The Slurm executor's deterministic results
 // must be identical to the local executor's, and a vl-bench killed mid-sweep
-// and rerun with --resume must neither lose nor repeat a job. Wall times are
-// printed, not asserted.
+// and rerun with --resume must neither lose nor repeat a job. Wall times, and
+// whether the real-time runs met the scenario's expectations, are printed,
+// not asserted: both depend on the machine's load.
 //
 // VL_SLURM_DATASETS may name an earlier output folder of the CI scenario
 // (CI's accuracy gate, out/bench/ci): the executor comparison then starts
@@ -221,7 +222,10 @@ TEST_F(SlurmSweep, GivesTheLocalExecutorsResults) {
       << local.Describe() << ", see " << Work() << "/local.log";
   const ProcessResult slurm =
       Bench(Work() / "slurm", {"--executor", "slurm", "--poll", "1"});
-  EXPECT_EQ(slurm.exit_code, local.exit_code)
+  // Not the same exit code: whether the real-time runs meet the scenario's
+  // expectations (else exit 3) depends on the machine's load while they run.
+  // What must agree, every offline figure, is compared below.
+  ASSERT_TRUE(slurm.exit_code == 0 || slurm.exit_code == 3)
       << slurm.Describe() << ", see " << Work() << "/slurm.log";
   const std::vector<std::string> diffs =
       Differences(Work() / "local", Work() / "slurm");
@@ -239,11 +243,12 @@ TEST_F(SlurmSweep, GivesTheLocalExecutorsResults) {
   std::printf(
       "CI scenario from %s: local executor %.1f s, slurm executor %.1f s "
       "wall: slurm/local %.2fx (target <= 1.2x), %+.2f s per slurm job (%d "
-      "jobs); results %s\n",
+      "jobs); results %s; exit codes %d (local), %d (slurm)\n",
       reused ? "cached datasets (models and runs made)" : "cold caches",
       local.wall_s, slurm.wall_s, slurm.wall_s / local.wall_s,
       (slurm.wall_s - local.wall_s) / std::max(jobs, 1), jobs,
-      diffs.empty() ? "IDENTICAL" : "DIFFERENT");
+      diffs.empty() ? "IDENTICAL" : "DIFFERENT", local.exit_code,
+      slurm.exit_code);
 }
 
 TEST_F(SlurmSweep, ResumesAfterVlBenchIsKilledMidSweep) {
