@@ -34,9 +34,15 @@
 # the synthetic street loses by it: vl-synth --world street --seed 1, built
 # with --frame-step 10 --window 300 and localized offline, gives same-day
 # 0.032 -> 0.036 m and different-day 0.056 -> 0.063 m at 0.02.
-# COLMAP's own figures move from run to run of this scenario, though its
-# --random_seed is fixed: two runs of the same peer gave medians 0.108 and
-# 0.125 m, p95 1.31 and 24.1 m; reports/baseline/kitti/ holds the second.
+# COLMAP's own figures move from run to run of this scenario: two runs of the
+# same peer gave medians 0.108 and 0.125 m, p95 1.31 and 24.1 m
+# (reports/baseline/kitti/ holds the second). COLMAP's matching is not
+# repeatable, though --random_seed is fixed: its sequential_matcher, run twice
+# on one copy each of the peer's database (DIR/cache/peer/*/database.db, its
+# matches and two_view_geometries deleted) with --SiftMatching.use_gpu 0
+# --SiftMatching.num_threads 1 --SequentialMatching.overlap 5, stores other
+# raw match counts for 383 of the 446 pairs (`select pair_id, rows from
+# matches`); with 2 threads, 403 of 446.
 name: kitti
 datasets:
   - name: kitti-07
