@@ -4,6 +4,7 @@
 #include <poll.h>
 #include <sched.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -95,7 +96,8 @@ struct ChildSetup {
   int null_fd = -1;
   bool pin = false;
   cpu_set_t cpus;
-  int error_fd = -1;  // Receives errno when exec fails.
+  pid_t die_with = 0;  // > 0: the parent whose death kills the child.
+  int error_fd = -1;   // Receives errno when exec fails.
 };
 
 [[noreturn]] void ExecChild(const ChildSetup& s, char* const* argv,
@@ -104,6 +106,10 @@ struct ChildSetup {
   if (s.stderr_fd >= 0) ::dup2(s.stderr_fd, STDERR_FILENO);
   if (s.null_fd >= 0) ::dup2(s.null_fd, STDIN_FILENO);
   if (s.pin) sched_setaffinity(0, sizeof(s.cpus), &s.cpus);
+  if (s.die_with > 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != s.die_with) ::_exit(127);  // It died before prctl.
+  }
   ::execve(s.program.c_str(), argv, envp);
   const int error = errno;
   [[maybe_unused]] ssize_t n = ::write(s.error_fd, &error, sizeof(error));
@@ -272,6 +278,9 @@ ProcessResult RunProcess(const ProcessOptions& options) {
     for (int cpu : FirstAllowedCpus(options.cpus)) CPU_SET(cpu, &setup.cpus);
     setup.pin = true;
   }
+  // The signal is sent when the forking thread ends; RunProcess keeps it
+  // waiting until the child has exited.
+  if (options.die_with_parent) setup.die_with = ::getpid();
   Fd log_fd, out_write, err_write;
   Capture out, err;
   out.text = &result.stdout_text;

@@ -9,7 +9,8 @@ namespace vl {
 
 // The one way vl starts a child process: arguments as a vector (no shell, so
 // nothing to quote), stdin from /dev/null, stdout and stderr inherited,
-// logged to a file and/or captured, an optional timeout and CPU budget.
+// logged to a file and/or captured, an optional timeout and CPU budget; the
+// child dies with its parent.
 struct ProcessOptions {
   // argv[0] is the program: a path, or a bare name looked up on PATH.
   std::vector<std::string> argv;
@@ -29,6 +30,12 @@ struct ProcessOptions {
   // Restrict the child to the first this many CPUs this process may use
   // (FirstAllowedCpus in cpu_affinity.h); 0 = inherit the parent's set.
   int cpus = 0;
+  // SIGKILL the child when this process dies before it (Linux's parent-death
+  // signal), so that no tool vl starts outlives a killed caller: a rerun
+  // would meet it still writing the job's folder, or an sbatch submitting a
+  // job the caller never recorded. False only for a child meant to outlive
+  // its caller.
+  bool die_with_parent = true;
   // Called (in the calling thread) with the child's pid once the program
   // runs, before waiting for it: for signalling it from another thread.
   // Empty = not called.

@@ -1,7 +1,10 @@
 #include "localizer/base/process.h"
 
 #include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <string>
 
@@ -9,6 +12,7 @@
 
 #include "localizer/base/cpu_affinity.h"
 #include "localizer/base/file_util.h"
+#include "tests/localizer/base/orphans.h"
 #include "tests/localizer/base/temp_dir.h"
 
 namespace vl {
@@ -61,6 +65,41 @@ TEST(Process, HandsOutTheChildsPid) {
   seen = 0;
   EXPECT_FALSE(RunProcess(options).started);
   EXPECT_EQ(seen, 0);  // Not called for a program that never ran.
+}
+
+// A helper process runs `sleep 30` through RunProcess and is then killed
+// (SIGKILL); returns the signal that ended the orphaned sleep, 0 if it still
+// ran half a second later.
+int SignalOfOrphanedSleep(bool die_with_parent) {
+  testing::OrphanCatcher catcher;
+  int fds[2];
+  if (::pipe(fds) != 0) return -1;
+  const pid_t helper = ::fork();
+  if (helper == 0) {
+    ProcessOptions options;
+    options.argv = {"sleep", "30"};
+    options.die_with_parent = die_with_parent;
+    options.on_start = [&](int pid) {
+      [[maybe_unused]] ssize_t n = ::write(fds[1], &pid, sizeof(pid));
+    };
+    RunProcess(options);
+    ::_exit(0);
+  }
+  int sleep_pid = 0;
+  const bool started = ::read(fds[0], &sleep_pid, sizeof(sleep_pid)) ==
+                       static_cast<ssize_t>(sizeof(sleep_pid));
+  ::close(fds[0]);
+  ::close(fds[1]);
+  ::kill(helper, SIGKILL);
+  ::waitpid(helper, nullptr, 0);
+  return started ? testing::OrphanCatcher::SignalThatEnds(
+                       sleep_pid, std::chrono::milliseconds(500))
+                 : -1;
+}
+
+TEST(Process, AChildDiesWithItsParentUnlessTold) {
+  EXPECT_EQ(SignalOfOrphanedSleep(true), SIGKILL);
+  EXPECT_EQ(SignalOfOrphanedSleep(false), 0);
 }
 
 TEST(Process, TimeoutKillsTheChild) {

@@ -1,7 +1,12 @@
 // The CI gate end to end: vl-bench on fabricated runs (the fake tools of
 // tests/evaluation/bench) exits 0 when its expectations are met and 3 when one
 // is tightened beyond what was achieved, saying which run and figure.
+#include <signal.h>
+
+#include <atomic>
+#include <chrono>
 #include <filesystem>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -9,6 +14,7 @@
 #include "localizer/base/process.h"
 #include "tests/evaluation/bench/fake_bench.h"
 #include "tests/localizer/base/build_paths.h"
+#include "tests/localizer/base/orphans.h"
 
 namespace vl {
 namespace {
@@ -43,6 +49,40 @@ class VlBenchToolTest : public ::testing::Test {
   fs::path dir_;
   std::string output_;
 };
+
+// vl-bench killed (SIGKILL) while a tool runs a job: the tool goes with it,
+// so that a rerun never meets it still writing the job's folder.
+TEST_F(VlBenchToolTest, AToolDoesNotOutliveAKilledVlBench) {
+  testing::OrphanCatcher catcher;
+  const fs::path pid_file = dir_ / "vl-build.pid";
+  testing::WriteText(dir_ / "fake.yaml", testing::FakeScenario());
+  ProcessOptions po;
+  po.argv = {vl::testing_util::ToolPath("vl-bench").string(),
+             (dir_ / "fake.yaml").string(),
+             "--out",
+             (dir_ / "out").string(),
+             "--tools-dir",
+             testing::FakeToolsDir().string(),
+             "--no-report"};
+  po.environment = {"VL_FAKE_HANG=" + pid_file.string()};
+  po.log_file = dir_ / "output.txt";
+  std::atomic<int> bench_pid{0};
+  po.on_start = [&](int pid) { bench_pid = pid; };
+  std::thread bench([&] { RunProcess(po); });
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!fs::exists(pid_file) && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_GT(bench_pid.load(), 0);
+  ::kill(bench_pid, SIGKILL);
+  bench.join();
+  ASSERT_TRUE(fs::exists(pid_file)) << ReadFile(po.log_file);
+  const int tool_pid = std::stoi(ReadFile(pid_file));
+  EXPECT_EQ(testing::OrphanCatcher::SignalThatEnds(
+                tool_pid, std::chrono::milliseconds(2000)),
+            SIGKILL);
+}
 
 // The fake runs achieve a median of 0.1 m (uncompressed) and 0.33 m
 // (min_frames 10, mean descriptors), coverage 0.9.
