@@ -46,7 +46,7 @@ expect:
 # the pose, and availability and live error follow matching's latency (the
 # first pose waits for the first match). The pose rate follows the
 # machine's speed: on 2-core machines the repeats' median has been 9.0 to
-# 15.8 device poses/s (availability 0.71-0.85, live medians 0.09-0.18 m);
+# 15.8 device poses/s (availability 0.69-0.85, live medians 0.09-0.24 m);
 # with tracking made 3x slower 5.2-7.6 poses/s and availability 0.25-0.54,
 # which fail these bounds. So does another busy process on the two cores
 # (down to 5.2 poses/s, live medians 0.74-1.55 m, beside a 2-thread COLMAP
