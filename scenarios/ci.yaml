@@ -45,7 +45,7 @@ expect:
 # 3.3 ms of wall clock, so the pose rate follows the cost of tracking and
 # the pose, and availability and live error follow matching's latency (the
 # first pose waits for the first match). The pose rate follows the
-# machine's speed: on 2-core machines the repeats' median has been 9.0 to
+# machine's speed: on 2-core machines the repeats' median has been 8.6 to
 # 15.8 device poses/s (availability 0.69-0.85, live medians 0.09-0.24 m);
 # with tracking made 3x slower 5.2-7.6 poses/s and availability 0.25-0.54,
 # which fail these bounds. So does another busy process on the two cores
