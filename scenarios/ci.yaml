@@ -45,11 +45,13 @@ expect:
 # 3.3 ms of wall clock, so the pose rate follows the cost of tracking and
 # the pose, and availability and live error follow matching's latency (the
 # first pose waits for the first match). The pose rate follows the
-# machine's speed: on 2-core machines the repeats' median has been 8.6 to
-# 15.8 device poses/s (availability 0.69-0.85, live medians 0.09-0.24 m);
-# with tracking made 3x slower 5.2-7.6 poses/s and availability 0.25-0.54,
-# which fail these bounds. So does another busy process on the two cores
-# (down to 5.2 poses/s, live medians 0.74-1.55 m, beside a 2-thread COLMAP
-# matcher): run this scenario on an otherwise idle machine.
+# machine's speed: on idle 2-core machines the repeats' median has been 7.9
+# to 15.8 device poses/s (single repeats 6.2 to 16.1; availability
+# 0.69-0.85, live medians 0.09-0.24 m). With tracking made 3x slower it was
+# 5.2-7.6 poses/s and availability 0.25-0.54: the bounds sit below the
+# slowest idle run: every measured run of that regression fails on its
+# availability, and on its pose rate only below 7. Another busy process on
+# the two cores fails them too (down to 5.2 poses/s, live medians
+# 0.74-1.55 m, beside a 2-thread COLMAP matcher): run this on an idle machine.
   - {dataset: street-full, slowdown: 10, live_median_m: 0.40,
-     availability: 0.65, device_poses_per_s: 8}
+     availability: 0.60, device_poses_per_s: 7}
