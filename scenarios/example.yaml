@@ -51,8 +51,12 @@ datasets:
 # passes --gps-offset (default: the video's creation time, else the first
 # fix). sift_contrast: C passes --sift-contrast C, the survey's SIFT contrast
 # threshold (kitti.yaml). window: 0 leaves vl-build's default window (10 s of
-# video and 14 m of travel) instead of a number of frames.
-build: {frame_step: 10, window: 300, align: survey-gt, force: false}
+# video and 14 m of travel) instead of a number of frames. refine_intrinsics:
+# true is self-calibration: vl-build --refine-intrinsics, vl-localize
+# --model-camera, and the COLMAP peer's mapper refining the camera too
+# (kitti.yaml).
+build: {frame_step: 10, window: 300, align: survey-gt, force: false,
+        refine_intrinsics: false}
 
 # Every combination of these lists is one run (defaults: one compression
 # {min_frames: 0, descriptors: all}, cores [2], mode [offline]). A model is

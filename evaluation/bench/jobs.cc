@@ -163,7 +163,9 @@ Job BuildJob(const std::string& name, const DatasetInput& dataset,
     args.insert(args.end(), {"--window", std::to_string(build.window)});
   }
   if (build.force) args.push_back("--force");
-  if (dataset.self_calibration) args.push_back("--refine-intrinsics");
+  if (dataset.self_calibration || build.refine_intrinsics) {
+    args.push_back("--refine-intrinsics");
+  }
   if (!build.priors.empty())
     args.insert(args.end(), {"--priors", build.priors});
   if (build.prior_sigma_m > 0.0) {
@@ -204,7 +206,9 @@ Job LocalizeJob(const std::string& name, const DatasetInput& dataset,
       "--threads",     cores,
       "--cores",       cores};
   if (settings.mode == "realtime") args.push_back("--realtime");
-  if (dataset.self_calibration) args.push_back("--model-camera");
+  if (dataset.self_calibration || settings.build.refine_intrinsics) {
+    args.push_back("--model-camera");
+  }
   if (!settings.gate.empty())
     args.insert(args.end(), {"--gate", settings.gate});
   // Only when set, so that the commands (and cache keys) of runs at

@@ -13,6 +13,7 @@
 #include "localizer/base/file_util.h"
 #include "localizer/geometry/camera.h"
 #include "localizer/mapping/alignment.h"
+#include "localizer/mapping/build_stages.h"
 #include "localizer/sfm/colmap_commands.h"
 #include "localizer/sfm/colmap_database.h"
 #include "localizer/sfm/colmap_model.h"
@@ -217,7 +218,9 @@ PeerMapPlan PlanPeerMap(const DatasetManifest& dataset, const fs::path& dir,
   const fs::path images = dir / "images", db = dir / "database.db";
   const std::vector<std::string> extract =
       ExtractorArgs(db, images, dir / "survey_list.txt",
-                    ReadCameraYaml(dataset.camera), options);
+                    MapperStartCamera(ReadCameraYaml(dataset.camera),
+                                      options.refine_intrinsics),
+                    options);
   ColmapSequentialMatcherOptions sequential;
   sequential.database_path = db;
   sequential.num_threads = options.threads;
@@ -231,6 +234,7 @@ PeerMapPlan PlanPeerMap(const DatasetManifest& dataset, const fs::path& dir,
   mapper.image_path = images;
   mapper.output_path = dir / "sparse";
   mapper.num_threads = options.threads;
+  mapper.refine_intrinsics = options.refine_intrinsics;
   plan.commands = {{extract, dir / "extract.log"},
                    {match, dir / "match.log"},
                    {ColmapMapperArgs(mapper), dir / "mapper.log"}};
@@ -319,6 +323,22 @@ PeerMap BuildPeerMap(const DatasetManifest& dataset, const fs::path& dir,
   return m;
 }
 
+namespace {
+
+// The camera the queries are registered with: the map's refined one when the
+// mapper refined it. A job key's placeholder map has none on disk, so its
+// plan names the dataset's camera; the key includes the map's own, which
+// fixes the refined camera.
+Camera QueryCamera(const DatasetManifest& dataset, const PeerMap& map,
+                   const PeerOptions& options) {
+  if (options.refine_intrinsics && fs::exists(map.model / "cameras.bin")) {
+    return ReadColmapCamera(map.model);
+  }
+  return ReadCameraYaml(dataset.camera);
+}
+
+}  // namespace
+
 PeerQueryPlan PlanPeerQuery(const DatasetManifest& dataset,
                             const Sequence& query, const PeerMap& map,
                             const fs::path& dir, const PeerOptions& options) {
@@ -332,7 +352,7 @@ PeerQueryPlan PlanPeerQuery(const DatasetManifest& dataset,
   const fs::path db = dir / "database.db";
   plan.commands = {
       {ExtractorArgs(db, map.dir / "images", dir / "query_list.txt",
-                     ReadCameraYaml(dataset.camera), options),
+                     QueryCamera(dataset, map, options), options),
        dir / "extract.log"},
       {ColmapMatchesImporterArgs({db, dir / "pairs.txt", options.threads}),
        dir / "match.log"},

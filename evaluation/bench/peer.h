@@ -27,6 +27,10 @@ struct PeerOptions {
   // sequential matcher's overlap for the survey), count.
   int overlap = 10;
   int frame_step = 1;  // Every K-th survey image (the survey's frame_step).
+  // Self-calibration, as vl-build --refine-intrinsics: the mapper refines the
+  // focal length and distortion (a PINHOLE camera gains OpenCV terms), and
+  // the queries are registered with the refined camera.
+  bool refine_intrinsics = false;
 
   void Check() const;
 };

@@ -248,6 +248,7 @@ int SweepPlanner::PeerFor(int di, const std::string& query_name) {
   PlannedPeer peer;
   PeerOptions options;
   options.frame_step = context_.scenario.build.frame_step;
+  options.refine_intrinsics = context_.scenario.build.refine_intrinsics;
   options.threads = AllCpus();
   try {
     const std::optional<ToolRef> colmap =

@@ -494,9 +494,10 @@ namespace {
 // build: the vl-build settings every model of the scenario is built with.
 BuildSettings ReadBuildSettings(const Reader& r, const YAML::Node& build) {
   BuildSettings b;
-  r.CheckMap(build, "build",
-             {"frame_step", "window", "align", "force", "priors",
-              "prior_sigma_m", "orient", "gps_offset", "sift_contrast"});
+  r.CheckMap(
+      build, "build",
+      {"frame_step", "window", "align", "force", "priors", "prior_sigma_m",
+       "orient", "gps_offset", "sift_contrast", "refine_intrinsics"});
   r.Optional(build, "build", "frame_step", "an integer", &b.frame_step);
   r.Optional(build, "build", "window", "an integer", &b.window);
   r.Optional(build, "build", "align", "a string", &b.align);
@@ -506,6 +507,8 @@ BuildSettings ReadBuildSettings(const Reader& r, const YAML::Node& build) {
   r.Optional(build, "build", "orient", "a string", &b.orient);
   r.Optional(build, "build", "gps_offset", "a string or number", &b.gps_offset);
   r.Optional(build, "build", "sift_contrast", "a number", &b.sift_contrast);
+  r.Optional(build, "build", "refine_intrinsics", "true or false",
+             &b.refine_intrinsics);
   return b;
 }
 

@@ -138,20 +138,22 @@ Camera ReadCamera(BinaryReader& in) {
 
 }  // namespace
 
+Camera ReadColmapCamera(const std::filesystem::path& dir) {
+  BinaryReader in(dir / "cameras.bin");
+  const uint64_t n = in.ReadCount(1ull << 32);
+  if (n != 1) {
+    throw FileError(in.path(),
+                    "expected one camera, found " + std::to_string(n));
+  }
+  return ReadCamera(in);
+}
+
 Reconstruction ReadColmapBinaryModel(const std::filesystem::path& dir) {
   Reconstruction rec;
   constexpr uint64_t kMaxCount = 1ull << 32;
   std::unordered_map<uint32_t, int> frame_of_image;
   std::unordered_map<uint32_t, std::vector<Eigen::Vector2f>> keypoints_of_image;
-  {
-    BinaryReader in(dir / "cameras.bin");
-    const uint64_t n = in.ReadCount(kMaxCount);
-    if (n != 1) {
-      throw FileError(in.path(),
-                      "expected one camera, found " + std::to_string(n));
-    }
-    rec.camera = ReadCamera(in);
-  }
+  rec.camera = ReadColmapCamera(dir);
   {
     BinaryReader in(dir / "images.bin");
     const uint64_t n = in.ReadCount(kMaxCount);

@@ -20,6 +20,10 @@ namespace vl {
 // FULL_OPENCV (all eight coefficients kept). Throws FileError.
 Reconstruction ReadColmapBinaryModel(const std::filesystem::path& dir);
 
+// The one camera of a binary model's cameras.bin in `dir`, as
+// ReadColmapBinaryModel reads it (any image names). Throws FileError.
+Camera ReadColmapCamera(const std::filesystem::path& dir);
+
 // The images of a COLMAP text model (images.txt, as model_converter writes
 // it): image name -> world_from_cam in the model's frame. Image names are
 // kept as COLMAP stores them (relative to its image path). Read through

@@ -62,6 +62,10 @@ inline void AddBuildFlags(CLI::App* app, BuildOptions* options,
                   "SIFT on tiles of this side, pixels (0 = whole frames; the "
                   "frames are extracted in parallel either way)")
       ->capture_default_str();
+  app->add_option("--ratio", options->matching.descriptor.ratio,
+                  "Lowe's ratio test of the frame pairs' matches (best < "
+                  "ratio x second best; the reference work's 0.7)")
+      ->capture_default_str();
   app->add_option("--sift-contrast", options->sift.contrast_threshold,
                   "SIFT contrast threshold (OpenCV's; COLMAP's default "
                   "detects as much as 0.02)")

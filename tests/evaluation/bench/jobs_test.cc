@@ -157,6 +157,26 @@ TEST(JobKeyTest, SiftContrastIsPassedAndHasItsOwnKey) {
   EXPECT_NE(plain.key, low.key);
 }
 
+// build.refine_intrinsics is self-calibration: vl-build --refine-intrinsics,
+// a model of its own, and vl-localize --model-camera, which uses the model's
+// refined camera instead of the dataset's.
+TEST(JobKeyTest, RefineIntrinsicsBuildsAndLocalizesWithTheRefinedCamera) {
+  BuildSettings build;
+  const Job fixed = ModelJob(build);
+  build.refine_intrinsics = true;
+  const Job refined = ModelJob(build);
+  const auto has = [](const Job& job, const std::string& flag) {
+    return std::count(job.argv.begin(), job.argv.end(), flag) == 1;
+  };
+  EXPECT_FALSE(has(fixed, "--refine-intrinsics"));
+  EXPECT_TRUE(has(refined, "--refine-intrinsics"));
+  EXPECT_NE(fixed.key, refined.key);
+  RunSettings s;
+  EXPECT_FALSE(has(Localize("/tmp/bench", s), "--model-camera"));
+  s.build.refine_intrinsics = true;
+  EXPECT_TRUE(has(Localize("/tmp/bench", s), "--model-camera"));
+}
+
 // build.window is vl-build --window in frames; 0 leaves vl-build's default
 // window (seconds and metres), with a model of its own.
 TEST(JobKeyTest, WindowZeroLeavesVlBuildsDefault) {

@@ -1,8 +1,11 @@
 #include "evaluation/bench/peer.h"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "localizer/base/error.h"
+#include "localizer/geometry/camera.h"
 #include "tests/evaluation/bench/fake_bench.h"
 
 namespace vl {
@@ -34,6 +37,53 @@ TEST(PeerTest, QueriesPairWithTheNearestSurveyImagesInTime) {
   EXPECT_EQ(pairs[3], (std::pair<std::string, std::string>{"q/7", "survey/8"}));
   // Unordered surveys: every survey image.
   EXPECT_EQ(PeerQueryPairs(queries, survey, 2, true).size(), 10u);
+}
+
+// The value after `flag` in a command's arguments; empty without it.
+std::string ArgAfter(const ColmapCommand& command, const std::string& flag) {
+  const auto it = std::find(command.args.begin(), command.args.end(), flag);
+  return it == command.args.end() || std::next(it) == command.args.end()
+             ? ""
+             : *std::next(it);
+}
+
+// Self-calibration, as vl-build's: the mapper refines the focal length and
+// the distortion, starting a PINHOLE camera with OpenCV terms at zero; without
+// it the dataset's camera stays fixed.
+TEST(PeerTest, RefineIntrinsicsLetsTheMapperRefineTheCamera) {
+  const fs::path dir = testing::FreshDir("peer_refine");
+  DatasetManifest dataset;
+  dataset.camera = dir / "camera.yaml";
+  Camera camera;
+  camera.width = 640;
+  camera.height = 360;
+  camera.fx = camera.fy = 500.0;
+  camera.cx = 319.5;
+  camera.cy = 179.5;
+  WriteCameraYaml(dataset.camera, camera);
+  dataset.survey.video = dir / "survey";
+  fs::create_directories(dataset.survey.video);
+  for (const char* name : {"0.png", "1.png", "2.png"}) {
+    testing::WriteText(dataset.survey.video / name, "");
+  }
+  PeerOptions options;
+  const PeerMapPlan fixed = PlanPeerMap(dataset, dir / "map", options);
+  options.refine_intrinsics = true;
+  const PeerMapPlan refined = PlanPeerMap(dataset, dir / "map", options);
+  ASSERT_EQ(fixed.commands.size(), 3u);
+  ASSERT_EQ(refined.commands.size(), 3u);
+  EXPECT_EQ(ArgAfter(fixed.commands[0], "--ImageReader.camera_model"),
+            "PINHOLE");
+  EXPECT_EQ(ArgAfter(fixed.commands[2], "--Mapper.ba_refine_focal_length"),
+            "0");
+  EXPECT_EQ(ArgAfter(fixed.commands[2], "--Mapper.ba_refine_extra_params"),
+            "0");
+  EXPECT_EQ(ArgAfter(refined.commands[0], "--ImageReader.camera_model"),
+            "RADIAL");
+  EXPECT_EQ(ArgAfter(refined.commands[2], "--Mapper.ba_refine_focal_length"),
+            "1");
+  EXPECT_EQ(ArgAfter(refined.commands[2], "--Mapper.ba_refine_extra_params"),
+            "1");
 }
 
 }  // namespace

@@ -362,6 +362,16 @@ TEST(ScenarioTest, InvalidValuesAreRejected) {
       ParseScenario(base + "    manifest: a.yaml\nbuild: {window: 0}\n", kFile)
           .build.window,
       0);
+  EXPECT_FALSE(ParseScenario(base + "    manifest: a.yaml\n", kFile)
+                   .build.refine_intrinsics);
+  EXPECT_TRUE(ParseScenario(base + "    manifest: a.yaml\nbuild: "
+                                   "{refine_intrinsics: true}\n",
+                            kFile)
+                  .build.refine_intrinsics);
+  EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\nbuild: "
+                           "{refine_intrinsics: sometimes}\n")
+                .find("refine_intrinsics"),
+            std::string::npos);
   EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\nbuild: {window: -1}\n")
                 .find("build.window"),
             std::string::npos);

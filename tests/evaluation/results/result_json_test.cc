@@ -183,6 +183,14 @@ TEST(ResultJsonTest, SiftContrastRoundTrips) {
                    0.02);
 }
 
+// Self-calibration is written only when set, and read back.
+TEST(ResultJsonTest, RefineIntrinsicsRoundTrips) {
+  RunResult run = FullRun();
+  EXPECT_FALSE(ToJson(run)["settings"].contains("refine_intrinsics"));
+  run.settings.build.refine_intrinsics = true;
+  EXPECT_TRUE(RunResultFromJson(ToJson(run)).settings.build.refine_intrinsics);
+}
+
 TEST(ResultJsonTest, ReadsTheUnversionedForm) {
   const fs::path baseline =
       vl::testing_util::SourceDir() / "reports" / "baseline";

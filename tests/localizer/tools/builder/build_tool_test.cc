@@ -192,6 +192,18 @@ TEST_F(BuildToolTest, MissingColmapExitsOneWithoutModel) {
   EXPECT_NE(log.find("COLMAP"), std::string::npos) << log;
 }
 
+// --ratio outside (0, 1] is refused before any work, naming the setting.
+TEST_F(BuildToolTest, RatioOutOfRangeExitsOneWithoutModel) {
+  if (!MakeKitti(4)) GTEST_SKIP() << "KITTI data not found under " << DataDir();
+  EXPECT_EQ(RunBuild({"--dataset", (dir_ / "dataset.yaml").string(), "--out",
+                      (dir_ / "m.vlm").string(), "--ratio", "1.5"},
+                     dir_ / "log"),
+            1);
+  EXPECT_FALSE(fs::exists(dir_ / "m.vlm"));
+  const std::string log = ReadFile(dir_ / "log");
+  EXPECT_NE(log.find("ratio"), std::string::npos) << log;
+}
+
 TEST_F(BuildToolTest, BuildsKittiModel) {
   if (!MakeKitti(40))
     GTEST_SKIP() << "KITTI data not found under " << DataDir();
