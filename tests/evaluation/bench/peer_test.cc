@@ -1,6 +1,9 @@
 #include "evaluation/bench/peer.h"
 
 #include <algorithm>
+#include <string>
+#include <tuple>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -66,24 +69,21 @@ TEST(PeerTest, RefineIntrinsicsLetsTheMapperRefineTheCamera) {
   for (const char* name : {"0.png", "1.png", "2.png"}) {
     testing::WriteText(dataset.survey.video / name, "");
   }
-  PeerOptions options;
-  const PeerMapPlan fixed = PlanPeerMap(dataset, dir / "map", options);
-  options.refine_intrinsics = true;
-  const PeerMapPlan refined = PlanPeerMap(dataset, dir / "map", options);
-  ASSERT_EQ(fixed.commands.size(), 3u);
-  ASSERT_EQ(refined.commands.size(), 3u);
-  EXPECT_EQ(ArgAfter(fixed.commands[0], "--ImageReader.camera_model"),
-            "PINHOLE");
-  EXPECT_EQ(ArgAfter(fixed.commands[2], "--Mapper.ba_refine_focal_length"),
-            "0");
-  EXPECT_EQ(ArgAfter(fixed.commands[2], "--Mapper.ba_refine_extra_params"),
-            "0");
-  EXPECT_EQ(ArgAfter(refined.commands[0], "--ImageReader.camera_model"),
-            "RADIAL");
-  EXPECT_EQ(ArgAfter(refined.commands[2], "--Mapper.ba_refine_focal_length"),
-            "1");
-  EXPECT_EQ(ArgAfter(refined.commands[2], "--Mapper.ba_refine_extra_params"),
-            "1");
+  // Each case: refine_intrinsics, the extractor's camera model, the mapper's
+  // refinement flags.
+  const std::vector<std::tuple<bool, std::string, std::string>> cases = {
+      {false, "PINHOLE", "0"}, {true, "RADIAL", "1"}};
+  for (const auto& [refine, model, flag] : cases) {
+    PeerOptions options;
+    options.refine_intrinsics = refine;
+    const PeerMapPlan plan = PlanPeerMap(dataset, dir / "map", options);
+    ASSERT_EQ(plan.commands.size(), 3u);
+    EXPECT_EQ(ArgAfter(plan.commands[0], "--ImageReader.camera_model"), model);
+    EXPECT_EQ(ArgAfter(plan.commands[2], "--Mapper.ba_refine_focal_length"),
+              flag);
+    EXPECT_EQ(ArgAfter(plan.commands[2], "--Mapper.ba_refine_extra_params"),
+              flag);
+  }
 }
 
 }  // namespace
