@@ -50,8 +50,9 @@ datasets:
 # truth clicked at landmarks in ENU metres scores it); gps_offset: auto | S
 # passes --gps-offset (default: the video's creation time, else the first
 # fix). sift_contrast: C passes --sift-contrast C, the survey's SIFT contrast
-# threshold (kitti.yaml). window: 0 leaves vl-build's default window (10 s of
-# video and 14 m of travel) instead of a number of frames. refine_intrinsics:
+# threshold, and ratio: R passes --ratio R, the ratio test of the survey's
+# frame pairs (kitti.yaml). window: 0 leaves vl-build's default window (10 s
+# of video and 14 m of travel) instead of a number of frames. refine_intrinsics:
 # true is self-calibration: vl-build --refine-intrinsics, vl-localize
 # --model-camera, and the COLMAP peer's mapper refining the camera too
 # (kitti.yaml).

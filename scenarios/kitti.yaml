@@ -16,54 +16,51 @@
 # (TUM; `format: kitti` with `times:` for KITTI pose files).
 # Each run's page marks both methods' tail frames (above their own p95);
 # scenarios/kitti-priors.yaml builds the model with survey priors.
-# Three build settings differ from vl-build's defaults:
+# The other build settings, and why:
 # - Self-calibration (refine_intrinsics: vl-build --refine-intrinsics,
 #   vl-localize --model-camera; the COLMAP peer's mapper refines its camera
 #   too). KITTI's rectified frames keep some radial distortion: the mapper
-#   finds k1 0.020, k2 -0.007 and a focal length 0.8% below calib.txt's.
-#   With calib.txt's PINHOLE camera held fixed, vl's and COLMAP's maps both
-#   bend where the car turns, the same way: against the ground truth, the
-#   stretch of the first 4 s is 24% too small and that of the last 4 s 8%
-#   too large, the model's alignment rms is 0.54 m against a median of
-#   0.10 m, and the query's p95 is 1.27 m (vl; COLMAP 1.31 m). Self-
-#   calibrated, the stretches' scales are within 4% and vl's median and p95
-#   fall from 0.119 and 1.27 m to 0.085 and 0.23 m (seed 0; seeds 1 to 3 give
-#   0.081-0.082 and 0.22-0.23 m): `vl-build --dataset
-#   out/data/kitti-07/dataset.yaml --align survey-gt --frame-step 1
-#   --sift-contrast 0.02 --refine-intrinsics --seed N`, localized with
-#   `vl-localize ... --model-camera` and scored with `vl-eval
-#   out/data/kitti-07/query_gt.txt T.txt --align none`. With COLMAP's
-#   matching ratio and more points (--ratio 0.8 --sift-contrast 0.01) the
-#   same commands give 0.075 and 0.16 m.
+#   finds k1 about 0.02, k2 about -0.008 and a focal length 0.5-0.8% below
+#   calib.txt's. With calib.txt's PINHOLE camera held fixed, vl's and
+#   COLMAP's maps both bend where the car turns, the same way: the stretch of
+#   the first 4 s comes out 24% too small against the ground truth, that of
+#   the last 4 s 8% too large, and the query's p95 is 1.27 m (vl; COLMAP
+#   1.31 m). Self-calibrated, the stretches' scales are within 4%.
+# - The survey's SIFT contrast threshold 0.01 instead of OpenCV's 0.04, and
+#   the ratio test 0.8 (COLMAP's) instead of the reference work's 0.7: the
+#   map has more points and longer tracks. Neither is vl-build's default: on
+#   the synthetic street (vl-synth --world street --seed 1, built with
+#   --frame-step 10 --window 300, localized offline) a contrast of 0.02 makes
+#   same-day 0.032 -> 0.036 m and different-day 0.056 -> 0.063 m.
 # - The matching window is vl-build's own (window: 0, 10 s of video and 14 m
-#   of travel). Wider windows did not help: --window-m 30 gave a median of
-#   0.152 m with the fixed camera.
-# - The survey's SIFT contrast threshold is 0.02, as much as COLMAP's
-#   extractor detects, instead of OpenCV's 0.04: the map gains points (7685
-#   -> 10842 at seed 0, self-calibrated); the median moves from 0.087 to
-#   0.085 m (with the fixed camera, 0.142 -> 0.119 m). It is not vl-build's
-#   default because the synthetic street loses by it: vl-synth --world street
-#   --seed 1, built with --frame-step 10 --window 300 and localized offline,
-#   gives same-day 0.032 -> 0.036 m and different-day 0.056 -> 0.063 m at
-#   0.02.
-# COLMAP's own figures move from run to run of this scenario: runs of the
-# same peer with the fixed camera gave medians 0.108, 0.117 and 0.125 m, p95
-# 1.31, 1.31 and 24.1 m; self-calibrated, one run's map came out bent
-# (alignment rms 7.1 m; median 0.195 m, p95 17 m) and another's did not
-# (median 0.075 m, p95 0.15 m, ahead of vl's 0.085 and 0.23 m; the bound on
-# peer_median_ratio below holds at that run's 1.13). COLMAP's matching is not
-# repeatable, though --random_seed is fixed: its sequential_matcher, run twice
-# on one copy each of the peer's database (DIR/cache/peer/*/database.db, its
-# matches and two_view_geometries deleted) with --SiftMatching.use_gpu 0
+#   of travel); wider windows (--window-m 30) did not help.
+# What each setting does alone (seed 0; vl is deterministic offline):
+#   vl-build --dataset out/data/kitti-07/dataset.yaml --align survey-gt
+#     --frame-step 1 --refine-intrinsics --sift-contrast C [--ratio R] --out M
+#   vl-localize --model M --dataset out/data/kitti-07/dataset.yaml
+#     --query query --model-camera --out T.txt
+#   vl-eval out/data/kitti-07/query_gt.txt T.txt --align none
+# gives medians of 0.085 m at C 0.02, 0.079 m at C 0.02 and R 0.8, and
+# 0.075 m at C 0.01 and R 0.8 (this scenario's model).
+# The query's errors follow the map's own shape error along the route (its
+# frames.csv: raw PnP and filtered errors rise and fall together, largest
+# at both ends of the route), so the tails are the monocular map's, and
+# priors remove them (kitti-priors.yaml).
+# COLMAP's own figures move from run to run of this scenario, its map bent in
+# some runs and not in others: its matching is not repeatable, though
+# --random_seed is fixed. Its sequential_matcher, run twice on one copy each
+# of the peer's database (DIR/cache/peer/*/database.db, its matches and
+# two_view_geometries deleted) with --SiftMatching.use_gpu 0
 # --SiftMatching.num_threads 1 --SequentialMatching.overlap 5, stores other
 # raw match counts for 383 of the 446 pairs (`select pair_id, rows from
-# matches`); with 2 threads, 403 of 446.
+# matches`); with 2 threads, 403 of 446. The bound on peer_median_ratio
+# leaves room for COLMAP's better runs.
 name: kitti
 datasets:
   - name: kitti-07
     manifest: ../out/data/kitti-07/dataset.yaml
-build: {frame_step: 1, window: 0, align: survey-gt, sift_contrast: 0.02,
-        refine_intrinsics: true}
+build: {frame_step: 1, window: 0, align: survey-gt, sift_contrast: 0.01,
+        ratio: 0.8, refine_intrinsics: true}
 sweep:
   compression:
     - {min_frames: 0, descriptors: all}
@@ -72,5 +69,5 @@ sweep:
   gate: [joint, per-component]  # both filter gates, side by side (gate.yaml)
 methods: [vl, colmap]
 expect:
-  - {dataset: kitti-07, query: query, median_m: 0.15, p95_m: 0.4,
+  - {dataset: kitti-07, query: query, median_m: 0.1, p95_m: 0.25,
      coverage: 0.95, peer_median_ratio: 1.2, peer_time_ratio: 0.1}

@@ -50,6 +50,12 @@ PeerResult PeerQueryRecord(const PeerMap& map, const PeerQueryResult& q) {
   return peer;
 }
 
+// Self-calibration, by the dataset (a self-calibrating import) or the
+// scenario: the model's camera is refined, and the query uses it.
+bool SelfCalibrated(const DatasetInput& dataset, const BuildSettings& build) {
+  return dataset.self_calibration || build.refine_intrinsics;
+}
+
 }  // namespace
 
 ToolSet::ToolSet(fs::path dir) : dir_(std::move(dir)) {}
@@ -163,7 +169,7 @@ Job BuildJob(const std::string& name, const DatasetInput& dataset,
     args.insert(args.end(), {"--window", std::to_string(build.window)});
   }
   if (build.force) args.push_back("--force");
-  if (dataset.self_calibration || build.refine_intrinsics) {
+  if (SelfCalibrated(dataset, build)) {
     args.push_back("--refine-intrinsics");
   }
   if (!build.priors.empty())
@@ -180,6 +186,9 @@ Job BuildJob(const std::string& name, const DatasetInput& dataset,
   if (build.sift_contrast > 0.0) {
     args.insert(args.end(),
                 {"--sift-contrast", FormatThreshold(build.sift_contrast)});
+  }
+  if (build.ratio > 0.0) {
+    args.insert(args.end(), {"--ratio", FormatThreshold(build.ratio)});
   }
   const std::string setting = CompressionName(compression);
   Job job = CommandJob("model " + name + " " + setting, JobKind::kModel,
@@ -206,7 +215,7 @@ Job LocalizeJob(const std::string& name, const DatasetInput& dataset,
       "--threads",     cores,
       "--cores",       cores};
   if (settings.mode == "realtime") args.push_back("--realtime");
-  if (dataset.self_calibration || settings.build.refine_intrinsics) {
+  if (SelfCalibrated(dataset, settings.build)) {
     args.push_back("--model-camera");
   }
   if (!settings.gate.empty())

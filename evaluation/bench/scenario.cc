@@ -429,6 +429,8 @@ void Scenario::Check() const {
   CheckOption(build.prior_sigma_m >= 0.0, "build.prior_sigma_m must be >= 0");
   CheckOption(build.sift_contrast >= 0.0 && build.sift_contrast < 1.0,
               "build.sift_contrast must be in [0, 1) (0: vl-build's default)");
+  CheckOption(build.ratio >= 0.0 && build.ratio < 1.0,
+              "build.ratio must be in [0, 1) (0: vl-build's default)");
   CheckOption(build.prior_sigma_m == 0.0 || !build.priors.empty(),
               "build.prior_sigma_m needs build.priors");
   CheckOption(
@@ -497,7 +499,7 @@ BuildSettings ReadBuildSettings(const Reader& r, const YAML::Node& build) {
   r.CheckMap(
       build, "build",
       {"frame_step", "window", "align", "force", "priors", "prior_sigma_m",
-       "orient", "gps_offset", "sift_contrast", "refine_intrinsics"});
+       "orient", "gps_offset", "sift_contrast", "ratio", "refine_intrinsics"});
   r.Optional(build, "build", "frame_step", "an integer", &b.frame_step);
   r.Optional(build, "build", "window", "an integer", &b.window);
   r.Optional(build, "build", "align", "a string", &b.align);
@@ -507,6 +509,7 @@ BuildSettings ReadBuildSettings(const Reader& r, const YAML::Node& build) {
   r.Optional(build, "build", "orient", "a string", &b.orient);
   r.Optional(build, "build", "gps_offset", "a string or number", &b.gps_offset);
   r.Optional(build, "build", "sift_contrast", "a number", &b.sift_contrast);
+  r.Optional(build, "build", "ratio", "a number", &b.ratio);
   r.Optional(build, "build", "refine_intrinsics", "true or false",
              &b.refine_intrinsics);
   return b;

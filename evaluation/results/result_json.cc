@@ -214,6 +214,7 @@ json SettingsJson(const RunSettings& s) {
   if (!s.build.orient.empty()) j["orient"] = s.build.orient;
   if (!s.build.gps_offset.empty()) j["gps_offset"] = s.build.gps_offset;
   if (s.build.sift_contrast > 0.0) j["sift_contrast"] = s.build.sift_contrast;
+  if (s.build.ratio > 0.0) j["ratio"] = s.build.ratio;
   if (s.build.refine_intrinsics) j["refine_intrinsics"] = true;
   if (!s.publish.empty()) j["publish"] = s.publish;
   if (s.leave_one_out) j["leave_one_out"] = true;
@@ -239,6 +240,7 @@ RunSettings SettingsFromJson(const json& j) {
   Read(j, "orient", &s.build.orient);
   Read(j, "gps_offset", &s.build.gps_offset);
   Read(j, "sift_contrast", &s.build.sift_contrast);
+  Read(j, "ratio", &s.build.ratio);
   Read(j, "refine_intrinsics", &s.build.refine_intrinsics);
   Read(j, "leave_one_out", &s.leave_one_out);
   return s;

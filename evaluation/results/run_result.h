@@ -42,6 +42,9 @@ struct BuildSettings {
   // vl-build --sift-contrast, the survey's SIFT contrast threshold (OpenCV's,
   // unitless); 0 leaves vl-build's default.
   double sift_contrast = 0.0;
+  // vl-build --ratio, Lowe's ratio test of the survey's frame pairs
+  // (unitless); 0 leaves vl-build's default (0.7).
+  double ratio = 0.0;
   // vl-build --refine-intrinsics (self-calibration: the mapper refines the
   // focal length and distortion) and vl-localize --model-camera; the COLMAP
   // peer's mapper refines them too.

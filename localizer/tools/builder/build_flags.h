@@ -21,8 +21,9 @@ struct BuildFlagValues {
 };
 
 // --frame-step, the window (--window, --window-s, --window-m) and its budget
-// schedule, --max-features, --sift-tile-px, --sift-contrast, --mapper-init,
-// --max-disagreeing-fraction, --prior-sigma-m and --repair-rounds.
+// schedule, --max-features, --sift-tile-px, --sift-contrast, --ratio,
+// --mapper-init, --max-disagreeing-fraction, --prior-sigma-m and
+// --repair-rounds.
 inline void AddBuildFlags(CLI::App* app, BuildOptions* options,
                           BuildFlagValues* given) {
   WindowSchedule& schedule = options->matching.schedule;

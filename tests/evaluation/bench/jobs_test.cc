@@ -145,16 +145,26 @@ TEST(JobKeyTest, OrientedBuildPassesOrientAndOffsetAndHasItsOwnKey) {
   EXPECT_NE(local.key, oriented.key);
 }
 
-// build.sift_contrast is vl-build --sift-contrast (left out at 0, vl-build's
-// default), and a model of its own.
-TEST(JobKeyTest, SiftContrastIsPassedAndHasItsOwnKey) {
-  BuildSettings build;
-  const Job plain = ModelJob(build);
-  build.sift_contrast = 0.02;
-  const Job low = ModelJob(build);
-  EXPECT_EQ(ArgAfter(plain, "--sift-contrast"), std::nullopt);
-  EXPECT_EQ(ArgAfter(low, "--sift-contrast"), "0.02");
-  EXPECT_NE(plain.key, low.key);
+// build.sift_contrast and build.ratio are vl-build --sift-contrast and
+// --ratio (left out at 0, vl-build's defaults), each a model of its own.
+TEST(JobKeyTest, SiftContrastAndRatioArePassedAndHaveTheirOwnKeys) {
+  struct Case {
+    double BuildSettings::*field;
+    double value;
+    const char* flag;
+    const char* text;
+  };
+  for (const Case& c :
+       {Case{&BuildSettings::sift_contrast, 0.02, "--sift-contrast", "0.02"},
+        Case{&BuildSettings::ratio, 0.8, "--ratio", "0.8"}}) {
+    BuildSettings build;
+    const Job plain = ModelJob(build);
+    build.*c.field = c.value;
+    const Job set = ModelJob(build);
+    EXPECT_EQ(ArgAfter(plain, c.flag), std::nullopt) << c.flag;
+    EXPECT_EQ(ArgAfter(set, c.flag), c.text) << c.flag;
+    EXPECT_NE(plain.key, set.key) << c.flag;
+  }
 }
 
 // build.refine_intrinsics is self-calibration: vl-build --refine-intrinsics,

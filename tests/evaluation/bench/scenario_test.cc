@@ -358,6 +358,10 @@ TEST(ScenarioTest, InvalidValuesAreRejected) {
           base + "    manifest: a.yaml\nbuild: {sift_contrast: 0.02}\n", kFile)
           .build.sift_contrast,
       0.02);
+  EXPECT_DOUBLE_EQ(
+      ParseScenario(base + "    manifest: a.yaml\nbuild: {ratio: 0.8}\n", kFile)
+          .build.ratio,
+      0.8);
   EXPECT_EQ(
       ParseScenario(base + "    manifest: a.yaml\nbuild: {window: 0}\n", kFile)
           .build.window,
@@ -380,6 +384,13 @@ TEST(ScenarioTest, InvalidValuesAreRejected) {
                       bad + "}\n")
                   .find("sift_contrast"),
               std::string::npos)
+        << bad;
+  }
+  for (const char* bad : {"-0.1", "1", ".nan", "loose"}) {
+    EXPECT_NE(
+        ErrorOf(base + "    manifest: a.yaml\nbuild: {ratio: " + bad + "}\n")
+            .find("ratio"),
+        std::string::npos)
         << bad;
   }
   EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\nsweep: {publish: [now]}\n")

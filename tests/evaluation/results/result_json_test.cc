@@ -183,6 +183,14 @@ TEST(ResultJsonTest, SiftContrastRoundTrips) {
                    0.02);
 }
 
+// The survey's ratio test is written only when set, and read back.
+TEST(ResultJsonTest, RatioRoundTrips) {
+  RunResult run = FullRun();
+  EXPECT_FALSE(ToJson(run)["settings"].contains("ratio"));
+  run.settings.build.ratio = 0.8;
+  EXPECT_DOUBLE_EQ(RunResultFromJson(ToJson(run)).settings.build.ratio, 0.8);
+}
+
 // Self-calibration is written only when set, and read back.
 TEST(ResultJsonTest, RefineIntrinsicsRoundTrips) {
   RunResult run = FullRun();
