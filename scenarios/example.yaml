@@ -84,6 +84,11 @@ sweep:
 # Real-time settings run this many times, repeat r with --seed r (default 1);
 # the report shows min / median / max and the gate checks the median.
 repeat: 1
+# With the COLMAP peer (methods: [vl, colmap]), run it this many times, each
+# map made afresh with the mapper's --random_seed 0 to N-1: COLMAP is not
+# repeatable, and the run of the median median error stands for it
+# (default 1; scenarios/README.md).
+peer_repeat: 1
 
 # Seconds: an estimated pose is paired with the ground-truth frame nearest in
 # time within this tolerance (default 0.02).

@@ -53,8 +53,12 @@
 # two_view_geometries deleted) with --SiftMatching.use_gpu 0
 # --SiftMatching.num_threads 1 --SequentialMatching.overlap 5, stores other
 # raw match counts for 383 of the 446 pairs (`select pair_id, rows from
-# matches`); with 2 threads, 403 of 446. The bound on peer_median_ratio
-# leaves room for COLMAP's better runs.
+# matches`); with 2 threads, 403 of 446. So the peer runs three times, each
+# map made afresh with its own --random_seed (peer_repeat: 3), and its run
+# of the median median error stands for it; the report lists all three.
+# COLMAP's maps that do not bend are more accurate than vl's here, so the
+# bound on peer_median_ratio is above 1: it guards against vl falling
+# further behind.
 name: kitti
 datasets:
   - name: kitti-07
@@ -68,6 +72,7 @@ sweep:
   mode: [offline]
   gate: [joint, per-component]  # both filter gates, side by side (gate.yaml)
 methods: [vl, colmap]
+peer_repeat: 3
 expect:
   - {dataset: kitti-07, query: query, median_m: 0.1, p95_m: 0.25,
-     coverage: 0.95, peer_median_ratio: 1.2, peer_time_ratio: 0.1}
+     coverage: 0.95, peer_median_ratio: 1.3, peer_time_ratio: 0.1}

@@ -77,6 +77,9 @@ class Collector {
   void AddBuild(const PlannedModel& model, RunResult* result) const;
   void AddPeer(const PlannedRun& run, RunResult* result);
   void AddMethods(const PlannedRun& run, RunResult* result) const;
+  // One repeat of the peer: its query job's record and evaluation.
+  PeerResult PeerRun(int job, const fs::path& dir,
+                     const fs::path& ground_truth) const;
   const PeerResult& PeerOf(int index, const fs::path& ground_truth);
   fs::path Relative(const fs::path& p) const {
     return fs::relative(p, context_.bench_dir);
@@ -281,40 +284,51 @@ void Collector::AddMethods(const PlannedRun& run, RunResult* result) const {
   }
 }
 
-const PeerResult& Collector::PeerOf(int index, const fs::path& ground_truth) {
-  if (const auto it = peers_.find(index); it != peers_.end()) return it->second;
-  const PlannedPeer& planned = plan_.peers[index];
-  PeerResult& peer = peers_[index];
-  if (planned.job >= 0) {
-    const JobOutcome& o = outcomes_[planned.job];
-    try {
-      if (const auto record = TryReadJson(planned.dir / "peer.json")) {
-        peer = PeerResultFromJson(*record);
-      }
-      peer.node = o.node;
-      peer.cpu_model = o.cpu_model;
-      if (o.ok()) {
-        const RunEvaluation e =
-            EvaluateRun(ground_truth, planned.dir, evaluation_);
-        peer.errors = e.errors;
-        peer.files.trajectory = Relative(planned.dir / e.files.trajectory);
-        peer.files.errors_csv = Relative(planned.dir / e.files.errors_csv);
-        peer.files.ground_truth = e.files.ground_truth;
-        peer.status = RunStatus::kOk;
-      }
-    } catch (const std::exception& e) {
-      peer.status = RunStatus::kFailed;
-      peer.error = e.what();
+PeerResult Collector::PeerRun(int job, const fs::path& dir,
+                              const fs::path& ground_truth) const {
+  PeerResult peer;
+  const JobOutcome& o = outcomes_[job];
+  try {
+    if (const auto record = TryReadJson(dir / "peer.json")) {
+      peer = PeerResultFromJson(*record);
     }
-    if (!o.ok()) peer.status = RunStatus::kFailed;
-    if (!o.ok() && peer.error.empty()) peer.error = o.error;
-  } else {
-    peer.error = planned.error;
+    peer.node = o.node;
+    peer.cpu_model = o.cpu_model;
+    if (o.ok()) {
+      const RunEvaluation e = EvaluateRun(ground_truth, dir, evaluation_);
+      peer.errors = e.errors;
+      peer.files.trajectory = Relative(dir / e.files.trajectory);
+      peer.files.errors_csv = Relative(dir / e.files.errors_csv);
+      peer.files.ground_truth = e.files.ground_truth;
+      peer.status = RunStatus::kOk;
+    }
+  } catch (const std::exception& e) {
+    peer.status = RunStatus::kFailed;
+    peer.error = e.what();
   }
+  if (!o.ok()) peer.status = RunStatus::kFailed;
+  if (!o.ok() && peer.error.empty()) peer.error = o.error;
   if (peer.status != RunStatus::kOk) {
     spdlog::warn("COLMAP peer failed: {}", peer.error);
   }
   return peer;
+}
+
+const PeerResult& Collector::PeerOf(int index, const fs::path& ground_truth) {
+  if (const auto it = peers_.find(index); it != peers_.end()) return it->second;
+  const PlannedPeer& planned = plan_.peers[index];
+  if (planned.repeats.empty()) {
+    PeerResult& peer = peers_[index];
+    peer.error = planned.error;
+    spdlog::warn("COLMAP peer failed: {}", peer.error);
+    return peer;
+  }
+  std::vector<PeerResult> runs;
+  for (const PlannedPeer::Repeat& repeat : planned.repeats) {
+    runs.push_back(PeerRun(repeat.job, repeat.dir, ground_truth));
+    runs.back().seed = static_cast<int>(repeat.seed);
+  }
+  return peers_[index] = MedianPeerRun(runs);
 }
 
 void Collector::AddPeer(const PlannedRun& run, RunResult* result) {

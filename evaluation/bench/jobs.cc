@@ -245,6 +245,7 @@ Job PeerMapJob(const std::string& name, const DatasetManifest& dataset,
   const PeerMapPlan plan = PlanPeerMap(dataset, kOut, options);
   Job job;
   job.name = "peer map " + name;
+  if (options.seed != 0) job.name += " seed " + std::to_string(options.seed);
   job.kind = JobKind::kPeerMap;
   job.tool = colmap.name;
   job.key =

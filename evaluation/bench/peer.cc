@@ -235,6 +235,7 @@ PeerMapPlan PlanPeerMap(const DatasetManifest& dataset, const fs::path& dir,
   mapper.output_path = dir / "sparse";
   mapper.num_threads = options.threads;
   mapper.refine_intrinsics = options.refine_intrinsics;
+  mapper.random_seed = options.seed;
   plan.commands = {{extract, dir / "extract.log"},
                    {match, dir / "match.log"},
                    {ColmapMapperArgs(mapper), dir / "mapper.log"}};

@@ -31,6 +31,7 @@ struct PeerOptions {
   // focal length and distortion (a PINHOLE camera gains OpenCV terms), and
   // the queries are registered with the refined camera.
   bool refine_intrinsics = false;
+  unsigned seed = 0;  // The mapper's --random_seed.
 
   void Check() const;
 };

@@ -107,8 +107,8 @@ class SweepPlanner {
   const PlanContext& context_;
   BenchPlan& plan_;
   std::map<std::pair<int, std::string>, int> models_;  // (dataset, mfN-D).
-  std::map<int, int> peer_maps_;                       // dataset -> job.
-  std::map<std::pair<int, std::string>, int> peers_;   // (dataset, query).
+  std::map<std::pair<int, int>, int> peer_maps_;  // (dataset, repeat) -> job.
+  std::map<std::pair<int, std::string>, int> peers_;  // (dataset, query).
 };
 
 void SweepPlanner::AddRuns(int di) {
@@ -253,20 +253,23 @@ int SweepPlanner::PeerFor(int di, const std::string& query_name) {
   try {
     const std::optional<ToolRef> colmap =
         context_.tools.Find(options.colmap, &peer.error);
-    if (colmap) {
-      if (!peer_maps_.count(di)) {
-        peer_maps_[di] =
+    for (int r = 0; colmap && r < context_.scenario.peer_repeat; ++r) {
+      options.seed = static_cast<unsigned>(r);
+      const auto map_key = std::make_pair(di, r);
+      if (!peer_maps_.count(map_key)) {
+        peer_maps_[map_key] =
             AddJob(PeerMapJob(context_.scenario.datasets[di].name, *p.contents,
                               p.input, options, *colmap, context_.bench_dir));
       }
-      const int map_job = peer_maps_[di];
+      const int map_job = peer_maps_[map_key];
       Job job = PeerQueryJob(*p.contents, query, plan_.jobs[map_job], options,
                              *colmap);
       job.depends_on = {map_job};
-      peer.dir = job.output;
-      peer.job = AddJob(std::move(job));
+      const fs::path dir = job.output;
+      peer.repeats.push_back({AddJob(std::move(job)), options.seed, dir});
     }
   } catch (const Error& e) {
+    peer.repeats.clear();
     peer.error = e.what();
   }
   plan_.peers.push_back(peer);

@@ -55,11 +55,16 @@ struct PlannedModel {
   std::vector<PlannedModel> folds;
 };
 
-// The peer's localization of one dataset's query.
+// The peer's localization of one dataset's query, once per repeat
+// (Scenario::peer_repeat), each on its own map.
 struct PlannedPeer {
-  int job = -1;  // The query job; -1 when it cannot run (`error`).
-  std::string error;
-  std::filesystem::path dir;  // The query job's output.
+  struct Repeat {
+    int job = -1;               // The query job.
+    unsigned seed = 0;          // Of its map (PeerOptions::seed).
+    std::filesystem::path dir;  // The query job's output.
+  };
+  std::vector<Repeat> repeats;  // Empty when none can run.
+  std::string error;            // Why there are none.
 };
 
 // One run of the sweep, one result of results.json.

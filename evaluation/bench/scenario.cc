@@ -448,6 +448,9 @@ void Scenario::Check() const {
     if (d.sweep) d.sweep->Check();
   }
   CheckOption(repeat >= 1, "repeat must be >= 1");
+  CheckOption(peer_repeat >= 1, "peer_repeat must be >= 1");
+  CheckOption(peer_repeat == 1 || peer == "colmap",
+              "peer_repeat needs the colmap method (or peer: colmap)");
   CheckOption(max_dt_s >= 0.0, "max_dt_s must be >= 0");
   CheckOption(peer == "colmap" || peer == "none",
               "peer must be colmap or none");
@@ -529,10 +532,10 @@ Scenario ParseScenario(const std::string& text,
                       "line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
     }
   }();
-  r.CheckMap(
-      root, "",
-      {"name", "datasets", "build", "sweep", "expect", "repeat", "max_dt_s",
-       "peer", "interpolate", "thresholds_m", "bins", "methods"});
+  r.CheckMap(root, "",
+             {"name", "datasets", "build", "sweep", "expect", "repeat",
+              "max_dt_s", "peer", "peer_repeat", "interpolate", "thresholds_m",
+              "bins", "methods"});
   Scenario s;
   s.file = std::filesystem::absolute(file);
   if (!root["name"]) r.Fail(root, "name", "is required");
@@ -568,6 +571,7 @@ Scenario ParseScenario(const std::string& text,
   r.Optional(root, "", "max_dt_s", "a number (seconds)", &s.max_dt_s);
   r.Optional(root, "", "interpolate", "true or false", &s.interpolate);
   r.Optional(root, "", "peer", "colmap or none", &s.peer);
+  r.Optional(root, "", "peer_repeat", "an integer >= 1", &s.peer_repeat);
   if (s.peer != "colmap" && s.peer != "none") {
     r.Fail(root["peer"], "peer",
            "must be colmap or none, not '" + s.peer + "'");

@@ -137,6 +137,11 @@ struct Scenario {
   // Also localize every query with this peer's own tools ("colmap"), or not
   // ("none"); leave-one-out datasets are left to vl.
   std::string peer = "none";
+  // Runs of the peer, each map and query made afresh with its own seed
+  // (COLMAP's --random_seed 0, 1, ...): COLMAP's matching and mapping are not
+  // repeatable, so one run may be its best or its worst. The run whose
+  // median error is the median of the runs' stands for the peer.
+  int peer_repeat = 1;
   // vl first; "colmap" here and peer: colmap say the same.
   std::vector<ScenarioMethod> methods = {ScenarioMethod("vl")};
 

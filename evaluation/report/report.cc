@@ -47,7 +47,10 @@ void PeerSection(ReportCanvas* canvas, const ScenarioResult& results,
       "image_registrator for the queries), aligned to the survey ground "
       "truth the same way. Time per query frame is wall clock of the whole "
       "query step (vl: the vl-localize process; COLMAP: extraction, "
-      "matching and registration), mapping excluded. Ratios are vl / peer.");
+      "matching and registration), mapping excluded. Ratios are vl / peer. "
+      "With several peer runs (peer_repeat, each map made afresh with its "
+      "own seed), the run with the median of their median errors stands for "
+      "the peer, and every run's median and p95 are listed.");
   doc.Table("peer", table);
 }
 

@@ -66,6 +66,22 @@ std::vector<const MetricDefinition*> MethodMetrics(const MetricTable& metrics) {
   return shown;
 }
 
+// "1", or with repeats "seed 1 of 3; medians 0.075 / 0.090 / 0.195 m, p95
+// 0.153 / 0.346 / 17.1 m" (by seed; "failed" for a failed run).
+std::string PeerRunsText(const PeerResult& peer) {
+  if (peer.repeats.empty()) return "1";
+  std::string medians, p95s;
+  for (const PeerRepeat& r : peer.repeats) {
+    const std::string sep = medians.empty() ? "" : " / ";
+    const bool ok = r.status == RunStatus::kOk;
+    medians += sep + (ok ? FormatNumber(r.median_m) : "failed");
+    p95s += sep + (ok ? FormatNumber(r.p95_m) : "failed");
+  }
+  return "seed " + std::to_string(peer.seed) + " of " +
+         std::to_string(peer.repeats.size()) + "; medians " + medians +
+         " m, p95 " + p95s + " m";
+}
+
 }  // namespace
 
 ReportTable RunsTable(const ScenarioResult& results, const Baseline& baseline,
@@ -102,7 +118,7 @@ ReportTable PeerTable(const ScenarioResult& results,
   t.header = {"run",           "peer",        "vl median m",   "peer median m",
               median.label,    "vl p95 m",    "peer p95 m",    "vl coverage",
               "peer coverage", "vl ms/frame", "peer ms/frame", time.label,
-              "peer status"};
+              "peer status",   "peer runs"};
   for (const RunResult& run : results.runs) {
     if (!run.peer) continue;
     const PeerResult& peer = *run.peer;
@@ -116,7 +132,7 @@ ReportTable PeerTable(const ScenarioResult& results,
                       FormatNumber(run.time_per_frame_ms, 1),
                       FormatNumber(peer.time_per_frame_ms, 1),
                       FormatNumber(time.value(run), time.digits),
-                      StatusText(peer.status, peer.error)});
+                      StatusText(peer.status, peer.error), PeerRunsText(peer)});
   }
   return t;
 }

@@ -504,6 +504,33 @@ std::optional<ErrorSummary> ErrorSummaryFromJson(const json& j) {
   return e;
 }
 
+namespace {
+
+json PeerRepeatJson(const PeerRepeat& r) {
+  json j = {{"seed", r.seed},
+            {"status", r.status == RunStatus::kOk ? "ok" : "failed"},
+            {"alignment_rms_m", r.alignment_rms_m}};
+  if (!r.error.empty()) j["error"] = r.error;
+  Write(r.median_m, "median_m", &j);
+  Write(r.p95_m, "p95_m", &j);
+  Write(r.coverage, "coverage", &j);
+  return j;
+}
+
+PeerRepeat PeerRepeatFromJson(const json& j) {
+  PeerRepeat r;
+  Read(j, "seed", &r.seed);
+  r.status = StatusFromJson(j);
+  Read(j, "error", &r.error);
+  Read(j, "alignment_rms_m", &r.alignment_rms_m);
+  Read(j, "median_m", &r.median_m);
+  Read(j, "p95_m", &r.p95_m);
+  Read(j, "coverage", &r.coverage);
+  return r;
+}
+
+}  // namespace
+
 json ToJson(const PeerResult& p) {
   json j = {{"peer", p.peer},
             {"status", p.status == RunStatus::kOk ? "ok" : "failed"},
@@ -523,6 +550,11 @@ json ToJson(const PeerResult& p) {
   j.update(FilesJson(p.files));
   if (!p.node.empty()) j["node"] = p.node;
   if (!p.cpu_model.empty()) j["cpu_model"] = p.cpu_model;
+  if (!p.repeats.empty()) {
+    j["seed"] = p.seed;
+    json& repeats = j["repeats"] = json::array();
+    for (const PeerRepeat& r : p.repeats) repeats.push_back(PeerRepeatJson(r));
+  }
   return j;
 }
 
@@ -547,6 +579,11 @@ PeerResult PeerResultFromJson(const json& j) {
   Read(j, "time_per_frame_ms", &p.time_per_frame_ms);
   p.errors = ErrorSummaryFromJson(j);
   p.files = FilesFromJson(j);
+  Read(j, "seed", &p.seed);
+  if (const auto r = j.find("repeats"); r != j.end() && r->is_array()) {
+    for (const json& repeat : *r)
+      p.repeats.push_back(PeerRepeatFromJson(repeat));
+  }
   return p;
 }
 

@@ -1,6 +1,7 @@
 #include "evaluation/results/run_result.h"
 
 #include <algorithm>
+#include <limits>
 #include <sstream>
 
 namespace vl {
@@ -107,6 +108,46 @@ std::vector<std::vector<const RunResult*>> RepeatGroups(
     }
   }
   return groups;
+}
+
+namespace {
+
+PeerRepeat BriefOf(const PeerResult& run) {
+  PeerRepeat r;
+  r.seed = run.seed;
+  r.status = run.status;
+  r.error = run.error;
+  r.alignment_rms_m = run.alignment_rms_m;
+  if (run.errors) {
+    r.median_m = run.errors->position_m.median;
+    r.p95_m = run.errors->position_m.p95;
+    r.coverage = run.errors->coverage;
+  }
+  return r;
+}
+
+// Sort key: a failed run, or one without errors, ranks after every other.
+double RankOf(const PeerResult& run) {
+  const bool scored = run.status == RunStatus::kOk && run.errors;
+  return scored ? run.errors->position_m.median
+                : std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
+PeerResult MedianPeerRun(const std::vector<PeerResult>& runs) {
+  if (runs.empty()) return PeerResult{};
+  if (runs.size() == 1) return runs.front();
+  std::vector<std::size_t> order(runs.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&runs](std::size_t a, std::size_t b) {
+                     return RankOf(runs[a]) < RankOf(runs[b]);
+                   });
+  PeerResult median = runs[order[(order.size() - 1) / 2]];
+  median.repeats.clear();
+  for (const PeerResult& run : runs) median.repeats.push_back(BriefOf(run));
+  return median;
 }
 
 }  // namespace vl

@@ -180,6 +180,15 @@ enum class RunStatus { kOk, kFailed };
 
 // The peer's localization of a run's query (results.json "peer"): another
 // system's tools on the same survey frames, scored the same way.
+// One of the peer's repeated runs (scenario peer_repeat), in brief.
+struct PeerRepeat {
+  int seed = 0;
+  RunStatus status = RunStatus::kFailed;
+  std::string error;
+  double alignment_rms_m = 0.0;
+  std::optional<double> median_m, p95_m, coverage;  // Position error, metres.
+};
+
 struct PeerResult {
   std::string peer = "colmap";
   RunStatus status = RunStatus::kFailed;
@@ -197,7 +206,16 @@ struct PeerResult {
   std::string cpu_model;
   std::optional<ErrorSummary> errors;
   RunFiles files;  // trajectory, ground_truth, errors_csv.
+  // With repeats: every run in brief, by seed, and the seed of this one.
+  std::vector<PeerRepeat> repeats;
+  int seed = 0;
 };
+
+// The peer's repeated runs (by seed) as one: the run whose median position
+// error is the median of the runs' (the lower middle of an even count), a
+// failed run counting as the worst, with every run's brief in `repeats`
+// (left empty for a single run).
+PeerResult MedianPeerRun(const std::vector<PeerResult>& runs);
 
 // vl / peer ratios (results.json "peer_ratio"); each needs both figures.
 struct PeerRatio {

@@ -2,9 +2,13 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <set>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "evaluation/bench/executor.h"
 #include "evaluation/bench/jobs.h"
 #include "evaluation/bench/scenario.h"
 #include "evaluation/metrics/trajectory_evaluation.h"
@@ -97,6 +101,79 @@ TEST_F(RunnerTest, StatisticsAgreeWithTheTrajectoriesTheyName) {
   EXPECT_EQ(CountLines(log_, "vl-synth"), 1);
   EXPECT_EQ(CountLines(log_, "vl-build"), 2);  // Once per compression.
   EXPECT_EQ(CountLines(log_, "vl-localize"), 8);
+}
+
+// Runs the jobs with the peer's actions replaced by a failure (COLMAP is not
+// run), recording the peer's jobs.
+class PeerRecordingExecutor : public Executor {
+ public:
+  explicit PeerRecordingExecutor(const fs::path& bench_dir)
+      : local_(bench_dir, nullptr) {}
+  std::vector<JobOutcome> Execute(const std::vector<Job>& jobs) override {
+    std::vector<Job> run = jobs;
+    for (Job& job : run) {
+      if (job.kind != JobKind::kPeerMap && job.kind != JobKind::kPeerQuery) {
+        continue;
+      }
+      peer_jobs_.push_back(job);
+      job.action = [](const fs::path&) { return std::string("not run"); };
+    }
+    return local_.Execute(run);
+  }
+  const std::vector<Job>& peer_jobs() const { return peer_jobs_; }
+
+ private:
+  LocalExecutor local_;
+  std::vector<Job> peer_jobs_;
+};
+
+// peer_repeat: N plans N COLMAP maps of each dataset (seeds 0 to N-1), each
+// with its own key, and every query on each of them; each run's peer lists
+// every repeat by seed.
+TEST_F(RunnerTest, PeerRepeatPlansOneMapPerSeed) {
+  const fs::path tools = dir_ / "tools";
+  fs::create_directories(tools);
+  for (const char* tool : {"vl-synth", "vl-build", "vl-localize"}) {
+    fs::create_symlink(testing::FakeToolsDir() / tool, tools / tool);
+  }
+  testing::WriteText(tools / "colmap", "#!/bin/sh\nexit 1\n");
+  fs::permissions(tools / "colmap", fs::perms::owner_all);
+  options_.tools_dir = tools;
+  ::setenv("VL_FAKE_IMAGES", "1", 1);
+  testing::WriteText(
+      dir_ / "peer.yaml",
+      testing::FakeScenario("methods: [vl, colmap]\npeer_repeat: 3\n"));
+  PeerRecordingExecutor executor(options_.out_dir);
+  const ScenarioResult results =
+      RunScenario(ReadScenario(dir_ / "peer.yaml"), options_, executor);
+  ::unsetenv("VL_FAKE_IMAGES");
+  std::set<std::string> map_keys;
+  std::vector<std::string> map_names;
+  int queries = 0;
+  for (const Job& job : executor.peer_jobs()) {
+    if (job.kind == JobKind::kPeerMap) {
+      map_keys.insert(job.key);
+      map_names.push_back(job.name);
+    }
+    queries += job.kind == JobKind::kPeerQuery;
+  }
+  EXPECT_EQ(map_keys.size(), 3u);
+  EXPECT_EQ(map_names, (std::vector<std::string>{"peer map street",
+                                                 "peer map street seed 1",
+                                                 "peer map street seed 2"}));
+  EXPECT_EQ(queries, 2 * 3);  // Both queries on each map.
+  ASSERT_EQ(results.runs.size(), 8u);
+  for (const RunResult& run : results.runs) {
+    SCOPED_TRACE(run.id);
+    ASSERT_TRUE(run.peer.has_value());
+    ASSERT_EQ(run.peer->repeats.size(), 3u);
+    for (int r = 0; r < 3; ++r) {
+      EXPECT_EQ(run.peer->repeats[r].seed, r);
+      EXPECT_EQ(run.peer->repeats[r].status, RunStatus::kFailed);
+    }
+    EXPECT_EQ(run.peer->status, RunStatus::kFailed);
+    EXPECT_EQ(run.peer->error, "not run");
+  }
 }
 
 TEST_F(RunnerTest, FileMethodsAreScoredBesideVl) {

@@ -386,6 +386,20 @@ TEST(ScenarioTest, InvalidValuesAreRejected) {
               std::string::npos)
         << bad;
   }
+  EXPECT_EQ(ParseScenario(base + "    manifest: a.yaml\n", kFile).peer_repeat,
+            1);
+  EXPECT_EQ(ParseScenario(base + "    manifest: a.yaml\nmethods: [vl, "
+                                 "colmap]\npeer_repeat: 3\n",
+                          kFile)
+                .peer_repeat,
+            3);
+  EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\npeer_repeat: 3\n")
+                .find("peer_repeat needs the colmap method"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(base + "    manifest: a.yaml\npeer: colmap\n"
+                           "peer_repeat: 0\n")
+                .find("peer_repeat must be >= 1"),
+            std::string::npos);
   for (const char* bad : {"-0.1", "1", ".nan", "loose"}) {
     EXPECT_NE(
         ErrorOf(base + "    manifest: a.yaml\nbuild: {ratio: " + bad + "}\n")

@@ -186,8 +186,22 @@ TEST_F(ReportTest, PeerColumnsAndCdfSeriesBesideVl) {
     run.peer = peer;
     run.peer_ratio = PeerRatio{0.5, 0.01, std::nullopt};
   }
+  // The first run's peer ran three times; the others once.
+  PeerResult& repeated = *results_.runs[0].peer;
+  repeated.seed = 2;
+  repeated.repeats = {{0, RunStatus::kOk, "", 0.1, 0.25, 0.75, 1.0},
+                      {1, RunStatus::kFailed, "mapper failed", 0.0,
+                       std::nullopt, std::nullopt, std::nullopt},
+                      {2, RunStatus::kOk, "", 0.1, 0.375, 0.5, 0.625}};
   const ReportOutput out = Render();
   const std::string md = ReadFile(out.md);
+  EXPECT_NE(md.find("| peer runs |"), std::string::npos);
+  EXPECT_NE(md.find("| seed 2 of 3; medians 0.250 / failed / 0.375 m, p95 "
+                    "0.750 / failed / 0.500 m |"),
+            std::string::npos)
+      << md;
+  EXPECT_EQ(Count(md, "| ok | 1 |"),
+            static_cast<int>(results_.runs.size()) - 1);
   EXPECT_NE(md.find("## Peer baseline"), std::string::npos);
   EXPECT_NE(md.find("| peer median m |"), std::string::npos);
   EXPECT_NE(md.find("| 0.375 |"), std::string::npos);

@@ -183,6 +183,29 @@ TEST(ResultJsonTest, SiftContrastRoundTrips) {
                    0.02);
 }
 
+// A repeated peer's seed and every repeat's brief are written only with
+// repeats, and read back.
+TEST(ResultJsonTest, PeerRepeatsRoundTrip) {
+  RunResult run = FullRun();
+  EXPECT_FALSE(ToJson(run)["peer"].contains("repeats"));
+  run.peer->seed = 1;
+  run.peer->repeats = {{0, RunStatus::kOk, "", 0.1, 0.2, 0.4, 1.0},
+                       {1, RunStatus::kFailed, "mapper failed", 0.0,
+                        std::nullopt, std::nullopt, std::nullopt}};
+  const PeerResult back = *RunResultFromJson(ToJson(run)).peer;
+  EXPECT_EQ(back.seed, 1);
+  ASSERT_EQ(back.repeats.size(), 2u);
+  EXPECT_EQ(back.repeats[0].status, RunStatus::kOk);
+  EXPECT_DOUBLE_EQ(*back.repeats[0].median_m, 0.2);
+  EXPECT_DOUBLE_EQ(*back.repeats[0].p95_m, 0.4);
+  EXPECT_DOUBLE_EQ(*back.repeats[0].coverage, 1.0);
+  EXPECT_DOUBLE_EQ(back.repeats[0].alignment_rms_m, 0.1);
+  EXPECT_EQ(back.repeats[1].seed, 1);
+  EXPECT_EQ(back.repeats[1].status, RunStatus::kFailed);
+  EXPECT_EQ(back.repeats[1].error, "mapper failed");
+  EXPECT_FALSE(back.repeats[1].median_m.has_value());
+}
+
 // The survey's ratio test is written only when set, and read back.
 TEST(ResultJsonTest, RatioRoundTrips) {
   RunResult run = FullRun();
