@@ -78,7 +78,7 @@ class Collector {
   void AddPeer(const PlannedRun& run, RunResult* result);
   void AddMethods(const PlannedRun& run, RunResult* result) const;
   // One repeat of the peer: its query job's record and evaluation.
-  PeerResult PeerRun(int job, const fs::path& dir,
+  PeerResult PeerRun(const PlannedPeer::Repeat& repeat,
                      const fs::path& ground_truth) const;
   const PeerResult& PeerOf(int index, const fs::path& ground_truth);
   fs::path Relative(const fs::path& p) const {
@@ -284,10 +284,11 @@ void Collector::AddMethods(const PlannedRun& run, RunResult* result) const {
   }
 }
 
-PeerResult Collector::PeerRun(int job, const fs::path& dir,
+PeerResult Collector::PeerRun(const PlannedPeer::Repeat& repeat,
                               const fs::path& ground_truth) const {
+  const fs::path& dir = repeat.dir;
   PeerResult peer;
-  const JobOutcome& o = outcomes_[job];
+  const JobOutcome& o = outcomes_[repeat.job];
   try {
     if (const auto record = TryReadJson(dir / "peer.json")) {
       peer = PeerResultFromJson(*record);
@@ -311,6 +312,7 @@ PeerResult Collector::PeerRun(int job, const fs::path& dir,
   if (peer.status != RunStatus::kOk) {
     spdlog::warn("COLMAP peer failed: {}", peer.error);
   }
+  peer.seed = static_cast<int>(repeat.seed);
   return peer;
 }
 
@@ -325,8 +327,7 @@ const PeerResult& Collector::PeerOf(int index, const fs::path& ground_truth) {
   }
   std::vector<PeerResult> runs;
   for (const PlannedPeer::Repeat& repeat : planned.repeats) {
-    runs.push_back(PeerRun(repeat.job, repeat.dir, ground_truth));
-    runs.back().seed = static_cast<int>(repeat.seed);
+    runs.push_back(PeerRun(repeat, ground_truth));
   }
   return peers_[index] = MedianPeerRun(runs);
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <numeric>
 #include <sstream>
 
 namespace vl {
@@ -139,7 +140,7 @@ PeerResult MedianPeerRun(const std::vector<PeerResult>& runs) {
   if (runs.empty()) return PeerResult{};
   if (runs.size() == 1) return runs.front();
   std::vector<std::size_t> order(runs.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(),
                    [&runs](std::size_t a, std::size_t b) {
                      return RankOf(runs[a]) < RankOf(runs[b]);

@@ -178,8 +178,6 @@ BuildSummary SummarizeBuild(const nlohmann::json& report);
 
 enum class RunStatus { kOk, kFailed };
 
-// The peer's localization of a run's query (results.json "peer"): another
-// system's tools on the same survey frames, scored the same way.
 // One of the peer's repeated runs (scenario peer_repeat), in brief.
 struct PeerRepeat {
   int seed = 0;
@@ -189,6 +187,8 @@ struct PeerRepeat {
   std::optional<double> median_m, p95_m, coverage;  // Position error, metres.
 };
 
+// The peer's localization of a run's query (results.json "peer"): another
+// system's tools on the same survey frames, scored the same way.
 struct PeerResult {
   std::string peer = "colmap";
   RunStatus status = RunStatus::kFailed;
