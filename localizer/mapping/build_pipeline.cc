@@ -70,6 +70,8 @@ nlohmann::json WindowJson(const WindowSchedule& s,
           {"metres", limit(s.window_m, s.full_gap_m)},
           {"start_budget", s.start_budget},
           {"min_budget", s.min_budget},
+          {"min_full_neighbours", s.min_full_neighbours},
+          {"min_neighbours", s.min_neighbours},
           {"travel_source", travel_source}};
 }
 
@@ -297,11 +299,14 @@ MatchingResult MatchInWindow(const BuildOptions& options,
 // The model's checks into result->judgement, logged when one fails.
 void JudgeBuiltModel(const BuildOptions& options,
                      const ModelCheck& segment_scale, BuildResult* result) {
-  result->judgement = JudgeModel(
-      result->KeptMapperAttempt()->consistency, options.consistency,
-      result->alignment, segment_scale,
-      static_cast<long>(result->model.points.size()),
-      static_cast<long>(result->model.descriptors.rows()), options.checks);
+  ModelContents contents;
+  contents.points = static_cast<long>(result->model.points.size());
+  contents.descriptors = static_cast<long>(result->model.descriptors.rows());
+  contents.registered_frames = result->registered_frames;
+  contents.selected_frames = static_cast<int>(result->selected_frames.size());
+  result->judgement =
+      JudgeModel(result->KeptMapperAttempt()->consistency, options.consistency,
+                 result->alignment, segment_scale, contents, options.checks);
   if (!result->judgement.passed()) {
     spdlog::warn("build: the model fails its checks: {}",
                  result->judgement.Failures());

@@ -35,6 +35,8 @@ void ModelCheckOptions::Check() const {
               "checks min_failing_alignment_max_m must be >= 0");
   CheckOption(min_points >= 1, "checks min_points must be >= 1");
   CheckOption(min_descriptors >= 1, "checks min_descriptors must be >= 1");
+  CheckOption(min_registered_fraction >= 0.0 && min_registered_fraction <= 1.0,
+              "checks min_registered_fraction must be in [0, 1]");
   CheckOption(scale_segment_m > 0.0 && gps_scale_segment_m > 0.0,
               "checks scale segments must be > 0 m");
   CheckOption(max_segment_scale_deviation > 0.0,
@@ -200,6 +202,23 @@ ModelCheck CheckCompressedModel(long points, long descriptors,
   return check;
 }
 
+ModelCheck CheckRegisteredFrames(int registered, int selected,
+                                 const ModelCheckOptions& options) {
+  ModelCheck check;
+  check.name = "registered_frames";
+  check.value = selected > 0 ? static_cast<double>(registered) / selected : 0.0;
+  check.limit = options.min_registered_fraction;
+  check.passed = check.value >= options.min_registered_fraction;
+  char detail[160];
+  std::snprintf(detail, sizeof(detail),
+                "%d of %d selected frames registered (%.0f%%; at least %.0f%% "
+                "needed)",
+                registered, selected, 100.0 * check.value,
+                100.0 * options.min_registered_fraction);
+  check.detail = detail;
+  return check;
+}
+
 ModelJudgement JudgeMappedModel(
     const TwoViewConsistency& consistency,
     const TwoViewConsistencyOptions& consistency_options,
@@ -215,12 +234,15 @@ ModelJudgement JudgeMappedModel(
 ModelJudgement JudgeModel(const TwoViewConsistency& consistency,
                           const TwoViewConsistencyOptions& consistency_options,
                           const AlignmentResult& alignment,
-                          const ModelCheck& segment_scale, long points,
-                          long descriptors, const ModelCheckOptions& options) {
+                          const ModelCheck& segment_scale,
+                          const ModelContents& contents,
+                          const ModelCheckOptions& options) {
   ModelJudgement judgement = JudgeMappedModel(
       consistency, consistency_options, alignment, segment_scale, options);
+  judgement.checks.push_back(CheckRegisteredFrames(
+      contents.registered_frames, contents.selected_frames, options));
   judgement.checks.push_back(
-      CheckCompressedModel(points, descriptors, options));
+      CheckCompressedModel(contents.points, contents.descriptors, options));
   return judgement;
 }
 

@@ -33,6 +33,11 @@ struct ModelCheckOptions {
   // localized (counts, >= 1).
   long min_points = 1;
   long min_descriptors = 1;
+  // Registered frames, as a fraction of the selected ones: a survey that
+  // falls apart into sub-models leaves a model of one stretch, too little of
+  // the route to be the survey's, and its alignment to the reference has
+  // too few frames to show a bend ([0, 1]).
+  double min_registered_fraction = 0.5;
   // Scale along the route: the aligned camera centres' spacing against the
   // reference's (survey ground truth or GPS), segment by segment. A model
   // bent by wrong matches keeps one scale in one stretch and another in the
@@ -98,6 +103,18 @@ ModelCheck UncheckedSegmentScale(const std::string& why);
 ModelCheck CheckCompressedModel(long points, long descriptors,
                                 const ModelCheckOptions& options);
 
+// How much of the survey the model holds: registered of selected frames.
+ModelCheck CheckRegisteredFrames(int registered, int selected,
+                                 const ModelCheckOptions& options);
+
+// What a built model holds, for JudgeModel.
+struct ModelContents {
+  long points = 0;       // After compression.
+  long descriptors = 0;  // After compression.
+  int registered_frames = 0;
+  int selected_frames = 0;
+};
+
 // The checks of a mapped and aligned model, before compression: those a
 // repair can answer (pure).
 ModelJudgement JudgeMappedModel(
@@ -106,12 +123,13 @@ ModelJudgement JudgeMappedModel(
     const AlignmentResult& alignment, const ModelCheck& segment_scale,
     const ModelCheckOptions& options);
 
-// Every check of a built model: JudgeMappedModel's, then what compression
-// left (pure).
+// Every check of a built model: JudgeMappedModel's, then the frames it
+// registered and what compression left (pure).
 ModelJudgement JudgeModel(const TwoViewConsistency& consistency,
                           const TwoViewConsistencyOptions& consistency_options,
                           const AlignmentResult& alignment,
-                          const ModelCheck& segment_scale, long points,
-                          long descriptors, const ModelCheckOptions& options);
+                          const ModelCheck& segment_scale,
+                          const ModelContents& contents,
+                          const ModelCheckOptions& options);
 
 }  // namespace vl

@@ -26,9 +26,12 @@ std::string RepairPlan::ActionName() const {
 }
 
 WindowSchedule NarrowWindow(const WindowSchedule& schedule, double reach) {
-  // Just short of `reach`, so that a gap at it lies beyond the window.
-  const double factor = reach * (1.0 - 1e-9);
+  // Just short of `reach`, so that a gap at it lies beyond the window; a
+  // pair beyond the window (kept by the neighbour floor) narrows the floor
+  // alone.
+  const double factor = std::min(reach, 1.0) * (1.0 - 1e-9);
   WindowSchedule narrowed = schedule;
+  narrowed.min_neighbours = narrowed.min_full_neighbours;
   if (narrowed.window > 0) {
     narrowed.window =
         std::max(1, static_cast<int>(std::floor(narrowed.window * factor)));

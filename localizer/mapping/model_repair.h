@@ -47,8 +47,9 @@ struct RepairPlan {
 };
 
 // The window narrowed to `reach` of itself (WindowReach): every used limit
-// scaled by it, just short, so that a pair at that reach is beyond it; a
-// frames limit stays at least one frame. Full gaps are fitted to it.
+// scaled by it (by 1 at most), just short, so that a pair at that reach is
+// beyond it; a frames limit stays at least one frame. Full gaps are fitted
+// to it, and the neighbour floor keeps only its full neighbours.
 WindowSchedule NarrowWindow(const WindowSchedule& schedule, double reach);
 
 // The repair for a model whose pairs `disagreeing` (indices into `pairs`,

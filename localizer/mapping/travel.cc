@@ -71,7 +71,11 @@ std::vector<SurveyPlace> SurveyPlaces(const std::vector<int>& frames,
   options.Check();
   std::vector<SurveyPlace> places;
   places.reserve(frames.size());
-  for (int frame : frames) places.push_back({frame, frame_times.at(frame)});
+  for (int frame : frames) {
+    SurveyPlace place{frame, frame_times.at(frame)};
+    place.rank = static_cast<int>(places.size());
+    places.push_back(place);
+  }
   if (track.positions.empty()) return places;
   Trajectory sorted = track.positions;
   std::sort(

@@ -206,7 +206,11 @@ std::vector<SurveyPlace> PlacesAtFrameRate(
   CheckOption(fps > 0.0, "matching: the frame rate must be > 0");
   std::vector<SurveyPlace> places;
   places.reserve(frame_indices.size());
-  for (int frame : frame_indices) places.push_back({frame, frame / fps});
+  for (int frame : frame_indices) {
+    SurveyPlace place{frame, frame / fps};
+    place.rank = static_cast<int>(places.size());
+    places.push_back(place);
+  }
   return places;
 }
 
@@ -238,6 +242,8 @@ void WindowSchedule::Check() const {
   CheckOption(min_budget >= 1, "matching.min_budget must be >= 1");
   CheckOption(start_budget >= min_budget,
               "matching.start_budget must be >= min_budget");
+  CheckOption(min_full_neighbours >= 0 && min_neighbours >= min_full_neighbours,
+              "matching: need 0 <= min_full_neighbours <= min_neighbours");
 }
 
 namespace {
@@ -290,8 +296,9 @@ struct PairVerdict {
   double reach = 0.0;  // The largest gap / window of the used limits.
 };
 
-PairVerdict JudgePair(const WindowSchedule& schedule, const SurveyPlace& a,
-                      const SurveyPlace& b) {
+// The verdict of the window's limits alone.
+PairVerdict JudgeLimits(const WindowSchedule& schedule, const SurveyPlace& a,
+                        const SurveyPlace& b) {
   const std::array<GapVerdict, 3> verdicts = JudgeGaps(schedule, a, b);
   PairVerdict pair;
   bool used = false, full = true;
@@ -312,6 +319,30 @@ PairVerdict JudgePair(const WindowSchedule& schedule, const SurveyPlace& a,
            : static_cast<int>(std::lround(
                  schedule.start_budget +
                  fraction * (schedule.min_budget - schedule.start_budget)));
+  return pair;
+}
+
+// The pair's budget raised to the neighbour floor (WindowSchedule).
+int ApplyNeighbourFloor(const WindowSchedule& schedule, const SurveyPlace& a,
+                        const SurveyPlace& b, int budget) {
+  if (a.rank < 0 || b.rank < 0 || budget < 0) return budget;
+  const int neighbours = std::abs(b.rank - a.rank);
+  if (neighbours <= schedule.min_full_neighbours) return -1;
+  if (neighbours <= schedule.min_neighbours && budget == 0) {
+    return schedule.min_budget;
+  }
+  return budget;
+}
+
+PairVerdict JudgePair(const WindowSchedule& schedule, const SurveyPlace& a,
+                      const SurveyPlace& b) {
+  PairVerdict pair = JudgeLimits(schedule, a, b);
+  const int limits_budget = pair.budget;
+  pair.budget = ApplyNeighbourFloor(schedule, a, b, limits_budget);
+  // A pair the floor brings back from beyond the window sorts by its reach.
+  if (limits_budget == 0 && pair.budget != 0) {
+    pair.reach = WindowReach(schedule, a, b);
+  }
   return pair;
 }
 

@@ -74,6 +74,9 @@ struct SurveyPlace {
   double t_s = 0.0;  // Seconds from the video start.
   // Metres travelled along the route from the survey's start; NaN: unknown.
   double travelled_m = std::numeric_limits<double>::quiet_NaN();
+  // Position among the selected frames (0-based, ascending); -1: unknown,
+  // and the schedule's neighbour floor does not apply.
+  int rank = -1;
 };
 
 // Frames `frame_indices` of a video at `fps`, travel unknown (tests, tools
@@ -111,6 +114,18 @@ struct WindowSchedule {
   double full_gap_m = 4.2;  // Gaps up to this keep every match, metres.
   int start_budget = 100;   // Matches kept just beyond the full gap (count).
   int min_budget = 20;      // Matches kept at the window edge (count).
+  // A floor under the limits, in selected frames: however far apart the
+  // frames lie (a fast drive, a sparse frame step), the full gap reaches each
+  // frame's `min_full_neighbours` nearest on each side, and the window (at
+  // its edge's min_budget) its `min_neighbours` nearest. Without it, frames
+  // more than full_gap_m apart keep start_budget matches at most and frames
+  // more than window_m apart none, and such a survey (KITTI 07 at
+  // --frame-step 3 or 5) maps in pieces or not at all. Where the limits
+  // reach further (a walk: 4.2 m is 9 frames at 30 fps and frame step 10),
+  // the floor changes nothing.
+  // Counts, 0 <= min_full_neighbours <= min_neighbours.
+  int min_full_neighbours = 2;
+  int min_neighbours = 5;
 
   // Keeps only the given limits' windows (the others set to 0), for tools
   // where giving any window flag replaces the default window.
@@ -122,7 +137,7 @@ struct WindowSchedule {
 };
 
 // Matches to keep for a pair of frames: -1 = all, 0 = pair not matched, else
-// the count.
+// the count. The neighbour floor applies when both ranks are known.
 int MatchBudget(const WindowSchedule& schedule, const SurveyPlace& a,
                 const SurveyPlace& b);
 

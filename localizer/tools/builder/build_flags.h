@@ -20,10 +20,10 @@ struct BuildFlagValues {
   std::string mapper_init;
 };
 
-// --frame-step, the window (--window, --window-s, --window-m) and its budget
-// schedule, --max-features, --sift-tile-px, --sift-contrast, --ratio,
-// --mapper-init, --max-disagreeing-fraction, --prior-sigma-m and
-// --repair-rounds.
+// --frame-step, the window (--window, --window-s, --window-m), its budget
+// schedule and neighbour floor, --max-features, --sift-tile-px,
+// --sift-contrast, --ratio, --mapper-init, --max-disagreeing-fraction,
+// --prior-sigma-m and --repair-rounds.
 inline void AddBuildFlags(CLI::App* app, BuildOptions* options,
                           BuildFlagValues* given) {
   WindowSchedule& schedule = options->matching.schedule;
@@ -55,6 +55,15 @@ inline void AddBuildFlags(CLI::App* app, BuildOptions* options,
       ->capture_default_str();
   app->add_option("--min-budget", schedule.min_budget,
                   "Matches kept at the window's edge")
+      ->capture_default_str();
+  app->add_option("--min-full-neighbours", schedule.min_full_neighbours,
+                  "However far apart the frames, each keeps every match with "
+                  "this many nearest selected frames on each side")
+      ->capture_default_str();
+  app->add_option("--min-neighbours", schedule.min_neighbours,
+                  "However far apart the frames, each is matched (at least "
+                  "--min-budget matches) with this many nearest selected "
+                  "frames on each side")
       ->capture_default_str();
   app->add_option("--max-features", options->sift.max_features,
                   "SIFT keypoints per frame")

@@ -90,27 +90,59 @@ TEST(ModelChecksTest, DriftPassesABreakFails) {
   EXPECT_FALSE(CheckAlignmentResiduals(drifted, strict).passed);
 }
 
+// A model of every frame of the survey, with `points` and `descriptors`.
+ModelContents Contents(long points, long descriptors) {
+  ModelContents contents;
+  contents.points = points;
+  contents.descriptors = descriptors;
+  contents.registered_frames = contents.selected_frames = 20;
+  return contents;
+}
+
+// A model of one stretch of a survey that fell apart fails, forceably.
+TEST(ModelChecksTest, ModelOfTooFewFramesFails) {
+  ModelContents part = Contents(500, 600);
+  part.registered_frames = 10;
+  part.selected_frames = 27;
+  const ModelJudgement judgement =
+      JudgeModel(Consistent(), TwoViewConsistencyOptions(),
+                 AlignmentWith({0.1}), NoScale(), part, ModelCheckOptions());
+  EXPECT_FALSE(judgement.passed());
+  EXPECT_TRUE(judgement.forceable());
+  EXPECT_EQ(judgement.Failures(),
+            "registered_frames: 10 of 27 selected frames registered (37%; at "
+            "least 50% needed)");
+  part.registered_frames = 14;
+  EXPECT_TRUE(CheckRegisteredFrames(part.registered_frames,
+                                    part.selected_frames, ModelCheckOptions())
+                  .passed);
+  EXPECT_FALSE(CheckRegisteredFrames(0, 0, ModelCheckOptions()).passed);
+  ModelCheckOptions bad;
+  bad.min_registered_fraction = 1.5;
+  EXPECT_THROW(bad.Check(), ConfigError);
+}
+
 TEST(ModelChecksTest, EmptyModelFails) {
   const ModelJudgement empty = JudgeModel(
       Consistent(), TwoViewConsistencyOptions(), AlignmentWith({0.1, 0.1, 0.1}),
-      NoScale(), 0, 0, ModelCheckOptions());
+      NoScale(), Contents(0, 0), ModelCheckOptions());
   EXPECT_FALSE(empty.passed());
   EXPECT_EQ(empty.Failures().rfind("points_after_compression: 0 points", 0), 0u)
       << empty.Failures();
   const ModelJudgement full = JudgeModel(
       Consistent(), TwoViewConsistencyOptions(), AlignmentWith({0.1, 0.1, 0.1}),
-      NoScale(), 500, 600, ModelCheckOptions());
+      NoScale(), Contents(500, 600), ModelCheckOptions());
   EXPECT_TRUE(full.passed()) << full.Failures();
-  EXPECT_EQ(full.checks.size(), 4u);
+  EXPECT_EQ(full.checks.size(), 5u);
   EXPECT_EQ(full.Failures(), "");
 }
 
 // An empty model is refused even with --force.
 TEST(ModelChecksTest, EmptyModelIsRefusedEvenForced) {
   BuildResult result;
-  result.judgement =
-      JudgeModel(Consistent(), TwoViewConsistencyOptions(),
-                 AlignmentWith({0.1}), NoScale(), 0, 0, ModelCheckOptions());
+  result.judgement = JudgeModel(Consistent(), TwoViewConsistencyOptions(),
+                                AlignmentWith({0.1}), NoScale(), Contents(0, 0),
+                                ModelCheckOptions());
   EXPECT_FALSE(result.judgement.forceable());
   BuildOptions options;
   options.force = true;
@@ -126,7 +158,7 @@ TEST(ModelChecksTest, EmptyModelIsRefusedEvenForced) {
   bent.consistent = false;
   result.judgement =
       JudgeModel(bent, TwoViewConsistencyOptions(), AlignmentWith({0.1}),
-                 NoScale(), 0, 0, ModelCheckOptions());
+                 NoScale(), Contents(0, 0), ModelCheckOptions());
   const std::string both = result.judgement.Failures();
   EXPECT_EQ(both.rfind("points_after_compression: 0 points", 0), 0u) << both;
   EXPECT_NE(both.find("; two_view_consistency: 30/100"), std::string::npos)
@@ -134,9 +166,9 @@ TEST(ModelChecksTest, EmptyModelIsRefusedEvenForced) {
   EXPECT_NE(BuildRefusal(result, options).find("not even with --force"),
             std::string::npos);
   // Points but no descriptors: as empty.
-  result.judgement =
-      JudgeModel(Consistent(), TwoViewConsistencyOptions(),
-                 AlignmentWith({0.1}), NoScale(), 500, 0, ModelCheckOptions());
+  result.judgement = JudgeModel(Consistent(), TwoViewConsistencyOptions(),
+                                AlignmentWith({0.1}), NoScale(),
+                                Contents(500, 0), ModelCheckOptions());
   EXPECT_NE(BuildRefusal(result, options), "");
 }
 
@@ -158,7 +190,7 @@ TEST(ModelChecksTest, RefusalUnlessForced) {
   BuildResult result;
   result.judgement =
       JudgeModel(bent, TwoViewConsistencyOptions(), AlignmentWith({0.1}),
-                 NoScale(), 500, 600, ModelCheckOptions());
+                 NoScale(), Contents(500, 600), ModelCheckOptions());
   BuildOptions options;
   EXPECT_NE(BuildRefusal(result, options).find("two_view_consistency"),
             std::string::npos);
@@ -166,8 +198,8 @@ TEST(ModelChecksTest, RefusalUnlessForced) {
   EXPECT_EQ(BuildRefusal(result, options), "");
   options.force = false;
   result.judgement = JudgeModel(Consistent(), TwoViewConsistencyOptions(),
-                                AlignmentWith({0.1}), NoScale(), 500, 600,
-                                ModelCheckOptions());
+                                AlignmentWith({0.1}), NoScale(),
+                                Contents(500, 600), ModelCheckOptions());
   EXPECT_EQ(BuildRefusal(result, options), "");
   EXPECT_THROW(
       [] {

@@ -161,6 +161,20 @@ TEST(ModelRepairTest, NarrowedWindowExcludesThePairAtItsReach) {
   EXPECT_EQ(MatchBudget(narrowed, a, b), 0);
   b.t_s = 2.4;
   EXPECT_NE(MatchBudget(narrowed, a, b), 0);
+  // A pair beyond the window (kept by the neighbour floor) narrows the
+  // floor alone: the limits stay, and only the full neighbours are kept.
+  const WindowSchedule floor_only = NarrowWindow(schedule, 1.5);
+  EXPECT_NEAR(floor_only.window_m, schedule.window_m, 1e-6);
+  EXPECT_NEAR(floor_only.window_s, schedule.window_s, 1e-6);
+  EXPECT_EQ(floor_only.min_neighbours, schedule.min_full_neighbours);
+  SurveyPlace near, far;
+  near.rank = 0;
+  near.travelled_m = 0.0;
+  far.rank = schedule.min_neighbours;
+  far.t_s = 0.5;
+  far.travelled_m = 30.0;  // Beyond the 14 m window.
+  EXPECT_GT(MatchBudget(schedule, near, far), 0);
+  EXPECT_EQ(MatchBudget(floor_only, near, far), 0);
   // A frames limit stays at least one frame.
   WindowSchedule frames;
   frames.window = 10;

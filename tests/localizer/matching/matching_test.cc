@@ -73,12 +73,14 @@ TEST(MatchingOptions, RejectsBadValues) {
 }
 
 // A window of `window` video frames only (with `full` frames of full
-// matches), as `--window`.
+// matches), as `--window`, without the neighbour floor: the limits alone.
 WindowSchedule FramesWindow(int window, int full) {
   WindowSchedule s;
   s.window = window;
   s.full_gap_frames = full;
   s.UseOnly(true, false, false);
+  s.min_full_neighbours = 0;
+  s.min_neighbours = 0;
   return s;
 }
 
@@ -137,6 +139,52 @@ TEST(WindowSchedule, DefaultsMeanThreeHundredFramesOfAWalk) {
   metres.UseOnly(false, false, true);
   EXPECT_EQ(MatchBudget(metres, SurveyPlace{0, 0.0}, SurveyPlace{1, 0.1}), 0);
   EXPECT_EQ(MatchBudget(metres, drive(0), drive(1)), -1);
+}
+
+TEST(WindowSchedule, NeighbourFloorMatchesFramesBeyondTheLimits) {
+  WindowSchedule s;  // 14 m (4.2 m full), 2 full neighbours, 5 matched.
+  EXPECT_EQ(s.min_full_neighbours, 2);
+  EXPECT_EQ(s.min_neighbours, 5);
+  // A fast drive: selected frames 6 m apart, 0.2 s apart.
+  std::vector<SurveyPlace> places;
+  for (int i = 0; i < 10; ++i) {
+    SurveyPlace p{2 * i, 0.2 * i, 6.0 * i};
+    p.rank = i;
+    places.push_back(p);
+  }
+  EXPECT_EQ(MatchBudget(s, places[0], places[1]), -1);  // 6 m, beyond 4.2.
+  EXPECT_EQ(MatchBudget(s, places[0], places[2]), -1);  // 12 m.
+  EXPECT_EQ(MatchBudget(s, places[0], places[3]), 20);  // 18 m, beyond 14.
+  EXPECT_EQ(MatchBudget(s, places[2], places[7]), 20);
+  EXPECT_EQ(MatchBudget(s, places[0], places[2]), -1);
+  EXPECT_EQ(MatchBudget(s, places[0], places[6]), 0);
+  // Without ranks the limits alone judge.
+  SurveyPlace a = places[0], b = places[1];
+  a.rank = b.rank = -1;
+  EXPECT_EQ(MatchBudget(s, a, b), 85);  // 6 m: 0.18 of 4.2 -> 14 m.
+  // Each frame is paired with its 5 nearest on each side, nearest first.
+  const std::vector<FramePair> pairs = SchedulePairs(places, s);
+  EXPECT_EQ(pairs.size(), 9u + 8u + 7u + 6u + 5u);
+  for (std::size_t k = 1; k < pairs.size(); ++k) {
+    EXPECT_LE(pairs[k - 1].image2 - pairs[k - 1].image1,
+              pairs[k].image2 - pairs[k].image1);
+  }
+  // Where the limits reach further, the floor changes nothing: a walk at
+  // 30 fps, every 10th frame selected.
+  auto walk = [](int frame) {
+    SurveyPlace p{frame, frame / 30.0, frame / 30.0 * 1.4};
+    p.rank = frame / 10;
+    return p;
+  };
+  WindowSchedule limits = s;
+  limits.min_full_neighbours = limits.min_neighbours = 0;
+  for (int gap : {10, 30, 50, 150, 310}) {
+    EXPECT_EQ(MatchBudget(s, walk(0), walk(gap)),
+              MatchBudget(limits, walk(0), walk(gap)))
+        << gap;
+  }
+  s.min_neighbours = 1;
+  EXPECT_THROW(s.Check(), ConfigError);
 }
 
 TEST(WindowSchedule, FitToWindowKeepsEveryMatchOfAShortWindow) {
