@@ -89,6 +89,7 @@ nlohmann::json SettingsJson(const BuildOptions& o) {
           {"sift_tile_size_px", o.sift.tile_size_px},
           {"window", WindowJson(o.matching.schedule)},
           {"ratio", o.matching.descriptor.ratio},
+          {"seed", o.mapper.seed},
           {"min_frames", o.compression.min_frames},
           {"descriptors", DescriptorModeName(o.compression.descriptors)}};
 }

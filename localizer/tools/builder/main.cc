@@ -23,6 +23,7 @@ struct Command {
   std::string out, report, ply, descriptors = "all", log_level = "warn";
   vl::BuildFlagValues given;  // For ApplyBuildFlags.
   int threads = 0;
+  uint64_t seed = 0;  // The matching's kd-trees and the mapper.
 };
 
 void AddFlags(CLI::App* app, Command* c) {
@@ -67,9 +68,10 @@ void AddFlags(CLI::App* app, Command* c) {
   app->add_flag("--unordered", o.matching.unordered,
                 "Match all frame pairs instead of the temporal window (image "
                 "sets without video order; automatic for a survey of stills)");
-  app->add_option("--seed", o.matching.descriptor.seed,
-                  "Seeds the matching's kd-trees (same seed, same matches; "
-                  "COLMAP's threaded mapper may still differ between runs)")
+  app->add_option("--seed", c->seed,
+                  "Seeds the matching's kd-trees and COLMAP's mapper "
+                  "(--random_seed; same seed, same matches; the threaded "
+                  "mapper may still differ between runs)")
       ->capture_default_str();
   app->add_option("--threads", c->threads, "Worker threads (0 = all cores)")
       ->capture_default_str();
@@ -91,6 +93,8 @@ void AddFlags(CLI::App* app, Command* c) {
 void ApplyFlags(Command* c) {
   vl::SetLogLevel(c->log_level);
   vl::ApplyBuildFlags(c->given, &c->options);
+  c->options.matching.descriptor.seed = c->seed;
+  c->options.mapper.seed = static_cast<unsigned>(c->seed);
   c->options.compression.descriptors = vl::ParseDescriptorMode(c->descriptors);
   if (!c->options.work_dir.empty()) c->options.keep_work_dir = true;
   c->options.Check();

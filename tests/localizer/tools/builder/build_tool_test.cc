@@ -214,7 +214,7 @@ TEST_F(BuildToolTest, BuildsKittiModel) {
        (dir_ / "m.vlm").string(), "--report", (dir_ / "b.json").string(),
        "--ply", (dir_ / "m.ply").string(), "--locations",
        (dir_ / "locations.csv").string(), "--frame-step", "2", "--min-frames",
-       "3", "--descriptors", "mean", "--threads", "2"},
+       "3", "--descriptors", "mean", "--seed", "3", "--threads", "2"},
       dir_ / "log");
   ASSERT_EQ(code, 0) << ReadFile(dir_ / "log");
   const Model model = LoadModel(dir_ / "m.vlm");
@@ -231,6 +231,7 @@ TEST_F(BuildToolTest, BuildsKittiModel) {
   EXPECT_EQ(report["model_bytes"].get<long>(),
             static_cast<long>(fs::file_size(dir_ / "m.vlm")));
   EXPECT_EQ(report["alignment"]["method"], "survey-gt");
+  EXPECT_EQ(report["settings"]["seed"], 3);  // The mapper's --random_seed.
   // KITTI's ground truth is metric; a 40-frame (~40 m) map aligns to < 1 m.
   EXPECT_LT(report["alignment"]["median_m"].get<double>(), 1.0);
   EXPECT_GT(report["alignment"]["rms_m"].get<double>(), 0.0);
