@@ -209,13 +209,17 @@ TEST_F(BuildToolTest, BuildsKittiModel) {
     GTEST_SKIP() << "KITTI data not found under " << DataDir();
   if (!ColmapAvailable()) GTEST_SKIP() << "colmap not installed";
   std::ofstream(dir_ / "locations.csv") << "id,name,x,y,z\n1,start,0,0,0\n";
-  const int code = RunBuild(
-      {"--dataset", (dir_ / "dataset.yaml").string(), "--out",
-       (dir_ / "m.vlm").string(), "--report", (dir_ / "b.json").string(),
-       "--ply", (dir_ / "m.ply").string(), "--locations",
-       (dir_ / "locations.csv").string(), "--frame-step", "2", "--min-frames",
-       "3", "--descriptors", "mean", "--seed", "3", "--threads", "2"},
-      dir_ / "log");
+  const int code = RunBuild({"--dataset",     (dir_ / "dataset.yaml").string(),
+                             "--out",         (dir_ / "m.vlm").string(),
+                             "--report",      (dir_ / "b.json").string(),
+                             "--ply",         (dir_ / "m.ply").string(),
+                             "--locations",   (dir_ / "locations.csv").string(),
+                             "--frame-step",  "2",
+                             "--min-frames",  "3",
+                             "--descriptors", "mean",
+                             "--seed",        "3",
+                             "--threads",     "2"},
+                            dir_ / "log");
   ASSERT_EQ(code, 0) << ReadFile(dir_ / "log");
   const Model model = LoadModel(dir_ / "m.vlm");
   const nlohmann::json report =
