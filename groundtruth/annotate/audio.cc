@@ -1,8 +1,10 @@
 #include "groundtruth/annotate/audio.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <string>
+#include <utility>
 
 extern "C" {
 #include <libavcodec/avcodec.h>
@@ -42,16 +44,9 @@ double StreamStart(const AVStream* stream) {
   return stream->start_time * av_q2d(stream->time_base);
 }
 
-}  // namespace
-
-AudioTrack DecodeAudio(const std::filesystem::path& path) {
-  FormatPtr format = OpenInput(path);
-  const int audio_index =
-      av_find_best_stream(format.get(), AVMEDIA_TYPE_AUDIO, -1, -1, nullptr, 0);
-  if (audio_index < 0) throw FileError(path.string(), "has no audio track");
-  const int video_index =
-      av_find_best_stream(format.get(), AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
-  AVStream* stream = format->streams[audio_index];
+// The audio stream's decoder, opened. Throws FileError.
+ffmpeg::CodecPtr OpenAudioDecoder(const std::filesystem::path& path,
+                                  const AVStream* stream) {
   const AVCodec* codec = avcodec_find_decoder(stream->codecpar->codec_id);
   if (codec == nullptr)
     throw FileError(path.string(), "no decoder for its audio codec");
@@ -65,82 +60,127 @@ AudioTrack DecodeAudio(const std::filesystem::path& path) {
   if (decoder->ch_layout.nb_channels <= 0) {
     av_channel_layout_default(&decoder->ch_layout, 1);
   }
-
-  AudioTrack track;
-  track.sample_rate = decoder->sample_rate;
-  if (track.sample_rate <= 0)
+  if (decoder->sample_rate <= 0)
     throw FileError(path.string(), "audio has no sample rate");
+  return decoder;
+}
 
-  // Mix down to mono float at the native rate, so that onsets keep sample
-  // accuracy.
+// A mix-down to mono float at the decoder's own rate, so that onsets keep
+// sample accuracy. Throws FileError.
+ffmpeg::SwrPtr MonoResampler(const std::filesystem::path& path,
+                             AVCodecContext* decoder) {
   AVChannelLayout mono = AV_CHANNEL_LAYOUT_MONO;
   SwrContext* swr_raw = nullptr;
-  rc =
-      swr_alloc_set_opts2(&swr_raw, &mono, AV_SAMPLE_FMT_FLT, track.sample_rate,
-                          &decoder->ch_layout, decoder->sample_fmt,
-                          decoder->sample_rate, 0, nullptr);
+  int rc = swr_alloc_set_opts2(&swr_raw, &mono, AV_SAMPLE_FMT_FLT,
+                               decoder->sample_rate, &decoder->ch_layout,
+                               decoder->sample_fmt, decoder->sample_rate, 0,
+                               nullptr);
   ffmpeg::SwrPtr swr(swr_raw);
   if (rc >= 0) rc = swr_init(swr.get());
   if (rc < 0)
     throw FileError(path.string(), "cannot set up resampling: " + AvError(rc));
+  return swr;
+}
 
-  ffmpeg::PacketPtr packet(av_packet_alloc());
-  ffmpeg::FramePtr frame(av_frame_alloc());
-  const double video_start =
-      video_index >= 0 ? ProbeVideoFile(path).first_pts_s : StreamStart(stream);
-  bool have_start = false;
+// Decodes one audio stream's packets into a mono track whose start is on
+// the video's clock.
+class MonoTrackDecoder {
+ public:
+  MonoTrackDecoder(const std::filesystem::path& path, const AVStream* stream,
+                   double video_start_s)
+      : path_(path),
+        stream_(stream),
+        video_start_s_(video_start_s),
+        decoder_(OpenAudioDecoder(path, stream)),
+        swr_(MonoResampler(path, decoder_.get())),
+        frame_(av_frame_alloc()) {
+    track_.sample_rate = decoder_->sample_rate;
+  }
 
-  auto drain = [&]() {
+  // A null packet flushes the decoder.
+  void Decode(const AVPacket* packet) {
+    const int sent = avcodec_send_packet(decoder_.get(), packet);
+    if (packet != nullptr && sent < 0 && sent != AVERROR(EAGAIN)) {
+      spdlog::warn("{}: skipping a corrupt audio packet ({})", path_.string(),
+                   AvError(sent));
+    }
+    Drain();
+  }
+
+  AudioTrack& track() { return track_; }
+
+ private:
+  void Drain() {
     while (true) {
-      const int r = avcodec_receive_frame(decoder.get(), frame.get());
+      const int r = avcodec_receive_frame(decoder_.get(), frame_.get());
       if (r == AVERROR(EAGAIN) || r == AVERROR_EOF) return;
       if (r < 0)
-        throw FileError(path.string(), "audio decoding failed: " + AvError(r));
-      if (!have_start) {
-        const int64_t pts = frame->best_effort_timestamp;
+        throw FileError(path_.string(), "audio decoding failed: " + AvError(r));
+      if (!have_start_) {
+        const int64_t pts = frame_->best_effort_timestamp;
         const double first = pts == AV_NOPTS_VALUE
-                                 ? StreamStart(stream)
-                                 : pts * av_q2d(stream->time_base);
-        track.start_s = first - video_start;
-        have_start = true;
+                                 ? StreamStart(stream_)
+                                 : pts * av_q2d(stream_->time_base);
+        track_.start_s = first - video_start_s_;
+        have_start_ = true;
       }
-      const int capacity = swr_get_out_samples(swr.get(), frame->nb_samples);
-      const std::size_t old_size = track.samples.size();
-      track.samples.resize(old_size +
-                           static_cast<std::size_t>(std::max(capacity, 0)));
-      uint8_t* out =
-          reinterpret_cast<uint8_t*>(track.samples.data() + old_size);
-      const int got = swr_convert(
-          swr.get(), &out, capacity,
-          const_cast<const uint8_t**>(frame->extended_data), frame->nb_samples);
-      if (got < 0)
-        throw FileError(path.string(),
-                        "audio resampling failed: " + AvError(got));
-      track.samples.resize(old_size + static_cast<std::size_t>(got));
-      av_frame_unref(frame.get());
+      AppendFrame();
+      av_frame_unref(frame_.get());
     }
-  };
+  }
 
-  while ((rc = av_read_frame(format.get(), packet.get())) >= 0) {
-    if (packet->stream_index == audio_index) {
-      const int sent = avcodec_send_packet(decoder.get(), packet.get());
-      if (sent < 0 && sent != AVERROR(EAGAIN)) {
-        spdlog::warn("{}: skipping a corrupt audio packet ({})", path.string(),
-                     AvError(sent));
-      }
-      drain();
-    }
+  void AppendFrame() {
+    const int capacity = swr_get_out_samples(swr_.get(), frame_->nb_samples);
+    const std::size_t old_size = track_.samples.size();
+    track_.samples.resize(old_size +
+                          static_cast<std::size_t>(std::max(capacity, 0)));
+    uint8_t* out = reinterpret_cast<uint8_t*>(track_.samples.data() + old_size);
+    const int got = swr_convert(
+        swr_.get(), &out, capacity,
+        const_cast<const uint8_t**>(frame_->extended_data), frame_->nb_samples);
+    if (got < 0)
+      throw FileError(path_.string(),
+                      "audio resampling failed: " + AvError(got));
+    track_.samples.resize(old_size + static_cast<std::size_t>(got));
+  }
+
+  const std::filesystem::path path_;
+  const AVStream* stream_;
+  const double video_start_s_;
+  ffmpeg::CodecPtr decoder_;
+  ffmpeg::SwrPtr swr_;
+  ffmpeg::FramePtr frame_;
+  bool have_start_ = false;
+  AudioTrack track_;
+};
+
+}  // namespace
+
+AudioTrack DecodeAudio(const std::filesystem::path& path) {
+  FormatPtr format = OpenInput(path);
+  const int audio_index =
+      av_find_best_stream(format.get(), AVMEDIA_TYPE_AUDIO, -1, -1, nullptr, 0);
+  if (audio_index < 0) throw FileError(path.string(), "has no audio track");
+  const int video_index =
+      av_find_best_stream(format.get(), AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
+  const AVStream* stream = format->streams[audio_index];
+  const double video_start =
+      video_index >= 0 ? ProbeVideoFile(path).first_pts_s : StreamStart(stream);
+  MonoTrackDecoder decoder(path, stream, video_start);
+  ffmpeg::PacketPtr packet(av_packet_alloc());
+  while (av_read_frame(format.get(), packet.get()) >= 0) {
+    if (packet->stream_index == audio_index) decoder.Decode(packet.get());
     av_packet_unref(packet.get());
   }
-  avcodec_send_packet(decoder.get(), nullptr);
-  drain();
+  decoder.Decode(nullptr);
+  AudioTrack& track = decoder.track();
   if (track.samples.empty())
     throw FileError(path.string(), "audio track has no samples");
   spdlog::info("{}: {} audio samples at {} Hz ({:.2f} s), starting at {:.4f} s",
                path.string(), track.samples.size(), track.sample_rate,
                track.samples.size() / static_cast<double>(track.sample_rate),
                track.start_s);
-  return track;
+  return std::move(track);
 }
 
 }  // namespace vl::annotate
