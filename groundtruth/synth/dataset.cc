@@ -154,6 +154,13 @@ void WritePhoneGps(const fs::path& path, const World& world,
   WriteGpx(path, track);
 }
 
+// The survey video's creation time as the phone stamps it: its start on GPS
+// time, by the phone's clock, in whole seconds.
+int64_t PhoneCreationTime(double video_start_s, const PhoneOptions& phone) {
+  return static_cast<int64_t>(
+      std::floor(kEpochUnixS + video_start_s + phone.clock_error_s));
+}
+
 // What the phone preset knows that its user does not (docs/dataset.md).
 void WritePhoneTruth(const fs::path& path, const PhoneOptions& phone,
                      const Trajectory& survey) {
@@ -165,6 +172,11 @@ void WritePhoneTruth(const fs::path& path, const PhoneOptions& phone,
   out << "# vl-synth --phone: the recording's true parameters\n"
       << "gps_offset_s: " << FormatFixed(phone.gps_offset_s, 3) << "\n"
       << "gps_horizontal_rms_m: " << FormatFixed(phone.gps_horizontal_rms_m, 3)
+      << "\n"
+      << "clock_error_s: " << FormatFixed(phone.clock_error_s, 3) << "\n"
+      << "survey_creation_time: "
+      << FormatIsoTime(
+             static_cast<double>(PhoneCreationTime(survey.front().t, phone)))
       << "\n"
       << "rotation_deg: " << phone.rotation_deg << "\n"
       << "rolling_shutter_readout_s: " << FormatFixed(phone.readout_s, 4)
@@ -394,6 +406,10 @@ Image Generator::RenderFrame(const VideoPlan& plan, const StampedPose& pose,
 Trajectory Generator::RenderVideo(const VideoPlan& plan) {
   const Trajectory poses = FrameTruth(plan);
   VideoWriterOptions vo = WriterOptions();
+  if (o_.phone && plan.name == "survey") {
+    vo.creation_time_unix_s =
+        PhoneCreationTime(poses.front().t, o_.phone_options);
+  }
   std::optional<Soundtrack> sound;
   if (plan.audio_clicks) {
     AudioOptions ao;

@@ -76,6 +76,8 @@ void PhoneOptions::Check() const {
   CheckOption(bits_per_pixel > 0.01, "phone: bits_per_pixel must be > 0.01");
   CheckOption(gps_offset_s >= 0 && gps_offset_s < 60,
               "phone: gps_offset_s must be in [0, 60) s");
+  CheckOption(std::abs(clock_error_s) < 60,
+              "phone: clock_error_s must be within 60 s of GPS time");
   CheckOption(gps_horizontal_rms_m > 0 && gps_vertical_sigma_m > 0,
               "phone: GPS errors must be positive");
   CheckOption(calibration_views >= 8 && calibration_hold_s > 0 &&

@@ -39,6 +39,11 @@ struct PhoneOptions {
   // finds: seconds the video started after the first fix).
   double gps_offset_s = 6.4;
   double gps_horizontal_rms_m = 3.0;  // Consumer-grade error, metres.
+  // The phone's clock against GPS time when it stamps the survey video's
+  // creation time (seconds; an NTP-synced phone is within about a second).
+  // MP4 keeps whole seconds, so a clock offset taken from the creation time
+  // is off by up to a second more.
+  double clock_error_s = -0.4;
   double gps_vertical_sigma_m = 5.0;  // Metres.
   // Calibration video: views of the board, each held still for hold_s.
   int calibration_views = 24;

@@ -21,6 +21,7 @@ extern "C" {
 #include "localizer/base/error.h"
 #include "localizer/base/file_util.h"
 #include "localizer/dataset/video_file.h"
+#include "localizer/geo/geodesy.h"
 
 namespace vl::synth {
 namespace {
@@ -234,6 +235,11 @@ VideoWriter::VideoWriter(const std::filesystem::path& path,
       avformat_alloc_output_context2(&m.format, nullptr, "mp4", temp.c_str());
   if (rc < 0 || !m.format) m.Fail("mp4 muxer", rc);
   m.format->flags |= AVFMT_FLAG_BITEXACT;
+  if (options.creation_time_unix_s) {
+    const std::string stamp =
+        FormatIsoTime(static_cast<double>(*options.creation_time_unix_s));
+    av_dict_set(&m.format->metadata, "creation_time", stamp.c_str(), 0);
+  }
   m.packet = av_packet_alloc();
 
   m.OpenVideo();

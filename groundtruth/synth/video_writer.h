@@ -1,7 +1,9 @@
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,9 @@ struct VideoWriterOptions {
   // Clockwise turn that shows the stored frames upright, written as the
   // stream's display matrix (a phone's portrait video): 0, 90, 180 or 270.
   int rotation_deg = 0;
+  // The container's creation_time, Unix seconds (UTC) as the recording
+  // device's clock gave it; MP4 keeps whole seconds. Unset: none written.
+  std::optional<int64_t> creation_time_unix_s;
   void Check() const;  // Throws ConfigError.
 };
 

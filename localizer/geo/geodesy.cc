@@ -50,24 +50,6 @@ bool ParseIsoTime(const std::string& text, double* t) {
   return true;
 }
 
-// ISO 8601 UTC with milliseconds: "YYYY-MM-DDTHH:MM:SS.mmmZ".
-std::string FormatIsoTime(double t) {
-  double whole = std::floor(t);
-  long millis = std::lround((t - whole) * 1000.0);
-  if (millis == 1000) {
-    whole += 1.0;
-    millis = 0;
-  }
-  const std::time_t seconds = static_cast<std::time_t>(whole);
-  std::tm tm = {};
-  gmtime_r(&seconds, &tm);
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%04d-%02d-%02dT%02d:%02d:%02d.%03ldZ",
-                tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday, tm.tm_hour,
-                tm.tm_min, tm.tm_sec, millis);
-  return buffer;
-}
-
 bool ParseNumber(const char* text, double* value) {
   std::istringstream in(text);
   in.imbue(std::locale::classic());
@@ -144,6 +126,23 @@ void ReadGpxAccuracy(const std::string& file, const std::string& where,
 }
 
 }  // namespace
+
+std::string FormatIsoTime(double t) {
+  double whole = std::floor(t);
+  long millis = std::lround((t - whole) * 1000.0);
+  if (millis == 1000) {
+    whole += 1.0;
+    millis = 0;
+  }
+  const std::time_t seconds = static_cast<std::time_t>(whole);
+  std::tm tm = {};
+  gmtime_r(&seconds, &tm);
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%04d-%02d-%02dT%02d:%02d:%02d.%03ldZ",
+                tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday, tm.tm_hour,
+                tm.tm_min, tm.tm_sec, millis);
+  return buffer;
+}
 
 GpxTrack ReadGpx(const std::filesystem::path& path) {
   const std::string file = path.string();

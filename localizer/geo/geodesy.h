@@ -53,4 +53,8 @@ struct GpxTrack {
 GpxTrack ReadGpx(const std::filesystem::path& path);
 void WriteGpx(const std::filesystem::path& path, const GpxTrack& track);
 
+// Unix seconds (UTC) as ISO 8601 with milliseconds, "YYYY-MM-DDTHH:MM:SS.mmmZ"
+// (GPX times, a container's creation_time).
+std::string FormatIsoTime(double unix_s);
+
 }  // namespace vl

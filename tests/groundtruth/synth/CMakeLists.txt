@@ -15,4 +15,4 @@ vl_test(synth_dataset_test
 # The phone preset: frame times, rotation, lens, GPS log, calibration video.
 vl_test(synth_phone_test
   SOURCES phone_test.cc
-  LIBS vl_synth vl_calibration vl_dataset vl_geo vl_geometry vl_base)
+  LIBS vl_synth vl_mapping vl_calibration vl_dataset vl_geo vl_geometry vl_base)

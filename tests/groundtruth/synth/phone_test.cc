@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "localizer/dataset/video_file.h"
 #include "localizer/geo/geodesy.h"
 #include "localizer/geometry/tum.h"
+#include "localizer/mapping/build_stages.h"
 #include "tests/localizer/base/temp_dir.h"
 
 namespace vl::synth {
@@ -190,6 +192,34 @@ TEST_F(PhoneDatasetTest, GpsLogStartsBeforeTheVideoWithAccuracies) {
             MeanGpsError(gpx, truth, enu, 0.0));
   const std::string text = ReadFile(*dir_ / "phone_truth.yaml");
   EXPECT_NE(text.find("gps_offset_s: 6.400"), std::string::npos);
+}
+
+// The survey is stamped with its creation time by the phone's clock, in
+// whole seconds, and vl-build's GPS clock starts from it: within the phone's
+// clock error and a second of the true offset, where the first fix alone is
+// gps_offset_s off.
+TEST_F(PhoneDatasetTest, SurveyCreationTimeStartsTheGpsClock) {
+  const PhoneOptions o;
+  const GpxTrack gpx = ReadGpx(*dir_ / "survey.gpx");
+  const std::optional<double> created =
+      ProbeVideoFile(*dir_ / "survey.mp4").creation_time_s;
+  ASSERT_TRUE(created.has_value());
+  EXPECT_EQ(*created, std::floor(*created));
+  const double video_start = gpx.points.front().t + o.gps_offset_s;
+  EXPECT_EQ(*created, std::floor(video_start + o.clock_error_s));
+  EXPECT_FALSE(
+      ProbeVideoFile(*dir_ / "query_same_day.mp4").creation_time_s.has_value());
+  EXPECT_NE(ReadFile(*dir_ / "phone_truth.yaml").find("survey_creation_time: "),
+            std::string::npos);
+
+  BuildOptions options;
+  options.dataset = *dir_ / "dataset.yaml";
+  options.align = "gps";
+  const BuildInputs inputs = ReadBuildInputs(options);
+  EXPECT_EQ(inputs.gps_start_offset_from, "creation-time");
+  EXPECT_NEAR(inputs.gps_start_offset_s, o.gps_offset_s,
+              std::abs(o.clock_error_s) + 1.0);
+  EXPECT_NEAR(inputs.gps_start_offset_s, *created - gpx.points.front().t, 1e-3);
 }
 
 }  // namespace
